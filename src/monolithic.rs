@@ -312,7 +312,7 @@ pub fn simulate(loaded: &Loaded, fine_step: f64) -> Result<Summary, RunError> {
     let (start_ns, step_ns, n_steps) = scenario.time_grid();
     let step = seconds(step_ns);
     // Whole fine steps per communication step (exactly `fine_step` when it divides the step).
-    let SubSteps { count: fine_per_step, size: dt } = substeps(step, fine_step);
+    let SubSteps { count: fine_per_step, size: dt } = substeps(step, fine_step).map_err(|e| refuse(e.message))?;
     let x0 = vehicle.x;
 
     let mut stats = Statistics::new(StatsConfig { stats_from: scenario.stats_from, step: scenario.step });
@@ -358,7 +358,8 @@ pub fn simulate(loaded: &Loaded, fine_step: f64) -> Result<Summary, RunError> {
             // dx/dt = v exactly: x from the step count, so it does not accumulate roundings.
             y[4] = x0 + plant.v * (fine_index as f64 * dt);
             if let (Some(c), Some(u)) = (controller.as_mut(), inputs.as_ref()) {
-                c.step(u, dt, dt);
+                // One solver step of dt: far inside the sub-step bound.
+                c.step(u, dt, dt).map_err(|e| refuse(e.message))?;
             }
         }
         let t = seconds(start_ns + (k as i64 + 1) * step_ns);

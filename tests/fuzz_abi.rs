@@ -242,8 +242,8 @@ struct Fuzzer<'a> {
     foreign: [u64; 16],
     /// Counters for the report.
     statuses: [u64; 5],
-    /// fmi2Fatal on instances running on a forged state.
-    forged_fatal: u64,
+    /// Calls on instances running on a forged state (the decoder and check_restored let it in).
+    forged_calls: u64,
     /// Running the seed corpus (its values are used as written).
     in_corpus: bool,
 }
@@ -327,6 +327,33 @@ impl<'a> Fuzzer<'a> {
         (0..n).map(|_| self.random_vr(kind)).collect()
     }
 
+    /// `h`, unless the FMU would accept it and spend long on it: a step costs h / solver_step
+    /// solver steps, up to the 1 000 000 one fmi2DoStep may take (docs/fmi.md). Steps beyond
+    /// that bound are passed as they are (they must be refused at once, with fmi2Error); those
+    /// between 10 000 solver steps and the bound are shortened to 10 000, so that a run stays
+    /// fast. The solver_step is read outside the count: any value (5e-324 too) may be set.
+    fn affordable_step(&mut self, s: usize, h: f64) -> f64 {
+        const AFFORDABLE: f64 = 10_000.0;
+        const BOUND: f64 = 1_000_000.0;
+        let Some(vr) = self.vars().iter().find(|v| v.name == "solver_step").map(|v| v.vr) else {
+            return h; // the Catenary: no integration, any step is cheap
+        };
+        let mut solver_step = [0.0];
+        let read = self.slots[s].inst.get_real(&[vr], &mut solver_step);
+        self.slots[s].inst.log().take_all();
+        if read != 0 {
+            return h.min(1.0);
+        }
+        // What the FMUs do with a solver_step that is not finite and > 0: one step of h.
+        let solver_step = if solver_step[0].is_finite() && solver_step[0] > 0.0 { solver_step[0] } else { h };
+        let work = (h / solver_step).ceil();
+        if work > AFFORDABLE && work <= BOUND {
+            AFFORDABLE * solver_step
+        } else {
+            h
+        }
+    }
+
     fn random_real(&mut self, vr: u32) -> f64 {
         let var = self.vars().iter().find(|v| v.vr == vr).cloned();
         let x = match self.rng.random_range(0..10) {
@@ -338,11 +365,6 @@ impl<'a> Fuzzer<'a> {
             }
             _ => self.rng.random_range(-1e4..1e4),
         };
-        // Known limit, not a defect: a step costs h / solver_step RK4 steps, so a tiny solver
-        // step makes fmi2DoStep run for hours (docs/conformance.md).
-        if var.is_some_and(|v| v.name == "solver_step") && !(x >= 1e-5 || !x.is_finite() || x <= 0.0) {
-            return 1e-4;
-        }
         x
     }
 
@@ -639,13 +661,9 @@ impl<'a> Fuzzer<'a> {
                 }
             }
             Op::DoStep(s, t, h) => {
+                let h = if self.in_corpus { h } else { self.affordable_step(s, h) };
                 let slot = &self.slots[s];
                 let t = t.or(slot.time).unwrap_or(0.0);
-                // A step costs h / solver_step RK4 steps: keep huge steps to where a stop time
-                // refuses them (docs/conformance.md, known limits).
-                // Random steps stay <= 1 s; huge ones (refused by a stop time) are in the corpus,
-                // where the stop time is certain.
-                let h = if h > 1.0 && !self.in_corpus { 1.0 } else { h };
                 let st = slot.inst.do_step(t, h, self.rng.random());
                 if st == 0 {
                     self.slots[s].time = Some(t + h);
@@ -773,19 +791,14 @@ impl<'a> Fuzzer<'a> {
 
     /// Updates the predicted state, and checks the properties of the call.
     fn check(&mut self, op: Op, predicted: Option<State>, function: Option<Function>, mark: Option<u64>, status: RawStatus) {
+        let on_forged = op.slot().is_some_and(|s| s < self.slots.len() && self.slots[s].forged);
+        if on_forged {
+            self.forged_calls += 1;
+        }
         if status == 4 {
-            // Tolerated only on an instance running on a forged state (docs/conformance.md):
-            // the model's invariants were broken by bytes it never wrote; the layer catches the
-            // panic, and the instance only accepts fmi2FreeInstance from now on.
-            match op.slot().filter(|s| *s < self.slots.len() && self.slots[*s].forged) {
-                Some(s) => {
-                    self.forged_fatal += 1;
-                    self.slots[s].state = Some(State::Fatal);
-                    self.slots[s].inst.log().take_all();
-                    return;
-                }
-                None => self.fail(format!("fmi2Fatal (a caught panic) from {op:?}")),
-            }
+            // Also on an instance running on a forged state: what a decoded state holds is
+            // validated (Model::check_restored), so a panic there is a defect too.
+            self.fail(format!("fmi2Fatal (a caught panic) from {op:?}{}", if on_forged { " on a forged state" } else { "" }));
         }
         if !(0..=3).contains(&status) {
             self.fail(format!("status {status} (not an fmi2Status below fmi2Pending)"));
@@ -1022,7 +1035,7 @@ fn random_call_sequences_never_crash_and_follow_the_state_machine() {
             recent: Arc::clone(&recent),
             foreign: [0; 16],
             statuses: [0; 5],
-            forged_fatal: 0,
+            forged_calls: 0,
             in_corpus: true,
         };
         // The seed corpus: each file on fresh instances.
@@ -1051,7 +1064,7 @@ fn random_call_sequences_never_crash_and_follow_the_state_machine() {
         }
         let elapsed = started.elapsed();
         println!(
-            "fuzz_abi: {id}: {} calls ({corpus_calls} from the corpus) in {:.2} s; statuses OK {} Warning {} Discard {} Error {}; {} serialized states pooled; {} fmi2Fatal on forged states",
+            "fuzz_abi: {id}: {} calls ({corpus_calls} from the corpus) in {:.2} s; statuses OK {} Warning {} Discard {} Error {}; {} serialized states pooled; {} calls on forged states",
             fuzzer.calls,
             elapsed.as_secs_f64(),
             fuzzer.statuses[0],
@@ -1059,7 +1072,7 @@ fn random_call_sequences_never_crash_and_follow_the_state_machine() {
             fuzzer.statuses[2],
             fuzzer.statuses[3],
             fuzzer.pool.blobs.len(),
-            fuzzer.forged_fatal
+            fuzzer.forged_calls
         );
     }
 }

@@ -6,8 +6,9 @@
 //! contact law with the inputs held over the step (model.md §2: outputs that depend on inputs
 //! are computed inside fmi2DoStep) and samples the monitors at the step's end.
 
-use actccs_fmi2::{declare_variables, Context, Model, ModelInfo, Value, Values, Variable};
+use actccs_fmi2::{declare_variables, Context, Model, ModelInfo, StepError, Value, Values, Variable};
 use actccs_model::catenary::{contact, ContactInputs, ContactOutputs, ContactParams, Line, Monitors};
+use actccs_model::error::require_finite;
 use actccs_model::{ModelError, ParamValue};
 use serde::{Deserialize, Serialize};
 
@@ -86,7 +87,15 @@ impl Setup {
         let mut get = lookup(ctx.values);
         let line = Line::from_lookup(&mut get).map_err(|e| e.to_string())?;
         let contact = ContactParams::from_lookup(&mut get).map_err(|e| e.to_string())?;
-        Ok(Setup { line, contact, monitor_from: ctx.values.real(Var::MonitorFrom) })
+        let setup = Setup { line, contact, monitor_from: ctx.values.real(Var::MonitorFrom) };
+        setup.validate()?;
+        Ok(setup)
+    }
+
+    /// The line validates itself when it is built (also from an FMU state); the rest here.
+    fn validate(&self) -> Result<(), String> {
+        self.contact.validate().map_err(|e| e.to_string())?;
+        require_finite("monitor_from", self.monitor_from).map_err(|e| e.to_string())
     }
 
     fn evaluate(&self, ctx: &Context<'_>) -> ContactOutputs {
@@ -154,12 +163,16 @@ impl Model for CatenaryFmu {
         Ok(())
     }
 
-    fn do_step(&mut self, ctx: &mut Context<'_>, time: f64, h: f64) -> Result<(), String> {
+    fn do_step(&mut self, ctx: &mut Context<'_>, time: f64, h: f64) -> Result<(), StepError> {
         let setup = self.setup.as_ref().ok_or("stepping before initialization")?;
         let out = setup.evaluate(ctx);
         self.monitors.sample(time + h, h, setup.monitor_from, &out);
         write_outputs(ctx, &out, &self.monitors);
         Ok(())
+    }
+
+    fn check_restored(&self) -> Result<(), String> {
+        self.setup.as_ref().map_or(Ok(()), Setup::validate)
     }
 }
 

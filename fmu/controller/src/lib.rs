@@ -1,7 +1,7 @@
 //! The PAIController FMU (model.md §6): phase-advance + integrator control of the contact force
 //! at F_ref, and position control for planned lowering and raising at crossroads.
 
-use actccs_fmi2::{declare_variables, Context, Model, ModelInfo, Value, Values, Variable};
+use actccs_fmi2::{declare_variables, Context, Model, ModelInfo, StepError, Value, Values, Variable};
 use actccs_model::controller::{Controller, ControllerInputs, ControllerOutputs, ControllerParams};
 use actccs_model::{ModelError, ParamValue};
 use serde::{Deserialize, Serialize};
@@ -108,7 +108,11 @@ impl Model for ControllerFmu {
         Ok(())
     }
 
-    fn do_step(&mut self, ctx: &mut Context<'_>, time: f64, h: f64) -> Result<(), String> {
+    fn check_restored(&self) -> Result<(), String> {
+        self.controller.as_ref().map_or(Ok(()), |c| c.check_restored().map_err(|e| e.to_string()))
+    }
+
+    fn do_step(&mut self, ctx: &mut Context<'_>, time: f64, h: f64) -> Result<(), StepError> {
         let controller = self.controller.as_mut().ok_or("stepping before initialization")?;
         // F_ref is tunable: the importer may change it between steps.
         let f_ref = ctx.values.real(Var::FRef);
@@ -117,7 +121,7 @@ impl Model for ControllerFmu {
         }
         let u = inputs(ctx);
         let before = controller.mode();
-        controller.step(&u, h, self.solver_step);
+        controller.step(&u, h, self.solver_step).map_err(|e| StepError::Refused(e.to_string()))?;
         let after = controller.mode();
         if after != before {
             ctx.event(&format!("t = {:.4} s, x = {:.3} m: mode {before:?} -> {after:?}", time + h, u.x));

@@ -11,7 +11,7 @@ use crate::fmu_state::Snapshot;
 use crate::instance::{guid_of, Instance};
 use crate::lifecycle::{Call, LifeState};
 use crate::logger::{log_to, Logger};
-use crate::model::Model;
+use crate::model::{Model, StepError};
 use crate::uri::resource_path;
 use crate::values::Value;
 use crate::variables::{LogCategory, SetPhase, VarType, Variable};
@@ -749,7 +749,8 @@ pub fn do_step<M: Model>(c: fmi2Component, current: fmi2Real, h: fmi2Real, _no_s
                 instance.time = current + h;
                 fmi2OK
             }
-            Err(message) => fail(instance, F, &message),
+            Err(StepError::Refused(message)) => refuse(instance, F, &message),
+            Err(StepError::Failed(message)) => fail(instance, F, &message),
         }
     })
 }

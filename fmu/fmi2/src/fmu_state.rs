@@ -103,6 +103,7 @@ impl<M: Model> Snapshot<M> {
         if !snapshot.values.matches_table(M::VARIABLES) || usize::from(snapshot.state) >= LifeState::ALL.len() {
             return Err("the state does not fit this FMU's variables".into());
         }
+        snapshot.model.check_restored().map_err(|e| format!("the state is not one this FMU can be in: {e}"))?;
         Ok(snapshot)
     }
 }

@@ -7,7 +7,7 @@ use crate::fmu_state::Snapshot;
 use crate::guid::{fnv1a, guid};
 use crate::lifecycle::LifeState;
 use crate::logger::Logger;
-use crate::model::{Context, Model};
+use crate::model::{Context, Model, StepError};
 use crate::values::{Value, Values};
 use crate::variables::{Causality, VarType};
 
@@ -106,10 +106,10 @@ impl<M: Model> Instance<M> {
     }
 
     /// Advances the model by one communication step.
-    pub(crate) fn step(&mut self, time: f64, h: f64) -> Result<(), String> {
+    pub(crate) fn step(&mut self, time: f64, h: f64) -> Result<(), StepError> {
         let mut ctx = Context { values: &mut self.values, logger: &self.logger };
         self.model.do_step(&mut ctx, time, h)?;
-        self.check_outputs(|| format!("the step from t = {time} by {h}"))
+        Ok(self.check_outputs(|| format!("the step from t = {time} by {h}"))?)
     }
 
     /// A non-finite output is an error, never a silent NaN handed to the importer. `when` is

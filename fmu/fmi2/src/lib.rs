@@ -21,7 +21,7 @@ pub mod variables;
 
 pub use export::EXPORTED_FUNCTIONS;
 pub use instance::guid_of;
-pub use model::{Context, Model};
+pub use model::{Context, Model, StepError};
 pub use values::{Value, Values};
 pub use variables::{
     validate_table, Causality, Initial, LogCategory, ModelInfo, SetPhase, Start, UnitDef, VarId, VarType, Variability, Variable,

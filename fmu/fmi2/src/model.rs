@@ -22,7 +22,36 @@ pub trait Model: Default + Clone + Serialize + DeserializeOwned + 'static {
     fn initialize(&mut self, ctx: &mut Context<'_>, last: bool) -> Result<(), String>;
 
     /// Advances from `time` by `h` (> 0) with the inputs in `ctx` held, and writes the outputs.
-    fn do_step(&mut self, ctx: &mut Context<'_>, time: f64, h: f64) -> Result<(), String>;
+    fn do_step(&mut self, ctx: &mut Context<'_>, time: f64, h: f64) -> Result<(), StepError>;
+
+    /// Checks a model decoded by fmi2DeSerializeFMUstate before an instance may use it. The
+    /// bytes may not be ones this FMU wrote (the checksum guards against corruption, not
+    /// forgery), so whatever `initialize` validated must be validated again here, and anything
+    /// derived from it must match what it derives.
+    fn check_restored(&self) -> Result<(), String>;
+}
+
+/// Why fmi2DoStep did not complete; both return fmi2Error with the message logged.
+#[derive(Debug, Clone, PartialEq)]
+pub enum StepError {
+    /// The step cannot be taken as asked (e.g. it would need more solver steps than allowed)
+    /// and nothing changed: the instance stays in stepComplete, the importer may try another
+    /// step, as after a refused argument.
+    Refused(String),
+    /// The model failed part-way: the instance moves to the Error state (FMI 2.0 §4.2.4).
+    Failed(String),
+}
+
+impl From<String> for StepError {
+    fn from(message: String) -> Self {
+        StepError::Failed(message)
+    }
+}
+
+impl From<&str> for StepError {
+    fn from(message: &str) -> Self {
+        StepError::Failed(message.to_string())
+    }
 }
 
 /// The model's view of its instance: the values and the logger.

@@ -210,6 +210,14 @@ fn corrupted_blobs_are_refused() {
     payload[n - 8 - 1] = 0x7f; // init_dirty: postcard bool must be 0 or 1
     reseal(&mut payload);
     refused_blob(&fmu, &payload, &["cannot decode"]);
+    // A payload that decodes but holds a model its FMU could not be in (Model::check_restored):
+    // the model's x (the first f64 of the payload with y's bits) made NaN.
+    let x = fmu.real(Var::Y).to_le_bytes();
+    let at = blob.windows(8).position(|w| w == x).expect("the model's x is in the payload");
+    let mut forged = blob.clone();
+    forged[at..at + 8].copy_from_slice(&f64::NAN.to_le_bytes());
+    reseal(&mut forged);
+    refused_blob(&fmu, &forged, &["the state is not one this FMU can be in: x = NaN"]);
 
     // Through all of this the instance kept working, and its state is intact.
     fmu.expect_ok(fmu.set_state(state));

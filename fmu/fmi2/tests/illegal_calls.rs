@@ -165,6 +165,18 @@ fn do_step_argument_errors_keep_the_instance_working() {
 }
 
 #[test]
+fn a_step_the_model_refuses_keeps_the_instance_working() {
+    let fmu = Fmu::new("refused");
+    fmu.init();
+    let reference = solo_run("refused-ref", 4.0, 0.2, 0.0, 4, 0.25);
+    let mut got = fmu.run(0.0, 0.25, 2);
+    fmu.expect_error(fmu.do_step(0.5, 2.0 * common::MAX_STEP), &["fmi2DoStep", "h = 20: more than the 10 s"]);
+    // Still in stepComplete (in Error, fmi2DoStep would be illegal), and nothing advanced.
+    got.extend(fmu.run(0.5, 0.25, 2));
+    assert_eq!(got, reference);
+}
+
+#[test]
 fn setup_experiment_argument_errors() {
     let fmu = Fmu::new("setup");
     fmu.expect_error(fmu.setup(f64::NAN, None), &["fmi2SetupExperiment", "startTime = NaN"]);
@@ -379,8 +391,11 @@ impl Model for OtherModel {
     fn initialize(&mut self, _: &mut Context<'_>, _: bool) -> Result<(), String> {
         Ok(())
     }
-    fn do_step(&mut self, _: &mut Context<'_>, _: f64, _: f64) -> Result<(), String> {
+    fn do_step(&mut self, _: &mut Context<'_>, _: f64, _: f64) -> Result<(), actccs_fmi2::StepError> {
         Ok(())
+    }
+    fn check_restored(&self) -> Result<(), String> {
+        Ok(()) // nothing in it
     }
 }
 

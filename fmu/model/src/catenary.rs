@@ -214,8 +214,8 @@ impl SpanShape {
 enum SectionKind {
     /// `count` spans of one shape.
     Spans { shape: SpanShape, count: u64 },
-    /// A wire-free stretch.
-    Gap,
+    /// A wire-free stretch, `length` as given (end − start may differ from it by rounding).
+    Gap { length: f64 },
 }
 
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
@@ -230,7 +230,12 @@ struct Section {
 /// The line layout of model.md §3.2: sections laid end to end from x = 0; after the last,
 /// default spans continue forever; for x < 0 default spans continue backwards, periodic with a
 /// support at 0 (so a run may start before the first section).
+///
+/// Serialized (FMU states) as its [`LineLayout`], and rebuilt from it through the same
+/// validating [`Line::push`] as [`Line::parse`]: bytes no FMU wrote (a forged state) cannot
+/// break the invariants `wire_at` relies on.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(into = "LineLayout", try_from = "LineLayout")]
 pub struct Line {
     /// Contiguous, increasing, the first starting at 0.
     sections: Vec<Section>,
@@ -274,7 +279,6 @@ impl Line {
                 "line: must be a JSON array of sections like [{{\"spans\": 3}}, {{\"gap\": 20}}], got {value}"
             )));
         };
-        let mut x = 0.0_f64;
         for (index, item) in items.iter().enumerate() {
             let context = format!("line section {} ({item}): ", index + 1);
             let fail = |msg: String| ModelError::new(format!("{context}{msg}"));
@@ -283,7 +287,7 @@ impl Line {
                     "must be an object {\"spans\": N, ...} or {\"gap\": length_m}".into(),
                 ));
             };
-            let (length, kind) = match (map.get("spans"), map.get("gap")) {
+            let section = match (map.get("spans"), map.get("gap")) {
                 (Some(_), Some(_)) => return Err(fail("has both \"spans\" and \"gap\"".into())),
                 (None, None) => return Err(fail("needs \"spans\": N or \"gap\": length_m".into())),
                 (None, Some(gap)) => {
@@ -295,8 +299,7 @@ impl Line {
                     let length = gap
                         .as_f64()
                         .ok_or_else(|| fail(format!("gap = {gap}: must be a number (m)")))?;
-                    require_positive("gap", length).map_err(|e| fail(e.message))?;
-                    (length, SectionKind::Gap)
+                    SectionLayout::Gap { length }
                 }
                 (Some(spans), None) => {
                     let count = span_count(spans).map_err(&fail)?;
@@ -323,20 +326,41 @@ impl Line {
                             .as_f64()
                             .ok_or_else(|| fail(format!("{key} = {v}: must be a number")))?;
                     }
-                    params.validate(&context)?;
-                    let shape = SpanShape::new(params);
-                    (count as f64 * shape.length, SectionKind::Spans { shape, count })
+                    SectionLayout::Spans { params, count }
                 }
             };
-            let end = x + length;
-            if !end.is_finite() {
-                return Err(fail(format!("the line's length {end} m is not finite")));
-            }
-            line.sections.push(Section { start: x, end, kind });
-            x = end;
+            line.push(section, &context)?;
         }
-        line.end = x;
         Ok(line)
+    }
+
+    /// Appends a section after the last one, validated like the `line` parameter (§3.2): a gap
+    /// finite and > 0, spans with [`SpanParams::validate`]'s parameters and a count ≥ 1, the
+    /// line's total length finite. `context` starts every error message.
+    fn push(&mut self, section: SectionLayout, context: &str) -> Result<(), ModelError> {
+        let fail = |msg: String| ModelError::new(format!("{context}{msg}"));
+        let (length, kind) = match section {
+            SectionLayout::Gap { length } => {
+                require_positive("gap", length).map_err(|e| fail(e.message))?;
+                (length, SectionKind::Gap { length })
+            }
+            SectionLayout::Spans { params, count } => {
+                if count == 0 {
+                    return Err(fail("spans = 0: must be an integer >= 1".into()));
+                }
+                params.validate(context)?;
+                let shape = SpanShape::new(params);
+                (count as f64 * shape.length, SectionKind::Spans { shape, count })
+            }
+        };
+        let start = self.end;
+        let end = start + length;
+        if !end.is_finite() {
+            return Err(fail(format!("the line's length {end} m is not finite")));
+        }
+        self.sections.push(Section { start, end, kind });
+        self.end = end;
+        Ok(())
     }
 
     /// The free wire at `x` (m). O(log n) in the number of sections, no allocation. A point on a
@@ -356,7 +380,7 @@ impl Line {
         let section = &self.sections[i - 1];
         match section.kind {
             SectionKind::Spans { shape, .. } => shape.at(x - section.start),
-            SectionKind::Gap => WirePoint::ABSENT,
+            SectionKind::Gap { .. } => WirePoint::ABSENT,
         }
     }
 
@@ -393,7 +417,7 @@ impl Line {
                         i += 1.0;
                     }
                 }
-                SectionKind::Gap => out.extend([section.start, section.end]),
+                SectionKind::Gap { .. } => out.extend([section.start, section.end]),
             }
         }
         // Default spans after the last section.
@@ -419,7 +443,7 @@ impl Line {
         self.sections[first..]
             .iter()
             .take_while(|s| s.start <= x1)
-            .filter(|s| matches!(s.kind, SectionKind::Gap))
+            .filter(|s| matches!(s.kind, SectionKind::Gap { .. }))
             .map(|s| (s.start, s.end))
             .collect()
     }
@@ -434,6 +458,49 @@ fn span_count(v: &Value) -> Result<u64, String> {
     match v.as_f64() {
         Some(f) if f >= 1.0 && f.fract() == 0.0 && f < 9.0e15 => Ok(f as u64),
         _ => Err(bad()),
+    }
+}
+
+/// What a [`Line`] is made of, without what is derived from it: its serialized form.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct LineLayout {
+    /// The spans before the first section and after the last.
+    pub default: SpanParams,
+    pub sections: Vec<SectionLayout>,
+}
+
+/// One section of a [`LineLayout`], as the `line` parameter gives it.
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum SectionLayout {
+    Spans { params: SpanParams, count: u64 },
+    Gap { length: f64 },
+}
+
+impl From<Line> for LineLayout {
+    fn from(line: Line) -> Self {
+        let sections = line
+            .sections
+            .iter()
+            .map(|s| match s.kind {
+                SectionKind::Spans { shape, count } => SectionLayout::Spans { params: shape.params, count },
+                SectionKind::Gap { length } => SectionLayout::Gap { length },
+            })
+            .collect();
+        LineLayout { default: line.default.params, sections }
+    }
+}
+
+impl TryFrom<LineLayout> for Line {
+    type Error = ModelError;
+
+    /// Rebuilds the line exactly as [`Line::parse`] built it (same sums, so bit-identical
+    /// section ends), refusing any layout `parse` would refuse.
+    fn try_from(layout: LineLayout) -> Result<Line, ModelError> {
+        let mut line = Line::uniform(layout.default)?;
+        for (index, section) in layout.sections.into_iter().enumerate() {
+            line.push(section, &format!("line section {}: ", index + 1))?;
+        }
+        Ok(line)
     }
 }
 
@@ -740,6 +807,41 @@ mod tests {
 
     fn err(json: &str) -> String {
         Line::parse(json, SpanParams::default()).unwrap_err().message
+    }
+
+    // --- serialized lines (FMU states) -----------------------------------------------------
+
+    #[test]
+    fn a_line_round_trips_through_its_layout_bit_for_bit() {
+        let l = line(r#"[{"spans": 3, "span_length": 0.1}, {"gap": 0.2}, {"spans": 2, "k_max": 2500}, {"gap": 0.7}]"#);
+        let json = serde_json::to_string(&l).unwrap();
+        let back: Line = serde_json::from_str(&json).unwrap();
+        assert_eq!(back, l, "every section end rebuilt by the same sums");
+        for x in [0.0, 0.15, 0.3, 0.4, 0.5, 60.0, 61.0, 1e4] {
+            assert_eq!(back.wire_at(x), l.wire_at(x), "x = {x}");
+        }
+    }
+
+    #[test]
+    fn a_forged_layout_is_refused_not_trusted() {
+        let l = line(r#"[{"spans": 2}, {"gap": 5}]"#);
+        let mut layout = LineLayout::from(l);
+        let refuse = |layout: &LineLayout| {
+            let json = serde_json::to_string(layout).unwrap();
+            serde_json::from_str::<Line>(&json).unwrap_err().to_string()
+        };
+        layout.sections[1] = SectionLayout::Gap { length: -1.0 };
+        assert!(refuse(&layout).contains("line section 2: gap = -1: must be finite and > 0"));
+        layout.sections[1] = SectionLayout::Spans { params: SpanParams::default(), count: 0 };
+        assert!(refuse(&layout).contains("line section 2: spans = 0"));
+        layout.sections[1] = SectionLayout::Gap { length: f64::MAX };
+        layout.sections.push(SectionLayout::Gap { length: f64::MAX });
+        assert!(refuse(&layout).contains("line section 3: the line's length inf m is not finite"));
+        layout.sections.clear();
+        layout.default.span_length = 0.0;
+        assert!(refuse(&layout).contains("span_length = 0: must be finite and > 0"));
+        layout.default = SpanParams { k_min: 5000.0, ..SpanParams::default() };
+        assert!(refuse(&layout).contains("k_min = 5000: must be <= k_max = 3000"));
     }
 
     // --- span parameters -------------------------------------------------------------------

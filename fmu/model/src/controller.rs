@@ -24,7 +24,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::error::{require_finite, require_non_negative, require_positive, ModelError};
-use crate::integrator::{rk4_step, substeps};
+use crate::integrator::{check_work, rk4_step, substeps};
 use crate::params::Lookup;
 
 /// Parameters of §6.3 (defaults per E8, E9).
@@ -293,6 +293,13 @@ enum Trigger {
     Manual,
 }
 
+/// A communication step cut into `total` RK4 steps of `dt` (see `Controller::plan`).
+#[derive(Debug, Clone, Copy)]
+struct Plan {
+    dt: f64,
+    total: u64,
+}
+
 /// The PA-I controller with its state (all serde: it is part of the FMU state).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Controller {
@@ -356,6 +363,16 @@ impl Controller {
         &self.params
     }
 
+    /// Checks a controller decoded from bytes it may not have written (an FMU state): its
+    /// parameters as [`Controller::new`] validates them, its windows the ones they give.
+    pub fn check_restored(&self) -> Result<(), ModelError> {
+        self.params.validate()?;
+        if self.windows != self.params.windows()? {
+            return Err(ModelError::new("its de-wirement windows do not follow from x_dewire, x_rewire and schedule"));
+        }
+        Ok(())
+    }
+
     /// The parsed de-wirement windows, in order along the line.
     pub fn windows(&self) -> &[Window] {
         &self.windows
@@ -393,9 +410,15 @@ impl Controller {
     /// Advances over `h` with the inputs `u` held: first the mode transitions of §6.2 for these
     /// inputs (bumpless, §6.1), then RK4 in sub-steps of `solver_step`. `h <= 0` (or not
     /// finite) does nothing; a `solver_step` that is not finite and > 0 means one step of `h`.
-    pub fn step(&mut self, u: &ControllerInputs, h: f64, solver_step: f64) {
+    /// A step beyond [`crate::integrator::MAX_SUBSTEPS`] RK4 steps is refused before anything
+    /// changes.
+    pub fn step(&mut self, u: &ControllerInputs, h: f64, solver_step: f64) -> Result<(), ModelError> {
+        let plan = self.plan(h, solver_step)?;
         self.update_mode(u);
-        self.integrate(u, h, solver_step);
+        if let Some(plan) = plan {
+            self.integrate(u, plan);
+        }
+        Ok(())
     }
 
     pub fn outputs(&self, u: &ControllerInputs) -> ControllerOutputs {
@@ -524,24 +547,33 @@ impl Controller {
         self.integral = f_act - self.gains().k * e;
     }
 
-    fn integrate(&mut self, u: &ControllerInputs, h: f64, solver_step: f64) {
-        if self.mode == Mode::Off || !(h.is_finite() && h > 0.0) {
-            return;
+    /// How a step of `h` is cut (None: nothing to integrate). Depends on the gains and not on
+    /// the mode, so it is known before the mode transitions.
+    fn plan(&self, h: f64, solver_step: f64) -> Result<Option<Plan>, ModelError> {
+        if !(h.is_finite() && h > 0.0) {
+            return Ok(None);
         }
         let solver_step = if solver_step.is_finite() && solver_step > 0.0 {
             solver_step
         } else {
             h
         };
-        let gains = self.gains();
         // RK4 on the lead is stable for Δt/Tl < 2.78 and accurate well below: cut each solver
         // step into equal parts of at most Tl/2 (1 part with the defaults). An integer number of
         // parts keeps every multiple of the solver step bit-identical.
         // Capped at 1000 parts so that an absurd Tl costs time, not a hang.
-        let parts = (solver_step / (0.5 * gains.tl)).ceil().clamp(1.0, 1000.0);
-        let steps = substeps(h, solver_step);
-        let dt = steps.size / parts;
-        let total = steps.count.saturating_mul(parts as u64);
+        let parts = (solver_step / (0.5 * self.gains().tl)).ceil().clamp(1.0, 1000.0);
+        let steps = substeps(h, solver_step)?;
+        check_work(steps.count as f64, parts as u64, h, solver_step)?;
+        Ok(Some(Plan { dt: steps.size / parts, total: steps.count * parts as u64 }))
+    }
+
+    fn integrate(&mut self, u: &ControllerInputs, plan: Plan) {
+        if self.mode == Mode::Off {
+            return;
+        }
+        let Plan { dt, total } = plan;
+        let gains = self.gains();
         let ramp_target = match self.mode {
             Mode::Lowering => -self.params.d_de,
             _ => u.z_touch - self.params.g_ia,
@@ -713,7 +745,7 @@ mod tests {
             );
             let mut worst: f64 = 0.0;
             for n in 1..=2000 {
-                c.step(&u, 1e-3, 1e-4);
+                c.step(&u, 1e-3, 1e-4).unwrap();
                 let want = analytic(&g, n as f64 * 1e-3);
                 worst = worst.max((c.outputs(&u).f_act / want - 1.0).abs());
             }
@@ -754,7 +786,7 @@ mod tests {
         assert_eq!(o.f_act, 0.0);
         assert_eq!((o.mode, o.error, o.saturated), (1, 60.0, false));
         // Held input = filter state: the filter does not move, the output stays continuous.
-        c.step(&u, 1e-3, 1e-4);
+        c.step(&u, 1e-3, 1e-4).unwrap();
         assert_eq!(c.filtered, 50.0);
         assert!(c.outputs(&u).f_act > 0.0 && c.outputs(&u).f_act < 1.0);
     }
@@ -769,7 +801,7 @@ mod tests {
         c.start(&force_input(110.0));
         let u = force_input(100.0);
         for _ in 0..10 {
-            c.step(&u, 1e-3, 1e-4);
+            c.step(&u, 1e-3, 1e-4).unwrap();
         }
         // 10 ms = one tau_meas: Fm = 100 + 10·e^(−1).
         assert!((c.filtered - (100.0 + 10.0 * (-1f64).exp())).abs() < 1e-12);
@@ -789,7 +821,7 @@ mod tests {
             ..force_input(0.0)
         };
         c.start(&u);
-        c.step(&u, 1e-3, 1e-4);
+        c.step(&u, 1e-3, 1e-4).unwrap();
         let o = c.outputs(&u);
         assert_eq!(
             (o.f_act, o.mode, o.error, o.saturated),
@@ -810,7 +842,7 @@ mod tests {
         c.start(&force_input(110.0));
         let push = force_input(0.0); // e = +110 N: u1 ≥ K·e = 715 N > 500 N all along
         for _ in 0..1000 {
-            c.step(&push, 1e-3, 1e-4);
+            c.step(&push, 1e-3, 1e-4).unwrap();
             let o = c.outputs(&push);
             assert_eq!(o.f_act, 500.0, "clamped at F_act_max");
             assert!(o.saturated);
@@ -819,7 +851,7 @@ mod tests {
         let back = force_input(120.0); // e = −10 N
         let mut time_saturated = 0.0;
         for _ in 0..3000 {
-            c.step(&back, 1e-3, 1e-4);
+            c.step(&back, 1e-3, 1e-4).unwrap();
             if c.outputs(&back).saturated {
                 time_saturated += 1e-3;
             }
@@ -889,7 +921,8 @@ mod tests {
             let before = self.c.outputs(&self.u).f_act;
             self.c.update_mode(&self.u);
             let after = self.c.outputs(&self.u).f_act;
-            self.c.integrate(&self.u, 1e-3, 1e-4);
+            let plan = self.c.plan(1e-3, 1e-4).unwrap().expect("a 1 ms step integrates");
+            self.c.integrate(&self.u, plan);
             self.t += 1e-3;
             self.u.x = 14.0 * self.t;
             let o = self.c.outputs(&self.u);
@@ -1107,9 +1140,9 @@ mod tests {
         a.u = u;
         for n in 0..50 {
             u.x = n as f64 * 0.14;
-            a.c.step(&u, 1e-2, 1e-4);
+            a.c.step(&u, 1e-2, 1e-4).unwrap();
             for _ in 0..10 {
-                b.step(&u, 1e-3, 1e-4);
+                b.step(&u, 1e-3, 1e-4).unwrap();
             }
         }
         assert_eq!(a.c, b);
@@ -1126,7 +1159,7 @@ mod tests {
         let mut c = open_loop(g);
         c.start(&force_input(110.0));
         let u = force_input(109.0);
-        c.step(&u, 1e-3, 1e-4);
+        c.step(&u, 1e-3, 1e-4).unwrap();
         assert!((c.outputs(&u).f_act - analytic(&g, 1e-3)).abs() < 1e-9);
     }
 }

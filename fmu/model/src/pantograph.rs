@@ -432,6 +432,7 @@ pub fn derivatives(
 /// Advances `s` over a communication step `h` with the inputs held, by RK4 in solver steps of
 /// `solver_step` ([`crate::integrator::integrate`]). h ≤ 0 or not finite leaves `s` unchanged
 /// (an FMI event step); an unusable `solver_step` (≤ 0 or not finite) takes `h` in one step.
+/// A step beyond [`crate::integrator::MAX_SUBSTEPS`] is refused with `s` unchanged.
 pub fn step(
     p: &PantographParams,
     d: &Derived,
@@ -439,14 +440,15 @@ pub fn step(
     s: &mut PantographState,
     h: f64,
     solver_step: f64,
-) {
+) -> Result<(), ModelError> {
     if !(h > 0.0 && h.is_finite()) {
-        return;
+        return Ok(());
     }
     let solver_step = if solver_step > 0.0 && solver_step.is_finite() { solver_step } else { h };
     let mut y = s.to_array();
-    integrate(&mut y, h, solver_step, |y| derivatives(p, d, u, &PantographState::from_array(y)));
+    integrate(&mut y, h, solver_step, |y| derivatives(p, d, u, &PantographState::from_array(y)))?;
     *s = PantographState::from_array(&y);
+    Ok(())
 }
 
 /// The §4.4 equilibrium for the inputs `u` (F_act, z_base, Z_wire, K_wire, h_wire), taking
@@ -682,7 +684,7 @@ mod tests {
         let mut s = s0;
         for _ in 0..1000 {
             u.f_applied = spring(&u, &s);
-            step(&p, &d, &u, &mut s, 1e-3, 1e-4);
+            step(&p, &d, &u, &mut s, 1e-3, 1e-4).unwrap();
         }
         assert!(close(s.z3, s0.z3, 1e-9) && close(s.z4, s0.z4, 1e-9), "drifted: {s0:?} → {s:?}");
         assert!(s.v3.abs() < 1e-9 && s.v4.abs() < 1e-9);
@@ -794,7 +796,7 @@ mod tests {
         let u = PantographInputs::default(); // no wire: K_wire = 0, h_wire = H_cw, F_applied = 0
         let (mut history, mut pen_max, mut sin_max) = (Vec::new(), 0.0_f64, f64::MIN);
         for _ in 0..seconds * 1000 {
-            step(p, &d, &u, &mut s, 1e-3, 1e-4);
+            step(p, &d, &u, &mut s, 1e-3, 1e-4).unwrap();
             let k = kinematics(p, &d, &u, &s);
             assert!(k.f_stop <= 0.0, "the stop only pushes down");
             pen_max = pen_max.max(k.h_head - d.h_od);
@@ -849,14 +851,14 @@ mod tests {
         let u = PantographInputs { f_applied: 80.0, ..wire_inputs(false, 50.0) };
         let s0 = PantographState { z3: 0.01, v3: 0.0, z4: -0.05, v4: 0.1 };
         let (mut a, mut b) = (s0, s0);
-        step(&p, &d, &u, &mut a, 1e-2, 1e-4);
+        step(&p, &d, &u, &mut a, 1e-2, 1e-4).unwrap();
         for _ in 0..10 {
-            step(&p, &d, &u, &mut b, 1e-3, 1e-4);
+            step(&p, &d, &u, &mut b, 1e-3, 1e-4).unwrap();
         }
         assert_eq!(a, b, "bit-identical for multiples of the solver step");
         let mut c = s0;
-        step(&p, &d, &u, &mut c, 0.0, 1e-4);
-        step(&p, &d, &u, &mut c, f64::NAN, 1e-4);
+        step(&p, &d, &u, &mut c, 0.0, 1e-4).unwrap();
+        step(&p, &d, &u, &mut c, f64::NAN, 1e-4).unwrap();
         assert_eq!(c, s0);
     }
 }

@@ -190,11 +190,30 @@ pub struct Shift {
 }
 
 /// A road profile, ready to evaluate (no allocation after construction).
+///
+/// Serialized (FMU states) as its parameters alone and rebuilt by [`Road::new`]: the cosines
+/// come out bit-identical (seeded), and parameters that bytes no FMU wrote may carry are
+/// validated like the FMU's own.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+#[serde(into = "RoadParams", try_from = "RoadParams")]
 pub struct Road {
     params: RoadParams,
     /// The random road's cosines, in the order of increasing frequency; empty for other kinds.
     waves: Vec<Wave>,
+}
+
+impl From<Road> for RoadParams {
+    fn from(road: Road) -> Self {
+        road.params
+    }
+}
+
+impl TryFrom<RoadParams> for Road {
+    type Error = ModelError;
+
+    fn try_from(p: RoadParams) -> Result<Road, ModelError> {
+        Road::new(&p)
+    }
 }
 
 impl Road {

@@ -290,7 +290,8 @@ pub fn derivatives(
 /// Advances `s` over `h` with v and F_pantograph held, in RK4 steps of `solver_step`
 /// ([`substeps`]). x is then advanced by v·Δt per sub-step with compensated summation, so it
 /// is x0 + ∫v dt to rounding of the products alone. `h <= 0` (or not finite) does nothing; a
-/// `solver_step` that is not finite and > 0 means one step of `h`.
+/// `solver_step` that is not finite and > 0 means one step of `h`. A step beyond
+/// [`crate::integrator::MAX_SUBSTEPS`] is refused with `s` unchanged.
 pub fn step(
     p: &TrolleybusParams,
     road: &Road,
@@ -299,16 +300,16 @@ pub fn step(
     f_pantograph: f64,
     h: f64,
     solver_step: f64,
-) {
+) -> Result<(), ModelError> {
     if !(h.is_finite() && h > 0.0) {
-        return;
+        return Ok(());
     }
     let solver_step = if solver_step.is_finite() && solver_step > 0.0 {
         solver_step
     } else {
         h
     };
-    let steps = substeps(h, solver_step);
+    let steps = substeps(h, solver_step)?;
     let dt = steps.size;
     // An RK4 step evaluates its stages at x, x + d (twice: dx/dt = v is constant over a step)
     // and x + 2d, d = v·dt/2, exactly as `rk4_step` forms them. The road is evaluated once for
@@ -332,6 +333,7 @@ pub fn step(
         }
         advance_x(s, v * dt);
     }
+    Ok(())
 }
 
 /// [`road_input`] at x, x + d and x + 2d (d of `shift`).
@@ -418,7 +420,7 @@ mod tests {
     fn run(p: &TrolleybusParams, road: &Road, s: &mut TrolleybusState, v: f64, f: f64, t: f64) {
         let n = (t / 1e-3).round() as usize;
         for _ in 0..n {
-            step(p, road, s, v, f, 1e-3, 1e-4);
+            step(p, road, s, v, f, 1e-3, 1e-4).unwrap();
         }
     }
 
@@ -521,7 +523,7 @@ mod tests {
         let mut s = TrolleybusState::initial(&p);
         let (v, h) = (20.0, 1e-3);
         for n in 1..=10_000 {
-            step(&p, &road, &mut s, v, 500.0, h, 1e-4);
+            step(&p, &road, &mut s, v, 500.0, h, 1e-4).unwrap();
             // x0 + v·t exactly, to the rounding of x itself.
             let want = 3.25 + v * (n as f64 * h);
             assert!(
@@ -553,9 +555,9 @@ mod tests {
         .unwrap();
         let (mut a, mut b) = (TrolleybusState::initial(&p), TrolleybusState::initial(&p));
         for _ in 0..200 {
-            step(&p, &road, &mut a, 14.0, 300.0, 1e-2, 1e-4);
+            step(&p, &road, &mut a, 14.0, 300.0, 1e-2, 1e-4).unwrap();
             for _ in 0..10 {
-                step(&p, &road, &mut b, 14.0, 300.0, 1e-3, 1e-4);
+                step(&p, &road, &mut b, 14.0, 300.0, 1e-3, 1e-4).unwrap();
             }
         }
         assert_eq!(a, b);

@@ -1,7 +1,7 @@
 //! The Pantograph FMU (model.md §4): a solo boom with a sprung head, its static uplift
 //! (E3.2.18), end stop, actuator input and static initialization under the wire.
 
-use actccs_fmi2::{declare_variables, Context, Model, ModelInfo, Value, Values, Variable};
+use actccs_fmi2::{declare_variables, Context, Model, ModelInfo, StepError, Value, Values, Variable};
 use actccs_model::pantograph::{
     outputs, step, Derived, PantographInputs, PantographOutputs, PantographParams, PantographStart,
     PantographState,
@@ -174,10 +174,19 @@ impl Model for PantographFmu {
         Ok(())
     }
 
-    fn do_step(&mut self, ctx: &mut Context<'_>, _time: f64, h: f64) -> Result<(), String> {
+    fn check_restored(&self) -> Result<(), String> {
+        self.params.validate().map_err(|e| e.to_string())?;
+        if self.derived.is_some_and(|d| d != self.params.derived()) {
+            return Err("its derived geometry does not follow from its parameters".into());
+        }
+        Ok(())
+    }
+
+    fn do_step(&mut self, ctx: &mut Context<'_>, _time: f64, h: f64) -> Result<(), StepError> {
         let derived = self.derived.ok_or("stepping before initialization")?;
         let u = inputs(ctx);
-        step(&self.params, &derived, &u, &mut self.state, h, self.solver_step);
+        step(&self.params, &derived, &u, &mut self.state, h, self.solver_step)
+            .map_err(|e| StepError::Refused(e.to_string()))?;
         self.publish(ctx, &u, &derived);
         Ok(())
     }

@@ -1,7 +1,7 @@
 //! The HalfTrolleybus FMU (model.md §5): the half vehicle on its suspension over a road profile,
 //! travelling at the input speed and carrying the pantograph's force on its roof.
 
-use actccs_fmi2::{declare_variables, Context, Model, ModelInfo, Value, Values, Variable};
+use actccs_fmi2::{declare_variables, Context, Model, ModelInfo, StepError, Value, Values, Variable};
 use actccs_model::road::{Road, RoadParams};
 use actccs_model::{ModelError, ParamValue};
 use actccs_model::trolleybus::{outputs, step, TrolleybusOutputs, TrolleybusParams, TrolleybusState};
@@ -89,6 +89,12 @@ impl Setup {
         Ok(Setup { params, road, solver_step: ctx.values.real(Var::SolverStep) })
     }
 
+    /// What `from_parameters` validated (the road rebuilds, and so validates, itself when it
+    /// is decoded from an FMU state).
+    fn validate(&self) -> Result<(), String> {
+        self.params.validate().map_err(|e| e.to_string())
+    }
+
     fn publish(&self, ctx: &mut Context<'_>, state: &TrolleybusState) {
         let speed = ctx.values.real(Var::V);
         let force = ctx.values.real(Var::FPantograph);
@@ -132,11 +138,16 @@ impl Model for TrolleybusFmu {
         Ok(())
     }
 
-    fn do_step(&mut self, ctx: &mut Context<'_>, _time: f64, h: f64) -> Result<(), String> {
+    fn check_restored(&self) -> Result<(), String> {
+        self.setup.as_ref().map_or(Ok(()), Setup::validate)
+    }
+
+    fn do_step(&mut self, ctx: &mut Context<'_>, _time: f64, h: f64) -> Result<(), StepError> {
         let setup = self.setup.as_ref().ok_or("stepping before initialization")?;
         let speed = ctx.values.real(Var::V);
         let force = ctx.values.real(Var::FPantograph);
-        step(&setup.params, &setup.road, &mut self.state, speed, force, h, setup.solver_step);
+        step(&setup.params, &setup.road, &mut self.state, speed, force, h, setup.solver_step)
+            .map_err(|e| StepError::Refused(e.to_string()))?;
         setup.publish(ctx, &self.state);
         Ok(())
     }

@@ -13,7 +13,7 @@ use std::sync::Mutex;
 
 pub use actccs_fmi2::ffi::fmi2Status::*;
 pub use actccs_fmi2::ffi::*;
-use actccs_fmi2::{declare_variables, Context, Model, ModelInfo, Variable};
+use actccs_fmi2::{declare_variables, Context, Model, ModelInfo, StepError, Variable};
 use serde::{Deserialize, Serialize};
 
 // ---------------------------------------------------------------------------------------------
@@ -80,7 +80,14 @@ impl Model for TestModel {
         Ok(())
     }
 
-    fn do_step(&mut self, ctx: &mut Context<'_>, time: f64, h: f64) -> Result<(), String> {
+    fn check_restored(&self) -> Result<(), String> {
+        if !(self.x.is_finite() && self.v.is_finite() && self.steps >= 0) {
+            return Err(format!("x = {}, v = {}, steps = {}: must be finite, steps >= 0", self.x, self.v, self.steps));
+        }
+        Ok(())
+    }
+
+    fn do_step(&mut self, ctx: &mut Context<'_>, time: f64, h: f64) -> Result<(), StepError> {
         let values = &mut *ctx.values;
         if values.integer(Var::PanicMode) == 1 {
             panic!("panic_mode = 1: deliberate panic in do_step at t = {time}");
@@ -89,6 +96,10 @@ impl Model for TestModel {
         let u = if values.boolean(Var::Flip) { -values.real(Var::U) } else { values.real(Var::U) };
         if u.abs() > 100.0 {
             ctx.warning(&format!("u = {u} is large"));
+        }
+        // Like the ACTCCS models' sub-step bound: refused before anything changes.
+        if h > MAX_STEP {
+            return Err(StepError::Refused(format!("h = {h}: more than the {MAX_STEP} s this model steps at once")));
         }
         let values = &mut *ctx.values;
         let n = values.integer(Var::Substeps);
@@ -106,6 +117,9 @@ impl Model for TestModel {
         Ok(())
     }
 }
+
+/// The longest step the test model takes ([`StepError::Refused`] beyond).
+pub const MAX_STEP: f64 = 10.0;
 
 actccs_fmi2::export_fmu!(TestModel);
 pub use fmi2_exports::*;

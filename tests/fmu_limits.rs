@@ -1,0 +1,141 @@
+//! Our four FMUs against values that are legal by their type but not usable: a communication
+//! step needing more solver steps than one fmi2DoStep may take (a tiny `solver_step`, a huge
+//! step without a stop time), and serialized FMU states forged byte by byte (a payload byte
+//! changed and the checksum recomputed, so that the decoder is reached). Each must give
+//! fmi2Error with a message, never fmi2Fatal (a caught panic) or a hang.
+//! Needs target/fmu/*.fmu: `cargo build --release` first.
+
+use std::path::{Path, PathBuf};
+
+use actccs::import::{Causality, Fmu, Slave, Status, VarType};
+use actccs_fmi2::guid::fnv1a;
+
+fn fmu_path(id: &str) -> PathBuf {
+    let target = match std::env::var_os("CARGO_TARGET_DIR") {
+        Some(dir) => Path::new(env!("CARGO_MANIFEST_DIR")).join(dir),
+        None => Path::new(env!("CARGO_MANIFEST_DIR")).join("target"),
+    };
+    let path = target.join("fmu").join(format!("{id}.fmu"));
+    assert!(path.is_file(), "{} is missing: run `cargo build --release` first", path.display());
+    path
+}
+
+fn vr(fmu: &Fmu, name: &str) -> u32 {
+    fmu.description().variable(name).unwrap_or_else(|| panic!("no variable {name}")).value_reference
+}
+
+/// An instance after initialization, `solver_step` set first if given. The Pantograph starts
+/// from its given displacements (init_static = false): it has no wire here.
+fn started(fmu: &Fmu, name: &str, solver_step: Option<f64>) -> Slave {
+    let mut s = fmu.instantiate(name, true).unwrap();
+    s.setup_experiment(0.0, None).unwrap();
+    if let Some(step) = solver_step {
+        s.set_real(&[vr(fmu, "solver_step")], &[step]).unwrap();
+    }
+    if fmu.description().variable("init_static").is_some() {
+        s.set_boolean(&[vr(fmu, "init_static")], &[false]).unwrap();
+    }
+    s.enter_initialization_mode().unwrap();
+    s.exit_initialization_mode().unwrap();
+    s
+}
+
+/// Every Real output, as bits.
+fn outputs(fmu: &Fmu, s: &mut Slave) -> Vec<u64> {
+    let vrs: Vec<u32> = fmu
+        .description()
+        .variables
+        .iter()
+        .filter(|v| v.causality == Causality::Output && v.var_type == VarType::Real)
+        .map(|v| v.value_reference)
+        .collect();
+    let mut values = vec![0.0; vrs.len()];
+    s.get_real(&vrs, &mut values).unwrap();
+    values.iter().map(|v| v.to_bits()).collect()
+}
+
+#[test]
+fn a_step_needing_too_many_solver_steps_is_refused_and_the_instance_goes_on() {
+    for id in ["Pantograph", "HalfTrolleybus", "PAIController"] {
+        let fmu = Fmu::open(&fmu_path(id)).unwrap();
+        // 1000 s at the default 0.1 ms: 1e7 solver steps, ten times the bound.
+        let mut a = started(&fmu, "huge_step", None);
+        let err = a.do_step(0.0, 1000.0).unwrap_err();
+        let text = err.to_string();
+        assert_eq!((err.function, err.status), ("fmi2DoStep", Status::Error), "{id}: {text}");
+        assert!(text.contains("h = 1000.0 s") && text.contains("solver_step = 0.0001 s"), "{id}: {text}");
+        // Refused before anything changed: the next step is the one a fresh instance takes.
+        a.do_step(0.0, 1e-3).unwrap_or_else(|e| panic!("{id}: {e}"));
+        let mut b = started(&fmu, "reference", None);
+        b.do_step(0.0, 1e-3).unwrap();
+        assert_eq!(outputs(&fmu, &mut a), outputs(&fmu, &mut b), "{id}");
+
+        // The smallest positive double is a legal solver_step; a 1 ms step with it is refused.
+        let mut c = started(&fmu, "tiny_solver_step", Some(5e-324));
+        let err = c.do_step(0.0, 1e-3).unwrap_err();
+        assert!(err.to_string().contains("solver_step = 5e-324 s"), "{id}: {err}");
+        // The bound itself is allowed: 100 s in one step at 0.1 ms.
+        let mut d = started(&fmu, "longest_step", None);
+        d.do_step(0.0, 100.0).unwrap_or_else(|e| panic!("{id}: {e}"));
+    }
+}
+
+/// Where the postcard payload of a serialized state is, from the documented layout
+/// (docs/fmi.md): magic 8 | u32 id length | id | u32 GUID length | GUID | u64 payload length |
+/// payload | u64 FNV-1a checksum of everything before it.
+fn payload_range(blob: &[u8]) -> std::ops::Range<usize> {
+    let u32_at = |at: usize| u32::from_le_bytes(blob[at..at + 4].try_into().unwrap()) as usize;
+    let id_end = 12 + u32_at(8);
+    let guid_end = id_end + 4 + u32_at(id_end);
+    let len = u64::from_le_bytes(blob[guid_end..guid_end + 8].try_into().unwrap()) as usize;
+    let start = guid_end + 8;
+    assert_eq!(start + len + 8, blob.len(), "the layout of docs/fmi.md");
+    start..start + len
+}
+
+fn rechecksum(blob: &mut [u8]) {
+    let body = blob.len() - 8;
+    let sum = fnv1a(&blob[..body], 0);
+    blob[body..].copy_from_slice(&sum.to_le_bytes());
+}
+
+#[test]
+fn every_single_byte_forgery_of_a_state_is_refused_or_runs_without_a_panic() {
+    for id in ["Catenary", "Pantograph", "HalfTrolleybus", "PAIController"] {
+        let fmu = Fmu::open(&fmu_path(id)).unwrap();
+        let mut s = started(&fmu, "forged", None);
+        s.do_step(0.0, 1e-3).unwrap();
+        let good = s.get_fmu_state().unwrap();
+        let blob = s.serialize_fmu_state(&good).unwrap();
+        let (mut refused, mut accepted) = (0, 0);
+        for at in payload_range(&blob) {
+            for value in [0x00, 0xFF, blob[at] ^ 0x01, blob[at] ^ 0x80, blob[at].wrapping_add(1)] {
+                if value == blob[at] {
+                    continue;
+                }
+                let mut forged = blob.clone();
+                forged[at] = value;
+                rechecksum(&mut forged);
+                let state = match s.deserialize_fmu_state(&forged) {
+                    Ok(state) => state,
+                    Err(e) => {
+                        assert_eq!(e.status, Status::Error, "{id}, byte {at} = {value:#04x}: {e}");
+                        assert!(!e.messages.is_empty(), "{id}, byte {at}: refused without a message");
+                        refused += 1;
+                        continue;
+                    }
+                };
+                accepted += 1;
+                // At the state's time 1 ms (a forged time only makes the step refused).
+                let stepped = s.set_fmu_state(&state).and_then(|_| s.do_step(1e-3, 1e-3));
+                if let Err(e) = stepped {
+                    assert_ne!(e.status, Status::Fatal, "{id}, byte {at} = {value:#04x}: {e}");
+                }
+                s.free_fmu_state(state);
+                s.set_fmu_state(&good).unwrap();
+                s.take_log();
+            }
+        }
+        assert!(refused > 0 && accepted > 0, "{id}: {refused} refused, {accepted} accepted: both paths taken");
+    }
+}
