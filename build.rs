@@ -49,6 +49,7 @@ fn run() -> Result<(), String> {
     println!("cargo:rerun-if-changed=fmu");
     println!("cargo:rerun-if-changed=modelDescription");
     println!("cargo:rerun-if-env-changed=CARGO_TARGET_DIR");
+    println!("cargo:rerun-if-env-changed=ACTCCS_FMU_DEBUGINFO");
     for (_, _, id) in FMUS {
         println!("cargo:rerun-if-changed={}", fmu_dir.join(format!("{id}.fmu")).display());
     }
@@ -61,6 +62,16 @@ fn run() -> Result<(), String> {
         .arg("--target-dir")
         .arg(&build_dir)
         .env_remove("CARGO_TARGET_DIR");
+    // The shipped binaries carry no debug info (the workspace's release profile keeps line
+    // tables for profiling the master): it made each .so 6.4 MB instead of about 1 MB, and
+    // every run unpacks all four, which was half the cost of a sweep cell. The symbol table
+    // stays, so backtraces and valgrind still name functions. ACTCCS_FMU_DEBUGINFO=1 keeps
+    // the line tables, to profile inside the FMUs (docs/performance.md).
+    if env::var_os("ACTCCS_FMU_DEBUGINFO").is_some_and(|v| v == "1") {
+        cmd.env("CARGO_PROFILE_RELEASE_DEBUG", "1").env("CARGO_PROFILE_RELEASE_STRIP", "none");
+    } else {
+        cmd.env("CARGO_PROFILE_RELEASE_DEBUG", "0").env("CARGO_PROFILE_RELEASE_STRIP", "debuginfo");
+    }
     if env::var_os("CARGO_NET_OFFLINE").is_some() {
         cmd.arg("--offline");
     }
