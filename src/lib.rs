@@ -6,6 +6,7 @@ pub mod bench;
 pub mod check;
 pub mod design;
 pub mod error;
+pub mod fmu_cache;
 pub mod import;
 pub mod monolithic;
 pub mod observer;

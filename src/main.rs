@@ -125,7 +125,7 @@ fn main() -> ExitCode {
             if let Some(a) = algorithm {
                 set.push(format!("algorithm=\"{a}\""));
             }
-            let base = RunOptions { out_dir: PathBuf::new(), quiet, plots: !no_plots };
+            let base = RunOptions { out_dir: PathBuf::new(), quiet, plots: !no_plots, fmus: None };
             match file {
                 None => {
                     let out = out.unwrap_or_else(|| PathBuf::from("actccs-out"));

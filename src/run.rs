@@ -5,6 +5,7 @@
 use std::fs::File;
 use std::io::BufWriter;
 use std::path::{Path, PathBuf};
+use std::sync::Arc;
 use std::time::{Duration, Instant};
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -14,6 +15,7 @@ use crate::algorithm::{self, seconds};
 use crate::error::RunError;
 use crate::observer::statistics::{Sample, StatsConfig, Statistics, Summary};
 use crate::report;
+use crate::fmu_cache::FmuCache;
 use crate::scenario::Loaded;
 use crate::system::{Signal, System};
 
@@ -25,6 +27,9 @@ pub struct RunOptions {
     pub quiet: bool,
     /// Write the PNG figures.
     pub plots: bool,
+    /// Where to take unpacked FMUs from (a sweep's, shared by its runs); None: this run
+    /// unpacks its own.
+    pub fmus: Option<Arc<FmuCache>>,
 }
 
 /// The recorded series the figures are drawn from (at the CSV's output interval).
@@ -187,7 +192,7 @@ pub fn run(loaded: &Loaded, opts: &RunOptions) -> Result<RunOutcome, RunError> {
         _ => {}
     }
     report::remove_run_figures(&opts.out_dir)?;
-    let setup = System::build(loaded, &observed).and_then(|mut system| {
+    let setup = System::build_with(loaded, &observed, opts.fmus.as_deref()).and_then(|mut system| {
         let order = system.gauss_seidel_order();
         algorithm::initialize(&mut system, &order, scenario.init_iterations)?;
         Ok((system, order))

@@ -10,6 +10,7 @@ use std::sync::Arc;
 use actccs_fmi2::{Causality, VarType};
 
 use crate::error::RunError;
+use crate::fmu_cache::FmuCache;
 use crate::import::{Fmu, ModelDescription, ScalarVariable, Slave};
 use crate::scenario::{Loaded, Scenario};
 
@@ -241,6 +242,11 @@ impl System {
     /// Opens the FMUs, instantiates, sets the scenario's parameters (FMI state Instantiated),
     /// and resolves the connections and observed variables onto the bus.
     pub fn build(loaded: &Loaded, observed: &[String]) -> Result<System, RunError> {
+        System::build_with(loaded, observed, None)
+    }
+
+    /// [`System::build`], taking the unpacked FMUs from `cache` when given (a sweep's).
+    pub fn build_with(loaded: &Loaded, observed: &[String], cache: Option<&FmuCache>) -> Result<System, RunError> {
         let scenario: &Scenario = &loaded.scenario;
         let file = loaded.file.as_str();
         let mut opened: HashMap<PathBuf, Arc<Fmu>> = HashMap::new();
@@ -260,7 +266,11 @@ impl System {
                             ),
                         });
                     }
-                    let f = Arc::new(Fmu::open(&path).map_err(RunError::Import)?);
+                    let f = match cache {
+                        Some(cache) => cache.open(&path),
+                        None => Fmu::open(&path).map(Arc::new),
+                    }
+                    .map_err(RunError::Import)?;
                     opened.insert(path.clone(), f.clone());
                     f
                 }

@@ -21,7 +21,7 @@ fn load(name: &str, overrides: &[&str]) -> Loaded {
 }
 
 fn run_into(loaded: &Loaded, dir: &Path) -> Result<RunOutcome, RunError> {
-    run(loaded, &RunOptions { out_dir: dir.to_path_buf(), quiet: true, plots: false })
+    run(loaded, &RunOptions { out_dir: dir.to_path_buf(), quiet: true, plots: false, fmus: None })
 }
 
 fn order_names(system: &System) -> Vec<String> {

@@ -27,7 +27,7 @@ fn compare(file: &str) -> (Summary, Summary) {
     // The requirement is about the default co-simulation: Gauss–Seidel at 1 ms, 30 s.
     assert_eq!((s.algorithm, s.step, s.stop_time), (Algorithm::GaussSeidel, 1e-3, 30.0), "{file}");
     let dir = tempfile::tempdir().unwrap();
-    let options = RunOptions { out_dir: dir.path().to_path_buf(), quiet: true, plots: false };
+    let options = RunOptions { out_dir: dir.path().to_path_buf(), quiet: true, plots: false, fmus: None };
     let cosim = run(&loaded, &options).unwrap_or_else(|e| panic!("{file}: co-simulation: {e}")).summary;
     let mono = simulate(&loaded, DEFAULT_FINE_STEP).unwrap_or_else(|e| panic!("{file}: monolithic: {e}"));
     assert_eq!(cosim.samples, mono.samples, "{file}: the same statistics window");

@@ -177,7 +177,7 @@ fn a_whole_run_allocates_the_same_for_n_and_2n_steps() {
     let mut counts = Vec::new();
     for (i, stop) in ["0.5", "0.5", "1.0"].iter().enumerate() {
         let loaded = load("active_v20.toml", &[&format!("stop_time={stop}"), "stats_from=0.1"]);
-        let opts = RunOptions { out_dir: tmp.path().join(format!("run{i}")), quiet: true, plots: false };
+        let opts = RunOptions { out_dir: tmp.path().join(format!("run{i}")), quiet: true, plots: false, fmus: None };
         let (n, r) = allocations(|| run(&loaded, &opts).map(|_| ()));
         r.unwrap();
         counts.push(n);

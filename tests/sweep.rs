@@ -1,11 +1,13 @@
 //! `actccs sweep`: axis parsing and cell order, the CSV, shards and merge (bit-identical to an
-//! unsharded sweep), merge refusals, a failing cell, and --jobs independence.
+//! unsharded sweep), merge refusals, a failing cell, --jobs independence, and the cache of
+//! unpacked FMUs its threads keep.
 //! Needs target/fmu/*.fmu and the release binary: `cargo build --release`, then
 //! `cargo test --release --test sweep`. A tiny sweep: 2 speeds × 2 hardware lengths, 2 s runs.
 
 use std::path::{Path, PathBuf};
 use std::process::{Command, Output};
 
+use actccs::fmu_cache::FmuCache;
 use actccs::sweep::{parse_axis, Base, Shard, Sweep};
 
 const TINY: [&str; 8] = ["--axis", "trolleybus.v=14:21:7", "--axis", "catenary.hardware_length=0,15", "--set", "stop_time=2", "--set", "stats_from=0.5"];
@@ -189,4 +191,34 @@ fn an_unknown_instance_fails_before_running() {
     assert!(!o.status.success());
     assert!(String::from_utf8_lossy(&o.stderr).contains("unknown instance 'tram'"), "{}", text(&o));
     assert!(!out.exists(), "nothing may be written");
+}
+
+#[test]
+fn each_thread_unpacks_an_fmu_once_and_the_cache_removes_its_folders() {
+    let path = actccs::system::fmu_dir().join("Catenary.fmu");
+    assert!(path.is_file(), "{} is missing: run `cargo build --release` first", path.display());
+    let cache = FmuCache::new();
+    let a = cache.open(&path).unwrap();
+    let b = cache.open(&path).unwrap();
+    assert!(std::sync::Arc::ptr_eq(&a, &b), "the same thread reuses its copy");
+    // Two worker threads: a copy each, in its own folder (no library shared across threads).
+    let pool = rayon::ThreadPoolBuilder::new().num_threads(2).build().unwrap();
+    let barrier = std::sync::Barrier::new(2);
+    let copies: Vec<_> = pool.broadcast(|_| {
+        barrier.wait();
+        cache.open(&path).unwrap()
+    });
+    assert_eq!(copies.len(), 2);
+    assert!(!std::sync::Arc::ptr_eq(&copies[0], &copies[1]) && copies[0].path() != copies[1].path());
+    assert!(copies.iter().all(|c| !std::sync::Arc::ptr_eq(c, &a)), "the pool's threads are not the test's");
+    assert_eq!(cache.len(), 3);
+    let folders: Vec<PathBuf> = copies.iter().map(|c| c.path().to_path_buf()).chain([a.path().to_path_buf()]).collect();
+    drop((a, b, copies));
+    assert!(folders.iter().all(|f| f.is_dir()), "kept while the cache lives");
+    drop(cache);
+    assert!(folders.iter().all(|f| !f.exists()), "removed with the cache: {folders:?}");
+    // A missing FMU is an error, and is not cached.
+    let cache = FmuCache::new();
+    assert!(cache.open(Path::new("/nonexistent/None.fmu")).is_err());
+    assert!(cache.is_empty());
 }

@@ -101,7 +101,7 @@ pub fn scratch(prefix: &str) -> Result<tempfile::TempDir, String> {
 /// summary. (Wall, CPU) seconds of the whole call.
 pub fn time_run(loaded: &Loaded) -> Result<(f64, f64), String> {
     let dir = scratch("actccs-bench-run-")?;
-    let opts = RunOptions { out_dir: dir.path().to_path_buf(), quiet: true, plots: false };
+    let opts = RunOptions { out_dir: dir.path().to_path_buf(), quiet: true, plots: false, fmus: None };
     let (wall, cpu, _) = timed(|| run(loaded, &opts).map_err(|e| e.to_string()))?;
     Ok((wall, cpu))
 }

@@ -14,6 +14,7 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use std::path::{Path, PathBuf};
 use std::process::ExitCode;
 use std::sync::atomic::{AtomicUsize, Ordering};
+use std::sync::Arc;
 use std::time::Instant;
 
 use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
@@ -21,6 +22,7 @@ use rayon::prelude::*;
 use serde::{Deserialize, Serialize};
 
 use crate::error::RunError;
+use crate::fmu_cache::FmuCache;
 use crate::observer::statistics::Summary;
 use crate::run::{run, RunOptions};
 use crate::scenario::{parse, Loaded, ScenarioError};
@@ -260,8 +262,9 @@ fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
         .unwrap_or_else(|| "unknown panic".into())
 }
 
-/// One cell: the ordinary `run` of the base with the cell's overrides.
-pub fn run_cell(sweep: &Sweep, index: usize, opts: &SweepOptions) -> CellResult {
+/// One cell: the ordinary `run` of the base with the cell's overrides, taking the FMUs this
+/// thread unpacked for earlier cells from `fmus`.
+pub fn run_cell(sweep: &Sweep, index: usize, opts: &SweepOptions, fmus: &Arc<FmuCache>) -> CellResult {
     let attempt = || -> Result<Summary, String> {
         let mut loaded = sweep.base.load(&sweep.definition.overrides(index)).map_err(|e| RunError::from(e).to_string())?;
         if !opts.keep_runs {
@@ -276,7 +279,7 @@ pub fn run_cell(sweep: &Sweep, index: usize, opts: &SweepOptions) -> CellResult 
             let t = tempfile::Builder::new().prefix("actccs-sweep-").tempdir().map_err(|e| format!("temporary folder: {e}"))?;
             (t.path().to_path_buf(), Some(t))
         };
-        let run_opts = RunOptions { out_dir, quiet: true, plots: opts.keep_runs };
+        let run_opts = RunOptions { out_dir, quiet: true, plots: opts.keep_runs, fmus: Some(Arc::clone(fmus)) };
         run(&loaded, &run_opts).map(|o| o.summary).map_err(|e| e.to_string())
     };
     match catch_unwind(AssertUnwindSafe(attempt)) {
@@ -305,12 +308,13 @@ pub fn run_cells(sweep: &Sweep, cells: &[usize], opts: &SweepOptions) -> Result<
         bar
     };
     let failed = AtomicUsize::new(0);
+    let fmus = Arc::new(FmuCache::new());
     let results = pool.install(|| {
         cells
             .par_iter()
             .with_max_len(1)
             .map(|&i| {
-                let r = run_cell(sweep, i, opts);
+                let r = run_cell(sweep, i, opts, &fmus);
                 if !r.ok {
                     let n = failed.fetch_add(1, Ordering::Relaxed) + 1;
                     bar.set_message(format!("{n} failed"));

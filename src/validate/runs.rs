@@ -201,7 +201,7 @@ pub fn run_all(specs: Vec<Spec>, out: &Path, user: &[String], quiet: bool) -> Re
         .map(|mut sp| {
             sp.sets.extend(applicable(sp.text, sp.file, user)?);
             let loaded = embedded(sp.text, sp.file, &sp.sets)?;
-            let opts = RunOptions { out_dir: out.join("runs").join(&sp.key), quiet: true, plots: false };
+            let opts = RunOptions { out_dir: out.join("runs").join(&sp.key), quiet: true, plots: false, fmus: None };
             let outcome = run(&loaded, &opts).map_err(|e| RunError::Scenario { file: format!("run {}", sp.key), message: e.to_string() })?;
             let n = finished.fetch_add(1, Ordering::Relaxed) + 1;
             if !quiet {
