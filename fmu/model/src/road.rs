@@ -179,14 +179,36 @@ pub struct Wave {
     pub phase: f64,
 }
 
-/// Rotations of the random road's cosines by a fixed distance (see [`Road::shift`]); a
-/// transient of one vehicle step, never stored.
+/// Rotations of the random road's cosines by a fixed distance (see [`Road::shift`]); derived
+/// from the road, the speed and the step, never part of an FMU state.
 #[derive(Debug, Clone)]
 pub struct Shift {
     d: f64,
     lag: f64,
     /// Per cosine: cos, sin of δ, 2δ and −λ, with δ = wavenumber·d and λ = wavenumber·lag.
     rotation: [[f64; 6]; RANDOM_WAVES],
+}
+
+/// The last [`Shift`] a vehicle step used, kept while its distances stay the same: at constant
+/// speed and step, for the whole run. A Shift is 9.6 kB and, for a random road, 600 `sin_cos`;
+/// building one in every fmi2DoStep was half of the trolleybus step's instructions.
+#[derive(Debug, Clone, Default)]
+pub struct ShiftCache {
+    last: Option<Box<Shift>>,
+}
+
+impl ShiftCache {
+    /// `road.shift(d, lag)`, bit-identical, computed only when `d` or `lag` differ from the
+    /// last call's; overwritten in place, so only the first call allocates.
+    pub fn get(&mut self, road: &Road, d: f64, lag: f64) -> &Shift {
+        let fresh = |s: &Shift| s.d.to_bits() == d.to_bits() && s.lag.to_bits() == lag.to_bits();
+        match &mut self.last {
+            Some(s) if fresh(s) => {}
+            Some(s) => **s = road.shift(d, lag),
+            None => self.last = Some(Box::new(road.shift(d, lag))),
+        }
+        self.last.as_deref().expect("set above")
+    }
 }
 
 /// A road profile, ready to evaluate (no allocation after construction).

@@ -17,7 +17,7 @@ use serde::{Deserialize, Serialize};
 use crate::error::{require_finite, require_non_negative, require_positive, ModelError};
 use crate::integrator::{rk4_step, substeps};
 use crate::params::Lookup;
-use crate::road::{Road, Shift};
+use crate::road::{Road, Shift, ShiftCache};
 
 /// Parameters of §5.1 (Tables 3.3.1 and 3.4.1), SI units.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -291,10 +291,13 @@ pub fn derivatives(
 /// ([`substeps`]). x is then advanced by v·Δt per sub-step with compensated summation, so it
 /// is x0 + ∫v dt to rounding of the products alone. `h <= 0` (or not finite) does nothing; a
 /// `solver_step` that is not finite and > 0 means one step of `h`. A step beyond
-/// [`crate::integrator::MAX_SUBSTEPS`] is refused with `s` unchanged.
+/// [`crate::integrator::MAX_SUBSTEPS`] is refused with `s` unchanged. `shifts` keeps the road
+/// rotations between steps (they depend only on v·Δt and the wheelbase).
+#[allow(clippy::too_many_arguments)]
 pub fn step(
     p: &TrolleybusParams,
     road: &Road,
+    shifts: &mut ShiftCache,
     s: &mut TrolleybusState,
     v: f64,
     f_pantograph: f64,
@@ -315,11 +318,12 @@ pub fn step(
     // and x + 2d, d = v·dt/2, exactly as `rk4_step` forms them. The road is evaluated once for
     // the three positions of both tyres (one sin_cos per cosine of a random road, not eight).
     let d = dt / 2.0 * v;
-    let shift = road.shift(d, p.wheelbase());
+    // Without suspension the road is not felt: no shift at all.
+    let shift = p.suspension.then(|| shifts.get(road, d, p.wheelbase()));
     for _ in 0..steps.count {
-        if p.suspension {
+        if let Some(shift) = shift {
             let x0 = s.x;
-            let inputs = road_inputs3(p, road, x0, v, &shift);
+            let inputs = road_inputs3(p, road, x0, v, shift);
             let stage_x = [x0, x0 + d, x0 + dt * v];
             let mut y = s.to_array();
             rk4_step(&mut y, dt, |y| {
@@ -419,8 +423,9 @@ mod tests {
 
     fn run(p: &TrolleybusParams, road: &Road, s: &mut TrolleybusState, v: f64, f: f64, t: f64) {
         let n = (t / 1e-3).round() as usize;
+        let mut shifts = ShiftCache::default();
         for _ in 0..n {
-            step(p, road, s, v, f, 1e-3, 1e-4).unwrap();
+            step(p, road, &mut shifts, s, v, f, 1e-3, 1e-4).unwrap();
         }
     }
 
@@ -523,7 +528,7 @@ mod tests {
         let mut s = TrolleybusState::initial(&p);
         let (v, h) = (20.0, 1e-3);
         for n in 1..=10_000 {
-            step(&p, &road, &mut s, v, 500.0, h, 1e-4).unwrap();
+            step(&p, &road, &mut ShiftCache::default(), &mut s, v, 500.0, h, 1e-4).unwrap();
             // x0 + v·t exactly, to the rounding of x itself.
             let want = 3.25 + v * (n as f64 * h);
             assert!(
@@ -554,10 +559,17 @@ mod tests {
         })
         .unwrap();
         let (mut a, mut b) = (TrolleybusState::initial(&p), TrolleybusState::initial(&p));
-        for _ in 0..200 {
-            step(&p, &road, &mut a, 14.0, 300.0, 1e-2, 1e-4).unwrap();
+        // b's cache is reused across its steps, and across a speed change and back; a's is new
+        // every step: the shift is a pure function of (d, lag).
+        let mut shifts = ShiftCache::default();
+        for k in 0..200 {
+            step(&p, &road, &mut ShiftCache::default(), &mut a, 14.0, 300.0, 1e-2, 1e-4).unwrap();
             for _ in 0..10 {
-                step(&p, &road, &mut b, 14.0, 300.0, 1e-3, 1e-4).unwrap();
+                step(&p, &road, &mut shifts, &mut b, 14.0, 300.0, 1e-3, 1e-4).unwrap();
+            }
+            if k == 100 {
+                let mut c = b;
+                step(&p, &road, &mut shifts, &mut c, 9.0, 300.0, 1e-3, 1e-4).unwrap();
             }
         }
         assert_eq!(a, b);

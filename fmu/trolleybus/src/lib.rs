@@ -2,7 +2,7 @@
 //! travelling at the input speed and carrying the pantograph's force on its roof.
 
 use actccs_fmi2::{declare_variables, Context, Model, ModelInfo, StepError, Value, Values, Variable};
-use actccs_model::road::{Road, RoadParams};
+use actccs_model::road::{Road, RoadParams, ShiftCache};
 use actccs_model::{ModelError, ParamValue};
 use actccs_model::trolleybus::{outputs, step, TrolleybusOutputs, TrolleybusParams, TrolleybusState};
 use serde::{Deserialize, Serialize};
@@ -58,6 +58,9 @@ declare_variables! {
 pub struct TrolleybusFmu {
     setup: Option<Setup>,
     state: TrolleybusState,
+    /// Derived from the road, the speed and the step: not part of an FMU state.
+    #[serde(skip)]
+    shifts: ShiftCache,
 }
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -146,7 +149,7 @@ impl Model for TrolleybusFmu {
         let setup = self.setup.as_ref().ok_or("stepping before initialization")?;
         let speed = ctx.values.real(Var::V);
         let force = ctx.values.real(Var::FPantograph);
-        step(&setup.params, &setup.road, &mut self.state, speed, force, h, setup.solver_step)
+        step(&setup.params, &setup.road, &mut self.shifts, &mut self.state, speed, force, h, setup.solver_step)
             .map_err(|e| StepError::Refused(e.to_string()))?;
         setup.publish(ctx, &self.state);
         Ok(())
