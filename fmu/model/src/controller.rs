@@ -335,6 +335,34 @@ struct SubStep {
     z_head: f64,
     /// Where the ramp stops (−D_de lowering, z_touch − G_ia raising).
     ramp_target: f64,
+    /// e^(−σ/τ) at the σ the RK4 stages and the step's end use.
+    decays: Decays,
+}
+
+/// e^(−σ/τ) of the measurement filter at σ = Δt/2 and Δt (RK4's stage times besides 0, formed
+/// exactly so by `rk4_step`), computed once per communication step instead of five times per
+/// sub-step; any other σ is computed (bit-identical either way: the same expression).
+#[derive(Debug, Clone, Copy)]
+struct Decays {
+    tau: f64,
+    half: (f64, f64),
+    full: (f64, f64),
+}
+
+impl Decays {
+    fn new(tau: f64, dt: f64) -> Decays {
+        let at = |sigma: f64| (sigma, (-sigma / tau).exp());
+        Decays { tau, half: at(dt / 2.0), full: at(dt) }
+    }
+
+    fn at(&self, sigma: f64) -> f64 {
+        match sigma {
+            s if s == 0.0 => 1.0,
+            s if s == self.half.0 => self.half.1,
+            s if s == self.full.0 => self.full.1,
+            s => (-s / self.tau).exp(),
+        }
+    }
 }
 
 impl Controller {
@@ -578,6 +606,7 @@ impl Controller {
             Mode::Lowering => -self.params.d_de,
             _ => u.z_touch - self.params.g_ia,
         };
+        let decays = Decays::new(self.params.tau_meas, dt);
         for _ in 0..total {
             let sub = SubStep {
                 mode: self.mode,
@@ -587,6 +616,7 @@ impl Controller {
                 z_demand: self.z_demand,
                 z_head: u.z_head,
                 ramp_target,
+                decays,
             };
             let mut y = [self.lead, self.integral, 0.0];
             rk4_step(&mut y, dt, |y| self.rates(&sub, y));
@@ -599,9 +629,8 @@ impl Controller {
 
     /// Fm at σ into the sub-step: the exact solution F_contact + (Fm0 − F_contact)·e^(−σ/τ).
     fn filter_at(&self, sub: &SubStep, sigma: f64) -> f64 {
-        let tau = self.params.tau_meas;
-        if tau > 0.0 {
-            sub.f_contact + (sub.filtered - sub.f_contact) * (-sigma / tau).exp()
+        if self.params.tau_meas > 0.0 {
+            sub.f_contact + (sub.filtered - sub.f_contact) * sub.decays.at(sigma)
         } else {
             sub.f_contact
         }
