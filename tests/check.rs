@@ -8,15 +8,8 @@ use std::time::Duration;
 
 use actccs::check::{check, Options, Outcome, Report};
 
-fn fmu_path(id: &str) -> PathBuf {
-    let target = match std::env::var_os("CARGO_TARGET_DIR") {
-        Some(dir) => Path::new(env!("CARGO_MANIFEST_DIR")).join(dir),
-        None => Path::new(env!("CARGO_MANIFEST_DIR")).join("target"),
-    };
-    let path = target.join("fmu").join(format!("{id}.fmu"));
-    assert!(path.is_file(), "{} is missing: run `cargo build --release` first", path.display());
-    path
-}
+mod common;
+use common::fmu_path;
 
 fn options(start_values: &[&str]) -> Options {
     Options {

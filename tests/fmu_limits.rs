@@ -5,20 +5,11 @@
 //! fmi2Error with a message, never fmi2Fatal (a caught panic) or a hang.
 //! Needs target/fmu/*.fmu: `cargo build --release` first.
 
-use std::path::{Path, PathBuf};
-
 use actccs::import::{Causality, Fmu, Slave, Status, VarType};
 use actccs_fmi2::guid::fnv1a;
 
-fn fmu_path(id: &str) -> PathBuf {
-    let target = match std::env::var_os("CARGO_TARGET_DIR") {
-        Some(dir) => Path::new(env!("CARGO_MANIFEST_DIR")).join(dir),
-        None => Path::new(env!("CARGO_MANIFEST_DIR")).join("target"),
-    };
-    let path = target.join("fmu").join(format!("{id}.fmu"));
-    assert!(path.is_file(), "{} is missing: run `cargo build --release` first", path.display());
-    path
-}
+mod common;
+use common::fmu_path;
 
 fn vr(fmu: &Fmu, name: &str) -> u32 {
     fmu.description().variable(name).unwrap_or_else(|| panic!("no variable {name}")).value_reference

@@ -27,20 +27,13 @@ use actccs_fmi2::ffi::fmi2FMUstate;
 use rand::{Rng, SeedableRng};
 use rand_chacha::ChaCha8Rng;
 
+mod common;
+use common::fmu_path;
+
 const FMUS: [&str; 4] = ["Catenary", "Pantograph", "HalfTrolleybus", "PAIController"];
 const MAX_INSTANCES: usize = 3;
 /// A single call longer than this is a hang: the watchdog aborts with the seed.
 const HANG: Duration = Duration::from_secs(30);
-
-fn fmu_path(id: &str) -> PathBuf {
-    let target = match std::env::var_os("CARGO_TARGET_DIR") {
-        Some(dir) => Path::new(env!("CARGO_MANIFEST_DIR")).join(dir),
-        None => Path::new(env!("CARGO_MANIFEST_DIR")).join("target"),
-    };
-    let path = target.join("fmu").join(format!("{id}.fmu"));
-    assert!(path.is_file(), "{} is missing: run `cargo build --release` first", path.display());
-    path
-}
 
 /// How a blob for fmi2DeSerializeFMUstate is made from the pool of real serialized states.
 #[derive(Debug, Clone)]

@@ -7,15 +7,8 @@ use std::path::{Path, PathBuf};
 use actccs::import::{Causality, Fmu, ImportError, Status, VarType, Variability};
 use zip::write::SimpleFileOptions;
 
-fn fmu_path(id: &str) -> PathBuf {
-    let target = match std::env::var_os("CARGO_TARGET_DIR") {
-        Some(dir) => Path::new(env!("CARGO_MANIFEST_DIR")).join(dir),
-        None => Path::new(env!("CARGO_MANIFEST_DIR")).join("target"),
-    };
-    let path = target.join("fmu").join(format!("{id}.fmu"));
-    assert!(path.is_file(), "{} is missing: run `cargo build --release` in {} first (it packages the FMUs)", path.display(), env!("CARGO_MANIFEST_DIR"));
-    path
-}
+mod common;
+use common::fmu_path;
 
 fn open(id: &str) -> Fmu {
     let path = fmu_path(id);

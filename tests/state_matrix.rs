@@ -4,11 +4,13 @@
 //! crashes. Needs target/fmu/*.fmu (`cargo build --release`).
 
 use std::collections::BTreeMap;
-use std::path::{Path, PathBuf};
 
 use actccs::check::driver::Target;
 use actccs::check::table::{Function, State};
 use actccs::check::Unpacked;
+
+mod common;
+use common::fmu_path;
 
 /// FMI 2.0.4 §4.2.4, "Calling sequence of Co-Simulation C functions": the table of which
 /// function may be called in which state, for the states an FMU with canRunAsynchronuously =
@@ -76,16 +78,6 @@ fn the_checker_table_is_the_standard_table() {
             assert_eq!(f.allowed_in(*state), *allowed, "{} in {}", f.name(), state.name());
         }
     }
-}
-
-fn fmu_path(id: &str) -> PathBuf {
-    let target = match std::env::var_os("CARGO_TARGET_DIR") {
-        Some(dir) => Path::new(env!("CARGO_MANIFEST_DIR")).join(dir),
-        None => Path::new(env!("CARGO_MANIFEST_DIR")).join("target"),
-    };
-    let path = target.join("fmu").join(format!("{id}.fmu"));
-    assert!(path.is_file(), "{} is missing: run `cargo build --release` first", path.display());
-    path
 }
 
 /// What an allowed call returns on our FMUs: fmi2OK, except where a capability is declared

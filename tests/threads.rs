@@ -2,23 +2,14 @@
 //! FMU, as a master loads it), give exactly the serial results, bit for bit. Needs
 //! target/fmu/*.fmu (`cargo build --release`).
 
-use std::path::{Path, PathBuf};
-
 use actccs::import::{Causality, Fmu, VarType};
+
+mod common;
+use common::fmu_path;
 
 const STEPS: usize = 400;
 const THREADS: usize = 8;
 const FMUS: [&str; 4] = ["Catenary", "Pantograph", "HalfTrolleybus", "PAIController"];
-
-fn fmu_path(id: &str) -> PathBuf {
-    let target = match std::env::var_os("CARGO_TARGET_DIR") {
-        Some(dir) => Path::new(env!("CARGO_MANIFEST_DIR")).join(dir),
-        None => Path::new(env!("CARGO_MANIFEST_DIR")).join("target"),
-    };
-    let path = target.join("fmu").join(format!("{id}.fmu"));
-    assert!(path.is_file(), "{} is missing: run `cargo build --release` first", path.display());
-    path
-}
 
 /// The inputs at step k: start values with a small wiggle, the catenary's head travelling.
 fn inputs(fmu: &Fmu, k: usize) -> (Vec<u32>, Vec<f64>) {
