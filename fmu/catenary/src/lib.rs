@@ -6,10 +6,10 @@
 //! contact law with the inputs held over the step (model.md §2: outputs that depend on inputs
 //! are computed inside fmi2DoStep) and samples the monitors at the step's end.
 
-use actccs_fmi2::{declare_variables, Context, Model, ModelInfo, StepError, Value, Values, Variable};
+use actccs_fmi2::{declare_variables, Context, Model, ModelInfo, StepError, Variable};
+use actccs_fmu_glue::lookup;
 use actccs_model::catenary::{contact, ContactInputs, ContactOutputs, ContactParams, Line, Monitors};
 use actccs_model::error::require_finite;
-use actccs_model::{ModelError, ParamValue};
 use serde::{Deserialize, Serialize};
 
 const ALL_INPUTS: &[&str] = &["x", "v", "z_head", "v_head", "F_static"];
@@ -70,21 +70,9 @@ struct Setup {
     monitor_from: f64,
 }
 
-/// The instance's values by variable name, for the physics crate's `from_lookup` constructors
-/// (which hold the one mapping from these names to their fields).
-fn lookup(values: &Values) -> impl FnMut(&str) -> Result<ParamValue, ModelError> + '_ {
-    move |name| match values.by_name(VARIABLES, name) {
-        Some(Value::Real(v)) => Ok(ParamValue::Real(*v)),
-        Some(Value::Integer(v)) => Ok(ParamValue::Integer(*v)),
-        Some(Value::Boolean(v)) => Ok(ParamValue::Boolean(*v)),
-        Some(Value::String(v)) => Ok(ParamValue::String(v.clone())),
-        None => Err(ModelError::new(format!("the Catenary FMU has no variable {name}"))),
-    }
-}
-
 impl Setup {
     fn from_parameters(ctx: &Context<'_>) -> Result<Setup, String> {
-        let mut get = lookup(ctx.values);
+        let mut get = lookup::<CatenaryFmu>(ctx.values);
         let line = Line::from_lookup(&mut get).map_err(|e| e.to_string())?;
         let contact = ContactParams::from_lookup(&mut get).map_err(|e| e.to_string())?;
         let setup = Setup { line, contact, monitor_from: ctx.values.real(Var::MonitorFrom) };
@@ -181,6 +169,7 @@ actccs_fmi2::export_fmu!(CatenaryFmu);
 #[cfg(test)]
 mod tests {
     use super::*;
+    use actccs_fmu_glue::parameters_asked;
 
     #[test]
     fn the_variable_table_is_consistent() {
@@ -189,22 +178,12 @@ mod tests {
 
     #[test]
     fn every_parameter_name_the_physics_asks_for_is_declared_with_its_type() {
-        let values = Values::from_table(VARIABLES);
-        let mut asked = Vec::new();
-        let mut table = lookup(&values);
-        let mut get = |name: &str| {
-            asked.push(name.to_string());
-            table(name)
-        };
-        // The typed accessors fail on a missing name or a wrong type; the table's start values
-        // are the physics crate's defaults.
-        let line = Line::from_lookup(&mut get).unwrap();
-        assert_eq!(line, Line::uniform(actccs_model::catenary::SpanParams::default()).unwrap());
-        assert_eq!(ContactParams::from_lookup(&mut get).unwrap(), ContactParams::default());
-        for name in &asked {
-            let var = VARIABLES.iter().find(|v| v.name == name).unwrap();
-            assert_eq!(var.causality, actccs_fmi2::Causality::Parameter, "{name}");
-        }
+        // The table's start values are the physics crate's defaults.
+        let asked = parameters_asked::<CatenaryFmu>(|get| {
+            let line = Line::from_lookup(get).unwrap();
+            assert_eq!(line, Line::uniform(actccs_model::catenary::SpanParams::default()).unwrap());
+            assert_eq!(ContactParams::from_lookup(get).unwrap(), ContactParams::default());
+        });
         assert_eq!(asked.len(), 10);
     }
 

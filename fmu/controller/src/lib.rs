@@ -1,9 +1,9 @@
 //! The PAIController FMU (model.md §6): phase-advance + integrator control of the contact force
 //! at F_ref, and position control for planned lowering and raising at crossroads.
 
-use actccs_fmi2::{declare_variables, Context, Model, ModelInfo, StepError, Value, Values, Variable};
+use actccs_fmi2::{declare_variables, Context, Model, ModelInfo, StepError, Variable};
+use actccs_fmu_glue::lookup;
 use actccs_model::controller::{Controller, ControllerInputs, ControllerOutputs, ControllerParams};
-use actccs_model::{ModelError, ParamValue};
 use serde::{Deserialize, Serialize};
 
 const SENSED: &[&str] = &["F_contact", "z_head", "z_touch", "wire_present", "x", "dewire_request"];
@@ -50,18 +50,6 @@ pub struct ControllerFmu {
     solver_step: f64,
 }
 
-/// The instance's values by variable name, for the physics crate's `from_lookup` constructors
-/// (which hold the one mapping from these names to their fields).
-fn lookup(values: &Values) -> impl FnMut(&str) -> Result<ParamValue, ModelError> + '_ {
-    move |name| match values.by_name(VARIABLES, name) {
-        Some(Value::Real(v)) => Ok(ParamValue::Real(*v)),
-        Some(Value::Integer(v)) => Ok(ParamValue::Integer(*v)),
-        Some(Value::Boolean(v)) => Ok(ParamValue::Boolean(*v)),
-        Some(Value::String(v)) => Ok(ParamValue::String(v.clone())),
-        None => Err(ModelError::new(format!("the PAIController FMU has no variable {name}"))),
-    }
-}
-
 fn inputs(ctx: &Context<'_>) -> ControllerInputs {
     let v = &ctx.values;
     ControllerInputs {
@@ -95,7 +83,7 @@ impl Model for ControllerFmu {
     const VARIABLES: &'static [Variable] = VARIABLES;
 
     fn initialize(&mut self, ctx: &mut Context<'_>, last: bool) -> Result<(), String> {
-        let params = ControllerParams::from_lookup(&mut lookup(ctx.values)).map_err(|e| e.to_string())?;
+        let params = ControllerParams::from_lookup(&mut lookup::<ControllerFmu>(ctx.values)).map_err(|e| e.to_string())?;
         let mut controller = Controller::new(params).map_err(|e| e.to_string())?;
         let u = inputs(ctx);
         controller.start(&u);
@@ -137,6 +125,7 @@ actccs_fmi2::export_fmu!(ControllerFmu);
 #[cfg(test)]
 mod tests {
     use super::*;
+    use actccs_fmu_glue::parameters_asked;
 
     #[test]
     fn the_variable_table_is_consistent() {
@@ -145,20 +134,10 @@ mod tests {
 
     #[test]
     fn every_parameter_name_the_physics_asks_for_is_declared_with_its_type() {
-        let values = Values::from_table(VARIABLES);
-        let mut asked = Vec::new();
-        let mut table = lookup(&values);
-        let mut get = |name: &str| {
-            asked.push(name.to_string());
-            table(name)
-        };
-        // The typed accessors fail on a missing name or a wrong type; the table's start values
-        // are the physics crate's defaults.
-        assert_eq!(ControllerParams::from_lookup(&mut get).unwrap(), ControllerParams::default());
-        for name in &asked {
-            let var = VARIABLES.iter().find(|v| v.name == name).unwrap();
-            assert_eq!(var.causality, actccs_fmi2::Causality::Parameter, "{name}");
-        }
+        // The table's start values are the physics crate's defaults.
+        let asked = parameters_asked::<ControllerFmu>(|get| {
+            assert_eq!(ControllerParams::from_lookup(get).unwrap(), ControllerParams::default());
+        });
         assert_eq!(asked.len(), 18);
     }
 

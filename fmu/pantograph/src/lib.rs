@@ -1,12 +1,12 @@
 //! The Pantograph FMU (model.md §4): a solo boom with a sprung head, its static uplift
 //! (E3.2.18), end stop, actuator input and static initialization under the wire.
 
-use actccs_fmi2::{declare_variables, Context, Model, ModelInfo, StepError, Value, Values, Variable};
+use actccs_fmi2::{declare_variables, Context, Model, ModelInfo, StepError, Variable};
+use actccs_fmu_glue::lookup;
 use actccs_model::pantograph::{
     outputs, step, Derived, PantographInputs, PantographOutputs, PantographParams, PantographStart,
     PantographState,
 };
-use actccs_model::{ModelError, ParamValue};
 use serde::{Deserialize, Serialize};
 
 const WIRE: &[&str] = &["h_wire", "Z_wire", "K_wire"];
@@ -71,18 +71,6 @@ pub struct PantographFmu {
     below_lowest: bool,
 }
 
-/// The instance's values by variable name, for the physics crate's `from_lookup` constructors
-/// (which hold the one mapping from these names to their fields).
-fn lookup(values: &Values) -> impl FnMut(&str) -> Result<ParamValue, ModelError> + '_ {
-    move |name| match values.by_name(VARIABLES, name) {
-        Some(Value::Real(v)) => Ok(ParamValue::Real(*v)),
-        Some(Value::Integer(v)) => Ok(ParamValue::Integer(*v)),
-        Some(Value::Boolean(v)) => Ok(ParamValue::Boolean(*v)),
-        Some(Value::String(v)) => Ok(ParamValue::String(v.clone())),
-        None => Err(ModelError::new(format!("the Pantograph FMU has no variable {name}"))),
-    }
-}
-
 fn inputs(ctx: &Context<'_>) -> PantographInputs {
     let v = &ctx.values;
     PantographInputs {
@@ -140,7 +128,7 @@ impl Model for PantographFmu {
 
     fn initialize(&mut self, ctx: &mut Context<'_>, last: bool) -> Result<(), String> {
         let (params, start) = {
-            let mut get = lookup(ctx.values);
+            let mut get = lookup::<PantographFmu>(ctx.values);
             let params = PantographParams::from_lookup(&mut get).map_err(|e| e.to_string())?;
             (params, PantographStart::from_lookup(&mut get).map_err(|e| e.to_string())?)
         };
@@ -197,6 +185,7 @@ actccs_fmi2::export_fmu!(PantographFmu);
 #[cfg(test)]
 mod tests {
     use super::*;
+    use actccs_fmu_glue::parameters_asked;
 
     #[test]
     fn the_variable_table_is_consistent() {
@@ -205,23 +194,11 @@ mod tests {
 
     #[test]
     fn every_parameter_name_the_physics_asks_for_is_declared_with_its_type() {
-        let values = Values::from_table(VARIABLES);
-        let mut asked = Vec::new();
-        let mut table = lookup(&values);
-        let mut get = |name: &str| {
-            asked.push(name.to_string());
-            table(name)
-        };
-        // The typed accessors fail on a missing name or a wrong type.
-        let params = PantographParams::from_lookup(&mut get).unwrap();
-        let start = PantographStart::from_lookup(&mut get).unwrap();
         // The table's start values are the physics crate's defaults.
-        assert_eq!(params, PantographParams::default());
-        assert_eq!(start, PantographStart::default());
-        for name in &asked {
-            let var = VARIABLES.iter().find(|v| v.name == name).unwrap();
-            assert_eq!(var.causality, actccs_fmi2::Causality::Parameter, "{name}");
-        }
+        let asked = parameters_asked::<PantographFmu>(|get| {
+            assert_eq!(PantographParams::from_lookup(get).unwrap(), PantographParams::default());
+            assert_eq!(PantographStart::from_lookup(get).unwrap(), PantographStart::default());
+        });
         assert_eq!(asked.len(), 22);
     }
 

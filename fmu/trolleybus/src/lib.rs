@@ -1,9 +1,9 @@
 //! The HalfTrolleybus FMU (model.md §5): the half vehicle on its suspension over a road profile,
 //! travelling at the input speed and carrying the pantograph's force on its roof.
 
-use actccs_fmi2::{declare_variables, Context, Model, ModelInfo, StepError, Value, Values, Variable};
+use actccs_fmi2::{declare_variables, Context, Model, ModelInfo, StepError, Variable};
+use actccs_fmu_glue::lookup;
 use actccs_model::road::{Road, RoadParams, ShiftCache};
-use actccs_model::{ModelError, ParamValue};
 use actccs_model::trolleybus::{outputs, step, TrolleybusOutputs, TrolleybusParams, TrolleybusState};
 use serde::{Deserialize, Serialize};
 
@@ -70,21 +70,9 @@ struct Setup {
     solver_step: f64,
 }
 
-/// The instance's values by variable name, for the physics crate's `from_lookup` constructors
-/// (which hold the one mapping from these names to their fields).
-fn lookup(values: &Values) -> impl FnMut(&str) -> Result<ParamValue, ModelError> + '_ {
-    move |name| match values.by_name(VARIABLES, name) {
-        Some(Value::Real(v)) => Ok(ParamValue::Real(*v)),
-        Some(Value::Integer(v)) => Ok(ParamValue::Integer(*v)),
-        Some(Value::Boolean(v)) => Ok(ParamValue::Boolean(*v)),
-        Some(Value::String(v)) => Ok(ParamValue::String(v.clone())),
-        None => Err(ModelError::new(format!("the HalfTrolleybus FMU has no variable {name}"))),
-    }
-}
-
 impl Setup {
     fn from_parameters(ctx: &Context<'_>) -> Result<Setup, String> {
-        let mut get = lookup(ctx.values);
+        let mut get = lookup::<TrolleybusFmu>(ctx.values);
         let params = TrolleybusParams::from_lookup(&mut get).map_err(|e| e.to_string())?;
         params.validate().map_err(|e| e.to_string())?;
         let road = RoadParams::from_lookup(&mut get).map_err(|e| e.to_string())?;
@@ -161,6 +149,7 @@ actccs_fmi2::export_fmu!(TrolleybusFmu);
 #[cfg(test)]
 mod tests {
     use super::*;
+    use actccs_fmu_glue::parameters_asked;
 
     #[test]
     fn the_variable_table_is_consistent() {
@@ -169,21 +158,11 @@ mod tests {
 
     #[test]
     fn every_parameter_name_the_physics_asks_for_is_declared_with_its_type() {
-        let values = Values::from_table(VARIABLES);
-        let mut asked = Vec::new();
-        let mut table = lookup(&values);
-        let mut get = |name: &str| {
-            asked.push(name.to_string());
-            table(name)
-        };
-        // The typed accessors fail on a missing name or a wrong type; the table's start values
-        // are the physics crate's defaults.
-        assert_eq!(TrolleybusParams::from_lookup(&mut get).unwrap(), TrolleybusParams::default());
-        assert_eq!(RoadParams::from_lookup(&mut get).unwrap(), RoadParams::default());
-        for name in &asked {
-            let var = VARIABLES.iter().find(|v| v.name == name).unwrap();
-            assert_eq!(var.causality, actccs_fmi2::Causality::Parameter, "{name}");
-        }
+        // The table's start values are the physics crate's defaults.
+        let asked = parameters_asked::<TrolleybusFmu>(|get| {
+            assert_eq!(TrolleybusParams::from_lookup(get).unwrap(), TrolleybusParams::default());
+            assert_eq!(RoadParams::from_lookup(get).unwrap(), RoadParams::default());
+        });
         assert_eq!(asked.len(), 26);
     }
 
