@@ -11,8 +11,9 @@
 use crate::error::ModelError;
 
 /// The most RK4 sub-steps one communication step may take: 100 s of simulated time at the
-/// default 0.1 ms solver step, 0.1–1 s of CPU for these models. Far above any communication
-/// step a co-simulation takes; a step beyond it is refused, not started.
+/// default 0.1 ms solver step; measured 0.2 s of CPU for the pantograph, 6 s for the vehicle on
+/// a random road. Far above any communication step a co-simulation takes, and far below the
+/// hours a legal but absurd solver_step would cost: a step beyond it is refused, not started.
 pub const MAX_SUBSTEPS: u64 = 1_000_000;
 
 /// How a communication step is cut into solver steps.
