@@ -441,9 +441,11 @@ impl Controller {
     /// A step beyond [`crate::integrator::MAX_SUBSTEPS`] RK4 steps is refused before anything
     /// changes.
     pub fn step(&mut self, u: &ControllerInputs, h: f64, solver_step: f64) -> Result<(), ModelError> {
-        let plan = self.plan(h, solver_step)?;
+        // The mode, and with it Tl, may change below: refuse before anything changes if the
+        // step is too long with the shorter Tl (more parts), then cut it with the new mode's.
+        self.plan(h, solver_step, self.params.tl_f.min(self.params.tl_p))?;
         self.update_mode(u);
-        if let Some(plan) = plan {
+        if let Some(plan) = self.plan(h, solver_step, self.gains().tl)? {
             self.integrate(u, plan);
         }
         Ok(())
@@ -575,9 +577,8 @@ impl Controller {
         self.integral = f_act - self.gains().k * e;
     }
 
-    /// How a step of `h` is cut (None: nothing to integrate). Depends on the gains and not on
-    /// the mode, so it is known before the mode transitions.
-    fn plan(&self, h: f64, solver_step: f64) -> Result<Option<Plan>, ModelError> {
+    /// How a step of `h` is cut with the lead time constant `tl` (None: nothing to integrate).
+    fn plan(&self, h: f64, solver_step: f64, tl: f64) -> Result<Option<Plan>, ModelError> {
         if !(h.is_finite() && h > 0.0) {
             return Ok(None);
         }
@@ -590,7 +591,7 @@ impl Controller {
         // step into equal parts of at most Tl/2 (1 part with the defaults). An integer number of
         // parts keeps every multiple of the solver step bit-identical.
         // Capped at 1000 parts so that an absurd Tl costs time, not a hang.
-        let parts = (solver_step / (0.5 * self.gains().tl)).ceil().clamp(1.0, 1000.0);
+        let parts = (solver_step / (0.5 * tl)).ceil().clamp(1.0, 1000.0);
         let steps = substeps(h, solver_step)?;
         check_work(steps.count as f64, parts as u64, h, solver_step)?;
         Ok(Some(Plan { dt: steps.size / parts, total: steps.count * parts as u64 }))
@@ -915,6 +916,33 @@ mod tests {
         );
     }
 
+    #[test]
+    fn a_step_is_cut_with_the_gains_of_the_mode_it_switches_to() {
+        // Tl_p short enough that position control cuts each 0.1 ms solver step into 20 parts
+        // (at most Tl/2 each); Tl_f (29 ms) needs 1. The step at x = 10 switches force control
+        // to lowering.
+        let p = ControllerParams { tl_p: 1e-5, ..scheduled("10:30") };
+        let mut u = ControllerInputs { x: 5.0, ..force_input(110.0) };
+        let mut a = Controller::new(p.clone()).unwrap();
+        a.start(&u);
+        u.x = 10.0;
+        let (mut b, mut c) = (a.clone(), a.clone());
+        a.step(&u, 1e-3, 1e-4).unwrap();
+        assert_eq!(a.mode(), Mode::Lowering);
+        // As specified: the transition first, then RK4 cut for the new mode's Tl...
+        b.update_mode(&u);
+        let plan = b.plan(1e-3, 1e-4, p.tl_p).unwrap().unwrap();
+        assert_eq!(plan.total, 200);
+        b.integrate(&u, plan);
+        assert_eq!(a, b);
+        // ...not for the old one's (which would be a different, and for Tl_p unstable, cut).
+        c.update_mode(&u);
+        let old = c.plan(1e-3, 1e-4, p.tl_f).unwrap().unwrap();
+        assert_eq!(old.total, 10);
+        c.integrate(&u, old);
+        assert_ne!(a, c);
+    }
+
     fn scheduled(schedule: &str) -> ControllerParams {
         ControllerParams {
             schedule: schedule.to_string(),
@@ -950,7 +978,7 @@ mod tests {
             let before = self.c.outputs(&self.u).f_act;
             self.c.update_mode(&self.u);
             let after = self.c.outputs(&self.u).f_act;
-            let plan = self.c.plan(1e-3, 1e-4).unwrap().expect("a 1 ms step integrates");
+            let plan = self.c.plan(1e-3, 1e-4, self.c.gains().tl).unwrap().expect("a 1 ms step integrates");
             self.c.integrate(&self.u, plan);
             self.t += 1e-3;
             self.u.x = 14.0 * self.t;
