@@ -180,7 +180,7 @@ fn a_crashing_fmu_is_a_finding_not_a_crash_of_the_checker() {
     let mut w = zip::ZipWriter::new(std::fs::File::create(&fmu).unwrap());
     w.start_file("modelDescription.xml", zip::write::SimpleFileOptions::default()).unwrap();
     w.write_all(xml.as_bytes()).unwrap();
-    w.start_file(format!("binaries/{}/Crashing.so", actccs::check::platform().0), zip::write::SimpleFileOptions::default()).unwrap();
+    w.start_file(format!("binaries/{}/Crashing.so", actccs::import::fmu::platform().0), zip::write::SimpleFileOptions::default()).unwrap();
     w.write_all(&std::fs::read(&so).unwrap()).unwrap();
     w.finish().unwrap();
 

@@ -23,7 +23,7 @@ use std::time::{Duration, Instant};
 
 use serde::{Deserialize, Serialize};
 
-use crate::import::fmu::{safe_relative_path, unzip_into};
+use crate::import::fmu::{file_uri, platform, safe_relative_path, unzip_into};
 use crate::import::raw::{RawFmu, RawLoadError};
 
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
@@ -137,33 +137,6 @@ impl Report {
         }
         s
     }
-}
-
-/// The FMI 2.0 platform folder and library suffix of this build.
-pub fn platform() -> (&'static str, &'static str) {
-    if cfg!(all(target_os = "linux", target_pointer_width = "64")) {
-        ("linux64", ".so")
-    } else if cfg!(target_os = "linux") {
-        ("linux32", ".so")
-    } else if cfg!(target_os = "macos") {
-        ("darwin64", ".dylib")
-    } else if cfg!(all(windows, target_pointer_width = "64")) {
-        ("win64", ".dll")
-    } else {
-        ("win32", ".dll")
-    }
-}
-
-fn file_uri(path: &Path) -> String {
-    let mut uri = String::from("file://");
-    for b in path.to_string_lossy().bytes() {
-        if b.is_ascii_alphanumeric() || b"-._~/:".contains(&b) {
-            uri.push(b as char);
-        } else {
-            let _ = write!(uri, "%{b:02X}");
-        }
-    }
-    uri
 }
 
 /// An FMU unzipped into a temporary folder, with its description read leniently.

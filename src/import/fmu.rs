@@ -1,10 +1,10 @@
 //! [`Fmu`]: an unzipped FMU with its description and loaded library; [`Slave`]: one instance.
 
-use std::ffi::{c_void, CStr, CString};
+use std::ffi::{CStr, CString};
 use std::fmt;
 use std::fs;
 use std::io::{self, Read};
-use std::os::raw::{c_char, c_int};
+use std::os::raw::c_char;
 use std::path::{Path, PathBuf};
 use std::ptr;
 use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
@@ -17,23 +17,15 @@ use libloading::Library;
 use tempfile::TempDir;
 
 use super::error::{FmiError, ImportError, Status};
-use super::logger::{actccs_fmi2_logger, LogRecord, LogSink};
+use super::logger::{LogRecord, LogSink};
 use super::model_description::ModelDescription;
 
 /// The unzipped content of one FMU may not exceed this (a zip bomb guard).
 pub const MAX_UNPACKED_BYTES: u64 = 2 << 30;
 
-/// fmi2Status as returned by the library: an int, so that an out-of-range value is not UB.
-type RawStatus = c_int;
-
-extern "C" {
-    // The C library's allocator, for fmi2CallbackFunctions (FMI 2.0 requires non-NULL ones).
-    fn calloc(nobj: usize, size: usize) -> *mut c_void;
-    fn free(obj: *mut c_void);
-}
-
-// The 34 FMI 2.0 functions and their C signatures are declared once, in `raw.rs`.
-use super::raw::RawFunctions as Functions;
+// The 34 FMI 2.0 functions and their C signatures are declared once, in `raw.rs`, and so is
+// the fmi2Instantiate call with its logger and allocator callbacks.
+use super::raw::{Instantiated, RawFunctions as Functions, RawStatus};
 
 /// What the Fmu and its Slaves share. Fields drop in order: the library is unloaded before the
 /// unzipped folder is removed.
@@ -65,7 +57,7 @@ impl fmt::Debug for Fmu {
 }
 
 /// The FMI 2.0 platform folder and library suffix of this build.
-fn platform() -> (&'static str, &'static str) {
+pub fn platform() -> (&'static str, &'static str) {
     if cfg!(all(target_os = "linux", target_pointer_width = "64")) {
         ("linux64", ".so")
     } else if cfg!(target_os = "linux") {
@@ -201,28 +193,9 @@ impl Fmu {
             binary.live_instances.fetch_add(1, Ordering::AcqRel);
         }
 
-        let log = Box::new(LogSink::default());
-        let callbacks = Box::new(fmi2CallbackFunctions {
-            logger: Some(actccs_fmi2_logger),
-            allocate_memory: Some(calloc),
-            free_memory: Some(free),
-            step_finished: None,
-            component_environment: &*log as *const LogSink as *mut c_void,
-        });
-        // SAFETY: every string is NUL-terminated and outlives the call; `callbacks` is boxed in
-        // the Slave and so outlives the instance, as FMI 2.0 requires, and its environment is
-        // the boxed LogSink that actccs_fmi2_log_message expects.
-        let component = unsafe {
-            (binary.functions.instantiate)(
-                name.as_ptr(),
-                FMI2_CO_SIMULATION,
-                binary.guid.as_ptr(),
-                binary.resource_uri.as_ptr(),
-                &*callbacks,
-                FMI2_FALSE,
-                if logging_on { FMI2_TRUE } else { FMI2_FALSE },
-            )
-        };
+        // The Slave keeps the callbacks and their log sink until it frees the instance.
+        let Instantiated { component, log, callbacks } =
+            binary.functions.instantiate_logged(&name, FMI2_CO_SIMULATION, &binary.guid, &binary.resource_uri, logging_on);
         if component.is_null() {
             binary.live_instances.fetch_sub(1, Ordering::AcqRel);
             let mut messages = log.take_all();
@@ -289,7 +262,7 @@ fn missing_binary(dir: &Path, platform: &str, relative: &str) -> String {
 }
 
 /// `file://` URI of an absolute path, percent-encoding all but unreserved characters, '/' and ':'.
-fn file_uri(path: &Path) -> String {
+pub fn file_uri(path: &Path) -> String {
     #[cfg(unix)]
     let bytes = {
         use std::os::unix::ffi::OsStrExt;

@@ -31,6 +31,7 @@ use super::logger::{actccs_fmi2_logger, LogSink};
 pub type RawStatus = c_int;
 
 extern "C" {
+    // The C library's allocator, for fmi2CallbackFunctions (FMI 2.0 requires non-NULL ones).
     fn calloc(nobj: usize, size: usize) -> *mut c_void;
     fn free(obj: *mut c_void);
 }
@@ -164,6 +165,30 @@ impl RawFmu {
     pub fn instantiate_as(&self, name: &str, fmu_type: fmi2Type, guid: &str, resource_uri: &str, logging_on: bool) -> Result<RawInstance<'_>, LogSink> {
         let cstring = |s: &str| CString::new(s.split('\0').next().unwrap_or("")).unwrap_or_default();
         let (name, guid, uri) = (cstring(name), cstring(guid), cstring(resource_uri));
+        let made = self.functions.instantiate_logged(&name, fmu_type, &guid, &uri, logging_on);
+        if made.component.is_null() {
+            return Err(*made.log);
+        }
+        // The RawInstance frees the instance before it drops the callbacks and their sink.
+        Ok(RawInstance { fmu: self, component: made.component, log: made.log, _callbacks: made.callbacks, string_ptrs: Vec::new() })
+    }
+}
+
+/// An fmi2Instantiate call and what it was given that must outlive the instance: the logger's
+/// sink (its address is the component environment) and the callbacks structure (FMI 2.0
+/// requires it to live as long as the instance). Both are boxed so that they do not move.
+pub(crate) struct Instantiated {
+    /// NULL if the FMU refused; then `log` holds what it said.
+    pub component: fmi2Component,
+    pub log: Box<LogSink>,
+    pub callbacks: Box<fmi2CallbackFunctions>,
+}
+
+impl RawFunctions {
+    /// fmi2Instantiate, visible false, with the C library's allocator and a logger into a fresh
+    /// [`LogSink`]: the one place both importers (the safe `Slave` and [`RawInstance`]) set
+    /// the callbacks up. The caller keeps `log` and `callbacks` alive until fmi2FreeInstance.
+    pub(crate) fn instantiate_logged(&self, name: &CStr, fmu_type: fmi2Type, guid: &CStr, resource_uri: &CStr, logging_on: bool) -> Instantiated {
         let log = Box::new(LogSink::default());
         let callbacks = Box::new(fmi2CallbackFunctions {
             logger: Some(actccs_fmi2_logger),
@@ -173,22 +198,20 @@ impl RawFmu {
             component_environment: &*log as *const LogSink as *mut c_void,
         });
         // SAFETY: NUL-terminated strings that outlive the call; the callbacks and their
-        // environment are boxed in the RawInstance, which frees the instance before them.
+        // environment are boxed and handed to the caller, who keeps them past the instance,
+        // and the environment is the boxed LogSink that actccs_fmi2_log_message expects.
         let component = unsafe {
-            (self.functions.instantiate)(
+            (self.instantiate)(
                 name.as_ptr(),
                 fmu_type,
                 guid.as_ptr(),
-                uri.as_ptr(),
+                resource_uri.as_ptr(),
                 &*callbacks,
                 FMI2_FALSE,
                 if logging_on { FMI2_TRUE } else { FMI2_FALSE },
             )
         };
-        if component.is_null() {
-            return Err(*log);
-        }
-        Ok(RawInstance { fmu: self, component, log, _callbacks: callbacks, string_ptrs: Vec::new() })
+        Instantiated { component, log, callbacks }
     }
 }
 
