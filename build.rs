@@ -89,9 +89,15 @@ fn run() -> Result<(), String> {
     for (dir, lib, id) in FMUS {
         let library = release.join(format!("{prefix}{lib}{suffix}"));
         let describer = release.join(format!("{dir}-model-description{}", env::consts::EXE_SUFFIX));
-        let output = Command::new(&describer).output().map_err(|e| format!("{}: {e}", describer.display()))?;
+        let output = Command::new(&describer)
+            .output()
+            .map_err(|e| format!("{}: {e}", describer.display()))?;
         if !output.status.success() {
-            return Err(format!("{} failed: {}", describer.display(), String::from_utf8_lossy(&output.stderr)));
+            return Err(format!(
+                "{} failed: {}",
+                describer.display(),
+                String::from_utf8_lossy(&output.stderr)
+            ));
         }
         let binary = fs::read(&library).map_err(|e| format!("{}: {e}", library.display()))?;
         let archive = package(&output.stdout, platform, id, suffix, &binary)?;
@@ -115,7 +121,13 @@ fn platform() -> Result<(&'static str, &'static str, &'static str), String> {
 }
 
 /// The .fmu zip: modelDescription.xml and binaries/<platform>/<Identifier><suffix>.
-fn package(xml: &[u8], platform: &str, id: &str, suffix: &str, binary: &[u8]) -> Result<Vec<u8>, String> {
+fn package(
+    xml: &[u8],
+    platform: &str,
+    id: &str,
+    suffix: &str,
+    binary: &[u8],
+) -> Result<Vec<u8>, String> {
     use zip::write::SimpleFileOptions;
     let mut zip = zip::ZipWriter::new(std::io::Cursor::new(Vec::new()));
     // Fixed timestamps (the zip default, 1980-01-01) keep the archive reproducible.

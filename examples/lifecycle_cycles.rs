@@ -28,16 +28,19 @@ fn main() -> ExitCode {
     };
     let mut ids: Vec<String> = args.collect();
     if ids.is_empty() {
-        ids = ["Catenary", "Pantograph", "HalfTrolleybus", "PAIController"].map(String::from).to_vec();
+        ids = ["Catenary", "Pantograph", "HalfTrolleybus", "PAIController"]
+            .map(String::from)
+            .to_vec();
     }
     let dir = PathBuf::from(env!("CARGO_MANIFEST_DIR")).join("target/fmu");
-    let fmus: Vec<Fmu> = match ids.iter().map(|id| Fmu::open(&dir.join(format!("{id}.fmu")))).collect() {
-        Ok(f) => f,
-        Err(e) => {
-            eprintln!("{e} (run `cargo build --release` first)");
-            return ExitCode::FAILURE;
-        }
-    };
+    let fmus: Vec<Fmu> =
+        match ids.iter().map(|id| Fmu::open(&dir.join(format!("{id}.fmu")))).collect() {
+            Ok(f) => f,
+            Err(e) => {
+                eprintln!("{e} (run `cargo build --release` first)");
+                return ExitCode::FAILURE;
+            }
+        };
     // One foreign state per FMU: the serialized state of the next FMU in the list.
     let mut foreign: Vec<Vec<u8>> = Vec::new();
     let started = Instant::now();
@@ -61,7 +64,12 @@ fn main() -> ExitCode {
 /// One cycle; returns the serialized state it made.
 fn cycle(fmu: &Fmu, foreign: Option<&[u8]>) -> Result<Vec<u8>, String> {
     let md = fmu.description();
-    let outputs: Vec<u32> = md.variables.iter().filter(|v| v.causality == Causality::Output && v.var_type == VarType::Real).map(|v| v.value_reference).collect();
+    let outputs: Vec<u32> = md
+        .variables
+        .iter()
+        .filter(|v| v.causality == Causality::Output && v.var_type == VarType::Real)
+        .map(|v| v.value_reference)
+        .collect();
     let step = md.default_experiment.as_ref().and_then(|d| d.step_size).unwrap_or(1e-3);
     let mut a = fmu.instantiate("cycle-a", false).map_err(|e| e.to_string())?;
     if let Some(k_wire) = md.variable("K_wire").filter(|v| v.causality == Causality::Input) {

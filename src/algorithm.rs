@@ -43,7 +43,13 @@ pub fn seconds(ns: i64) -> f64 {
 }
 
 /// One communication step from `t_ns` by `h_ns`.
-pub fn step(system: &mut System, algorithm: Algorithm, order: &[usize], t_ns: i64, h_ns: i64) -> Result<(), RunError> {
+pub fn step(
+    system: &mut System,
+    algorithm: Algorithm,
+    order: &[usize],
+    t_ns: i64,
+    h_ns: i64,
+) -> Result<(), RunError> {
     let t = seconds(t_ns);
     let h = seconds(h_ns);
     let fail = |e| RunError::Fmi { time: Some(t), error: e };

@@ -49,7 +49,9 @@ impl RunError {
     /// Names the scenario file on errors that do not carry one (FMU and import failures).
     pub fn in_scenario(self, file: &str) -> RunError {
         match self {
-            e @ (RunError::Fmi { .. } | RunError::Import(_)) => RunError::InScenario { file: file.to_string(), error: Box::new(e) },
+            e @ (RunError::Fmi { .. } | RunError::Import(_)) => {
+                RunError::InScenario { file: file.to_string(), error: Box::new(e) }
+            }
             other => other,
         }
     }

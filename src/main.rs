@@ -5,13 +5,17 @@ use std::process::ExitCode;
 
 use clap::{Parser, Subcommand};
 
-use actccs::run::{run, RunOptions};
 use actccs::error::RunError;
+use actccs::run::{run, RunOptions};
 use actccs::scenario::{self, Algorithm, Loaded};
 use actccs::studies;
 
 #[derive(Parser)]
-#[command(name = "actccs", version, about = "Co-simulation of the ACTCCS trolleybus current-collection FMUs")]
+#[command(
+    name = "actccs",
+    version,
+    about = "Co-simulation of the ACTCCS trolleybus current-collection FMUs"
+)]
 struct Cli {
     #[command(subcommand)]
     command: Command,
@@ -103,7 +107,10 @@ enum Command {
 
 /// A scenario file (TOML) or an SSP package (.ssp, or an unpacked SystemStructure.ssd's
 /// folder is not supported: pack it); the second part keeps an SSP's unpacked FMUs alive.
-fn load_any(path: &std::path::Path, set: &[String]) -> Result<(Loaded, Option<actccs::ssp::OpenedSsp>), RunError> {
+fn load_any(
+    path: &std::path::Path,
+    set: &[String],
+) -> Result<(Loaded, Option<actccs::ssp::OpenedSsp>), RunError> {
     if path.extension().is_some_and(|e| e == "ssp") {
         let opened = actccs::ssp::open(path, set)?;
         Ok((opened.loaded.clone(), Some(opened)))
@@ -136,18 +143,25 @@ fn main() -> ExitCode {
                 }
                 Some(path) => load_any(&path, &set).and_then(|opened| {
                     let loaded = &opened.0;
-                    let out = out.unwrap_or_else(|| PathBuf::from("actccs-out").join(&loaded.scenario.name));
+                    let out = out
+                        .unwrap_or_else(|| PathBuf::from("actccs-out").join(&loaded.scenario.name));
                     run(loaded, &RunOptions { out_dir: out.clone(), ..base }).map(|o| {
-                        println!("{}", serde_json::to_string_pretty(&o.summary).unwrap_or_default());
+                        println!(
+                            "{}",
+                            serde_json::to_string_pretty(&o.summary).unwrap_or_default()
+                        );
                         println!("results, summary and plots in {}/", out.display());
                     })
                 }),
             }
         }
-        Command::Monolithic { scenario: file, set, fine_step } => load_any(&file, &set).and_then(|opened| {
-            actccs::monolithic::simulate(&opened.0, fine_step)
-                .map(|summary| println!("{}", serde_json::to_string_pretty(&summary).unwrap_or_default()))
-        }),
+        Command::Monolithic { scenario: file, set, fine_step } => {
+            load_any(&file, &set).and_then(|opened| {
+                actccs::monolithic::simulate(&opened.0, fine_step).map(|summary| {
+                    println!("{}", serde_json::to_string_pretty(&summary).unwrap_or_default())
+                })
+            })
+        }
         Command::Design { mode, out, json, set, delta, no_plots } => {
             let out = out.unwrap_or_else(|| PathBuf::from("actccs-out").join("design"));
             actccs::design::run(mode, &out, &set, delta, !no_plots).map(|w| {
@@ -161,9 +175,11 @@ fn main() -> ExitCode {
                 }
             })
         }
-        Command::ExportSsp { scenario: file, out, set } => load_any(&file, &set).and_then(|opened| {
-            actccs::ssp::export(&opened.0, &out).map(|()| println!("wrote {}", out.display()))
-        }),
+        Command::ExportSsp { scenario: file, out, set } => {
+            load_any(&file, &set).and_then(|opened| {
+                actccs::ssp::export(&opened.0, &out).map(|()| println!("wrote {}", out.display()))
+            })
+        }
     };
     match result {
         Ok(()) => ExitCode::SUCCESS,

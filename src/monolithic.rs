@@ -29,7 +29,9 @@ use actccs_fmi2::VarType;
 use actccs_model::catenary::{self, ContactInputs, ContactOutputs, ContactParams, FreeWire, Line};
 use actccs_model::controller::{Controller, ControllerInputs, ControllerParams};
 use actccs_model::integrator::{rk4_step, substeps, SubSteps};
-use actccs_model::pantograph::{self, Derived, PantographInputs, PantographParams, PantographStart, PantographState};
+use actccs_model::pantograph::{
+    self, Derived, PantographInputs, PantographParams, PantographStart, PantographState,
+};
 use actccs_model::road::{Road, RoadParams};
 use actccs_model::trolleybus::{self, TrolleybusParams, TrolleybusState};
 use actccs_model::{Lookup, ModelError, ParamValue};
@@ -37,7 +39,7 @@ use actccs_model::{Lookup, ModelError, ParamValue};
 use crate::algorithm::seconds;
 use crate::error::RunError;
 use crate::import::FmiError;
-use crate::observer::statistics::{Sample, StatsConfig, Statistics, Summary};
+use crate::observer::statistics::{Sample, Statistics, StatsConfig, Summary};
 use crate::scenario::{Loaded, STANDARD_CONNECTIONS};
 use crate::system::{Instance, System};
 
@@ -135,15 +137,31 @@ impl Plant {
     #[inline]
     fn rates(&self, y: &[f64; N], f_act: f64) -> [f64; N] {
         let c = self.couple(y, f_act);
-        let dp = pantograph::derivatives(&self.pantograph, &self.derived, &c.pantograph, &Self::pantograph_state(y));
-        let dv = trolleybus::derivatives(&self.vehicle, &self.road, &Self::vehicle_state(y), self.v, c.f_base);
+        let dp = pantograph::derivatives(
+            &self.pantograph,
+            &self.derived,
+            &c.pantograph,
+            &Self::pantograph_state(y),
+        );
+        let dv = trolleybus::derivatives(
+            &self.vehicle,
+            &self.road,
+            &Self::vehicle_state(y),
+            self.v,
+            c.f_base,
+        );
         let mut out = [0.0; N];
         out[..4].copy_from_slice(&dp);
         out[4..].copy_from_slice(&dv);
         out
     }
 
-    fn controller_inputs(&self, y: &[f64; N], c: &ContactOutputs, dewire_request: bool) -> ControllerInputs {
+    fn controller_inputs(
+        &self,
+        y: &[f64; N],
+        c: &ContactOutputs,
+        dewire_request: bool,
+    ) -> ControllerInputs {
         ControllerInputs {
             f_contact: c.f_contact,
             z_head: y[2],
@@ -180,7 +198,9 @@ fn instance_lookup<'a>(
                 let mut v = [false];
                 inst.slave.get_boolean(&vr, &mut v).map(|()| ParamValue::Boolean(v[0]))
             }
-            VarType::String => inst.slave.get_string(&vr).map(|mut v| ParamValue::String(v.remove(0))),
+            VarType::String => {
+                inst.slave.get_string(&vr).map(|mut v| ParamValue::String(v.remove(0)))
+            }
         };
         value.map_err(|e| {
             let message = ModelError::new(format!("reading {}.{name}: {e}", inst.name));
@@ -208,7 +228,10 @@ fn read_instance<T>(
 /// Reads the plant from the scenario's FMU instances.
 fn read_plant(loaded: &Loaded) -> Result<Plant, RunError> {
     let scenario = &loaded.scenario;
-    let refuse = |message: String| RunError::Scenario { file: loaded.file.clone(), message: format!("monolithic: {message}") };
+    let refuse = |message: String| RunError::Scenario {
+        file: loaded.file.clone(),
+        message: format!("monolithic: {message}"),
+    };
     for (name, spec) in &scenario.instances {
         if !INSTANCES.iter().any(|(n, _, _)| n == name) {
             return Err(refuse(format!(
@@ -218,10 +241,14 @@ fn read_plant(loaded: &Loaded) -> Result<Plant, RunError> {
         }
     }
     if !scenario.standard_connections {
-        return Err(refuse("standard_connections = false: the monolithic model is the standard system".into()));
+        return Err(refuse(
+            "standard_connections = false: the monolithic model is the standard system".into(),
+        ));
     }
-    if let Some((from, to)) =
-        scenario.connections.iter().find(|(f, t)| !STANDARD_CONNECTIONS.iter().any(|(a, b)| a == f && b == t))
+    if let Some((from, to)) = scenario
+        .connections
+        .iter()
+        .find(|(f, t)| !STANDARD_CONNECTIONS.iter().any(|(a, b)| a == f && b == t))
     {
         return Err(refuse(format!("connection {from} -> {to} is not one of the standard system")));
     }
@@ -230,12 +257,16 @@ fn read_plant(loaded: &Loaded) -> Result<Plant, RunError> {
     for (k, (name, identifier, required)) in INSTANCES.iter().enumerate() {
         index[k] = system.instance_index(name);
         match index[k] {
-            None if *required => return Err(refuse(format!("the scenario has no instance '{name}'"))),
+            None if *required => {
+                return Err(refuse(format!("the scenario has no instance '{name}'")))
+            }
             None => {}
             Some(i) => {
                 let found = &system.instances[i].description().co_simulation.model_identifier;
                 if found != identifier {
-                    return Err(refuse(format!("instance '{name}' is a {found}, not the {identifier} FMU")));
+                    return Err(refuse(format!(
+                        "instance '{name}' is a {found}, not the {identifier} FMU"
+                    )));
                 }
             }
         }
@@ -269,7 +300,18 @@ fn read_plant(loaded: &Loaded) -> Result<Plant, RunError> {
     };
     // Dropping the system frees the instances (fmi2FreeInstance is allowed in initialization).
     drop(system);
-    Ok(Plant { derived: pantograph.derived(), vehicle, road, v, pantograph, start, f_act, line, contact, controller })
+    Ok(Plant {
+        derived: pantograph.derived(),
+        vehicle,
+        road,
+        v,
+        pantograph,
+        start,
+        f_act,
+        line,
+        contact,
+        controller,
+    })
 }
 
 /// Simulates the scenario's standard system monolithically with RK4 steps of `fine_step`
@@ -277,7 +319,10 @@ fn read_plant(loaded: &Loaded) -> Result<Plant, RunError> {
 /// (sampled at the scenario's communication points).
 pub fn simulate(loaded: &Loaded, fine_step: f64) -> Result<Summary, RunError> {
     let scenario = &loaded.scenario;
-    let refuse = |message: String| RunError::Scenario { file: loaded.file.clone(), message: format!("monolithic: {message}") };
+    let refuse = |message: String| RunError::Scenario {
+        file: loaded.file.clone(),
+        message: format!("monolithic: {message}"),
+    };
     if !(fine_step.is_finite() && fine_step > 0.0) {
         return Err(refuse(format!("fine step {fine_step}: must be finite and > 0")));
     }
@@ -312,10 +357,12 @@ pub fn simulate(loaded: &Loaded, fine_step: f64) -> Result<Summary, RunError> {
     let (start_ns, step_ns, n_steps) = scenario.time_grid();
     let step = seconds(step_ns);
     // Whole fine steps per communication step (exactly `fine_step` when it divides the step).
-    let SubSteps { count: fine_per_step, size: dt } = substeps(step, fine_step).map_err(|e| refuse(e.message))?;
+    let SubSteps { count: fine_per_step, size: dt } =
+        substeps(step, fine_step).map_err(|e| refuse(e.message))?;
     let x0 = vehicle.x;
 
-    let mut stats = Statistics::new(StatsConfig { stats_from: scenario.stats_from, step: scenario.step });
+    let mut stats =
+        Statistics::new(StatsConfig { stats_from: scenario.stats_from, step: scenario.step });
     let sample = |t: f64, y: &[f64; N], controller: &Option<Controller>| -> Sample {
         // The contact does not depend on F_act; the pantograph's outputs do.
         let mut c = plant.couple(y, plant.f_act);
@@ -324,9 +371,21 @@ pub fn simulate(loaded: &Loaded, fine_step: f64) -> Result<Summary, RunError> {
         if let Some(o) = out {
             c.pantograph.f_act = o.f_act;
         }
-        let pan = pantograph::outputs(&plant.pantograph, &plant.derived, &c.pantograph, &Plant::pantograph_state(y));
+        let pan = pantograph::outputs(
+            &plant.pantograph,
+            &plant.derived,
+            &c.pantograph,
+            &Plant::pantograph_state(y),
+        );
         let a2 = plant.vehicle.suspension.then(|| {
-            trolleybus::outputs(&plant.vehicle, &plant.road, &Plant::vehicle_state(y), plant.v, c.f_base).a2
+            trolleybus::outputs(
+                &plant.vehicle,
+                &plant.road,
+                &Plant::vehicle_state(y),
+                plant.v,
+                c.f_base,
+            )
+            .a2
         });
         Sample {
             t,

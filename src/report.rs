@@ -52,7 +52,10 @@ fn chart(
 ) -> Result<bool, RunError> {
     let xs = if x == "time" { Some(rec.time.as_slice()) } else { rec.column(x) };
     let Some(xs) = xs else { return Ok(false) };
-    let series: Vec<Series> = ys.iter().filter_map(|(col, label)| rec.column(col).map(|y| Series { label, x: xs, y })).collect();
+    let series: Vec<Series> = ys
+        .iter()
+        .filter_map(|(col, label)| rec.column(col).map(|y| Series { label, x: xs, y }))
+        .collect();
     if series.is_empty() {
         return Ok(false);
     }
@@ -69,14 +72,17 @@ const ACTUATOR_FORCE: &str = "actuator_force.png";
 const BODY_MOTION: &str = "body_motion.png";
 
 /// The figures [`plot_run`] may write.
-pub const RUN_FIGURES: &[&str] = &[FORCE_TIME, FORCE_POSITION, HEAD_VS_WIRE, ACTUATOR_FORCE, BODY_MOTION];
+pub const RUN_FIGURES: &[&str] =
+    &[FORCE_TIME, FORCE_POSITION, HEAD_VS_WIRE, ACTUATOR_FORCE, BODY_MOTION];
 
 /// Removes a previous run's figures from `out`, so that none passes for this run's.
 pub fn remove_run_figures(out: &Path) -> Result<(), RunError> {
     for name in RUN_FIGURES {
         let path = out.join(name);
         match std::fs::remove_file(&path) {
-            Err(e) if e.kind() != std::io::ErrorKind::NotFound => return Err(RunError::io(&path, e)),
+            Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+                return Err(RunError::io(&path, e))
+            }
             _ => {}
         }
     }
@@ -84,7 +90,11 @@ pub fn remove_run_figures(out: &Path) -> Result<(), RunError> {
 }
 
 /// The figures of one run, into its output folder.
-pub fn plot_run(outcome: &RunOutcome, loaded: &Loaded, system: &mut System) -> Result<(), RunError> {
+pub fn plot_run(
+    outcome: &RunOutcome,
+    loaded: &Loaded,
+    system: &mut System,
+) -> Result<(), RunError> {
     let rec = &outcome.recorded;
     let out = outcome.out_dir.as_path();
     let name = &loaded.scenario.name;
@@ -96,10 +106,24 @@ pub fn plot_run(outcome: &RunOutcome, loaded: &Loaded, system: &mut System) -> R
     let supports = line.as_ref().map(|l| l.supports_in(x0, x1)).unwrap_or_default();
     let gaps = line.as_ref().map(|l| l.gaps_in(x0, x1)).unwrap_or_default();
     let support_times: Vec<f64> = match (rec.column("trolleybus.x"), supports.is_empty()) {
-        (Some(x), false) => supports.iter().filter_map(|s| x.iter().position(|xi| xi >= s).map(|i| rec.time[i])).collect(),
+        (Some(x), false) => supports
+            .iter()
+            .filter_map(|s| x.iter().position(|xi| xi >= s).map(|i| rec.time[i]))
+            .collect(),
         _ => Vec::new(),
     };
-    chart(out, FORCE_TIME, &format!("{name}: contact force"), rec, "time", &[("catenary.F_contact", "F_contact")], "t [s]", "F_contact [N]", &support_times, &[])?;
+    chart(
+        out,
+        FORCE_TIME,
+        &format!("{name}: contact force"),
+        rec,
+        "time",
+        &[("catenary.F_contact", "F_contact")],
+        "t [s]",
+        "F_contact [N]",
+        &support_times,
+        &[],
+    )?;
     chart(
         out,
         FORCE_POSITION,
@@ -118,18 +142,31 @@ pub fn plot_run(outcome: &RunOutcome, loaded: &Loaded, system: &mut System) -> R
         &format!("{name}: head displacement and wire profile"),
         rec,
         "trolleybus.x",
-        &[("pantograph.z_head", "z_head (head)"), ("catenary.Z_wire", "Z_wire (free wire)"), ("catenary.z_touch", "z_touch (contact begins)")],
+        &[
+            ("pantograph.z_head", "z_head (head)"),
+            ("catenary.Z_wire", "Z_wire (free wire)"),
+            ("catenary.z_touch", "z_touch (contact begins)"),
+        ],
         "x [m]",
         "displacement [m]",
         &supports,
         &gaps,
     )?;
-    chart(out, ACTUATOR_FORCE, &format!("{name}: actuator force"), rec, "time", &[("controller.F_act", "F_act")], "t [s]", "F_act [N]", &support_times, &[])?;
-    let suspension = loaded
-        .scenario
-        .instances
-        .get("trolleybus")
-        .is_some_and(|t| t.parameters.get("suspension").and_then(toml::Value::as_bool).unwrap_or(true));
+    chart(
+        out,
+        ACTUATOR_FORCE,
+        &format!("{name}: actuator force"),
+        rec,
+        "time",
+        &[("controller.F_act", "F_act")],
+        "t [s]",
+        "F_act [N]",
+        &support_times,
+        &[],
+    )?;
+    let suspension = loaded.scenario.instances.get("trolleybus").is_some_and(|t| {
+        t.parameters.get("suspension").and_then(toml::Value::as_bool).unwrap_or(true)
+    });
     if suspension {
         chart(
             out,
@@ -148,13 +185,28 @@ pub fn plot_run(outcome: &RunOutcome, loaded: &Loaded, system: &mut System) -> R
 }
 
 /// The default study's comparison figure: contact force along the line for several runs.
-pub fn plot_comparison(path: &Path, title: &str, runs: &[(&str, &RunOutcome)]) -> Result<(), RunError> {
+pub fn plot_comparison(
+    path: &Path,
+    title: &str,
+    runs: &[(&str, &RunOutcome)],
+) -> Result<(), RunError> {
     let series: Vec<Series> = runs
         .iter()
         .filter_map(|(label, o)| {
-            Some(Series { label, x: o.recorded.column("trolleybus.x")?, y: o.recorded.column("catenary.F_contact")? })
+            Some(Series {
+                label,
+                x: o.recorded.column("trolleybus.x")?,
+                y: o.recorded.column("catenary.F_contact")?,
+            })
         })
         .collect();
-    let fig = Figure { title, x_label: "x [m]", y_label: "F_contact [N]", series, vertical_markers: &[], shaded: &[] };
+    let fig = Figure {
+        title,
+        x_label: "x [m]",
+        y_label: "F_contact [N]",
+        series,
+        vertical_markers: &[],
+        shaded: &[],
+    };
     line_chart(path, &fig).map_err(|e| RunError::Plot(e.to_string()))
 }

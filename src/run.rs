@@ -13,9 +13,9 @@ use serde_json::json;
 
 use crate::algorithm::{self, seconds};
 use crate::error::RunError;
-use crate::observer::statistics::{Sample, StatsConfig, Statistics, Summary};
-use crate::report;
 use crate::fmu_cache::FmuCache;
+use crate::observer::statistics::{Sample, Statistics, StatsConfig, Summary};
+use crate::report;
 use crate::scenario::Loaded;
 use crate::system::{Signal, System};
 
@@ -55,7 +55,17 @@ pub struct RunOutcome {
 }
 
 /// The catenary monitors recorded by default, beside every connected signal.
-const MONITORS: &[&str] = &["F_contact", "contact", "gap", "risk", "n_separations", "n_arcs", "t_loss", "t_arcing", "gap_max"];
+const MONITORS: &[&str] = &[
+    "F_contact",
+    "contact",
+    "gap",
+    "risk",
+    "n_separations",
+    "n_arcs",
+    "t_loss",
+    "t_arcing",
+    "gap_max",
+];
 
 /// Variables the statistics read at every communication point, when the instance exists.
 const STATS_VARIABLES: &[&str] = &[
@@ -150,15 +160,23 @@ fn progress_bar(quiet: bool, steps: u64) -> ProgressBar {
     }
     let bar = ProgressBar::with_draw_target(Some(steps), ProgressDrawTarget::hidden());
     bar.set_style(
-        ProgressStyle::with_template("{prefix} [{bar:40}] {percent:>3}% {elapsed_precise} eta {eta}")
-            .unwrap_or_else(|_| ProgressStyle::default_bar())
-            .progress_chars("=> "),
+        ProgressStyle::with_template(
+            "{prefix} [{bar:40}] {percent:>3}% {elapsed_precise} eta {eta}",
+        )
+        .unwrap_or_else(|_| ProgressStyle::default_bar())
+        .progress_chars("=> "),
     );
     bar
 }
 
 /// Writes the summary file, with the scenario and how the run ended.
-pub fn write_summary(out_dir: &Path, loaded: &Loaded, summary: &Summary, failure: Option<&str>, t_end: f64) -> Result<(), RunError> {
+pub fn write_summary(
+    out_dir: &Path,
+    loaded: &Loaded,
+    summary: &Summary,
+    failure: Option<&str>,
+    t_end: f64,
+) -> Result<(), RunError> {
     let path = out_dir.join("summary.json");
     let mut value = serde_json::to_value(summary).map_err(|e| RunError::io(&path, e))?;
     if let Some(map) = value.as_object_mut() {
@@ -166,7 +184,10 @@ pub fn write_summary(out_dir: &Path, loaded: &Loaded, summary: &Summary, failure
         map.insert("error".into(), json!(failure));
         map.insert("t_end".into(), json!(t_end));
         map.insert("scenario_file".into(), json!(loaded.file));
-        map.insert("scenario".into(), serde_json::to_value(&loaded.scenario).map_err(|e| RunError::io(&path, e))?);
+        map.insert(
+            "scenario".into(),
+            serde_json::to_value(&loaded.scenario).map_err(|e| RunError::io(&path, e))?,
+        );
     }
     let text = serde_json::to_string_pretty(&value).map_err(|e| RunError::io(&path, e))?;
     std::fs::write(&path, text + "\n").map_err(|e| RunError::io(&path, e))
@@ -188,36 +209,50 @@ pub fn run(loaded: &Loaded, opts: &RunOptions) -> Result<RunOutcome, RunError> {
     // and a run that fails before its first step still writes a summary that says why.
     let csv_path = opts.out_dir.join("results.csv");
     match std::fs::remove_file(&csv_path) {
-        Err(e) if e.kind() != std::io::ErrorKind::NotFound => return Err(RunError::io(&csv_path, e)),
+        Err(e) if e.kind() != std::io::ErrorKind::NotFound => {
+            return Err(RunError::io(&csv_path, e))
+        }
         _ => {}
     }
     report::remove_run_figures(&opts.out_dir)?;
-    let setup = System::build_with(loaded, &observed, opts.fmus.as_deref()).and_then(|mut system| {
-        let order = system.gauss_seidel_order();
-        algorithm::initialize(&mut system, &order, scenario.init_iterations)?;
-        Ok((system, order))
-    })
-    .map_err(|e| e.in_scenario(&loaded.file));
+    let setup = System::build_with(loaded, &observed, opts.fmus.as_deref())
+        .and_then(|mut system| {
+            let order = system.gauss_seidel_order();
+            algorithm::initialize(&mut system, &order, scenario.init_iterations)?;
+            Ok((system, order))
+        })
+        .map_err(|e| e.in_scenario(&loaded.file));
     let (mut system, order) = match setup {
         Ok(ready) => ready,
         Err(e) => {
-            let empty = Statistics::new(StatsConfig { stats_from: scenario.stats_from, step: scenario.step }).summary();
+            let empty = Statistics::new(StatsConfig {
+                stats_from: scenario.stats_from,
+                step: scenario.step,
+            })
+            .summary();
             // The setup error is the one to report, even if the summary cannot be written.
-            let _ = write_summary(&opts.out_dir, loaded, &empty, Some(&e.to_string()), scenario.start_time);
+            let _ = write_summary(
+                &opts.out_dir,
+                loaded,
+                &empty,
+                Some(&e.to_string()),
+                scenario.start_time,
+            );
             return Err(e);
         }
     };
 
-    let vehicle_moves = scenario
-        .instances
-        .get("trolleybus")
-        .is_some_and(|t| t.parameters.get("suspension").and_then(toml::Value::as_bool).unwrap_or(true));
+    let vehicle_moves = scenario.instances.get("trolleybus").is_some_and(|t| {
+        t.parameters.get("suspension").and_then(toml::Value::as_bool).unwrap_or(true)
+    });
     let probe = StatsProbe::new(&system, vehicle_moves);
-    let mut stats = Statistics::new(StatsConfig { stats_from: scenario.stats_from, step: scenario.step });
+    let mut stats =
+        Statistics::new(StatsConfig { stats_from: scenario.stats_from, step: scenario.step });
 
     let file = File::create(&csv_path).map_err(|e| RunError::io(&csv_path, e))?;
     let mut csv = csv::Writer::from_writer(BufWriter::new(file));
-    let header: Vec<&str> = std::iter::once("time").chain(columns.iter().map(String::as_str)).collect();
+    let header: Vec<&str> =
+        std::iter::once("time").chain(columns.iter().map(String::as_str)).collect();
     csv.write_record(&header).map_err(|e| RunError::io(&csv_path, e))?;
     let column_signals: Vec<Signal> = columns.iter().map(|c| system.signals[c]).collect();
     let (start_ns, step_ns, n_steps) = scenario.time_grid();
@@ -225,10 +260,18 @@ pub fn run(loaded: &Loaded, opts: &RunOptions) -> Result<RunOutcome, RunError> {
     // Every row the loop records (t = start, every `every`-th step, the last), reserved up front
     // so that recording does not reallocate during the run.
     let rows = 1 + (n_steps / every + 1) as usize;
-    let mut recorded = Recorded { names: columns.clone(), time: Vec::with_capacity(rows), columns: (0..columns.len()).map(|_| Vec::with_capacity(rows)).collect() };
+    let mut recorded = Recorded {
+        names: columns.clone(),
+        time: Vec::with_capacity(rows),
+        columns: (0..columns.len()).map(|_| Vec::with_capacity(rows)).collect(),
+    };
     // The row's fields, each formatted into its own reused String: no allocation per row.
     let mut row: Vec<String> = (0..=columns.len()).map(|_| String::with_capacity(32)).collect();
-    let mut record_row = |t: f64, system: &System, csv: &mut csv::Writer<BufWriter<File>>, recorded: &mut Recorded| -> Result<(), RunError> {
+    let mut record_row = |t: f64,
+                          system: &System,
+                          csv: &mut csv::Writer<BufWriter<File>>,
+                          recorded: &mut Recorded|
+     -> Result<(), RunError> {
         use std::fmt::Write as _;
         row[0].clear();
         let _ = write!(row[0], "{t}");

@@ -152,20 +152,30 @@ pub struct Loaded {
 fn line_column(text: &str, offset: usize) -> (usize, usize) {
     let before = &text[..offset.min(text.len())];
     let line = before.matches('\n').count() + 1;
-    let column = before.rfind('\n').map_or(before.chars().count(), |nl| before[nl + 1..].chars().count()) + 1;
+    let column =
+        before.rfind('\n').map_or(before.chars().count(), |nl| before[nl + 1..].chars().count())
+            + 1;
     (line, column)
 }
 
 /// Parses a scenario from TOML text, with `--set` overrides applied first.
 pub fn parse(text: &str, file: &str, overrides: &[String]) -> Result<Scenario, ScenarioError> {
     let error = |message: String, span: Option<std::ops::Range<usize>>| {
-        let (line, column) = span.map(|s| line_column(text, s.start)).map_or((None, None), |(l, c)| (Some(l), Some(c)));
+        let (line, column) = span
+            .map(|s| line_column(text, s.start))
+            .map_or((None, None), |(l, c)| (Some(l), Some(c)));
         ScenarioError { file: file.to_string(), line, column, message }
     };
-    let original: toml::Table = text.parse().map_err(|e: toml::de::Error| error(e.message().to_string(), e.span()))?;
+    let original: toml::Table =
+        text.parse().map_err(|e: toml::de::Error| error(e.message().to_string(), e.span()))?;
     let mut table = original.clone();
     for o in overrides {
-        apply_override(&mut table, o).map_err(|m| ScenarioError { file: file.to_string(), line: None, column: None, message: m })?;
+        apply_override(&mut table, o).map_err(|m| ScenarioError {
+            file: file.to_string(),
+            line: None,
+            column: None,
+            message: m,
+        })?;
     }
     // Deserializing the edited table loses the spans; if it fails, deserialize the text again
     // (without overrides) for a located message, else name the first override after which the
@@ -197,8 +207,12 @@ pub fn parse(text: &str, file: &str, overrides: &[String]) -> Result<Scenario, S
 /// Reads and parses a scenario file.
 pub fn load(path: &Path, overrides: &[String]) -> Result<Loaded, ScenarioError> {
     let file = path.display().to_string();
-    let text = std::fs::read_to_string(path)
-        .map_err(|e| ScenarioError { file: file.clone(), line: None, column: None, message: format!("cannot read: {e}") })?;
+    let text = std::fs::read_to_string(path).map_err(|e| ScenarioError {
+        file: file.clone(),
+        line: None,
+        column: None,
+        message: format!("cannot read: {e}"),
+    })?;
     let scenario = parse(&text, &file, overrides)?;
     let base_dir = path.parent().map(Path::to_path_buf).unwrap_or_default();
     Ok(Loaded { scenario, file, base_dir })
@@ -207,9 +221,9 @@ pub fn load(path: &Path, overrides: &[String]) -> Result<Loaded, ScenarioError> 
 /// `--set instance.parameter=value` or `--set key=value` (a scenario key). The value is read as
 /// TOML (`2`, `0.5`, `true`, `"text"`); anything that is not TOML is taken as a string.
 pub fn apply_override(table: &mut toml::Table, assignment: &str) -> Result<(), String> {
-    let (key, raw) = assignment
-        .split_once('=')
-        .ok_or_else(|| format!("--set {assignment}: expected KEY=VALUE or INSTANCE.PARAMETER=VALUE"))?;
+    let (key, raw) = assignment.split_once('=').ok_or_else(|| {
+        format!("--set {assignment}: expected KEY=VALUE or INSTANCE.PARAMETER=VALUE")
+    })?;
     let key = key.trim();
     let value = parse_value(raw.trim());
     match key.split_once('.') {
@@ -222,14 +236,21 @@ pub fn apply_override(table: &mut toml::Table, assignment: &str) -> Result<(), S
                 .and_then(toml::Value::as_table_mut)
                 .ok_or_else(|| format!("--set {assignment}: the scenario has no instances"))?;
             let known: Vec<_> = instances.keys().cloned().collect();
-            let spec = instances.get_mut(instance).and_then(toml::Value::as_table_mut).ok_or_else(|| {
-                format!("--set {assignment}: unknown instance '{instance}' (instances: {})", known.join(", "))
-            })?;
+            let spec = instances.get_mut(instance).and_then(toml::Value::as_table_mut).ok_or_else(
+                || {
+                    format!(
+                        "--set {assignment}: unknown instance '{instance}' (instances: {})",
+                        known.join(", ")
+                    )
+                },
+            )?;
             let parameters = spec
                 .entry("parameters")
                 .or_insert_with(|| toml::Value::Table(toml::Table::new()))
                 .as_table_mut()
-                .ok_or_else(|| format!("--set {assignment}: instances.{instance}.parameters is not a table"))?;
+                .ok_or_else(|| {
+                    format!("--set {assignment}: instances.{instance}.parameters is not a table")
+                })?;
             parameters.insert(parameter.to_string(), value);
         }
     }
@@ -246,18 +267,31 @@ fn parse_value(raw: &str) -> toml::Value {
 
 /// Checks what the types cannot: times, steps, names.
 fn check(s: &Scenario) -> Result<(), String> {
-    let finite = |name: &str, v: f64| if v.is_finite() { Ok(()) } else { Err(format!("{name} = {v}: must be finite")) };
+    let finite = |name: &str, v: f64| {
+        if v.is_finite() {
+            Ok(())
+        } else {
+            Err(format!("{name} = {v}: must be finite"))
+        }
+    };
     finite("start_time", s.start_time)?;
     finite("stop_time", s.stop_time)?;
     finite("stats_from", s.stats_from)?;
     if s.stop_time <= s.start_time {
-        return Err(format!("stop_time = {} must be after start_time = {}", s.stop_time, s.start_time));
+        return Err(format!(
+            "stop_time = {} must be after start_time = {}",
+            s.stop_time, s.start_time
+        ));
     }
     if !(s.step.is_finite() && s.step >= 1e-9) {
         return Err(format!("step = {}: must be at least 1 ns", s.step));
     }
     if s.step > s.stop_time - s.start_time {
-        return Err(format!("step = {} is longer than the run ({} s)", s.step, s.stop_time - s.start_time));
+        return Err(format!(
+            "step = {} is longer than the run ({} s)",
+            s.step,
+            s.stop_time - s.start_time
+        ));
     }
     let steps = (s.stop_time - s.start_time) / s.step;
     if steps > 1e10 {
@@ -266,7 +300,10 @@ fn check(s: &Scenario) -> Result<(), String> {
     if let Some(dt) = s.output_interval {
         let ratio = dt / s.step;
         if !(dt.is_finite() && ratio >= 1.0 - 1e-9 && (ratio - ratio.round()).abs() < 1e-6) {
-            return Err(format!("output_interval = {dt}: must be a positive multiple of step = {}", s.step));
+            return Err(format!(
+                "output_interval = {dt}: must be a positive multiple of step = {}",
+                s.step
+            ));
         }
     }
     if s.instances.is_empty() {
@@ -274,7 +311,9 @@ fn check(s: &Scenario) -> Result<(), String> {
     }
     for name in s.instances.keys() {
         if name.is_empty() || name.contains('.') || name.contains(char::is_whitespace) {
-            return Err(format!("instance name '{name}': must be non-empty, without dots or spaces"));
+            return Err(format!(
+                "instance name '{name}': must be non-empty, without dots or spaces"
+            ));
         }
     }
     for (from, to) in &s.connections {
@@ -294,7 +333,9 @@ impl Scenario {
         let mut out: Vec<(String, String)> = Vec::new();
         if self.standard_connections {
             for (from, to) in STANDARD_CONNECTIONS {
-                let present = |end: &str| end.split_once('.').is_some_and(|(i, _)| self.instances.contains_key(i));
+                let present = |end: &str| {
+                    end.split_once('.').is_some_and(|(i, _)| self.instances.contains_key(i))
+                };
                 if present(from) && present(to) {
                     out.push((from.to_string(), to.to_string()));
                 }
@@ -351,11 +392,24 @@ fmu = "Catenary"
 
     #[test]
     fn overrides_reach_instances_and_scenario_keys() {
-        let s = parse(MINIMAL, "t.toml", &["stop_time=2".into(), "catenary.c_w=0".into(), "algorithm=\"jacobi\"".into(), "catenary.line=[{\"spans\":1}]".into()]).unwrap();
+        let s = parse(
+            MINIMAL,
+            "t.toml",
+            &[
+                "stop_time=2".into(),
+                "catenary.c_w=0".into(),
+                "algorithm=\"jacobi\"".into(),
+                "catenary.line=[{\"spans\":1}]".into(),
+            ],
+        )
+        .unwrap();
         assert_eq!(s.stop_time, 2.0);
         assert_eq!(s.algorithm, Algorithm::Jacobi);
         assert_eq!(s.instances["catenary"].parameters["c_w"], toml::Value::Integer(0));
-        assert!(matches!(s.instances["catenary"].parameters["line"], toml::Value::String(_) | toml::Value::Array(_)));
+        assert!(matches!(
+            s.instances["catenary"].parameters["line"],
+            toml::Value::String(_) | toml::Value::Array(_)
+        ));
         let e = parse(MINIMAL, "t.toml", &["nobody.x=1".into()]).unwrap_err();
         assert!(e.message.contains("unknown instance 'nobody'"), "{e}");
     }
@@ -373,7 +427,9 @@ fmu = "Catenary"
 
     #[test]
     fn bad_steps_are_refused() {
-        for o in ["step=-1", "step=0", "step=1e9", "stop_time=-5", "output_interval=0.0015", "step=nan"] {
+        for o in
+            ["step=-1", "step=0", "step=1e9", "stop_time=-5", "output_interval=0.0015", "step=nan"]
+        {
             assert!(parse(MINIMAL, "t.toml", &[o.into()]).is_err(), "{o}");
         }
     }

@@ -85,10 +85,16 @@ pub fn export(loaded: &Loaded, out: &Path) -> Result<(), RunError> {
     for (name, (_, fmu)) in &fmus {
         for (pname, value) in &s.instances[name].parameters {
             let var = fmu.description().variable(pname).ok_or_else(|| {
-                scenario_error(format!("instance '{name}' ({}) has no variable '{pname}'", fmu.description().co_simulation.model_identifier))
+                scenario_error(format!(
+                    "instance '{name}' ({}) has no variable '{pname}'",
+                    fmu.description().co_simulation.model_identifier
+                ))
             })?;
             if value_text(value, var.var_type).is_none() {
-                return Err(scenario_error(format!("{name}.{pname} is {}; {value} does not fit", var.var_type.name())));
+                return Err(scenario_error(format!(
+                    "{name}.{pname} is {}; {value} does not fit",
+                    var.var_type.name()
+                )));
             }
         }
     }
@@ -99,18 +105,31 @@ pub fn export(loaded: &Loaded, out: &Path) -> Result<(), RunError> {
         start(
             &mut w,
             "ssd:SystemStructureDescription",
-            &[("xmlns:ssd", SSD), ("xmlns:ssc", SSC), ("xmlns:ssv", SSV), ("xmlns:osp", OSP), ("version", "1.0"), ("name", &s.name)],
+            &[
+                ("xmlns:ssd", SSD),
+                ("xmlns:ssc", SSC),
+                ("xmlns:ssv", SSV),
+                ("xmlns:osp", OSP),
+                ("version", "1.0"),
+                ("name", &s.name),
+            ],
         )?;
         start(&mut w, "ssd:System", &[("name", &s.name), ("description", &s.description)])?;
         start(&mut w, "ssd:Elements", &[])?;
         for (name, (_, fmu)) in &fmus {
             let desc = fmu.description();
             let source = format!("resources/{}.fmu", desc.co_simulation.model_identifier);
-            start(&mut w, "ssd:Component", &[("name", name), ("type", "application/x-fmu-sharedlibrary"), ("source", &source)])?;
+            start(
+                &mut w,
+                "ssd:Component",
+                &[("name", name), ("type", "application/x-fmu-sharedlibrary"), ("source", &source)],
+            )?;
             start(&mut w, "ssd:Connectors", &[])?;
             let params = &s.instances[name].parameters;
             for v in &desc.variables {
-                let connected = connections.iter().any(|(f, t)| *f == format!("{name}.{}", v.name) || *t == format!("{name}.{}", v.name));
+                let connected = connections.iter().any(|(f, t)| {
+                    *f == format!("{name}.{}", v.name) || *t == format!("{name}.{}", v.name)
+                });
                 let kind = match v.causality {
                     Causality::Input => "input",
                     Causality::Output => "output",
@@ -134,7 +153,11 @@ pub fn export(loaded: &Loaded, out: &Path) -> Result<(), RunError> {
                     let Some(var) = desc.variable(pname) else { continue };
                     let Some(text) = value_text(value, var.var_type) else { continue };
                     start(&mut w, "ssv:Parameter", &[("name", pname)])?;
-                    empty(&mut w, &format!("ssv:{}", type_element(var.var_type)), &[("value", &text)])?;
+                    empty(
+                        &mut w,
+                        &format!("ssv:{}", type_element(var.var_type)),
+                        &[("value", &text)],
+                    )?;
                     end(&mut w, "ssv:Parameter")?;
                 }
                 end(&mut w, "ssv:Parameters")?;
@@ -150,11 +173,21 @@ pub fn export(loaded: &Loaded, out: &Path) -> Result<(), RunError> {
         for (from, to) in &connections {
             let (fe, fc) = from.split_once('.').unwrap_or_default();
             let (te, tc) = to.split_once('.').unwrap_or_default();
-            empty(&mut w, "ssd:Connection", &[("startElement", fe), ("startConnector", fc), ("endElement", te), ("endConnector", tc)])?;
+            empty(
+                &mut w,
+                "ssd:Connection",
+                &[
+                    ("startElement", fe),
+                    ("startConnector", fc),
+                    ("endElement", te),
+                    ("endConnector", tc),
+                ],
+            )?;
         }
         end(&mut w, "ssd:Connections")?;
         end(&mut w, "ssd:System")?;
-        let (t0, t1, step) = (format!("{:?}", s.start_time), format!("{:?}", s.stop_time), format!("{:?}", s.step));
+        let (t0, t1, step) =
+            (format!("{:?}", s.start_time), format!("{:?}", s.stop_time), format!("{:?}", s.step));
         start(&mut w, "ssd:DefaultExperiment", &[("startTime", &t0), ("stopTime", &t1)])?;
         start(&mut w, "ssd:Annotations", &[])?;
         start(&mut w, "ssc:Annotation", &[("type", "com.opensimulationplatform")])?;
@@ -177,7 +210,11 @@ pub fn export(loaded: &Loaded, out: &Path) -> Result<(), RunError> {
         if !interval.is_empty() {
             attrs.push(("output_interval", interval.as_str()));
         }
-        empty(&mut w, "actccs:Scenario", &[&[("xmlns:actccs", "urn:actccs:scenario")][..], &attrs].concat())?;
+        empty(
+            &mut w,
+            "actccs:Scenario",
+            &[&[("xmlns:actccs", "urn:actccs:scenario")][..], &attrs].concat(),
+        )?;
         end(&mut w, "ssc:Annotation")?;
         end(&mut w, "ssd:Annotations")?;
         end(&mut w, "ssd:DefaultExperiment")?;
@@ -189,7 +226,8 @@ pub fn export(loaded: &Loaded, out: &Path) -> Result<(), RunError> {
     let write = || -> Result<(), String> {
         let file = std::fs::File::create(out).map_err(|e| e.to_string())?;
         let mut zip = zip::ZipWriter::new(file);
-        let options = zip::write::SimpleFileOptions::default().compression_method(zip::CompressionMethod::Deflated);
+        let options = zip::write::SimpleFileOptions::default()
+            .compression_method(zip::CompressionMethod::Deflated);
         zip.start_file("SystemStructure.ssd", options).map_err(|e| e.to_string())?;
         zip.write_all(&xml).map_err(|e| e.to_string())?;
         let mut added: Vec<String> = Vec::new();
@@ -200,8 +238,11 @@ pub fn export(loaded: &Loaded, out: &Path) -> Result<(), RunError> {
             }
             added.push(id.clone());
             let bytes = std::fs::read(path).map_err(|e| format!("{}: {e}", path.display()))?;
-            zip.start_file(format!("resources/{id}.fmu"), options.compression_method(zip::CompressionMethod::Stored))
-                .map_err(|e| e.to_string())?;
+            zip.start_file(
+                format!("resources/{id}.fmu"),
+                options.compression_method(zip::CompressionMethod::Stored),
+            )
+            .map_err(|e| e.to_string())?;
             zip.write_all(&bytes).map_err(|e| e.to_string())?;
         }
         zip.finish().map_err(|e| e.to_string())?;
@@ -218,7 +259,11 @@ pub struct OpenedSsp {
 }
 
 fn attr(e: &BytesStart<'_>, name: &str) -> Option<String> {
-    e.try_get_attribute(name).ok().flatten().and_then(|a| a.unescape_value().ok()).map(|v| v.into_owned())
+    e.try_get_attribute(name)
+        .ok()
+        .flatten()
+        .and_then(|a| a.unescape_value().ok())
+        .map(|v| v.into_owned())
 }
 
 fn local(name: &[u8]) -> &[u8] {
@@ -229,10 +274,14 @@ fn local(name: &[u8]) -> &[u8] {
 pub fn open(path: &Path, overrides: &[String]) -> Result<OpenedSsp, RunError> {
     let file = path.display().to_string();
     let err = |message: String| RunError::Scenario { file: file.clone(), message };
-    let dir = tempfile::Builder::new().prefix("actccs-ssp-").tempdir().map_err(|e| RunError::io(path, e))?;
+    let dir = tempfile::Builder::new()
+        .prefix("actccs-ssp-")
+        .tempdir()
+        .map_err(|e| RunError::io(path, e))?;
     crate::import::fmu::unzip_into(path, dir.path()).map_err(RunError::Import)?;
     let ssd_path = dir.path().join("SystemStructure.ssd");
-    let xml = std::fs::read_to_string(&ssd_path).map_err(|e| err(format!("no SystemStructure.ssd in the package: {e}")))?;
+    let xml = std::fs::read_to_string(&ssd_path)
+        .map_err(|e| err(format!("no SystemStructure.ssd in the package: {e}")))?;
 
     let mut reader = quick_xml::Reader::from_str(&xml);
     let mut scenario = Scenario {
@@ -253,7 +302,10 @@ pub fn open(path: &Path, overrides: &[String]) -> Result<OpenedSsp, RunError> {
     let mut component: Option<String> = None;
     let mut parameter: Option<String> = None;
     let number = |s: Option<String>, what: &str| -> Result<Option<f64>, RunError> {
-        s.map(|v| v.trim().parse::<f64>().map_err(|_| err(format!("{what} = '{v}' is not a number")))).transpose()
+        s.map(|v| {
+            v.trim().parse::<f64>().map_err(|_| err(format!("{what} = '{v}' is not a number")))
+        })
+        .transpose()
     };
     loop {
         let event = reader.read_event().map_err(|e| {
@@ -284,11 +336,20 @@ pub fn open(path: &Path, overrides: &[String]) -> Result<OpenedSsp, RunError> {
             }
             b"Component" => {
                 let name = attr(&e, "name").ok_or_else(|| err("a Component has no name".into()))?;
-                let source = attr(&e, "source").ok_or_else(|| err(format!("component '{name}' has no source")))?;
+                let source = attr(&e, "source")
+                    .ok_or_else(|| err(format!("component '{name}' has no source")))?;
                 let fmu = crate::import::fmu::safe_relative_path(&source)
                     .map(|p| dir.path().join(p))
-                    .ok_or_else(|| RunError::Import(ImportError::UnsafePath { path: path.to_path_buf(), entry: source.clone() }))?;
-                scenario.instances.insert(name.clone(), InstanceSpec { fmu: fmu.display().to_string(), parameters: BTreeMap::new() });
+                    .ok_or_else(|| {
+                        RunError::Import(ImportError::UnsafePath {
+                            path: path.to_path_buf(),
+                            entry: source.clone(),
+                        })
+                    })?;
+                scenario.instances.insert(
+                    name.clone(),
+                    InstanceSpec { fmu: fmu.display().to_string(), parameters: BTreeMap::new() },
+                );
                 if is_start {
                     component = Some(name);
                 }
@@ -298,8 +359,14 @@ pub fn open(path: &Path, overrides: &[String]) -> Result<OpenedSsp, RunError> {
                 let (Some(c), Some(p)) = (&component, &parameter) else { continue };
                 let raw = attr(&e, "value").ok_or_else(|| err(format!("{c}.{p}: no value")))?;
                 let value = match t {
-                    b"Real" => toml::Value::Float(number(Some(raw), &format!("{c}.{p}"))?.unwrap_or_default()),
-                    b"Integer" => toml::Value::Integer(raw.trim().parse().map_err(|_| err(format!("{c}.{p} = '{raw}' is not an integer")))?),
+                    b"Real" => toml::Value::Float(
+                        number(Some(raw), &format!("{c}.{p}"))?.unwrap_or_default(),
+                    ),
+                    b"Integer" => toml::Value::Integer(
+                        raw.trim()
+                            .parse()
+                            .map_err(|_| err(format!("{c}.{p} = '{raw}' is not an integer")))?,
+                    ),
                     b"Boolean" => toml::Value::Boolean(matches!(raw.trim(), "true" | "1")),
                     _ => toml::Value::String(raw),
                 };
@@ -308,10 +375,12 @@ pub fn open(path: &Path, overrides: &[String]) -> Result<OpenedSsp, RunError> {
                 }
             }
             b"Connection" => {
-                let get = |k: &str| attr(&e, k).ok_or_else(|| err(format!("a Connection has no {k}")));
-                scenario
-                    .connections
-                    .push((format!("{}.{}", get("startElement")?, get("startConnector")?), format!("{}.{}", get("endElement")?, get("endConnector")?)));
+                let get =
+                    |k: &str| attr(&e, k).ok_or_else(|| err(format!("a Connection has no {k}")));
+                scenario.connections.push((
+                    format!("{}.{}", get("startElement")?, get("startConnector")?),
+                    format!("{}.{}", get("endElement")?, get("endConnector")?),
+                ));
             }
             b"DefaultExperiment" => {
                 if let Some(t) = number(attr(&e, "startTime"), "startTime")? {
@@ -334,7 +403,11 @@ pub fn open(path: &Path, overrides: &[String]) -> Result<OpenedSsp, RunError> {
                     scenario.algorithm = match a.as_str() {
                         "jacobi" => Algorithm::Jacobi,
                         "gauss-seidel" => Algorithm::GaussSeidel,
-                        other => return Err(err(format!("algorithm '{other}' is not gauss-seidel or jacobi"))),
+                        other => {
+                            return Err(err(format!(
+                                "algorithm '{other}' is not gauss-seidel or jacobi"
+                            )))
+                        }
                     };
                 }
                 if let Some(t) = number(attr(&e, "stats_from"), "stats_from")? {
@@ -342,15 +415,26 @@ pub fn open(path: &Path, overrides: &[String]) -> Result<OpenedSsp, RunError> {
                 }
                 scenario.output_interval = number(attr(&e, "output_interval"), "output_interval")?;
                 if let Some(n) = attr(&e, "init_iterations") {
-                    scenario.init_iterations = n.trim().parse().map_err(|_| err(format!("init_iterations = '{n}' is not a count")))?;
+                    scenario.init_iterations = n
+                        .trim()
+                        .parse()
+                        .map_err(|_| err(format!("init_iterations = '{n}' is not a count")))?;
                 }
-                scenario.outputs = attr(&e, "outputs").unwrap_or_default().split_whitespace().map(String::from).collect();
+                scenario.outputs = attr(&e, "outputs")
+                    .unwrap_or_default()
+                    .split_whitespace()
+                    .map(String::from)
+                    .collect();
             }
             _ => {}
         }
     }
     // Apply --set and the scenario checks through the same path as a TOML scenario.
-    let text = toml::to_string(&scenario).map_err(|e| err(format!("cannot convert the SSD: {e}")))?;
+    let text =
+        toml::to_string(&scenario).map_err(|e| err(format!("cannot convert the SSD: {e}")))?;
     let scenario = crate::scenario::parse(&text, &file, overrides).map_err(|e| err(e.message))?;
-    Ok(OpenedSsp { loaded: Loaded { scenario, file, base_dir: dir.path().to_path_buf() }, _dir: dir })
+    Ok(OpenedSsp {
+        loaded: Loaded { scenario, file, base_dir: dir.path().to_path_buf() },
+        _dir: dir,
+    })
 }

@@ -28,9 +28,15 @@ fn fmt(v: Option<f64>) -> String {
 }
 
 /// Runs both, writes `comparison.md` and `comparison.png` into `out`, returns the table.
-pub fn passive_vs_active(out: &Path, overrides: &[String], opts: &RunOptions) -> Result<String, RunError> {
+pub fn passive_vs_active(
+    out: &Path,
+    overrides: &[String],
+    opts: &RunOptions,
+) -> Result<String, RunError> {
     let mut outcomes: Vec<(String, RunOutcome)> = Vec::new();
-    for (text, file) in [(PASSIVE_V20, "examples/passive_v20.toml"), (ACTIVE_V20, "examples/active_v20.toml")] {
+    for (text, file) in
+        [(PASSIVE_V20, "examples/passive_v20.toml"), (ACTIVE_V20, "examples/active_v20.toml")]
+    {
         // Overrides of the controller apply only where there is one.
         let applicable: Vec<String> = overrides
             .iter()
@@ -58,17 +64,28 @@ pub fn passive_vs_active(out: &Path, overrides: &[String], opts: &RunOptions) ->
         ("F_act max [N]", |s| s.F_act_max),
     ];
     for (label, get) in rows {
-        let _ = writeln!(table, "| {label} | {} | {} |", fmt(get(&outcomes[0].1.summary)), fmt(get(&outcomes[1].1.summary)));
+        let _ = writeln!(
+            table,
+            "| {label} | {} | {} |",
+            fmt(get(&outcomes[0].1.summary)),
+            fmt(get(&outcomes[1].1.summary))
+        );
     }
     let md = format!(
         "# Passive and PA-I controlled pantograph at 20 m/s\n\nComputed by `actccs run` (the default study); the \
          runs' own results are in {0}/ and {1}/.\n\n{table}\n![contact force](comparison.png)\n",
         outcomes[0].0, outcomes[1].0
     );
-    std::fs::write(out.join("comparison.md"), md).map_err(|e| RunError::io(out.join("comparison.md"), e))?;
+    std::fs::write(out.join("comparison.md"), md)
+        .map_err(|e| RunError::io(out.join("comparison.md"), e))?;
     if opts.plots {
-        let runs: Vec<(&str, &RunOutcome)> = outcomes.iter().map(|(n, o)| (n.as_str(), o)).collect();
-        plot_comparison(&out.join("comparison.png"), "Contact force at 20 m/s: passive vs PA-I (F_ref = 110 N)", &runs)?;
+        let runs: Vec<(&str, &RunOutcome)> =
+            outcomes.iter().map(|(n, o)| (n.as_str(), o)).collect();
+        plot_comparison(
+            &out.join("comparison.png"),
+            "Contact force at 20 m/s: passive vs PA-I (F_ref = 110 N)",
+            &runs,
+        )?;
     }
     Ok(table)
 }

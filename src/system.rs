@@ -170,7 +170,11 @@ pub fn fmu_dir() -> PathBuf {
         return PathBuf::from(dir);
     }
     if let Some(dir) = std::env::current_exe().ok().and_then(|exe| {
-        exe.ancestors().skip(1).take(3).map(|d| d.join("fmu")).find(|d| d.join("Catenary.fmu").is_file())
+        exe.ancestors()
+            .skip(1)
+            .take(3)
+            .map(|d| d.join("fmu"))
+            .find(|d| d.join("Catenary.fmu").is_file())
     }) {
         return dir;
     }
@@ -191,18 +195,36 @@ pub fn resolve_fmu(spec: &str, base_dir: &Path) -> PathBuf {
     }
 }
 
-fn find_variable<'a>(desc: &'a ModelDescription, instance: &str, name: &str, file: &str) -> Result<&'a ScalarVariable, RunError> {
+fn find_variable<'a>(
+    desc: &'a ModelDescription,
+    instance: &str,
+    name: &str,
+    file: &str,
+) -> Result<&'a ScalarVariable, RunError> {
     desc.variable(name).ok_or_else(|| RunError::Scenario {
         file: file.to_string(),
-        message: format!("instance '{instance}' ({}) has no variable '{name}'", desc.co_simulation.model_identifier),
+        message: format!(
+            "instance '{instance}' ({}) has no variable '{name}'",
+            desc.co_simulation.model_identifier
+        ),
     })
 }
 
 /// Converts a scenario value to the type of `var` and sets it.
-fn set_start(slave: &mut Slave, instance: &str, var: &ScalarVariable, value: &toml::Value, file: &str) -> Result<(), RunError> {
+fn set_start(
+    slave: &mut Slave,
+    instance: &str,
+    var: &ScalarVariable,
+    value: &toml::Value,
+    file: &str,
+) -> Result<(), RunError> {
     let mismatch = || RunError::Scenario {
         file: file.to_string(),
-        message: format!("{instance}.{} is {}; {value} does not fit", var.name, var.var_type.name()),
+        message: format!(
+            "{instance}.{} is {}; {value} does not fit",
+            var.name,
+            var.var_type.name()
+        ),
     };
     let vr = [var.value_reference];
     let result = match var.var_type {
@@ -246,7 +268,11 @@ impl System {
     }
 
     /// [`System::build`], taking the unpacked FMUs from `cache` when given (a sweep's).
-    pub fn build_with(loaded: &Loaded, observed: &[String], cache: Option<&FmuCache>) -> Result<System, RunError> {
+    pub fn build_with(
+        loaded: &Loaded,
+        observed: &[String],
+        cache: Option<&FmuCache>,
+    ) -> Result<System, RunError> {
         let scenario: &Scenario = &loaded.scenario;
         let file = loaded.file.as_str();
         let mut opened: HashMap<PathBuf, Arc<Fmu>> = HashMap::new();
@@ -262,7 +288,11 @@ impl System {
                             message: format!(
                                 "instance '{name}': FMU {} not found{}",
                                 path.display(),
-                                if spec.fmu.ends_with(".fmu") { "" } else { " (build ours with `cargo build --release`)" }
+                                if spec.fmu.ends_with(".fmu") {
+                                    ""
+                                } else {
+                                    " (build ours with `cargo build --release`)"
+                                }
                             ),
                         });
                     }
@@ -275,7 +305,8 @@ impl System {
                     f
                 }
             };
-            let mut slave = fmu.instantiate(name, false).map_err(|e| RunError::Fmi { time: None, error: e })?;
+            let mut slave =
+                fmu.instantiate(name, false).map_err(|e| RunError::Fmi { time: None, error: e })?;
             slave
                 .setup_experiment(scenario.start_time, Some(scenario.stop_time))
                 .map_err(|e| RunError::Fmi { time: None, error: e })?;
@@ -284,12 +315,21 @@ impl System {
                 if !matches!(var.causality, Causality::Parameter | Causality::Input) {
                     return Err(RunError::Scenario {
                         file: file.to_string(),
-                        message: format!("{name}.{param} is an {:?}, not a parameter or input: it cannot be set", var.causality),
+                        message: format!(
+                            "{name}.{param} is an {:?}, not a parameter or input: it cannot be set",
+                            var.causality
+                        ),
                     });
                 }
                 set_start(&mut slave, name, var, value, file)?;
             }
-            instances.push(Instance { name: name.clone(), fmu, slave, reads: Transfers::default(), writes: Transfers::default() });
+            instances.push(Instance {
+                name: name.clone(),
+                fmu,
+                slave,
+                reads: Transfers::default(),
+                writes: Transfers::default(),
+            });
         }
 
         let index_of = |instances: &[Instance], end: &str| -> Result<(usize, String), RunError> {
@@ -297,9 +337,11 @@ impl System {
                 file: file.to_string(),
                 message: format!("'{end}' is not instance.variable"),
             })?;
-            let i = instances.iter().position(|x| x.name == inst).ok_or_else(|| RunError::Scenario {
-                file: file.to_string(),
-                message: format!("unknown instance '{inst}' in '{end}'"),
+            let i = instances.iter().position(|x| x.name == inst).ok_or_else(|| {
+                RunError::Scenario {
+                    file: file.to_string(),
+                    message: format!("unknown instance '{inst}' in '{end}'"),
+                }
             })?;
             Ok((i, var.to_string()))
         };
@@ -331,9 +373,14 @@ impl System {
         for (from, to) in &pairs {
             let (fi, fv) = index_of(&instances, from)?;
             let (ti, tv) = index_of(&instances, to)?;
-            let fvar = find_variable(instances[fi].description(), &instances[fi].name, &fv, file)?.clone();
-            let tvar = find_variable(instances[ti].description(), &instances[ti].name, &tv, file)?.clone();
-            let refuse = |why: String| RunError::Scenario { file: file.to_string(), message: format!("connection {from} -> {to}: {why}") };
+            let fvar =
+                find_variable(instances[fi].description(), &instances[fi].name, &fv, file)?.clone();
+            let tvar =
+                find_variable(instances[ti].description(), &instances[ti].name, &tv, file)?.clone();
+            let refuse = |why: String| RunError::Scenario {
+                file: file.to_string(),
+                message: format!("connection {from} -> {to}: {why}"),
+            };
             if fvar.causality != Causality::Output {
                 return Err(refuse(format!("{from} is not an output ({:?})", fvar.causality)));
             }
@@ -341,7 +388,11 @@ impl System {
                 return Err(refuse(format!("{to} is not an input ({:?})", tvar.causality)));
             }
             if fvar.var_type != tvar.var_type {
-                return Err(refuse(format!("{from} is {} but {to} is {}", fvar.var_type.name(), tvar.var_type.name())));
+                return Err(refuse(format!(
+                    "{from} is {} but {to} is {}",
+                    fvar.var_type.name(),
+                    tvar.var_type.name()
+                )));
             }
             if fvar.var_type == VarType::String {
                 return Err(refuse("String signals cannot be connected".into()));
@@ -360,14 +411,21 @@ impl System {
                 }
             };
             instances[ti].writes.add(tvar.value_reference, signal);
-            connections.push(Connection { from: (fi, fv), to: (ti, tv), signal, feedthrough: false });
+            connections.push(Connection {
+                from: (fi, fv),
+                to: (ti, tv),
+                signal,
+                feedthrough: false,
+            });
         }
         // Feedthrough: the source output depends on an input of its instance that is connected.
         for c in &mut connections {
             let desc = instances[c.from.0].description();
             c.feedthrough = match desc.output_dependencies(&c.from.1) {
                 None => true,
-                Some(deps) => deps.iter().any(|d| connected_inputs.contains(&(c.from.0, d.name.clone()))),
+                Some(deps) => {
+                    deps.iter().any(|d| connected_inputs.contains(&(c.from.0, d.name.clone())))
+                }
             };
         }
         for name in observed {
@@ -375,9 +433,13 @@ impl System {
                 continue;
             }
             let (i, v) = index_of(&instances, name)?;
-            let var = find_variable(instances[i].description(), &instances[i].name, &v, file)?.clone();
+            let var =
+                find_variable(instances[i].description(), &instances[i].name, &v, file)?.clone();
             if var.var_type == VarType::String {
-                return Err(RunError::Scenario { file: file.to_string(), message: format!("{name}: String variables cannot be recorded") });
+                return Err(RunError::Scenario {
+                    file: file.to_string(),
+                    message: format!("{name}: String variables cannot be recorded"),
+                });
             }
             let s = new_signal(&mut bus, var.var_type);
             signals.insert(name.clone(), s);
@@ -395,7 +457,8 @@ impl System {
         let mut done = vec![false; n];
         let mut order = Vec::with_capacity(n);
         let score = |i: usize| -> f64 {
-            let out: Vec<_> = self.connections.iter().filter(|c| c.from.0 == i && c.to.0 != i).collect();
+            let out: Vec<_> =
+                self.connections.iter().filter(|c| c.from.0 == i && c.to.0 != i).collect();
             if out.is_empty() {
                 1.0
             } else {
@@ -403,7 +466,9 @@ impl System {
             }
         };
         while order.len() < n {
-            let blocked = |i: usize| self.connections.iter().any(|c| c.to.0 == i && c.from.0 != i && !done[c.from.0]);
+            let blocked = |i: usize| {
+                self.connections.iter().any(|c| c.to.0 == i && c.from.0 != i && !done[c.from.0])
+            };
             let ready: Vec<usize> = (0..n).filter(|&i| !done[i] && !blocked(i)).collect();
             let next = if let Some(&i) = ready.first() {
                 i

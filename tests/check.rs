@@ -40,7 +40,14 @@ fn our_four_fmus_pass_every_check() {
         assert!(report.passed(), "{id}:\n{}", report.markdown());
         assert_eq!(report.count(Outcome::Skip), 0, "{id}:\n{}", report.markdown());
         // Every group ran: the state checks including the Error state, and FMU states.
-        for must in ["md.start", "binary.symbols", "lifecycle.reset-repeat", "illegal.StepComplete", "illegal.Error", "fmustate.other-instance"] {
+        for must in [
+            "md.start",
+            "binary.symbols",
+            "lifecycle.reset-repeat",
+            "illegal.StepComplete",
+            "illegal.Error",
+            "fmustate.other-instance",
+        ] {
             assert_eq!(report.get(must).map(|f| f.outcome), Some(Outcome::Pass), "{id} {must}");
         }
         assert_eq!(report.model, id);
@@ -54,7 +61,11 @@ fn the_pantograph_alone_fails_to_initialize_without_a_wire() {
     let report = check(&fmu_path("Pantograph"), &options(&[]));
     let run = report.get("lifecycle.run").unwrap();
     assert_eq!(run.outcome, Outcome::Fail);
-    assert!(report.get("illegal.StepComplete").unwrap().detail.contains("init_static needs a wire"), "{}", report.markdown());
+    assert!(
+        report.get("illegal.StepComplete").unwrap().detail.contains("init_static needs a wire"),
+        "{}",
+        report.markdown()
+    );
 }
 
 /// Copies `fmu` to `dir/name` with `edit` applied to modelDescription.xml.
@@ -90,7 +101,11 @@ fn break_description(xml: String) -> String {
         "description=\"Force of the wire on the head\" causality=\"output\" variability=\"continuous\" initial=\"calculated\">\n      <Real unit=\"N\"/>",
         "description=\"Force of the wire on the head\" causality=\"output\" variability=\"continuous\" initial=\"calculated\">\n      <Real unit=\"N\" start=\"1.0\"/>",
     );
-    replace_once(xml, r#"<Real unit="kg/m" min="0.0" start="0.95"/>"#, r#"<Real unit="furlong" min="0.0" start="0.95"/>"#)
+    replace_once(
+        xml,
+        r#"<Real unit="kg/m" min="0.0" start="0.95"/>"#,
+        r#"<Real unit="furlong" min="0.0" start="0.95"/>"#,
+    )
 }
 
 fn break_guid(xml: String) -> String {
@@ -108,10 +123,24 @@ fn a_broken_fmu_gets_exactly_its_failures() {
     // The three description defects alone: the dynamic checks still run and pass.
     let bad = rewrite(&source, tmp.path(), "BadDescription.fmu", break_description);
     let report = check(&bad, &options(&[]));
-    assert_eq!(failed_ids(&report), BTreeSet::from(["md.unique-names".into(), "md.start".into(), "md.units".into()]), "{}", report.markdown());
+    assert_eq!(
+        failed_ids(&report),
+        BTreeSet::from(["md.unique-names".into(), "md.start".into(), "md.units".into()]),
+        "{}",
+        report.markdown()
+    );
     let detail = |id: &str| report.get(id).unwrap().detail.clone();
-    assert!(detail("md.unique-names").contains("\"k_min\" is declared twice"), "{}", detail("md.unique-names"));
-    assert!(detail("md.start").contains("\"F_applied\"") && detail("md.start").contains("initial=\"calculated\""), "{}", detail("md.start"));
+    assert!(
+        detail("md.unique-names").contains("\"k_min\" is declared twice"),
+        "{}",
+        detail("md.unique-names")
+    );
+    assert!(
+        detail("md.start").contains("\"F_applied\"")
+            && detail("md.start").contains("initial=\"calculated\""),
+        "{}",
+        detail("md.start")
+    );
     assert!(detail("md.units").contains("\"furlong\" of \"rho\""), "{}", detail("md.units"));
     assert_eq!(report.get("illegal.Error").unwrap().outcome, Outcome::Pass);
 
@@ -120,12 +149,21 @@ fn a_broken_fmu_gets_exactly_its_failures() {
     let report = check(&bad, &options(&[]));
     assert_eq!(
         failed_ids(&report),
-        BTreeSet::from(["md.unique-names".into(), "md.start".into(), "md.units".into(), "lifecycle.instantiate".into()]),
+        BTreeSet::from([
+            "md.unique-names".into(),
+            "md.start".into(),
+            "md.units".into(),
+            "lifecycle.instantiate".into()
+        ]),
         "{}",
         report.markdown()
     );
     let instantiate = report.get("lifecycle.instantiate").unwrap();
-    assert!(instantiate.detail.contains("fmuGUID") && instantiate.detail.contains("does not match"), "{}", instantiate.detail);
+    assert!(
+        instantiate.detail.contains("fmuGUID") && instantiate.detail.contains("does not match"),
+        "{}",
+        instantiate.detail
+    );
     for id in ["lifecycle.run", "illegal.Instantiated", "fmustate.get-set"] {
         assert_eq!(report.get(id).unwrap().outcome, Outcome::Skip, "{id}");
     }
@@ -137,16 +175,34 @@ fn the_command_line_writes_the_report_and_fails_on_a_failure() {
     let tmp = tempfile::tempdir().unwrap();
     let exe = env!("CARGO_BIN_EXE_actccs");
     let md = tmp.path().join("Catenary.md");
-    let ok = std::process::Command::new(exe).arg("check").arg(fmu_path("Catenary")).arg("--report").arg(&md).output().unwrap();
+    let ok = std::process::Command::new(exe)
+        .arg("check")
+        .arg(fmu_path("Catenary"))
+        .arg("--report")
+        .arg(&md)
+        .output()
+        .unwrap();
     assert!(ok.status.success(), "{}", String::from_utf8_lossy(&ok.stdout));
     let text = std::fs::read_to_string(&md).unwrap();
     assert!(text.contains("**PASS**") && text.contains("| illegal.Error | pass |"), "{text}");
 
     let bad = rewrite(&fmu_path("Catenary"), tmp.path(), "Bad.fmu", break_description);
-    let out = std::process::Command::new(exe).current_dir(tmp.path()).arg("check").arg(&bad).arg("--json").output().unwrap();
+    let out = std::process::Command::new(exe)
+        .current_dir(tmp.path())
+        .arg("check")
+        .arg(&bad)
+        .arg("--json")
+        .output()
+        .unwrap();
     assert_eq!(out.status.code(), Some(1));
     let json: serde_json::Value = serde_json::from_slice(&out.stdout).unwrap();
-    let fails: Vec<&str> = json[0]["findings"].as_array().unwrap().iter().filter(|f| f["outcome"] == "fail").map(|f| f["id"].as_str().unwrap()).collect();
+    let fails: Vec<&str> = json[0]["findings"]
+        .as_array()
+        .unwrap()
+        .iter()
+        .filter(|f| f["outcome"] == "fail")
+        .map(|f| f["id"].as_str().unwrap())
+        .collect();
     assert_eq!(fails, ["md.unique-names", "md.start", "md.units"]);
     // The default report path: ./actccs-out/check/<model>.md.
     assert!(tmp.path().join("actccs-out/check/Catenary.md").is_file());
@@ -180,14 +236,22 @@ fn a_crashing_fmu_is_a_finding_not_a_crash_of_the_checker() {
     let mut w = zip::ZipWriter::new(std::fs::File::create(&fmu).unwrap());
     w.start_file("modelDescription.xml", zip::write::SimpleFileOptions::default()).unwrap();
     w.write_all(xml.as_bytes()).unwrap();
-    w.start_file(format!("binaries/{}/Crashing.so", actccs::import::fmu::platform().0), zip::write::SimpleFileOptions::default()).unwrap();
+    w.start_file(
+        format!("binaries/{}/Crashing.so", actccs::import::fmu::platform().0),
+        zip::write::SimpleFileOptions::default(),
+    )
+    .unwrap();
     w.write_all(&std::fs::read(&so).unwrap()).unwrap();
     w.finish().unwrap();
 
     let report = check(&fmu, &options(&[]));
     let run = report.get("lifecycle.run").unwrap();
     assert_eq!(run.outcome, Outcome::Fail, "{}", report.markdown());
-    assert!(run.detail.contains("SIGSEGV") && run.detail.contains("in fmi2DoStep"), "{}", run.detail);
+    assert!(
+        run.detail.contains("SIGSEGV") && run.detail.contains("in fmi2DoStep"),
+        "{}",
+        run.detail
+    );
     assert_eq!(report.get("lifecycle.reset-repeat").unwrap().outcome, Outcome::Skip);
     // The checker went on: the static checks passed, the FMU accepts calls it must refuse.
     assert_eq!(report.get("md.outputs").unwrap().outcome, Outcome::Pass);
@@ -196,9 +260,18 @@ fn a_crashing_fmu_is_a_finding_not_a_crash_of_the_checker() {
     // are kept in the finding.
     let illegal = report.get("illegal.Instantiated").unwrap();
     assert_eq!(illegal.outcome, Outcome::Fail);
-    assert!(illegal.detail.contains("SIGSEGV") && illegal.detail.contains("in fmi2DoStep"), "{}", illegal.detail);
+    assert!(
+        illegal.detail.contains("SIGSEGV") && illegal.detail.contains("in fmi2DoStep"),
+        "{}",
+        illegal.detail
+    );
     assert!(illegal.detail.contains("fmi2Terminate returned fmi2OK"), "{}", illegal.detail);
     let step_complete = report.get("illegal.StepComplete").unwrap();
-    assert!(step_complete.outcome == Outcome::Fail && step_complete.detail.contains("fmi2EnterInitializationMode returned fmi2OK"), "{}", step_complete.detail);
+    assert!(
+        step_complete.outcome == Outcome::Fail
+            && step_complete.detail.contains("fmi2EnterInitializationMode returned fmi2OK"),
+        "{}",
+        step_complete.detail
+    );
     assert_eq!(report.get("fmustate.get-set").unwrap().outcome, Outcome::Skip);
 }

@@ -44,19 +44,10 @@ fn assert_matrices_close(p: &Plant, what: &str) {
     for i in 0..4 {
         for j in 0..4 {
             let (a, b) = (p.ss.a[(i, j)], h.a[(i, j)]);
-            assert!(
-                (a - b).abs() <= 1e-6 * b.abs().max(1.0),
-                "{what}: A[{i},{j}] = {a} vs {b}"
-            );
+            assert!((a - b).abs() <= 1e-6 * b.abs().max(1.0), "{what}: A[{i},{j}] = {a} vs {b}");
         }
-        assert!(
-            (p.ss.b[i] - h.b[i]).abs() <= 1e-9 * h.b[i].abs().max(1e-3),
-            "{what}: B[{i}]"
-        );
-        assert!(
-            (p.ss.c[i] - h.c[i]).abs() <= 1e-6 * h.c[i].abs().max(1.0),
-            "{what}: C[{i}]"
-        );
+        assert!((p.ss.b[i] - h.b[i]).abs() <= 1e-9 * h.b[i].abs().max(1e-3), "{what}: B[{i}]");
+        assert!((p.ss.c[i] - h.c[i]).abs() <= 1e-6 * h.c[i].abs().max(1.0), "{what}: C[{i}]");
     }
 }
 
@@ -163,9 +154,7 @@ fn e8_thesis_force_gains() {
         near(a.margins_unfiltered.phase_margin_deg, pm, 0.5, "thesis PM c_w 120");
     }
     for k in K_WIRES {
-        let m = analyse(&force_plant(120.0, k), THESIS_FORCE, 0.0)
-            .unwrap()
-            .margins_unfiltered;
+        let m = analyse(&force_plant(120.0, k), THESIS_FORCE, 0.0).unwrap().margins_unfiltered;
         let (gm, pm) = (m.gain_margin_db.unwrap(), m.phase_margin_deg.unwrap());
         assert!(
             (0.3 - 0.5..=4.6 + 0.5).contains(&gm) && (1.0 - 2.0..=14.0 + 2.0).contains(&pm),
@@ -238,24 +227,15 @@ fn procedure_round_trip() {
         assert!((pr.pa.tl - 1.0 / (wc * kr.sqrt())).abs() < 1e-15);
         let g = plant.ss.freq(wc);
         let lead = ((kr - 1.0) / (kr + 1.0)).asin();
-        let l_pa = Loop {
-            plant: &plant,
-            gains: pr.pa,
-            tau: 0.0,
-        }
-        .open(wc);
+        let l_pa = Loop { plant: &plant, gains: pr.pa, tau: 0.0 }.open(wc);
         assert!((l_pa.norm() - 1.0).abs() < 1e-9, "|L_PA(jωc)| = {}", l_pa.norm());
         let dphi = |a: C64, b: f64| {
-            ((a.arg() - b + 3.0 * std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI) - std::f64::consts::PI)
+            ((a.arg() - b + 3.0 * std::f64::consts::PI).rem_euclid(2.0 * std::f64::consts::PI)
+                - std::f64::consts::PI)
                 .abs()
         };
         assert!(dphi(l_pa, g.arg() + lead) < 1e-9, "PA phase = ∠G + max lead");
-        let l_pai = Loop {
-            plant: &plant,
-            gains: pr.pai,
-            tau: 0.0,
-        }
-        .open(wc);
+        let l_pai = Loop { plant: &plant, gains: pr.pai, tau: 0.0 }.open(wc);
         assert!(dphi(l_pai, g.arg() + lead - delta.to_radians()) < 1e-9, "PA-I costs δ");
         assert!((l_pai.norm() - 1.0 / delta.to_radians().cos()).abs() < 1e-9);
         // The designed PA's headline crossover is ωc, its PM 180° + ∠G + lead.
@@ -268,18 +248,7 @@ fn procedure_round_trip() {
     // With the filter in the design (design_with_filter), |C·G·H(jωc)| = 1 instead.
     let p = force_plant(120.0, 2000.0);
     let pr = procedure(&p, 10.0, 12.0, 7.8, 0.01).unwrap();
-    assert!(
-        (Loop {
-            plant: &p,
-            gains: pr.pa,
-            tau: 0.01
-        }
-        .open(10.0)
-        .norm()
-            - 1.0)
-            .abs()
-            < 1e-9
-    );
+    assert!((Loop { plant: &p, gains: pr.pa, tau: 0.01 }.open(10.0).norm() - 1.0).abs() < 1e-9);
 }
 
 #[test]
@@ -288,21 +257,9 @@ fn closed_loop_poles_are_roots_of_one_plus_l() {
     for (g, tau) in [
         (defaults_force(), 0.01),
         (THESIS_FORCE, 0.0),
-        (
-            Gains {
-                kr: 1.0,
-                tl: 0.0,
-                ti: 0.0,
-                ..defaults_force()
-            },
-            0.0,
-        ),
+        (Gains { kr: 1.0, tl: 0.0, ti: 0.0, ..defaults_force() }, 0.0),
     ] {
-        let lp = Loop {
-            plant: &p,
-            gains: g,
-            tau,
-        };
+        let lp = Loop { plant: &p, gains: g, tau };
         let cl = lp.closed().unwrap();
         let poles = cl.poles();
         // 4 plant states + controller (2 for PA-I, 1 for PA, 0 for P) + filter.
@@ -332,10 +289,7 @@ fn step_metrics_and_stability_flags() {
     let pai = analyse(&p, g, 0.01).unwrap();
     assert!(pai.stable && pai.poles.iter().all(|s| s.re < 0.0));
     let m = &pai.step.metrics;
-    assert!(
-        m.steady_state_error_pct.unwrap().abs() < 1e-6,
-        "integrator: no steady-state error"
-    );
+    assert!(m.steady_state_error_pct.unwrap().abs() < 1e-6, "integrator: no steady-state error");
     assert!((pai.step.y.last().unwrap() - 1.0).abs() < 0.02, "settled at the end");
     let (rise, settle) = (m.rise_time_s.unwrap(), m.settling_time_s.unwrap());
     assert!(rise > 0.0 && settle > rise && settle < m.t_end_s);
@@ -343,12 +297,7 @@ fn step_metrics_and_stability_flags() {
     let pa = analyse(&p, Gains { ti: 0.0, ..g }, 0.01).unwrap();
     let g0 = p.ss.dc_gain().unwrap();
     let expect = 100.0 / (1.0 + g.k * g0);
-    near(
-        pa.step.metrics.steady_state_error_pct,
-        expect,
-        1e-6,
-        "PA steady-state error",
-    );
+    near(pa.step.metrics.steady_state_error_pct, expect, 1e-6, "PA steady-state error");
     // Unstable loop: flagged, no metrics.
     let bad = analyse(&force_plant(0.0, 2000.0), THESIS_FORCE, 0.0).unwrap();
     assert!(!bad.stable && bad.step.metrics.rise_time_s.is_none());
@@ -374,7 +323,8 @@ fn cli_json_has_the_keys() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().to_str().unwrap();
     for mode in ["force", "position"] {
-        let o = run_design(&["--mode", mode, "--json", "--no-plots", "--out", out, "--set", "c_w=120"]);
+        let o =
+            run_design(&["--mode", mode, "--json", "--no-plots", "--out", out, "--set", "c_w=120"]);
         assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
         let v: serde_json::Value = serde_json::from_slice(&o.stdout).expect("stdout is JSON");
         let arr = v.as_array().expect("an array");
@@ -407,13 +357,7 @@ fn cli_json_has_the_keys() {
     // The thesis's force gains: stable without the filter, unstable with the default one.
     let o = run_design(&["--json", "--no-plots", "--out", out]);
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
-    let t = v
-        .as_array()
-        .unwrap()
-        .iter()
-        .find(|r| r["name"] == "thesis PA")
-        .unwrap()
-        .clone();
+    let t = v.as_array().unwrap().iter().find(|r| r["name"] == "thesis PA").unwrap().clone();
     assert_eq!(
         (t["stable"].as_bool(), t["stable_unfiltered"].as_bool()),
         (Some(false), Some(true))
@@ -435,13 +379,7 @@ fn cli_json_has_the_keys() {
         "tau_meas=0",
     ]);
     let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
-    let pa = v
-        .as_array()
-        .unwrap()
-        .iter()
-        .find(|r| r["name"] == "PA")
-        .unwrap()
-        .clone();
+    let pa = v.as_array().unwrap().iter().find(|r| r["name"] == "PA").unwrap().clone();
     assert_eq!((pa["K"].as_f64(), pa["stable"].as_bool()), (Some(59.6), Some(false)));
     let o = run_design(&["--no-plots", "--out", out, "--set", "nonsense=1"]);
     assert!(!o.status.success());
@@ -453,12 +391,7 @@ fn cli_writes_the_report_and_figures() {
     let dir = tempfile::tempdir().unwrap();
     let o = run_design(&["--mode", "force", "--out", dir.path().to_str().unwrap(), "--delta", "4"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
-    for f in [
-        "design_force.md",
-        "bode_force.png",
-        "nichols_force.png",
-        "step_force.png",
-    ] {
+    for f in ["design_force.md", "bode_force.png", "nichols_force.png", "step_force.png"] {
         let p = dir.path().join(f);
         let len = std::fs::metadata(&p).unwrap_or_else(|_| panic!("{f} written")).len();
         assert!(len > 1000, "{f}: {len} bytes");

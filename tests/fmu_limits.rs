@@ -54,7 +54,10 @@ fn a_step_needing_too_many_solver_steps_is_refused_and_the_instance_goes_on() {
         let err = a.do_step(0.0, 1000.0).unwrap_err();
         let text = err.to_string();
         assert_eq!((err.function, err.status), ("fmi2DoStep", Status::Error), "{id}: {text}");
-        assert!(text.contains("h = 1000.0 s") && text.contains("solver_step = 0.0001 s"), "{id}: {text}");
+        assert!(
+            text.contains("h = 1000.0 s") && text.contains("solver_step = 0.0001 s"),
+            "{id}: {text}"
+        );
         // Refused before anything changed: the next step is the one a fresh instance takes.
         a.do_step(0.0, 1e-3).unwrap_or_else(|e| panic!("{id}: {e}"));
         let mut b = started(&fmu, "reference", None);
@@ -111,7 +114,10 @@ fn every_single_byte_forgery_of_a_state_is_refused_or_runs_without_a_panic() {
                     Ok(state) => state,
                     Err(e) => {
                         assert_eq!(e.status, Status::Error, "{id}, byte {at} = {value:#04x}: {e}");
-                        assert!(!e.messages.is_empty(), "{id}, byte {at}: refused without a message");
+                        assert!(
+                            !e.messages.is_empty(),
+                            "{id}, byte {at}: refused without a message"
+                        );
                         refused += 1;
                         continue;
                     }
@@ -127,6 +133,9 @@ fn every_single_byte_forgery_of_a_state_is_refused_or_runs_without_a_panic() {
                 s.take_log();
             }
         }
-        assert!(refused > 0 && accepted > 0, "{id}: {refused} refused, {accepted} accepted: both paths taken");
+        assert!(
+            refused > 0 && accepted > 0,
+            "{id}: {refused} refused, {accepted} accepted: both paths taken"
+        );
     }
 }

@@ -61,7 +61,11 @@ enum Handle {
 
 #[derive(Debug, Clone)]
 enum Op {
-    Instantiate { name: String, fmu_type: i32, guid_ok: bool },
+    Instantiate {
+        name: String,
+        fmu_type: i32,
+        guid_ok: bool,
+    },
     Free(usize),
     Setup(usize, Option<f64>, f64, Option<f64>),
     Call(usize, Function),
@@ -92,9 +96,26 @@ impl Op {
     fn slot(&self) -> Option<usize> {
         use Op::*;
         match self {
-            Free(s) | Setup(s, ..) | Call(s, _) | DebugLogging(s, ..) | GetReal(s, _) | GetInteger(s, _) | GetBoolean(s, _) | GetString(s, _) => Some(*s),
-            SetReal(s, ..) | SetInteger(s, ..) | SetBoolean(s, ..) | SetString(s, ..) | SetNamed(s, ..) | DoStep(s, ..) => Some(*s),
-            GetState(s, _) | SetState(s, _) | FreeState(s, _) | Serialize(s, _) | Deserialize(s, _) | Status(s, ..) => Some(*s),
+            Free(s)
+            | Setup(s, ..)
+            | Call(s, _)
+            | DebugLogging(s, ..)
+            | GetReal(s, _)
+            | GetInteger(s, _)
+            | GetBoolean(s, _)
+            | GetString(s, _) => Some(*s),
+            SetReal(s, ..)
+            | SetInteger(s, ..)
+            | SetBoolean(s, ..)
+            | SetString(s, ..)
+            | SetNamed(s, ..)
+            | DoStep(s, ..) => Some(*s),
+            GetState(s, _)
+            | SetState(s, _)
+            | FreeState(s, _)
+            | Serialize(s, _)
+            | Deserialize(s, _)
+            | Status(s, ..) => Some(*s),
             Instantiate { .. } | BadComponent(..) => None,
         }
     }
@@ -120,7 +141,13 @@ impl Op {
             FreeState(..) => Function::FreeFMUstate,
             Serialize(..) => Function::SerializedFMUstateSize,
             Deserialize(..) => Function::DeSerializeFMUstate,
-            Status(_, w, _) => [Function::GetStatus, Function::GetRealStatus, Function::GetIntegerStatus, Function::GetBooleanStatus, Function::GetStringStatus][usize::from(*w % 5)],
+            Status(_, w, _) => [
+                Function::GetStatus,
+                Function::GetRealStatus,
+                Function::GetIntegerStatus,
+                Function::GetBooleanStatus,
+                Function::GetStringStatus,
+            ][usize::from(*w % 5)],
             Free(_) | Instantiate { .. } | BadComponent(..) => return None,
         })
     }
@@ -183,7 +210,9 @@ fn fnv1a(bytes: &[u8]) -> u64 {
 }
 
 fn make_blob(pool: &Pool, spec: &Blob) -> Vec<u8> {
-    let get = |i: usize| pool.blobs.get(i % pool.blobs.len().max(1)).map(|(_, b, _)| b.clone()).unwrap_or_default();
+    let get = |i: usize| {
+        pool.blobs.get(i % pool.blobs.len().max(1)).map(|(_, b, _)| b.clone()).unwrap_or_default()
+    };
     match spec {
         Blob::Pool(i) => get(*i),
         Blob::Flip(i, pos, mask) => {
@@ -338,7 +367,8 @@ impl<'a> Fuzzer<'a> {
             return h.min(1.0);
         }
         // What the FMUs do with a solver_step that is not finite and > 0: one step of h.
-        let solver_step = if solver_step[0].is_finite() && solver_step[0] > 0.0 { solver_step[0] } else { h };
+        let solver_step =
+            if solver_step[0].is_finite() && solver_step[0] > 0.0 { solver_step[0] } else { h };
         let work = (h / solver_step).ceil();
         if work > AFFORDABLE && work <= BOUND {
             AFFORDABLE * solver_step
@@ -353,7 +383,11 @@ impl<'a> Fuzzer<'a> {
             0..=2 => SPECIAL_REALS[self.rng.random_range(0..SPECIAL_REALS.len())],
             3 => f64::from_bits(self.rng.random()),
             4..=6 => {
-                let start = var.as_ref().and_then(|v| v.start.as_deref()).and_then(|s| s.parse::<f64>().ok()).unwrap_or(0.0);
+                let start = var
+                    .as_ref()
+                    .and_then(|v| v.start.as_deref())
+                    .and_then(|s| s.parse::<f64>().ok())
+                    .unwrap_or(0.0);
                 start * self.rng.random_range(0.5..2.0) + self.rng.random_range(-1.0..1.0)
             }
             _ => self.rng.random_range(-1e4..1e4),
@@ -421,7 +455,11 @@ impl<'a> Fuzzer<'a> {
         match r {
             0 => Op::Free(s),
             1..=4 => {
-                let start = if self.rng.random_range(0..5) == 0 { SPECIAL_REALS[self.rng.random_range(0..SPECIAL_REALS.len())] } else { 0.0 };
+                let start = if self.rng.random_range(0..5) == 0 {
+                    SPECIAL_REALS[self.rng.random_range(0..SPECIAL_REALS.len())]
+                } else {
+                    0.0
+                };
                 let stop = match self.rng.random_range(0..4) {
                     0 => None,
                     1 => Some(SPECIAL_REALS[self.rng.random_range(0..SPECIAL_REALS.len())]),
@@ -430,14 +468,39 @@ impl<'a> Fuzzer<'a> {
                 let tol = if self.rng.random() { Some(self.random_real(0)) } else { None };
                 Op::Setup(s, tol, start, stop)
             }
-            5..=8 => Op::Call(s, if state == Some(State::Instantiated) { Function::EnterInitializationMode } else { self.random_function() }),
-            9..=12 => Op::Call(s, if state == Some(State::InitializationMode) { Function::ExitInitializationMode } else { self.random_function() }),
+            5..=8 => Op::Call(
+                s,
+                if state == Some(State::Instantiated) {
+                    Function::EnterInitializationMode
+                } else {
+                    self.random_function()
+                },
+            ),
+            9..=12 => Op::Call(
+                s,
+                if state == Some(State::InitializationMode) {
+                    Function::ExitInitializationMode
+                } else {
+                    self.random_function()
+                },
+            ),
             13..=14 => Op::Call(s, Function::Terminate),
             15..=16 => Op::Call(s, Function::Reset),
             17..=19 => Op::Call(s, self.random_function()),
             20..=21 => {
                 let cats = (0..self.rng.random_range(0..4))
-                    .map(|_| ["logEvents", "logStatusWarning", "logStatusError", "logStatusFatal", "logCalls", "bogus", ""][self.rng.random_range(0..7)].to_string())
+                    .map(|_| {
+                        [
+                            "logEvents",
+                            "logStatusWarning",
+                            "logStatusError",
+                            "logStatusFatal",
+                            "logCalls",
+                            "bogus",
+                            "",
+                        ][self.rng.random_range(0..7)]
+                        .to_string()
+                    })
                     .collect();
                 Op::DebugLogging(s, self.rng.random(), cats)
             }
@@ -452,12 +515,21 @@ impl<'a> Fuzzer<'a> {
             }
             41..=42 => {
                 let vrs = self.random_vrs("Integer");
-                let values = vrs.iter().map(|_| [0, 1, -1, 2, 3, 8, 9, i32::MAX, i32::MIN, self.rng.random()][self.rng.random_range(0..10)]).collect();
+                let values = vrs
+                    .iter()
+                    .map(|_| {
+                        [0, 1, -1, 2, 3, 8, 9, i32::MAX, i32::MIN, self.rng.random()]
+                            [self.rng.random_range(0..10)]
+                    })
+                    .collect();
                 Op::SetInteger(s, vrs, values)
             }
             43..=44 => {
                 let vrs = self.random_vrs("Boolean");
-                let values = vrs.iter().map(|_| [0, 1, 2, -1, self.rng.random()][self.rng.random_range(0..5)]).collect();
+                let values = vrs
+                    .iter()
+                    .map(|_| [0, 1, 2, -1, self.rng.random()][self.rng.random_range(0..5)])
+                    .collect();
                 Op::SetBoolean(s, vrs, values)
             }
             45..=48 => {
@@ -478,7 +550,10 @@ impl<'a> Fuzzer<'a> {
                 };
                 Op::DoStep(s, t, h)
             }
-            71..=75 => Op::GetState(s, if self.rng.random_range(0..3) == 0 { self.random_handle() } else { Handle::Null }),
+            71..=75 => Op::GetState(
+                s,
+                if self.rng.random_range(0..3) == 0 { self.random_handle() } else { Handle::Null },
+            ),
             76..=79 => Op::SetState(s, self.random_handle()),
             80..=82 => Op::FreeState(s, self.random_handle()),
             83..=86 => Op::Serialize(s, self.random_handle()),
@@ -488,14 +563,28 @@ impl<'a> Fuzzer<'a> {
                     0 => Blob::Pool(i),
                     1 => Blob::Flip(i, self.rng.random::<u32>() as usize, self.rng.random()),
                     2 => Blob::Truncate(i, self.rng.random::<u32>() as usize),
-                    3 => Blob::Extend(i, (0..self.rng.random_range(1..16)).map(|_| self.rng.random()).collect()),
-                    4 | 5 => Blob::Rechecksum(i, self.rng.random::<u32>() as usize, self.rng.random()),
-                    _ => Blob::Random((0..self.rng.random_range(0..600)).map(|_| self.rng.random()).collect()),
+                    3 => Blob::Extend(
+                        i,
+                        (0..self.rng.random_range(1..16)).map(|_| self.rng.random()).collect(),
+                    ),
+                    4 | 5 => {
+                        Blob::Rechecksum(i, self.rng.random::<u32>() as usize, self.rng.random())
+                    }
+                    _ => Blob::Random(
+                        (0..self.rng.random_range(0..600)).map(|_| self.rng.random()).collect(),
+                    ),
                 };
                 Op::Deserialize(s, blob)
             }
-            93..=96 => Op::Status(s, self.rng.random(), [-1, 0, 1, 2, 3, 4, 1000][self.rng.random_range(0..7)]),
-            _ => Op::BadComponent(if self.rng.random() { None } else { Some(self.rng.random()) }, self.random_function()),
+            93..=96 => Op::Status(
+                s,
+                self.rng.random(),
+                [-1, 0, 1, 2, 3, 4, 1000][self.rng.random_range(0..7)],
+            ),
+            _ => Op::BadComponent(
+                if self.rng.random() { None } else { Some(self.rng.random()) },
+                self.random_function(),
+            ),
         }
     }
 
@@ -530,7 +619,13 @@ impl<'a> Fuzzer<'a> {
                 }
             }
             Handle::Other(i) => {
-                let others: Vec<fmi2FMUstate> = self.slots.iter().enumerate().filter(|(k, _)| *k != s).flat_map(|(_, o)| o.fmu_states.iter().map(|x| x.0)).collect();
+                let others: Vec<fmi2FMUstate> = self
+                    .slots
+                    .iter()
+                    .enumerate()
+                    .filter(|(k, _)| *k != s)
+                    .flat_map(|(_, o)| o.fmu_states.iter().map(|x| x.0))
+                    .collect();
                 if others.is_empty() {
                     std::ptr::null_mut()
                 } else {
@@ -567,17 +662,40 @@ impl<'a> Fuzzer<'a> {
         let mark = op.slot().map(|s| self.slots[s].inst.log().mark());
         let status: RawStatus = match op.clone() {
             Op::Instantiate { name, fmu_type, guid_ok } => {
-                let guid = if guid_ok { self.target.guid.clone() } else { "{00000000-0000-0000-0000-000000000000}".into() };
-                match self.raw.instantiate_as(&name, fmu_type, &guid, &self.target.resource_uri, self.rng.random()) {
+                let guid = if guid_ok {
+                    self.target.guid.clone()
+                } else {
+                    "{00000000-0000-0000-0000-000000000000}".into()
+                };
+                match self.raw.instantiate_as(
+                    &name,
+                    fmu_type,
+                    &guid,
+                    &self.target.resource_uri,
+                    self.rng.random(),
+                ) {
                     Ok(inst) => {
                         if name.is_empty() || fmu_type != 1 || !guid_ok {
                             self.fail(format!("fmi2Instantiate accepted name {:?}, fmuType {fmu_type}, guid ok {guid_ok}", &name[..name.len().min(10)]));
                         }
-                        self.slots.push(Slot { inst, state: Some(State::Instantiated), time: Some(0.0), stop: Some(None), fmu_states: Vec::new(), freed_states: Vec::new(), errors_logged: true, forged_states: Vec::new(), forged: false });
+                        self.slots.push(Slot {
+                            inst,
+                            state: Some(State::Instantiated),
+                            time: Some(0.0),
+                            stop: Some(None),
+                            fmu_states: Vec::new(),
+                            freed_states: Vec::new(),
+                            errors_logged: true,
+                            forged_states: Vec::new(),
+                            forged: false,
+                        });
                     }
                     Err(log) => {
                         if !name.is_empty() && fmu_type == 1 && guid_ok {
-                            self.fail(format!("fmi2Instantiate refused valid arguments: {:?}", log.take_all()));
+                            self.fail(format!(
+                                "fmi2Instantiate refused valid arguments: {:?}",
+                                log.take_all()
+                            ));
                         }
                     }
                 }
@@ -649,7 +767,9 @@ impl<'a> Fuzzer<'a> {
                 match v.kind {
                     "Real" => inst.set_real(&[v.vr], &[value.parse().unwrap_or(f64::NAN)]),
                     "Integer" => inst.set_integer(&[v.vr], &[value.parse().unwrap_or(i32::MIN)]),
-                    "Boolean" => inst.set_boolean(&[v.vr], &[i32::from(value == "true" || value == "1")]),
+                    "Boolean" => {
+                        inst.set_boolean(&[v.vr], &[i32::from(value == "true" || value == "1")])
+                    }
                     _ => inst.set_string(&[v.vr], &[value.as_bytes()]),
                 }
             }
@@ -679,7 +799,9 @@ impl<'a> Fuzzer<'a> {
                         slot.fmu_states.push((p, state, time, stop));
                         slot.freed_states.retain(|f| *f != p);
                     } else {
-                        self.fail(format!("fmi2GetFMUstate into a handle not of this instance ({h:?}) succeeded"));
+                        self.fail(format!(
+                            "fmi2GetFMUstate into a handle not of this instance ({h:?}) succeeded"
+                        ));
                     }
                     let slot = &mut self.slots[s];
                     slot.forged_states.retain(|f| *f != p);
@@ -701,7 +823,9 @@ impl<'a> Fuzzer<'a> {
                         slot.stop = e.3;
                         slot.forged = slot.forged_states.contains(&p);
                     }
-                    None if st == 0 => self.fail(format!("fmi2SetFMUstate of a handle not of this instance ({h:?}) succeeded")),
+                    None if st == 0 => self.fail(format!(
+                        "fmi2SetFMUstate of a handle not of this instance ({h:?}) succeeded"
+                    )),
                     _ => {}
                 }
                 st
@@ -714,7 +838,9 @@ impl<'a> Fuzzer<'a> {
                 let slot = &mut self.slots[s];
                 if st == 0 && !before.is_null() {
                     if !slot.fmu_states.iter().any(|e| e.0 == before) {
-                        self.fail(format!("fmi2FreeFMUstate of a handle not of this instance ({h:?}) succeeded"));
+                        self.fail(format!(
+                            "fmi2FreeFMUstate of a handle not of this instance ({h:?}) succeeded"
+                        ));
                     }
                     slot.fmu_states.retain(|e| e.0 != before);
                     slot.freed_states.push(before);
@@ -733,7 +859,9 @@ impl<'a> Fuzzer<'a> {
                 let (st, bytes) = unsafe { self.slots[s].inst.serialize_fmu_state(p) };
                 if st == 0 {
                     if !self.slots[s].fmu_states.iter().any(|e| e.0 == p) {
-                        self.fail(format!("serializing a handle not of this instance ({h:?}) succeeded"));
+                        self.fail(format!(
+                            "serializing a handle not of this instance ({h:?}) succeeded"
+                        ));
                     }
                     let forged = self.slots[s].forged_states.contains(&p);
                     self.pool.add(self.id, bytes, forged);
@@ -747,13 +875,21 @@ impl<'a> Fuzzer<'a> {
                 let st = unsafe { self.slots[s].inst.deserialize_fmu_state(&bytes, &mut p) };
                 if st == 0 {
                     let owner = self.pool.owner(&bytes);
-                    if matches!(blob, Blob::Truncate(..) | Blob::Random(_) | Blob::Flip(..) | Blob::Extend(..)) && owner.is_none() {
-                        self.fail(format!("a corrupted blob of {} bytes was accepted ({blob:?})", bytes.len()));
+                    if matches!(
+                        blob,
+                        Blob::Truncate(..) | Blob::Random(_) | Blob::Flip(..) | Blob::Extend(..)
+                    ) && owner.is_none()
+                    {
+                        self.fail(format!(
+                            "a corrupted blob of {} bytes was accepted ({blob:?})",
+                            bytes.len()
+                        ));
                     }
                     if let Some((o, _)) = owner.filter(|(o, _)| *o != self.id) {
                         self.fail(format!("a state of {o} was accepted"));
                     }
-                    let forged = matches!(blob, Blob::Rechecksum(..)) && owner.is_none() || owner.is_some_and(|(_, f)| f);
+                    let forged = matches!(blob, Blob::Rechecksum(..)) && owner.is_none()
+                        || owner.is_some_and(|(_, f)| f);
                     if forged {
                         self.slots[s].forged_states.push(p);
                     }
@@ -783,7 +919,14 @@ impl<'a> Fuzzer<'a> {
     }
 
     /// Updates the predicted state, and checks the properties of the call.
-    fn check(&mut self, op: Op, predicted: Option<State>, function: Option<Function>, mark: Option<u64>, status: RawStatus) {
+    fn check(
+        &mut self,
+        op: Op,
+        predicted: Option<State>,
+        function: Option<Function>,
+        mark: Option<u64>,
+        status: RawStatus,
+    ) {
         let on_forged = op.slot().is_some_and(|s| s < self.slots.len() && self.slots[s].forged);
         if on_forged {
             self.forged_calls += 1;
@@ -791,7 +934,10 @@ impl<'a> Fuzzer<'a> {
         if status == 4 {
             // Also on an instance running on a forged state: what a decoded state holds is
             // validated (Model::check_restored), so a panic there is a defect too.
-            self.fail(format!("fmi2Fatal (a caught panic) from {op:?}{}", if on_forged { " on a forged state" } else { "" }));
+            self.fail(format!(
+                "fmi2Fatal (a caught panic) from {op:?}{}",
+                if on_forged { " on a forged state" } else { "" }
+            ));
         }
         if !(0..=3).contains(&status) {
             self.fail(format!("status {status} (not an fmi2Status below fmi2Pending)"));
@@ -803,7 +949,11 @@ impl<'a> Fuzzer<'a> {
         }
         let log = mark.map(|m| self.slots[s].inst.log().take_since(m)).unwrap_or_default();
         if self.trace {
-            println!("    -> {status} {:?} {:?}", self.slots[s].state, log.iter().map(|r| r.message.as_str()).collect::<Vec<_>>());
+            println!(
+                "    -> {status} {:?} {:?}",
+                self.slots[s].state,
+                log.iter().map(|r| r.message.as_str()).collect::<Vec<_>>()
+            );
         }
         let logged = self.slots[s].errors_logged;
         if status == 3 && log.is_empty() && logged {
@@ -812,10 +962,18 @@ impl<'a> Fuzzer<'a> {
         if let (Some(state), Some(f)) = (predicted, function) {
             if !f.allowed_in(state) {
                 if status != 3 {
-                    self.fail(format!("{} in state {} returned {status}, not fmi2Error", f.name(), state.name()));
+                    self.fail(format!(
+                        "{} in state {} returned {status}, not fmi2Error",
+                        f.name(),
+                        state.name()
+                    ));
                 }
                 if logged && !log.iter().any(|r| r.message.contains("illegal call in state")) {
-                    self.fail(format!("{} in state {}: refused without saying why: {log:?}", f.name(), state.name()));
+                    self.fail(format!(
+                        "{} in state {}: refused without saying why: {log:?}",
+                        f.name(),
+                        state.name()
+                    ));
                 }
                 return;
             }
@@ -833,7 +991,8 @@ impl<'a> Fuzzer<'a> {
                 // fmi2GetStatus (allowed in StepComplete, not in Error), outside the count.
                 let mut v = 0;
                 // SAFETY: a writable int.
-                let probe = unsafe { (slot.inst.functions().get_status)(slot.inst.component(), 0, &mut v) };
+                let probe =
+                    unsafe { (slot.inst.functions().get_status)(slot.inst.component(), 0, &mut v) };
                 slot.inst.log().take_all();
                 predicted.map(|_| if probe == 0 { State::StepComplete } else { State::Error })
             }
@@ -853,7 +1012,9 @@ impl<'a> Fuzzer<'a> {
             // Learn the time back (fmi2LastSuccessfulTime), outside the counted calls.
             let mut t = 0.0;
             // SAFETY: a writable f64.
-            let st = unsafe { (slot.inst.functions().get_real_status)(slot.inst.component(), 2, &mut t) };
+            let st = unsafe {
+                (slot.inst.functions().get_real_status)(slot.inst.component(), 2, &mut t)
+            };
             if st == 0 {
                 slot.time = Some(t);
             }
@@ -891,13 +1052,19 @@ impl<'a> Fuzzer<'a> {
                 Function::Terminate => (fns.terminate)(c),
                 Function::Reset => (fns.reset)(c),
                 Function::GetReal => (fns.get_real)(c, vrs.as_ptr(), 2, buf.as_mut_ptr()),
-                Function::GetInteger | Function::GetBoolean => (fns.get_integer)(c, vrs.as_ptr(), 2, ibuf.as_mut_ptr()),
+                Function::GetInteger | Function::GetBoolean => {
+                    (fns.get_integer)(c, vrs.as_ptr(), 2, ibuf.as_mut_ptr())
+                }
                 Function::SetReal => (fns.set_real)(c, vrs.as_ptr(), 2, buf.as_ptr()),
-                Function::SetInteger | Function::SetBoolean => (fns.set_integer)(c, vrs.as_ptr(), 2, ibuf.as_ptr()),
+                Function::SetInteger | Function::SetBoolean => {
+                    (fns.set_integer)(c, vrs.as_ptr(), 2, ibuf.as_ptr())
+                }
                 Function::GetFMUstate => (fns.get_fmu_state)(c, &mut st),
                 Function::SetFMUstate => (fns.set_fmu_state)(c, st),
                 Function::FreeFMUstate => (fns.free_fmu_state)(c, &mut st),
-                Function::SerializedFMUstateSize => (fns.serialized_fmu_state_size)(c, st, &mut size),
+                Function::SerializedFMUstateSize => {
+                    (fns.serialized_fmu_state_size)(c, st, &mut size)
+                }
                 Function::DoStep => (fns.do_step)(c, 0.0, 0.001, 0),
                 Function::CancelStep => (fns.cancel_step)(c),
                 Function::GetStatus => (fns.get_status)(c, 0, ibuf.as_mut_ptr()),
@@ -906,7 +1073,11 @@ impl<'a> Fuzzer<'a> {
             }
         };
         if status != 3 {
-            self.fail(format!("{} with a {} component returned {status}", f.name(), if fill.is_none() { "NULL" } else { "foreign" }));
+            self.fail(format!(
+                "{} with a {} component returned {status}",
+                f.name(),
+                if fill.is_none() { "NULL" } else { "foreign" }
+            ));
         }
     }
 }
@@ -925,13 +1096,27 @@ fn parse_op(line: &str) -> Result<Option<Op>, String> {
         None => (0, line),
     };
     let (word, args) = rest.split_once(' ').map_or((rest, ""), |(w, a)| (w, a.trim()));
-    let nums = || -> Result<Vec<f64>, String> { args.split_whitespace().map(|a| a.parse::<f64>().map_err(|e| format!("{a}: {e}"))).collect() };
-    let n = |i: usize| -> Result<f64, String> { nums()?.get(i).copied().ok_or_else(|| format!("{word}: argument {} missing", i + 1)) };
-    let f = |name: &str| Function::ALL.into_iter().find(|f| f.name() == name || f.name() == format!("fmi2{name}"));
+    let nums = || -> Result<Vec<f64>, String> {
+        args.split_whitespace().map(|a| a.parse::<f64>().map_err(|e| format!("{a}: {e}"))).collect()
+    };
+    let n = |i: usize| -> Result<f64, String> {
+        nums()?.get(i).copied().ok_or_else(|| format!("{word}: argument {} missing", i + 1))
+    };
+    let f = |name: &str| {
+        Function::ALL.into_iter().find(|f| f.name() == name || f.name() == format!("fmi2{name}"))
+    };
     Ok(Some(match word {
-        "instantiate" => Op::Instantiate { name: if args.is_empty() { "corpus".into() } else { args.to_string() }, fmu_type: 1, guid_ok: true },
-        "instantiate_wrong_guid" => Op::Instantiate { name: "corpus".into(), fmu_type: 1, guid_ok: false },
-        "instantiate_model_exchange" => Op::Instantiate { name: "corpus".into(), fmu_type: 0, guid_ok: true },
+        "instantiate" => Op::Instantiate {
+            name: if args.is_empty() { "corpus".into() } else { args.to_string() },
+            fmu_type: 1,
+            guid_ok: true,
+        },
+        "instantiate_wrong_guid" => {
+            Op::Instantiate { name: "corpus".into(), fmu_type: 1, guid_ok: false }
+        }
+        "instantiate_model_exchange" => {
+            Op::Instantiate { name: "corpus".into(), fmu_type: 0, guid_ok: true }
+        }
         "free" => Op::Free(s),
         "setup" => Op::Setup(s, None, n(0)?, nums()?.get(1).copied()),
         "set" => {
@@ -952,13 +1137,25 @@ fn parse_op(line: &str) -> Result<Option<Op>, String> {
         "free_state_stale" => Op::FreeState(s, Handle::Stale(0)),
         "serialize" => Op::Serialize(s, Handle::Own(n(0)? as usize)),
         "deserialize" => Op::Deserialize(s, Blob::Pool(n(0)? as usize)),
-        "deserialize_truncated" => Op::Deserialize(s, Blob::Truncate(n(0)? as usize, n(1)? as usize)),
-        "deserialize_flipped" => Op::Deserialize(s, Blob::Flip(n(0)? as usize, n(1)? as usize, n(2)? as u8)),
-        "deserialize_rechecksummed" => Op::Deserialize(s, Blob::Rechecksum(n(0)? as usize, n(1)? as usize, n(2)? as u8)),
-        "deserialize_extended" => Op::Deserialize(s, Blob::Extend(n(0)? as usize, vec![0; n(1)? as usize])),
+        "deserialize_truncated" => {
+            Op::Deserialize(s, Blob::Truncate(n(0)? as usize, n(1)? as usize))
+        }
+        "deserialize_flipped" => {
+            Op::Deserialize(s, Blob::Flip(n(0)? as usize, n(1)? as usize, n(2)? as u8))
+        }
+        "deserialize_rechecksummed" => {
+            Op::Deserialize(s, Blob::Rechecksum(n(0)? as usize, n(1)? as usize, n(2)? as u8))
+        }
+        "deserialize_extended" => {
+            Op::Deserialize(s, Blob::Extend(n(0)? as usize, vec![0; n(1)? as usize]))
+        }
         "status" => Op::Status(s, n(0)? as u8, n(1)? as i32),
-        "null_component" => Op::BadComponent(None, f(args).ok_or_else(|| format!("no function {args}"))?),
-        "foreign_component" => Op::BadComponent(Some(0x5a), f(args).ok_or_else(|| format!("no function {args}"))?),
+        "null_component" => {
+            Op::BadComponent(None, f(args).ok_or_else(|| format!("no function {args}"))?)
+        }
+        "foreign_component" => {
+            Op::BadComponent(Some(0x5a), f(args).ok_or_else(|| format!("no function {args}"))?)
+        }
         other => match f(other) {
             Some(function) => Op::Call(s, function),
             None => return Err(format!("unknown op {other}")),
@@ -981,7 +1178,8 @@ fn random_call_sequences_never_crash_and_follow_the_state_machine() {
     let current = Arc::new(std::sync::Mutex::new(String::new()));
     let recent = Arc::new(std::sync::Mutex::new(VecDeque::new()));
     {
-        let (progress, current, recent) = (Arc::clone(&progress), Arc::clone(&current), Arc::clone(&recent));
+        let (progress, current, recent) =
+            (Arc::clone(&progress), Arc::clone(&current), Arc::clone(&recent));
         std::thread::spawn(move || {
             let mut last = (u64::MAX, Instant::now());
             loop {
@@ -990,7 +1188,8 @@ fn random_call_sequences_never_crash_and_follow_the_state_machine() {
                 if now != last.0 {
                     last = (now, Instant::now());
                 } else if last.1.elapsed() > HANG {
-                    let ops: Vec<String> = recent.lock().map(|r| r.iter().cloned().collect()).unwrap_or_default();
+                    let ops: Vec<String> =
+                        recent.lock().map(|r| r.iter().cloned().collect()).unwrap_or_default();
                     eprintln!(
                         "fuzz_abi: HANG: call {now} of {} has run for {} s (seed {seed}); the last operations (the last one hangs):\n  {}",
                         current.lock().unwrap(),
@@ -1004,7 +1203,11 @@ fn random_call_sequences_never_crash_and_follow_the_state_machine() {
     }
 
     let corpus_dir = Path::new(env!("CARGO_MANIFEST_DIR")).join("tests/fuzz_corpus");
-    let mut corpus: Vec<PathBuf> = std::fs::read_dir(&corpus_dir).unwrap().map(|e| e.unwrap().path()).filter(|p| p.extension().is_some_and(|e| e == "txt")).collect();
+    let mut corpus: Vec<PathBuf> = std::fs::read_dir(&corpus_dir)
+        .unwrap()
+        .map(|e| e.unwrap().path())
+        .filter(|p| p.extension().is_some_and(|e| e == "txt"))
+        .collect();
     corpus.sort();
     assert!(corpus.len() >= 3, "the seed corpus in {} is missing", corpus_dir.display());
 

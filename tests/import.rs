@@ -56,14 +56,25 @@ fn opens_our_four_fmus_and_parses_their_descriptions() {
         assert_eq!(md.model_name, id);
         assert_eq!(md.co_simulation.model_identifier, id);
         assert!(md.guid.starts_with('{'), "{id}: guid {}", md.guid);
-        assert!(md.co_simulation.can_get_and_set_fmu_state && md.co_simulation.can_serialize_fmu_state, "{id}");
+        assert!(
+            md.co_simulation.can_get_and_set_fmu_state && md.co_simulation.can_serialize_fmu_state,
+            "{id}"
+        );
         assert!(md.co_simulation.can_handle_variable_communication_step_size, "{id}");
         assert!(!md.co_simulation.can_be_instantiated_only_once_per_process, "{id}");
         assert_eq!(md.default_experiment.as_ref().and_then(|d| d.step_size), Some(0.001), "{id}");
-        assert_eq!(md.log_categories, ["logEvents", "logStatusWarning", "logStatusError", "logStatusFatal", "logCalls"], "{id}");
+        assert_eq!(
+            md.log_categories,
+            ["logEvents", "logStatusWarning", "logStatusError", "logStatusFatal", "logCalls"],
+            "{id}"
+        );
         assert_eq!(md.variables.len(), count, "{id}");
         let v = md.variable(name).unwrap();
-        assert_eq!((v.value_reference, v.causality, v.var_type, v.unit.as_deref()), (value_reference, causality, VarType::Real, unit), "{id}.{name}");
+        assert_eq!(
+            (v.value_reference, v.causality, v.var_type, v.unit.as_deref()),
+            (value_reference, causality, VarType::Real, unit),
+            "{id}.{name}"
+        );
         let n_outputs = md.variables.iter().filter(|v| v.causality == Causality::Output).count();
         assert_eq!(md.outputs.len(), n_outputs, "{id}");
         assert!(fmu.path().join("binaries/linux64").join(format!("{id}.so")).is_file());
@@ -71,11 +82,19 @@ fn opens_our_four_fmus_and_parses_their_descriptions() {
     }
     let catenary = open("Catenary");
     let md = catenary.description();
-    let names = |v: Vec<&actccs::import::ScalarVariable>| v.iter().map(|v| v.name.clone()).collect::<Vec<_>>();
+    let names = |v: Vec<&actccs::import::ScalarVariable>| {
+        v.iter().map(|v| v.name.clone()).collect::<Vec<_>>()
+    };
     assert_eq!(names(md.output_dependencies("Z_wire").unwrap()), ["x"]);
-    assert_eq!(names(md.output_dependencies("F_contact").unwrap()), ["x", "v", "z_head", "v_head", "F_static"]);
+    assert_eq!(
+        names(md.output_dependencies("F_contact").unwrap()),
+        ["x", "v", "z_head", "v_head", "F_static"]
+    );
     let wire_present = md.variable("wire_present").unwrap();
-    assert_eq!((wire_present.var_type, wire_present.variability), (VarType::Boolean, Variability::Discrete));
+    assert_eq!(
+        (wire_present.var_type, wire_present.variability),
+        (VarType::Boolean, Variability::Discrete)
+    );
     assert_eq!(md.variable("tension").unwrap().start.as_deref(), Some("10000.0"));
     assert_eq!(md.variable("span_length").unwrap().min, Some(0.0));
 }
@@ -85,7 +104,11 @@ fn resource_uri_points_into_the_unzipped_folder() {
     let fmu = open("Catenary");
     let uri = fmu.resource_uri();
     assert!(uri.starts_with("file:///") && uri.ends_with("/resources"), "{uri}");
-    assert_eq!(uri, format!("file://{}", fmu.path().join("resources").display()), "no characters to escape in a temp path");
+    assert_eq!(
+        uri,
+        format!("file://{}", fmu.path().join("resources").display()),
+        "no characters to escape in a temp path"
+    );
 }
 
 /// Z_wire of the default line: the parabolic sag (g·ρ/(2·Tc))·(s² − s·L) at s = x mod L.
@@ -98,7 +121,13 @@ fn sag(x: f64) -> f64 {
 #[test]
 fn two_catenary_instances_run_a_lifecycle_independently() {
     let fmu = open("Catenary");
-    let (x, z_wire, wire_present, risk, line) = (vr(&fmu, "x"), vr(&fmu, "Z_wire"), vr(&fmu, "wire_present"), vr(&fmu, "risk"), vr(&fmu, "line"));
+    let (x, z_wire, wire_present, risk, line) = (
+        vr(&fmu, "x"),
+        vr(&fmu, "Z_wire"),
+        vr(&fmu, "wire_present"),
+        vr(&fmu, "risk"),
+        vr(&fmu, "line"),
+    );
     let mut a = fmu.instantiate("catenary_a", false).unwrap();
     let mut b = fmu.instantiate("catenary_b", true).unwrap();
     assert_eq!((a.name(), b.name()), ("catenary_a", "catenary_b"));
@@ -121,7 +150,13 @@ fn two_catenary_instances_run_a_lifecycle_independently() {
         let mut out = [0.0];
         slave.get_real(&[z_wire], &mut out).unwrap();
         let x_end = x0 + dx * 10.0;
-        assert!((out[0] - sag(x_end)).abs() < 1e-12, "{}: Z_wire = {} at x = {x_end}, sag formula {}", slave.name(), out[0], sag(x_end));
+        assert!(
+            (out[0] - sag(x_end)).abs() < 1e-12,
+            "{}: Z_wire = {} at x = {x_end}, sag formula {}",
+            slave.name(),
+            out[0],
+            sag(x_end)
+        );
         let mut present = [false];
         slave.get_boolean(&[wire_present], &mut present).unwrap();
         assert!(present[0], "{}", slave.name());
@@ -133,7 +168,10 @@ fn two_catenary_instances_run_a_lifecycle_independently() {
     // Logging off: nothing but warnings and errors would be logged; on: events.
     assert!(a.take_log().is_empty());
     let log = b.take_log();
-    assert!(log.iter().any(|r| r.category == "logEvents" && r.message.contains("initialized")), "{log:?}");
+    assert!(
+        log.iter().any(|r| r.category == "logEvents" && r.message.contains("initialized")),
+        "{log:?}"
+    );
     assert!(log.iter().all(|r| r.instance == "catenary_b"));
     assert!(b.take_log().is_empty(), "a take empties the log");
 
@@ -159,15 +197,27 @@ fn pantograph_error_path_reports_the_fmu_messages() {
         .unwrap_err();
     assert_eq!(err.instance, "pantograph");
     assert!(matches!(err.status, Status::Error | Status::Discard), "{err}");
-    assert!(!err.messages.is_empty() && err.messages.iter().any(|m| m.message.contains("m3")), "{err:?}");
+    assert!(
+        !err.messages.is_empty() && err.messages.iter().any(|m| m.message.contains("m3")),
+        "{err:?}"
+    );
     let text = err.to_string();
-    assert!(text.starts_with(&format!("instance 'pantograph': {} returned {}: ", err.function, err.status)), "{text}");
+    assert!(
+        text.starts_with(&format!(
+            "instance 'pantograph': {} returned {}: ",
+            err.function, err.status
+        )),
+        "{text}"
+    );
     assert!(text.contains("m3"), "{text}");
     // Only the messages of the failing call are in the error; earlier ones stay in the log.
     assert!(err.messages.iter().all(|m| !m.message.contains("instance created")), "{err:?}");
     let log = slave.take_log();
     assert!(log.iter().any(|m| m.message.contains("instance created")), "{log:?}");
-    assert!(log.iter().all(|m| !m.message.contains("m3 = -1")), "the error's messages were taken out of the log: {log:?}");
+    assert!(
+        log.iter().all(|m| !m.message.contains("m3 = -1")),
+        "the error's messages were taken out of the log: {log:?}"
+    );
 }
 
 #[test]
@@ -183,7 +233,8 @@ fn instantiate_errors_carry_the_reason() {
 #[test]
 fn fmu_state_round_trip() {
     let fmu = open("Pantograph");
-    let (f_act, z_head, v_head, init_static) = (vr(&fmu, "F_act"), vr(&fmu, "z_head"), vr(&fmu, "v_head"), vr(&fmu, "init_static"));
+    let (f_act, z_head, v_head, init_static) =
+        (vr(&fmu, "F_act"), vr(&fmu, "z_head"), vr(&fmu, "v_head"), vr(&fmu, "init_static"));
     let start = |name: &str| {
         let mut s = fmu.instantiate(name, false).unwrap();
         s.setup_experiment(0.0, None).unwrap();
@@ -263,7 +314,11 @@ fn a_slave_can_move_to_another_thread_and_outlive_its_fmu() {
     .join()
     .unwrap();
     assert_eq!(z, sag(0.0));
-    assert!(!dir.exists(), "{} must be removed once the Fmu and its Slaves are gone", dir.display());
+    assert!(
+        !dir.exists(),
+        "{} must be removed once the Fmu and its Slaves are gone",
+        dir.display()
+    );
 }
 
 #[test]
@@ -282,7 +337,8 @@ fn zip_entries_escaping_the_folder_are_refused() {
     let escape = format!("../actccs-import-test-evil-{pid}");
     let absolute = format!("/tmp/actccs-import-test-abs-{pid}");
     for (file, entry) in [("dotdot.fmu", escape.as_str()), ("absolute.fmu", absolute.as_str())] {
-        let path = write_zip(tmp.path(), file, &[("modelDescription.xml", b"<x/>"), (entry, b"evil")]);
+        let path =
+            write_zip(tmp.path(), file, &[("modelDescription.xml", b"<x/>"), (entry, b"evil")]);
         match Fmu::open(&path) {
             Err(ImportError::UnsafePath { path: p, entry: e }) => {
                 assert_eq!((p.as_path(), e.as_str()), (path.as_path(), entry));
@@ -299,7 +355,10 @@ fn zip_entries_escaping_the_folder_are_refused() {
     zip.add_symlink("binaries", "/etc", SimpleFileOptions::default()).unwrap();
     zip.finish().unwrap();
     let err = Fmu::open(&path).unwrap_err();
-    assert!(matches!(&err, ImportError::UnsafePath { entry, .. } if entry == "binaries"), "{err:?}");
+    assert!(
+        matches!(&err, ImportError::UnsafePath { entry, .. } if entry == "binaries"),
+        "{err:?}"
+    );
     assert!(err.to_string().contains("symbolic link"), "{err}");
 }
 
@@ -310,10 +369,17 @@ fn not_a_zip_and_no_description() {
     std::fs::write(&path, b"this is not a zip").unwrap();
     assert!(matches!(Fmu::open(&path), Err(ImportError::Zip { .. })));
     let err = Fmu::open(&tmp.path().join("missing.fmu")).unwrap_err();
-    assert!(matches!(err, ImportError::Io { .. }) && err.to_string().contains("missing.fmu"), "{err}");
+    assert!(
+        matches!(err, ImportError::Io { .. }) && err.to_string().contains("missing.fmu"),
+        "{err}"
+    );
     let path = write_zip(tmp.path(), "empty.fmu", &[("readme.txt", b"hi")]);
     let err = Fmu::open(&path).unwrap_err();
-    assert!(matches!(err, ImportError::Invalid { .. }) && err.to_string().contains("no modelDescription.xml"), "{err}");
+    assert!(
+        matches!(err, ImportError::Invalid { .. })
+            && err.to_string().contains("no modelDescription.xml"),
+        "{err}"
+    );
 }
 
 #[test]
@@ -336,14 +402,21 @@ fn malformed_model_description_gives_line_and_column() {
     let xml = r#"<fmiModelDescription fmiVersion="2.0" modelName="M" guid="g"><ModelExchange modelIdentifier="M"/></fmiModelDescription>"#;
     let path = write_zip(tmp.path(), "me.fmu", &[("modelDescription.xml", xml.as_bytes())]);
     let err = Fmu::open(&path).unwrap_err();
-    assert!(matches!(err, ImportError::Invalid { .. }) && err.to_string().contains("CoSimulation"), "{err}");
+    assert!(
+        matches!(err, ImportError::Invalid { .. }) && err.to_string().contains("CoSimulation"),
+        "{err}"
+    );
 }
 
 #[test]
 fn missing_binary_or_function_is_a_library_error() {
     let tmp = tempfile::tempdir().unwrap();
     let xml = description_xml("Catenary");
-    let path = write_zip(tmp.path(), "windows_only.fmu", &[("modelDescription.xml", &xml), ("binaries/win64/Catenary.dll", b"MZ")]);
+    let path = write_zip(
+        tmp.path(),
+        "windows_only.fmu",
+        &[("modelDescription.xml", &xml), ("binaries/win64/Catenary.dll", b"MZ")],
+    );
     let err = Fmu::open(&path).unwrap_err();
     match &err {
         ImportError::Library { path: p, message } => {
@@ -354,15 +427,33 @@ fn missing_binary_or_function_is_a_library_error() {
     }
     let path = write_zip(tmp.path(), "source_only.fmu", &[("modelDescription.xml", &xml)]);
     let err = Fmu::open(&path).unwrap_err();
-    assert!(matches!(err, ImportError::Library { .. }) && err.to_string().contains("no binaries/ folder"), "{err}");
+    assert!(
+        matches!(err, ImportError::Library { .. })
+            && err.to_string().contains("no binaries/ folder"),
+        "{err}"
+    );
 
     // A real shared library without the FMI functions: the first missing one is named.
-    let libm = ["/lib/x86_64-linux-gnu/libm.so.6", "/usr/lib/x86_64-linux-gnu/libm.so.6", "/lib64/libm.so.6"].into_iter().find(|p| Path::new(p).is_file());
+    let libm = [
+        "/lib/x86_64-linux-gnu/libm.so.6",
+        "/usr/lib/x86_64-linux-gnu/libm.so.6",
+        "/lib64/libm.so.6",
+    ]
+    .into_iter()
+    .find(|p| Path::new(p).is_file());
     if let Some(libm) = libm {
         let so = std::fs::read(libm).unwrap();
-        let path = write_zip(tmp.path(), "no_symbols.fmu", &[("modelDescription.xml", &xml), ("binaries/linux64/Catenary.so", &so)]);
+        let path = write_zip(
+            tmp.path(),
+            "no_symbols.fmu",
+            &[("modelDescription.xml", &xml), ("binaries/linux64/Catenary.so", &so)],
+        );
         let err = Fmu::open(&path).unwrap_err();
-        assert!(matches!(err, ImportError::Library { .. }) && err.to_string().contains("fmi2GetTypesPlatform is missing"), "{err}");
+        assert!(
+            matches!(err, ImportError::Library { .. })
+                && err.to_string().contains("fmi2GetTypesPlatform is missing"),
+            "{err}"
+        );
     }
 }
 
@@ -419,7 +510,8 @@ fn steady_state_calls_do_not_allocate() {
     let fmu = open("Catenary");
     let inputs = ["x", "v", "z_head", "v_head", "F_static"].map(|n| vr(&fmu, n));
     let outputs = ["F_applied", "F_contact", "Z_wire", "K_wire", "gap"].map(|n| vr(&fmu, n));
-    let (flags, counts) = (["wire_present", "contact"].map(|n| vr(&fmu, n)), ["risk", "n_arcs"].map(|n| vr(&fmu, n)));
+    let (flags, counts) =
+        (["wire_present", "contact"].map(|n| vr(&fmu, n)), ["risk", "n_arcs"].map(|n| vr(&fmu, n)));
     let mut slave = fmu.instantiate("hot", false).unwrap();
     slave.setup_experiment(0.0, None).unwrap();
     slave.enter_initialization_mode().unwrap();

@@ -66,7 +66,11 @@ fn built_fmus() -> PathBuf {
         .find(|d| d.join("Catenary.fmu").is_file())
         .unwrap_or_else(|| panic!("no target/fmu beside {BIN}: run `cargo build --release` first (it packages the FMUs)"));
     for id in ["Catenary", "Pantograph", "HalfTrolleybus", "PAIController"] {
-        assert!(dir.join(format!("{id}.fmu")).is_file(), "{}/{id}.fmu is missing: run `cargo build --release`", dir.display());
+        assert!(
+            dir.join(format!("{id}.fmu")).is_file(),
+            "{}/{id}.fmu is missing: run `cargo build --release`",
+            dir.display()
+        );
     }
     dir
 }
@@ -129,7 +133,12 @@ impl Case {
 
     fn command(&self, args: &[&str]) -> Command {
         let mut c = Command::new(BIN);
-        c.args(args).current_dir(self.dir.path()).env("TMPDIR", &self.tmp).env("ACTCCS_FMU_DIR", &self.fmus).env_remove("TMP").env_remove("TEMP");
+        c.args(args)
+            .current_dir(self.dir.path())
+            .env("TMPDIR", &self.tmp)
+            .env("ACTCCS_FMU_DIR", &self.fmus)
+            .env_remove("TMP")
+            .env_remove("TEMP");
         c
     }
 
@@ -141,7 +150,8 @@ impl Case {
             stdout: String::from_utf8_lossy(&out.stdout).into_owned(),
             stderr: String::from_utf8_lossy(&out.stderr).into_owned(),
         };
-        let left: Vec<_> = std::fs::read_dir(&self.tmp).unwrap().map(|e| e.unwrap().file_name()).collect();
+        let left: Vec<_> =
+            std::fs::read_dir(&self.tmp).unwrap().map(|e| e.unwrap().file_name()).collect();
         assert!(left.is_empty(), "actccs {args:?} left temporary files behind: {left:?}\n{out:?}");
         out
     }
@@ -157,7 +167,10 @@ impl Case {
     /// Runs and expects failure; returns stderr.
     fn run_err(&self, args: &[&str]) -> String {
         let out = self.actccs(args);
-        assert!(!out.ok() && out.code.is_some(), "actccs {args:?} should have failed with an exit code:\n{out:?}");
+        assert!(
+            !out.ok() && out.code.is_some(),
+            "actccs {args:?} should have failed with an exit code:\n{out:?}"
+        );
         assert!(out.stderr.contains("error"), "no error message for {args:?}:\n{out:?}");
         out.stderr
     }
@@ -172,10 +185,12 @@ struct Csv {
 
 impl Csv {
     fn read(path: &Path) -> Csv {
-        let text = std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
+        let text =
+            std::fs::read_to_string(path).unwrap_or_else(|e| panic!("{}: {e}", path.display()));
         assert!(text.ends_with('\n'), "{}: the last row is incomplete", path.display());
         let mut lines = text.lines();
-        let header: Vec<String> = lines.next().expect("a header").split(',').map(String::from).collect();
+        let header: Vec<String> =
+            lines.next().expect("a header").split(',').map(String::from).collect();
         assert_eq!(header[0], "time", "{}", path.display());
         assert!(header.len() > 1, "{}: no columns", path.display());
         let rows: Vec<Vec<f64>> = lines
@@ -183,10 +198,27 @@ impl Csv {
             .map(|(i, line)| {
                 let row: Vec<f64> = line
                     .split(',')
-                    .map(|v| v.parse::<f64>().unwrap_or_else(|_| panic!("{} row {}: '{v}' is not a number", path.display(), i + 2)))
+                    .map(|v| {
+                        v.parse::<f64>().unwrap_or_else(|_| {
+                            panic!("{} row {}: '{v}' is not a number", path.display(), i + 2)
+                        })
+                    })
                     .collect();
-                assert_eq!(row.len(), header.len(), "{} row {}: {} fields for {} columns", path.display(), i + 2, row.len(), header.len());
-                assert!(row.iter().all(|v| v.is_finite()), "{} row {}: a value is not finite: {line}", path.display(), i + 2);
+                assert_eq!(
+                    row.len(),
+                    header.len(),
+                    "{} row {}: {} fields for {} columns",
+                    path.display(),
+                    i + 2,
+                    row.len(),
+                    header.len()
+                );
+                assert!(
+                    row.iter().all(|v| v.is_finite()),
+                    "{} row {}: a value is not finite: {line}",
+                    path.display(),
+                    i + 2
+                );
                 row
             })
             .collect();
@@ -195,7 +227,11 @@ impl Csv {
     }
 
     fn col(&self, name: &str) -> Vec<f64> {
-        let i = self.header.iter().position(|h| h == name).unwrap_or_else(|| panic!("no column {name} in {:?}", self.header));
+        let i = self
+            .header
+            .iter()
+            .position(|h| h == name)
+            .unwrap_or_else(|| panic!("no column {name} in {:?}", self.header));
         self.rows.iter().map(|r| r[i]).collect()
     }
 
@@ -206,7 +242,13 @@ impl Csv {
     /// The rows are at start + k·interval, k = 0..n, to rounding.
     fn assert_grid(&self, start: f64, interval: f64, n: usize) {
         let t = self.times();
-        assert_eq!(t.len(), n + 1, "rows: expected {} (t = {start} .. by {interval}), last t = {:?}", n + 1, t.last());
+        assert_eq!(
+            t.len(),
+            n + 1,
+            "rows: expected {} (t = {start} .. by {interval}), last t = {:?}",
+            n + 1,
+            t.last()
+        );
         for (k, tk) in t.iter().enumerate() {
             let want = start + k as f64 * interval;
             assert!((tk - want).abs() < 1e-9, "row {k}: t = {tk}, expected {want}");
@@ -261,11 +303,26 @@ fn every_example_runs_and_writes_results_and_summary() {
     for file in &files {
         let stem = file.file_stem().unwrap().to_string_lossy().into_owned();
         let out = case.path(&stem);
-        let args = ["run", file.to_str().unwrap(), "--out", out.to_str().unwrap(), "--set", "stop_time=1", "--no-plots", "--quiet"];
+        let args = [
+            "run",
+            file.to_str().unwrap(),
+            "--out",
+            out.to_str().unwrap(),
+            "--set",
+            "stop_time=1",
+            "--no-plots",
+            "--quiet",
+        ];
         case.run_ok(&args);
         let csv = Csv::read(&out.join("results.csv"));
         csv.assert_grid(0.0, 0.001, 1000);
-        for c in ["trolleybus.x", "pantograph.z_head", "catenary.F_contact", "catenary.contact", "catenary.gap"] {
+        for c in [
+            "trolleybus.x",
+            "pantograph.z_head",
+            "catenary.F_contact",
+            "catenary.contact",
+            "catenary.gap",
+        ] {
             csv.col(c);
         }
         let x = csv.col("trolleybus.x");
@@ -284,7 +341,14 @@ fn every_example_runs_and_writes_results_and_summary() {
 fn full_default_run_of_the_controlled_pantograph() {
     let case = Case::new();
     let out = case.path("active");
-    case.run_ok(&["run", &example("active_v20.toml"), "--out", out.to_str().unwrap(), "--quiet", "--no-plots"]);
+    case.run_ok(&[
+        "run",
+        &example("active_v20.toml"),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+        "--no-plots",
+    ]);
     let csv = Csv::read(&out.join("results.csv"));
     csv.assert_grid(0.0, 0.001, 30_000);
     assert_eq!(*csv.times().last().unwrap(), 30.0);
@@ -293,19 +357,42 @@ fn full_default_run_of_the_controlled_pantograph() {
     assert_eq!(s["status"], "ok");
     assert_eq!(s["error"], Value::Null);
     assert_eq!(s["t_end"], 30.0);
-    for k in ["F_contact_mean", "F_contact_std", "F_contact_rms", "F_contact_max", "F_contact_min", "F_contact_stat_max", "F_contact_stat_min"] {
+    for k in [
+        "F_contact_mean",
+        "F_contact_std",
+        "F_contact_rms",
+        "F_contact_max",
+        "F_contact_min",
+        "F_contact_stat_max",
+        "F_contact_stat_min",
+    ] {
         assert!(num(&s, k).is_finite(), "{k}");
     }
-    for k in ["contact_loss_pct", "gap_max_mm", "t_arcing", "F_act_min", "F_act_max", "dF_act_dt_max", "v_head_max", "v_act_max"] {
+    for k in [
+        "contact_loss_pct",
+        "gap_max_mm",
+        "t_arcing",
+        "F_act_min",
+        "F_act_max",
+        "dF_act_dt_max",
+        "v_head_max",
+        "v_act_max",
+    ] {
         assert!(num(&s, k).is_finite(), "{k}");
     }
     let (mean, std) = (num(&s, "F_contact_mean"), num(&s, "F_contact_std"));
-    assert!((mean - 110.0).abs() < 5.0, "the controller holds F_ref = 110 N on average: mean = {mean}");
+    assert!(
+        (mean - 110.0).abs() < 5.0,
+        "the controller holds F_ref = 110 N on average: mean = {mean}"
+    );
     assert!((num(&s, "F_contact_stat_max") - (mean + 3.0 * std)).abs() < 1e-6 * mean);
     assert!((num(&s, "F_contact_stat_min") - (mean - 3.0 * std)).abs() < 1e-6 * mean);
     assert!(num(&s, "F_contact_min") <= mean && mean <= num(&s, "F_contact_max"));
     let rms = num(&s, "F_contact_rms");
-    assert!((rms * rms - (mean * mean + std * std)).abs() < 1e-6 * rms * rms, "rms² = mean² + std²");
+    assert!(
+        (rms * rms - (mean * mean + std * std)).abs() < 1e-6 * rms * rms,
+        "rms² = mean² + std²"
+    );
     assert!(num(&s, "F_act_min") <= num(&s, "F_act_max"));
     // No vehicle dynamics (suspension = false): the roof statistics do not apply.
     assert_eq!(s["a2_rms"], Value::Null);
@@ -323,14 +410,51 @@ fn full_default_run_of_the_controlled_pantograph() {
 fn plots_are_written_when_on() {
     let case = Case::new();
     let out = case.path("active");
-    case.run_ok(&["run", &example("active_v20.toml"), "--out", out.to_str().unwrap(), "--set", "stop_time=3", "--quiet"]);
-    assert_eq!(pngs(&out), ["actuator_force.png", "contact_force_position.png", "contact_force_time.png", "head_vs_wire.png"]);
+    case.run_ok(&[
+        "run",
+        &example("active_v20.toml"),
+        "--out",
+        out.to_str().unwrap(),
+        "--set",
+        "stop_time=3",
+        "--quiet",
+    ]);
+    assert_eq!(
+        pngs(&out),
+        [
+            "actuator_force.png",
+            "contact_force_position.png",
+            "contact_force_time.png",
+            "head_vs_wire.png"
+        ]
+    );
     let bumps = case.path("bumps");
-    case.run_ok(&["run", &example("vehicle_bumps_v14.toml"), "--out", bumps.to_str().unwrap(), "--set", "stop_time=3", "--quiet"]);
-    assert_eq!(pngs(&bumps), ["body_motion.png", "contact_force_position.png", "contact_force_time.png", "head_vs_wire.png"]);
-    for (dir, name) in pngs(&out).iter().map(|n| (&out, n)).chain(pngs(&bumps).iter().map(|n| (&bumps, n))) {
+    case.run_ok(&[
+        "run",
+        &example("vehicle_bumps_v14.toml"),
+        "--out",
+        bumps.to_str().unwrap(),
+        "--set",
+        "stop_time=3",
+        "--quiet",
+    ]);
+    assert_eq!(
+        pngs(&bumps),
+        [
+            "body_motion.png",
+            "contact_force_position.png",
+            "contact_force_time.png",
+            "head_vs_wire.png"
+        ]
+    );
+    for (dir, name) in
+        pngs(&out).iter().map(|n| (&out, n)).chain(pngs(&bumps).iter().map(|n| (&bumps, n)))
+    {
         let bytes = std::fs::read(dir.join(name)).unwrap();
-        assert!(bytes.len() > 1000 && bytes.starts_with(b"\x89PNG\r\n\x1a\n"), "{name} is not a PNG");
+        assert!(
+            bytes.len() > 1000 && bytes.starts_with(b"\x89PNG\r\n\x1a\n"),
+            "{name} is not a PNG"
+        );
     }
 }
 
@@ -339,15 +463,34 @@ fn jacobi_from_the_command_line_differs_but_is_close() {
     let case = Case::new();
     let (gs, jac) = (case.path("gs"), case.path("jacobi"));
     let common = ["--set", "stop_time=3", "--set", "stats_from=1", "--no-plots", "--quiet"];
-    case.run_ok(&[&["run", &example("passive_v20.toml"), "--out", gs.to_str().unwrap()][..], &common].concat());
-    case.run_ok(&[&["run", &example("passive_v20.toml"), "--out", jac.to_str().unwrap(), "--algorithm", "jacobi"][..], &common].concat());
+    case.run_ok(
+        &[&["run", &example("passive_v20.toml"), "--out", gs.to_str().unwrap()][..], &common]
+            .concat(),
+    );
+    case.run_ok(
+        &[
+            &[
+                "run",
+                &example("passive_v20.toml"),
+                "--out",
+                jac.to_str().unwrap(),
+                "--algorithm",
+                "jacobi",
+            ][..],
+            &common,
+        ]
+        .concat(),
+    );
     assert_eq!(summary(&gs)["scenario"]["algorithm"], "gauss-seidel");
     assert_eq!(summary(&jac)["scenario"]["algorithm"], "jacobi");
     let (a, b) = (Csv::read(&gs.join("results.csv")), Csv::read(&jac.join("results.csv")));
     let d = max_abs_diff(&a.col("catenary.F_contact"), &b.col("catenary.F_contact"));
     assert!(d > 1e-6, "Jacobi and Gauss–Seidel gave the same contact force");
     let (ma, mb) = (num(&summary(&gs), "F_contact_mean"), num(&summary(&jac), "F_contact_mean"));
-    assert!((ma - mb).abs() < 0.01 * ma, "means {ma} (GS) and {mb} (Jacobi) differ by more than 1 %");
+    assert!(
+        (ma - mb).abs() < 0.01 * ma,
+        "means {ma} (GS) and {mb} (Jacobi) differ by more than 1 %"
+    );
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -359,7 +502,8 @@ fn set_changes_scenario_keys_and_parameters() {
     let file = example("passive_v20.toml");
     let run = |name: &str, sets: &[&str]| -> PathBuf {
         let out = case.path(name);
-        let mut args = vec!["run", file.as_str(), "--out", out.to_str().unwrap(), "--no-plots", "--quiet"];
+        let mut args =
+            vec!["run", file.as_str(), "--out", out.to_str().unwrap(), "--no-plots", "--quiet"];
         for s in sets {
             args.extend(["--set", s]);
         }
@@ -379,14 +523,21 @@ fn set_changes_scenario_keys_and_parameters() {
     let sparse = run("sparse", &["stop_time=1", "output_interval=0.01"]);
     Csv::read(&sparse.join("results.csv")).assert_grid(0.0, 0.01, 100);
 
-    let only = run("only", &["stop_time=1", "outputs=[\"catenary.F_contact\", \"pantograph.a_head\"]"]);
-    assert_eq!(Csv::read(&only.join("results.csv")).header, ["time", "catenary.F_contact", "pantograph.a_head"]);
+    let only =
+        run("only", &["stop_time=1", "outputs=[\"catenary.F_contact\", \"pantograph.a_head\"]"]);
+    assert_eq!(
+        Csv::read(&only.join("results.csv")).header,
+        ["time", "catenary.F_contact", "pantograph.a_head"]
+    );
 
     // The wire's damping matters: without it the contact force is another.
     let base = run("base", &["stop_time=1"]);
     let undamped = run("undamped", &["stop_time=1", "catenary.c_w=0"]);
     assert_eq!(summary(&undamped)["scenario"]["instances"]["catenary"]["parameters"]["c_w"], 0);
-    let (f0, f1) = (Csv::read(&base.join("results.csv")).col("catenary.F_contact"), Csv::read(&undamped.join("results.csv")).col("catenary.F_contact"));
+    let (f0, f1) = (
+        Csv::read(&base.join("results.csv")).col("catenary.F_contact"),
+        Csv::read(&undamped.join("results.csv")).col("catenary.F_contact"),
+    );
     let d = max_abs_diff(&f0, &f1);
     assert!(d > 0.01, "catenary.c_w = 0 did not change F_contact (max difference {d} N)");
 
@@ -404,11 +555,20 @@ fn set_of_an_unknown_instance_or_key_is_refused() {
     assert!(err.contains("nobody"), "{err}");
     let err = case.run_err(&["run", &file, "--out", "x", "--quiet", "--set", "stoptime=1"]);
     assert!(err.contains("stoptime"), "{err}");
-    let err = case.run_err(&["run", &file, "--out", "x", "--quiet", "--set", "catenary.no_such_parameter=1"]);
+    let err = case.run_err(&[
+        "run",
+        &file,
+        "--out",
+        "x",
+        "--quiet",
+        "--set",
+        "catenary.no_such_parameter=1",
+    ]);
     assert!(err.contains("catenary") && err.contains("no_such_parameter"), "{err}");
     let err = case.run_err(&["run", &file, "--out", "x", "--quiet", "--set", "pantograph.m4=true"]);
     assert!(err.contains("pantograph.m4") && err.contains("Real"), "{err}");
-    let err = case.run_err(&["run", &file, "--out", "x", "--quiet", "--set", "catenary.F_contact=1"]);
+    let err =
+        case.run_err(&["run", &file, "--out", "x", "--quiet", "--set", "catenary.F_contact=1"]);
     assert!(err.contains("catenary.F_contact") && err.contains("cannot be set"), "{err}");
     let err = case.run_err(&["run", &file, "--out", "x", "--quiet", "--set", "novalue"]);
     assert!(err.contains("novalue"), "{err}");
@@ -435,13 +595,25 @@ fn missing_files_are_named() {
     let err = case.run_err(&["run", "no_such_package.ssp", "--quiet"]);
     assert!(err.contains("no_such_package.ssp"), "{err}");
 
-    let file = case.write("missing_fmu.toml", "name = \"m\"\nstop_time = 1\n[instances.catenary]\nfmu = \"lib/Nowhere.fmu\"\n");
+    let file = case.write(
+        "missing_fmu.toml",
+        "name = \"m\"\nstop_time = 1\n[instances.catenary]\nfmu = \"lib/Nowhere.fmu\"\n",
+    );
     let err = case.run_err(&["run", &file, "--quiet"]);
-    assert!(err.contains("Nowhere.fmu") && err.contains("not found") && err.contains("catenary"), "{err}");
-    assert!(err.contains(&case.path("lib/Nowhere.fmu").display().to_string()), "the FMU's path is relative to the scenario: {err}");
+    assert!(
+        err.contains("Nowhere.fmu") && err.contains("not found") && err.contains("catenary"),
+        "{err}"
+    );
+    assert!(
+        err.contains(&case.path("lib/Nowhere.fmu").display().to_string()),
+        "the FMU's path is relative to the scenario: {err}"
+    );
 
     // One of ours by identifier: the path looked for is in the message.
-    let file = case.write("missing_id.toml", "name = \"m\"\nstop_time = 1\n[instances.catenary]\nfmu = \"NoSuchModel\"\n");
+    let file = case.write(
+        "missing_id.toml",
+        "name = \"m\"\nstop_time = 1\n[instances.catenary]\nfmu = \"NoSuchModel\"\n",
+    );
     let err = case.run_err(&["run", &file, "--quiet"]);
     assert!(err.contains(&case.fmus.join("NoSuchModel.fmu").display().to_string()), "{err}");
 
@@ -457,7 +629,13 @@ fn missing_files_are_named() {
 fn bad_connections_are_refused_with_names() {
     let case = Case::new();
     let with = |name: &str, connection: &str| -> String {
-        let file = case.write(&format!("{name}.toml"), &TWO_INSTANCES.replace("standard_connections = false", &format!("standard_connections = false\nconnections = [{connection}]")));
+        let file = case.write(
+            &format!("{name}.toml"),
+            &TWO_INSTANCES.replace(
+                "standard_connections = false",
+                &format!("standard_connections = false\nconnections = [{connection}]"),
+            ),
+        );
         case.run_err(&["run", &file, "--out", "x", "--quiet"])
     };
     let err = with("unknown_instance", r#"["nobody.x", "catenary.x"]"#);
@@ -467,7 +645,11 @@ fn bad_connections_are_refused_with_names() {
     let err = with("unknown_variable", r#"["catenary.no_such_output", "controller.F_contact"]"#);
     assert!(err.contains("'catenary'") && err.contains("'no_such_output'"), "{err}");
     let err = with("boolean_to_real", r#"["catenary.wire_present", "controller.F_contact"]"#);
-    assert!(err.contains("catenary.wire_present is Boolean") && err.contains("controller.F_contact is Real"), "{err}");
+    assert!(
+        err.contains("catenary.wire_present is Boolean")
+            && err.contains("controller.F_contact is Real"),
+        "{err}"
+    );
     let err = with("input_to_input", r#"["controller.F_contact", "catenary.x"]"#);
     assert!(err.contains("controller.F_contact is not an output"), "{err}");
     let err = with("output_to_output", r#"["catenary.F_contact", "controller.F_act"]"#);
@@ -499,23 +681,34 @@ fn malformed_scenarios_report_file_line_and_column() {
     };
     located(&err, &file, 2);
 
-    let file = case.write("unknown_key.toml", "name = \"u\"\nstop_time = 1\nbogus = 3\n[instances.catenary]\nfmu = \"Catenary\"\n");
+    let file = case.write(
+        "unknown_key.toml",
+        "name = \"u\"\nstop_time = 1\nbogus = 3\n[instances.catenary]\nfmu = \"Catenary\"\n",
+    );
     let err = case.run_err(&["run", &file, "--quiet"]);
     assert!(err.contains(&format!("{file}:3:1:")) && err.contains("bogus"), "{err}");
 
-    let file = case.write("unknown_instance_key.toml", "name = \"u\"\nstop_time = 1\n[instances.catenary]\nfmu = \"Catenary\"\nparamters = {}\n");
+    let file = case.write(
+        "unknown_instance_key.toml",
+        "name = \"u\"\nstop_time = 1\n[instances.catenary]\nfmu = \"Catenary\"\nparamters = {}\n",
+    );
     let err = case.run_err(&["run", &file, "--quiet"]);
     assert!(err.contains(&format!("{file}:5:1:")) && err.contains("paramters"), "{err}");
 
-    let file = case.write("wrong_type.toml", "name = \"w\"\nstop_time = \"long\"\n[instances.catenary]\nfmu = \"Catenary\"\n");
+    let file = case.write(
+        "wrong_type.toml",
+        "name = \"w\"\nstop_time = \"long\"\n[instances.catenary]\nfmu = \"Catenary\"\n",
+    );
     let err = case.run_err(&["run", &file, "--quiet"]);
     located(&err, &file, 2);
 
-    let file = case.write("no_name.toml", "stop_time = 1\n[instances.catenary]\nfmu = \"Catenary\"\n");
+    let file =
+        case.write("no_name.toml", "stop_time = 1\n[instances.catenary]\nfmu = \"Catenary\"\n");
     let err = case.run_err(&["run", &file, "--quiet"]);
     assert!(err.contains(&format!("{file}:1:1:")) && err.contains("missing field `name`"), "{err}");
 
-    let file = case.write("bad_instance_name.toml", "name = \"b\"\n[instances.\"a b\"]\nfmu = \"Catenary\"\n");
+    let file = case
+        .write("bad_instance_name.toml", "name = \"b\"\n[instances.\"a b\"]\nfmu = \"Catenary\"\n");
     let err = case.run_err(&["run", &file, "--quiet"]);
     assert!(err.contains("'a b'"), "{err}");
 }
@@ -552,14 +745,39 @@ fn bad_steps_and_times_are_refused() {
 fn an_fmu_error_mid_run_stops_with_instance_variable_and_time() {
     let case = Case::new();
     let out = case.path("diverged");
-    let args = ["run", &example("passive_v20.toml"), "--out", out.to_str().unwrap(), "--quiet", "--no-plots", "--set", "stop_time=2", "--set", "pantograph.m4=1e-9"];
+    let args = [
+        "run",
+        &example("passive_v20.toml"),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+        "--no-plots",
+        "--set",
+        "stop_time=2",
+        "--set",
+        "pantograph.m4=1e-9",
+    ];
     let err = case.run_err(&args);
-    assert!(err.contains("pantograph") && err.contains("fmi2DoStep") && err.contains("fmi2Error"), "{err}");
-    let outputs = ["z_head", "v_head", "a_head", "z_boom", "v_boom", "h_head", "theta", "F_static", "F_base", "v_act"];
-    let variable = outputs.iter().find(|v| err.contains(&format!("{v} = "))).unwrap_or_else(|| panic!("no variable named: {err}"));
+    assert!(
+        err.contains("pantograph") && err.contains("fmi2DoStep") && err.contains("fmi2Error"),
+        "{err}"
+    );
+    let outputs = [
+        "z_head", "v_head", "a_head", "z_boom", "v_boom", "h_head", "theta", "F_static", "F_base",
+        "v_act",
+    ];
+    let variable = outputs
+        .iter()
+        .find(|v| err.contains(&format!("{v} = ")))
+        .unwrap_or_else(|| panic!("no variable named: {err}"));
     assert!(err.contains("after the step"), "{err}");
     let at = err.find("at t = ").unwrap_or_else(|| panic!("no time: {err}"));
-    let t: f64 = err[at + 7..].split_whitespace().next().unwrap().parse().unwrap_or_else(|_| panic!("time: {err}"));
+    let t: f64 = err[at + 7..]
+        .split_whitespace()
+        .next()
+        .unwrap()
+        .parse()
+        .unwrap_or_else(|_| panic!("time: {err}"));
     assert!(t > 0.0 && t < 2.0, "{err}");
 
     let csv = Csv::read(&out.join("results.csv"));
@@ -571,8 +789,14 @@ fn an_fmu_error_mid_run_stops_with_instance_variable_and_time() {
     let s = summary(&out);
     assert_summary_keys(&s, "failed run");
     assert_eq!(s["status"], "failed");
-    let message = s["error"].as_str().unwrap_or_else(|| panic!("no error in the summary: {}", s["error"]));
-    assert!(message.contains("pantograph") && message.contains(variable) && message.contains(&format!("t = {t}")), "{message}");
+    let message =
+        s["error"].as_str().unwrap_or_else(|| panic!("no error in the summary: {}", s["error"]));
+    assert!(
+        message.contains("pantograph")
+            && message.contains(variable)
+            && message.contains(&format!("t = {t}")),
+        "{message}"
+    );
     assert_eq!(num(&s, "t_end"), last);
     assert!(pngs(&out).is_empty());
 }
@@ -584,9 +808,29 @@ fn a_setup_failure_replaces_earlier_results() {
     let case = Case::new();
     let out = case.path("o");
     let file = example("passive_v20.toml");
-    case.run_ok(&["run", &file, "--out", out.to_str().unwrap(), "--quiet", "--no-plots", "--set", "stop_time=0.5"]);
+    case.run_ok(&[
+        "run",
+        &file,
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+        "--no-plots",
+        "--set",
+        "stop_time=0.5",
+    ]);
     assert_eq!(summary(&out)["status"], "ok");
-    let err = case.run_err(&["run", &file, "--out", out.to_str().unwrap(), "--quiet", "--no-plots", "--set", "stop_time=0.5", "--set", "pantograph.m4=-1"]);
+    let err = case.run_err(&[
+        "run",
+        &file,
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+        "--no-plots",
+        "--set",
+        "stop_time=0.5",
+        "--set",
+        "pantograph.m4=-1",
+    ]);
     assert!(err.contains("pantograph") && err.contains("m4"), "{err}");
     let s = summary(&out);
     assert_eq!(s["status"], "failed");
@@ -607,8 +851,13 @@ fn an_exported_ssp_runs_exactly_like_its_scenario() {
     let (a, b) = (case.path("from_toml"), case.path("from_ssp"));
     let sets = ["--no-plots", "--quiet"];
     case.run_ok(&[&["run", &toml, "--out", a.to_str().unwrap()][..], &sets].concat());
-    case.run_ok(&[&["run", ssp.to_str().unwrap(), "--out", b.to_str().unwrap()][..], &sets].concat());
-    let (ca, cb) = (std::fs::read(a.join("results.csv")).unwrap(), std::fs::read(b.join("results.csv")).unwrap());
+    case.run_ok(
+        &[&["run", ssp.to_str().unwrap(), "--out", b.to_str().unwrap()][..], &sets].concat(),
+    );
+    let (ca, cb) = (
+        std::fs::read(a.join("results.csv")).unwrap(),
+        std::fs::read(b.join("results.csv")).unwrap(),
+    );
     assert!(ca == cb, "results.csv from the SSP differs from the TOML's");
     Csv::read(&a.join("results.csv")).assert_grid(0.0, 0.001, 30_000);
     let (sa, sb) = (summary(&a), summary(&b));
@@ -618,7 +867,11 @@ fn an_exported_ssp_runs_exactly_like_its_scenario() {
         assert_eq!(sa[*k], sb[*k], "{k}");
     }
     assert_eq!(sa["dewire"], sb["dewire"]);
-    assert!(sb["dewire"]["n_dewirements"].as_u64() >= Some(1), "the run crossed the gap: {}", sb["dewire"]);
+    assert!(
+        sb["dewire"]["n_dewirements"].as_u64() >= Some(1),
+        "the run crossed the gap: {}",
+        sb["dewire"]
+    );
     assert_eq!(sb["scenario"]["stop_time"], 30.0);
 }
 
@@ -645,7 +898,8 @@ fn edited_ssp(ssp: &Path, out: &Path, edit: impl Fn(&str) -> String) {
     let edited = edit(&ssd);
     assert_ne!(edited, ssd, "the edit changed nothing");
     entries.insert("SystemStructure.ssd".into(), edited.into_bytes());
-    let list: Vec<(&str, &[u8])> = entries.iter().map(|(k, v)| (k.as_str(), v.as_slice())).collect();
+    let list: Vec<(&str, &[u8])> =
+        entries.iter().map(|(k, v)| (k.as_str(), v.as_slice())).collect();
     write_zip(out, &list);
 }
 
@@ -656,13 +910,22 @@ fn hostile_ssp_packages_are_refused_and_write_nothing_outside() {
     let outside = case.path("outside");
     std::fs::create_dir(&outside).unwrap();
     let absolute = outside.join("absolute_evil");
-    let cases: [(&str, String); 3] =
-        [("dotdot.ssp", "../evil".to_string()), ("deep.ssp", "resources/../../../evil".to_string()), ("absolute.ssp", absolute.display().to_string())];
+    let cases: [(&str, String); 3] = [
+        ("dotdot.ssp", "../evil".to_string()),
+        ("deep.ssp", "resources/../../../evil".to_string()),
+        ("absolute.ssp", absolute.display().to_string()),
+    ];
     for (file, entry) in &cases {
         let path = case.path(file);
-        write_zip(&path, &[("SystemStructure.ssd", ssd.as_slice()), (entry.as_str(), b"pwned".as_slice())]);
+        write_zip(
+            &path,
+            &[("SystemStructure.ssd", ssd.as_slice()), (entry.as_str(), b"pwned".as_slice())],
+        );
         let err = case.run_err(&["run", path.to_str().unwrap(), "--out", "x", "--quiet"]);
-        assert!(err.contains(file) && err.contains(entry.as_str()) && err.contains("refusing"), "{entry}: {err}");
+        assert!(
+            err.contains(file) && err.contains(entry.as_str()) && err.contains("refusing"),
+            "{entry}: {err}"
+        );
     }
     // ../evil from the extraction folder in TMPDIR, or further up, or the absolute path.
     for p in [case.path("evil"), case.dir.path().parent().unwrap().join("evil"), absolute] {
@@ -675,9 +938,16 @@ fn hostile_ssp_packages_are_refused_and_write_nothing_outside() {
     let good = case.path("good.ssp");
     let out = case.actccs(&["export-ssp", &example("passive_v20.toml"), good.to_str().unwrap()]);
     assert!(out.ok(), "{out:?}");
-    for (name, source) in [("escape.ssp", "../x.fmu"), ("escape2.ssp", "resources/../../Catenary.fmu"), ("abs.ssp", "/tmp/Catenary.fmu"), ("uri.ssp", "file:///tmp/Catenary.fmu")] {
+    for (name, source) in [
+        ("escape.ssp", "../x.fmu"),
+        ("escape2.ssp", "resources/../../Catenary.fmu"),
+        ("abs.ssp", "/tmp/Catenary.fmu"),
+        ("uri.ssp", "file:///tmp/Catenary.fmu"),
+    ] {
         let bad = case.path(name);
-        edited_ssp(&good, &bad, |ssd| ssd.replace("source=\"resources/Catenary.fmu\"", &format!("source=\"{source}\"")));
+        edited_ssp(&good, &bad, |ssd| {
+            ssd.replace("source=\"resources/Catenary.fmu\"", &format!("source=\"{source}\""))
+        });
         let err = case.run_err(&["run", bad.to_str().unwrap(), "--out", "x", "--quiet"]);
         assert!(err.contains(source), "{source}: {err}");
     }
@@ -688,7 +958,13 @@ fn hostile_ssp_packages_are_refused_and_write_nothing_outside() {
     write_zip(&case.path("empty.ssp"), &[("readme.txt", b"x".as_slice())]);
     let err = case.run_err(&["run", &case.path("empty.ssp").display().to_string(), "--quiet"]);
     assert!(err.contains("SystemStructure.ssd"), "{err}");
-    write_zip(&case.path("broken.ssp"), &[("SystemStructure.ssd", b"<ssd:System name=\"a\"><ssd:Elements></ssd:System>".as_slice())]);
+    write_zip(
+        &case.path("broken.ssp"),
+        &[(
+            "SystemStructure.ssd",
+            b"<ssd:System name=\"a\"><ssd:Elements></ssd:System>".as_slice(),
+        )],
+    );
     let err = case.run_err(&["run", &case.path("broken.ssp").display().to_string(), "--quiet"]);
     assert!(err.contains("SystemStructure.ssd"), "{err}");
     assert!(!case.path("x").exists());
@@ -698,18 +974,47 @@ fn hostile_ssp_packages_are_refused_and_write_nothing_outside() {
 fn ssp_runs_take_set_overrides() {
     let case = Case::new();
     let ssp = case.path("p.ssp");
-    let out = case.actccs(&["export-ssp", &example("passive_v20.toml"), ssp.to_str().unwrap(), "--set", "catenary.c_w=0"]);
+    let out = case.actccs(&[
+        "export-ssp",
+        &example("passive_v20.toml"),
+        ssp.to_str().unwrap(),
+        "--set",
+        "catenary.c_w=0",
+    ]);
     assert!(out.ok(), "{out:?}");
     let o = case.path("o");
-    case.run_ok(&["run", ssp.to_str().unwrap(), "--out", o.to_str().unwrap(), "--set", "stop_time=0.5", "--set", "step=0.0005", "--no-plots", "--quiet"]);
+    case.run_ok(&[
+        "run",
+        ssp.to_str().unwrap(),
+        "--out",
+        o.to_str().unwrap(),
+        "--set",
+        "stop_time=0.5",
+        "--set",
+        "step=0.0005",
+        "--no-plots",
+        "--quiet",
+    ]);
     Csv::read(&o.join("results.csv")).assert_grid(0.0, 0.0005, 1000);
     assert_eq!(summary(&o)["scenario"]["instances"]["catenary"]["parameters"]["c_w"], 0.0);
     let err = case.run_err(&["run", ssp.to_str().unwrap(), "--quiet", "--set", "nobody.x=1"]);
     assert!(err.contains("nobody"), "{err}");
     // A parameter the export cannot represent is refused, not dropped.
-    let err = case.run_err(&["export-ssp", &example("passive_v20.toml"), case.path("q.ssp").to_str().unwrap(), "--set", "catenary.no_such=1"]);
+    let err = case.run_err(&[
+        "export-ssp",
+        &example("passive_v20.toml"),
+        case.path("q.ssp").to_str().unwrap(),
+        "--set",
+        "catenary.no_such=1",
+    ]);
     assert!(err.contains("no_such"), "{err}");
-    let err = case.run_err(&["export-ssp", &example("passive_v20.toml"), case.path("q.ssp").to_str().unwrap(), "--set", "catenary.contact_model=1.5"]);
+    let err = case.run_err(&[
+        "export-ssp",
+        &example("passive_v20.toml"),
+        case.path("q.ssp").to_str().unwrap(),
+        "--set",
+        "catenary.contact_model=1.5",
+    ]);
     assert!(err.contains("contact_model"), "{err}");
     assert!(!case.path("q.ssp").exists());
 }
@@ -722,19 +1027,70 @@ fn ssp_runs_take_set_overrides() {
 #[test]
 fn unpacked_fmus_live_in_tmpdir_and_are_removed() {
     let case = Case::new();
-    let out = case.command(&["run", &example("passive_v1.toml"), "--out", "o", "--quiet", "--no-plots", "--set", "stop_time=0.1"])
+    let out = case
+        .command(&[
+            "run",
+            &example("passive_v1.toml"),
+            "--out",
+            "o",
+            "--quiet",
+            "--no-plots",
+            "--set",
+            "stop_time=0.1",
+        ])
         .env("TMPDIR", case.path("no_such_tmp"))
         .output()
         .unwrap();
     assert!(!out.status.success(), "the run did not need TMPDIR");
-    assert!(String::from_utf8_lossy(&out.stderr).contains("no_such_tmp"), "{}", String::from_utf8_lossy(&out.stderr));
+    assert!(
+        String::from_utf8_lossy(&out.stderr).contains("no_such_tmp"),
+        "{}",
+        String::from_utf8_lossy(&out.stderr)
+    );
     // Success, failure mid-run, failure at setup, SSP: Case::actccs checks TMPDIR is empty after each.
     let ssp = case.path("p.ssp");
     assert!(case.actccs(&["export-ssp", &example("active_v20.toml"), ssp.to_str().unwrap()]).ok());
-    case.run_ok(&["run", ssp.to_str().unwrap(), "--out", "o1", "--quiet", "--no-plots", "--set", "stop_time=0.2"]);
-    case.run_err(&["run", ssp.to_str().unwrap(), "--out", "o2", "--quiet", "--no-plots", "--set", "stop_time=0.2", "--set", "pantograph.m4=1e-9"]);
-    case.run_err(&["run", ssp.to_str().unwrap(), "--out", "o3", "--quiet", "--no-plots", "--set", "pantograph.m4=-1"]);
-    case.run_ok(&["run", &example("active_v20.toml"), "--out", "o4", "--quiet", "--set", "stop_time=0.2"]);
+    case.run_ok(&[
+        "run",
+        ssp.to_str().unwrap(),
+        "--out",
+        "o1",
+        "--quiet",
+        "--no-plots",
+        "--set",
+        "stop_time=0.2",
+    ]);
+    case.run_err(&[
+        "run",
+        ssp.to_str().unwrap(),
+        "--out",
+        "o2",
+        "--quiet",
+        "--no-plots",
+        "--set",
+        "stop_time=0.2",
+        "--set",
+        "pantograph.m4=1e-9",
+    ]);
+    case.run_err(&[
+        "run",
+        ssp.to_str().unwrap(),
+        "--out",
+        "o3",
+        "--quiet",
+        "--no-plots",
+        "--set",
+        "pantograph.m4=-1",
+    ]);
+    case.run_ok(&[
+        "run",
+        &example("active_v20.toml"),
+        "--out",
+        "o4",
+        "--quiet",
+        "--set",
+        "stop_time=0.2",
+    ]);
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -745,7 +1101,19 @@ fn the_default_study_compares_passive_and_active() {
     let case = Case::new();
     let out = case.path("study");
     // Without ACTCCS_FMU_DIR: our FMUs are found beside the binary.
-    let o = case.command(&["run", "--out", out.to_str().unwrap(), "--quiet", "--set", "stop_time=6", "--no-plots"]).env_remove("ACTCCS_FMU_DIR").output().unwrap();
+    let o = case
+        .command(&[
+            "run",
+            "--out",
+            out.to_str().unwrap(),
+            "--quiet",
+            "--set",
+            "stop_time=6",
+            "--no-plots",
+        ])
+        .env_remove("ACTCCS_FMU_DIR")
+        .output()
+        .unwrap();
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     assert!(o.stderr.is_empty(), "{}", String::from_utf8_lossy(&o.stderr));
     assert!(std::fs::read_dir(&case.tmp).unwrap().next().is_none(), "temporary files left");

@@ -42,7 +42,10 @@ fn gauss_seidel_order_of_the_standard_system() {
         system
             .connections
             .iter()
-            .find(|c| format!("{}.{}", system.instances[c.from.0].name, c.from.1) == from && format!("{}.{}", system.instances[c.to.0].name, c.to.1) == to)
+            .find(|c| {
+                format!("{}.{}", system.instances[c.from.0].name, c.from.1) == from
+                    && format!("{}.{}", system.instances[c.to.0].name, c.to.1) == to
+            })
             .unwrap_or_else(|| panic!("no connection {from} -> {to}"))
     };
     assert!(!conn("pantograph.z_head", "catenary.z_head").feedthrough);
@@ -65,7 +68,11 @@ fn observed_variables_are_on_the_bus() {
     // Not connected (no controller) and not observed: not on the bus.
     assert!(!system.signals.contains_key("catenary.F_contact"));
     let bad = System::build(&load("passive_v20.toml", &[]), &["catenary.nope".to_string()]);
-    assert!(matches!(bad, Err(RunError::Scenario { ref message, .. }) if message.contains("'nope'")), "{:?}", bad.err());
+    assert!(
+        matches!(bad, Err(RunError::Scenario { ref message, .. }) if message.contains("'nope'")),
+        "{:?}",
+        bad.err()
+    );
 }
 
 #[test]
@@ -79,13 +86,17 @@ fn jacobi_and_gauss_seidel_differ_but_are_close() {
     let a = run_into(&gs, &tmp.path().join("gs")).unwrap();
     let b = run_into(&jacobi, &tmp.path().join("jacobi")).unwrap();
     assert_eq!(a.recorded.time, b.recorded.time);
-    let (fa, fb) = (a.recorded.column("catenary.F_contact").unwrap(), b.recorded.column("catenary.F_contact").unwrap());
+    let (fa, fb) = (
+        a.recorded.column("catenary.F_contact").unwrap(),
+        b.recorded.column("catenary.F_contact").unwrap(),
+    );
     let diff = fa.iter().zip(fb).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
     assert!(diff > 1e-6, "Jacobi gave the same contact force as Gauss–Seidel");
     // Pointwise they can differ by the whole jump of the force at a support (the wire's
     // damping term jumps with its slope there, and Jacobi sees it one step later), so compare
     // the RMS of the difference and the statistics.
-    let rms_diff = (fa.iter().zip(fb).map(|(x, y)| (x - y).powi(2)).sum::<f64>() / fa.len() as f64).sqrt();
+    let rms_diff =
+        (fa.iter().zip(fb).map(|(x, y)| (x - y).powi(2)).sum::<f64>() / fa.len() as f64).sqrt();
     let (ma, mb) = (a.summary.F_contact_mean.unwrap(), b.summary.F_contact_mean.unwrap());
     let (sa, sb) = (a.summary.F_contact_std.unwrap(), b.summary.F_contact_std.unwrap());
     assert!(rms_diff < 0.2 * sa, "RMS difference {rms_diff} N against a std of {sa} N");
@@ -94,7 +105,10 @@ fn jacobi_and_gauss_seidel_differ_but_are_close() {
     let (xa, xb) = (a.summary.F_contact_max.unwrap(), b.summary.F_contact_max.unwrap());
     assert!((xa - xb).abs() < 0.05 * xa, "max {xa} and {xb}");
     // The head follows the same path to within a millimetre.
-    let (za, zb) = (a.recorded.column("pantograph.z_head").unwrap(), b.recorded.column("pantograph.z_head").unwrap());
+    let (za, zb) = (
+        a.recorded.column("pantograph.z_head").unwrap(),
+        b.recorded.column("pantograph.z_head").unwrap(),
+    );
     let dz = za.iter().zip(zb).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
     assert!(dz > 0.0 && dz < 1e-3, "z_head differs by {dz} m");
 }
@@ -104,7 +118,8 @@ fn the_time_grid_is_exact() {
     assert_eq!(seconds(999_000_000), 0.999);
     assert_eq!(seconds(30_000_000_000), 30.0);
     assert_eq!(seconds(18_000_000), 0.018);
-    let loaded = load("passive_v20.toml", &["stop_time=0.5", "step=0.0005", "output_interval=0.002"]);
+    let loaded =
+        load("passive_v20.toml", &["stop_time=0.5", "step=0.0005", "output_interval=0.002"]);
     assert_eq!(loaded.scenario.time_grid(), (0, 500_000, 1000));
     assert_eq!(loaded.scenario.output_every(), 4);
     let tmp = tempfile::tempdir().unwrap();
@@ -122,16 +137,26 @@ fn an_fmu_error_is_returned_with_instance_function_and_time() {
     let tmp = tempfile::tempdir().unwrap();
     let loaded = load("passive_v20.toml", &["stop_time=1", "pantograph.m4=1e-9"]);
     let err = run_into(&loaded, tmp.path()).expect_err("the run should fail");
-    assert!(matches!(&err, RunError::InScenario { file, .. } if file.ends_with("passive_v20.toml")), "{err}");
-    let RunError::Fmi { time: Some(t), error } = err.root() else { panic!("not an FMI error at a time: {err}") };
+    assert!(
+        matches!(&err, RunError::InScenario { file, .. } if file.ends_with("passive_v20.toml")),
+        "{err}"
+    );
+    let RunError::Fmi { time: Some(t), error } = err.root() else {
+        panic!("not an FMI error at a time: {err}")
+    };
     assert_eq!(error.instance, "pantograph");
     assert_eq!(error.function, "fmi2DoStep");
     assert_eq!(error.status, Status::Error);
     assert!(*t > 0.0 && *t < 1.0, "t = {t}");
     assert!(error.messages.iter().any(|m| m.message.contains("after the step")), "{err}");
     let text = err.to_string();
-    assert!(text.contains(&format!("at t = {t} s")) && text.contains("instance 'pantograph'"), "{text}");
-    let summary: serde_json::Value = serde_json::from_str(&std::fs::read_to_string(tmp.path().join("summary.json")).unwrap()).unwrap();
+    assert!(
+        text.contains(&format!("at t = {t} s")) && text.contains("instance 'pantograph'"),
+        "{text}"
+    );
+    let summary: serde_json::Value =
+        serde_json::from_str(&std::fs::read_to_string(tmp.path().join("summary.json")).unwrap())
+            .unwrap();
     assert_eq!(summary["status"], "failed");
     assert_eq!(summary["error"], text.as_str());
     assert_eq!(summary["t_end"], *t);
@@ -141,10 +166,16 @@ fn an_fmu_error_is_returned_with_instance_function_and_time() {
 fn setup_errors_are_values() {
     let tmp = tempfile::tempdir().unwrap();
     let err = run_into(&load("passive_v20.toml", &["pantograph.m4=-1"]), tmp.path()).err().unwrap();
-    assert!(matches!(err.root(), RunError::Fmi { time: None, error } if error.instance == "pantograph" && error.function == "fmi2SetReal"), "{err}");
+    assert!(
+        matches!(err.root(), RunError::Fmi { time: None, error } if error.instance == "pantograph" && error.function == "fmi2SetReal"),
+        "{err}"
+    );
     assert!(err.to_string().contains("passive_v20.toml: during setup:"), "{err}");
     let err = run_into(&load("passive_v20.toml", &["catenary.wrong=1"]), tmp.path()).err().unwrap();
-    assert!(matches!(&err, RunError::Scenario { message, .. } if message.contains("'catenary'") && message.contains("'wrong'")), "{err}");
+    assert!(
+        matches!(&err, RunError::Scenario { message, .. } if message.contains("'catenary'") && message.contains("'wrong'")),
+        "{err}"
+    );
     let summary = std::fs::read_to_string(tmp.path().join("summary.json")).unwrap();
     assert!(summary.contains("\"status\": \"failed\"") && summary.contains("wrong"), "{summary}");
 }
@@ -152,14 +183,25 @@ fn setup_errors_are_values() {
 #[test]
 fn ssp_round_trip_keeps_the_scenario() {
     let tmp = tempfile::tempdir().unwrap();
-    let loaded = load("dewire_v14.toml", &["init_iterations=7", "output_interval=0.01", "outputs=[\"catenary.F_contact\", \"trolleybus.x\"]", "algorithm=\"jacobi\""]);
+    let loaded = load(
+        "dewire_v14.toml",
+        &[
+            "init_iterations=7",
+            "output_interval=0.01",
+            "outputs=[\"catenary.F_contact\", \"trolleybus.x\"]",
+            "algorithm=\"jacobi\"",
+        ],
+    );
     let ssp = tmp.path().join("d.ssp");
     actccs::ssp::export(&loaded, &ssp).unwrap();
     let opened = actccs::ssp::open(&ssp, &[]).unwrap();
     let (a, b) = (&loaded.scenario, &opened.loaded.scenario);
     assert_eq!(b.name, a.name);
     assert_eq!(b.description, a.description);
-    assert_eq!((b.start_time, b.stop_time, b.step, b.stats_from), (a.start_time, a.stop_time, a.step, a.stats_from));
+    assert_eq!(
+        (b.start_time, b.stop_time, b.step, b.stats_from),
+        (a.start_time, a.stop_time, a.step, a.stats_from)
+    );
     assert_eq!(b.algorithm, a.algorithm);
     assert_eq!(b.output_interval, a.output_interval);
     assert_eq!(b.outputs, a.outputs);
@@ -174,8 +216,12 @@ fn ssp_round_trip_keeps_the_scenario() {
         for (p, v) in &spec.parameters {
             let g = &got.parameters[p];
             match (v, g) {
-                (toml::Value::Integer(i), toml::Value::Float(f)) => assert_eq!(*i as f64, *f, "{name}.{p}"),
-                (toml::Value::Array(_), toml::Value::String(s)) => assert_eq!(serde_json::to_string(v).unwrap(), *s, "{name}.{p}"),
+                (toml::Value::Integer(i), toml::Value::Float(f)) => {
+                    assert_eq!(*i as f64, *f, "{name}.{p}")
+                }
+                (toml::Value::Array(_), toml::Value::String(s)) => {
+                    assert_eq!(serde_json::to_string(v).unwrap(), *s, "{name}.{p}")
+                }
                 _ => assert_eq!(v, g, "{name}.{p}"),
             }
         }
@@ -188,6 +234,7 @@ fn ssp_round_trip_keeps_the_scenario() {
 
     // A parameter that names no variable cannot be exported.
     let bad = load("passive_v20.toml", &["catenary.no_such=1"]);
-    let err = actccs::ssp::export(&bad, &tmp.path().join("bad.ssp")).expect_err("exported an unknown parameter");
+    let err = actccs::ssp::export(&bad, &tmp.path().join("bad.ssp"))
+        .expect_err("exported an unknown parameter");
     assert!(err.to_string().contains("no_such"), "{err}");
 }

@@ -16,7 +16,10 @@ fn example(name: &str) -> PathBuf {
 }
 
 fn relative(cosim: Option<f64>, mono: Option<f64>, what: &str) -> f64 {
-    let (c, m) = (cosim.unwrap_or_else(|| panic!("co-sim {what} missing")), mono.unwrap_or_else(|| panic!("monolithic {what} missing")));
+    let (c, m) = (
+        cosim.unwrap_or_else(|| panic!("co-sim {what} missing")),
+        mono.unwrap_or_else(|| panic!("monolithic {what} missing")),
+    );
     assert!(m.abs() > 1e-9, "{what}: monolithic {m}");
     (c - m).abs() / m.abs()
 }
@@ -27,9 +30,12 @@ fn compare(file: &str) -> (Summary, Summary) {
     // The requirement is about the default co-simulation: Gauss–Seidel at 1 ms, 30 s.
     assert_eq!((s.algorithm, s.step, s.stop_time), (Algorithm::GaussSeidel, 1e-3, 30.0), "{file}");
     let dir = tempfile::tempdir().unwrap();
-    let options = RunOptions { out_dir: dir.path().to_path_buf(), quiet: true, plots: false, fmus: None };
-    let cosim = run(&loaded, &options).unwrap_or_else(|e| panic!("{file}: co-simulation: {e}")).summary;
-    let mono = simulate(&loaded, DEFAULT_FINE_STEP).unwrap_or_else(|e| panic!("{file}: monolithic: {e}"));
+    let options =
+        RunOptions { out_dir: dir.path().to_path_buf(), quiet: true, plots: false, fmus: None };
+    let cosim =
+        run(&loaded, &options).unwrap_or_else(|e| panic!("{file}: co-simulation: {e}")).summary;
+    let mono =
+        simulate(&loaded, DEFAULT_FINE_STEP).unwrap_or_else(|e| panic!("{file}: monolithic: {e}"));
     assert_eq!(cosim.samples, mono.samples, "{file}: the same statistics window");
     let mean = relative(cosim.F_contact_mean, mono.F_contact_mean, "mean");
     let std = relative(cosim.F_contact_std, mono.F_contact_std, "std");
@@ -72,9 +78,13 @@ fn only_the_standard_system_is_simulated() {
     let loaded = Loaded { scenario, file: "extra.toml".into(), base_dir: example("") };
     let e = simulate(&loaded, DEFAULT_FINE_STEP).unwrap_err().to_string();
     assert!(e.contains("instance 'other'"), "{e}");
-    let scenario = scenario::parse(&text, "p.toml", &["standard_connections=false".into()]).unwrap();
+    let scenario =
+        scenario::parse(&text, "p.toml", &["standard_connections=false".into()]).unwrap();
     let loaded = Loaded { scenario, file: "p.toml".into(), base_dir: example("") };
-    assert!(simulate(&loaded, DEFAULT_FINE_STEP).unwrap_err().to_string().contains("standard_connections"));
+    assert!(simulate(&loaded, DEFAULT_FINE_STEP)
+        .unwrap_err()
+        .to_string()
+        .contains("standard_connections"));
 }
 
 #[test]
@@ -82,9 +92,15 @@ fn parameters_come_from_the_fmu_instances() {
     // A parameter set in the scenario reaches the monolithic model through fmi2Get: without
     // contact damping the passive head loses contact at 20 m/s (model.md E7).
     let short = ["stop_time=8".to_string()];
-    let damped = simulate(&scenario::load(&example("passive_v20.toml"), &short).unwrap(), DEFAULT_FINE_STEP).unwrap();
+    let damped =
+        simulate(&scenario::load(&example("passive_v20.toml"), &short).unwrap(), DEFAULT_FINE_STEP)
+            .unwrap();
     let undamped_set = [short[0].clone(), "catenary.c_w=0".to_string()];
-    let undamped = simulate(&scenario::load(&example("passive_v20.toml"), &undamped_set).unwrap(), DEFAULT_FINE_STEP).unwrap();
+    let undamped = simulate(
+        &scenario::load(&example("passive_v20.toml"), &undamped_set).unwrap(),
+        DEFAULT_FINE_STEP,
+    )
+    .unwrap();
     assert_eq!(damped.contact_loss_pct, Some(0.0));
     assert!(undamped.contact_loss_pct.unwrap() > 1.0, "{undamped:?}");
 }

@@ -55,7 +55,13 @@ const EXPECTED: &str = "
 
 fn expected() -> (Vec<State>, BTreeMap<String, Vec<bool>>) {
     let mut lines = EXPECTED.lines().map(str::trim).filter(|l| !l.is_empty());
-    let states: Vec<State> = lines.next().unwrap().split_whitespace().skip(1).map(|s| State::from_name(s).unwrap()).collect();
+    let states: Vec<State> = lines
+        .next()
+        .unwrap()
+        .split_whitespace()
+        .skip(1)
+        .map(|s| State::from_name(s).unwrap())
+        .collect();
     let rows = lines
         .map(|l| {
             let mut cells = l.split_whitespace();
@@ -84,7 +90,9 @@ fn the_checker_table_is_the_standard_table() {
 /// absent (fmi2Error with the reason) and where FMI 2.0 has no such status (fmi2Discard).
 fn expected_allowed(f: Function) -> (i32, &'static str) {
     match f {
-        Function::GetDirectionalDerivative => (3, "not provided (providesDirectionalDerivative = false)"),
+        Function::GetDirectionalDerivative => {
+            (3, "not provided (providesDirectionalDerivative = false)")
+        }
         Function::SetRealInputDerivatives => (3, "not supported (canInterpolateInputs = false)"),
         Function::GetRealOutputDerivatives => (3, "not supported (maxOutputDerivativeOrder = 0)"),
         Function::GetIntegerStatus => (2, "FMI 2.0 defines no Integer status"),
@@ -106,7 +114,10 @@ fn every_function_in_every_state_of_our_four_fmus() {
             // Its static initialization needs a wire (docs/model-notes.md).
             target.start_values = vec!["K_wire=2000".into()];
         }
-        assert!(!unpacked.md.flag("providesDirectionalDerivative") && !unpacked.md.flag("canInterpolateInputs"));
+        assert!(
+            !unpacked.md.flag("providesDirectionalDerivative")
+                && !unpacked.md.flag("canInterpolateInputs")
+        );
         let mut table = format!("{id}: {:<30}", "");
         for s in &states {
             table.push_str(&format!(" {:>18}", s.name()));
@@ -116,12 +127,17 @@ fn every_function_in_every_state_of_our_four_fmus() {
             table.push_str(&format!("{id}: {:<30}", f.name()));
             for (col, state) in states.iter().enumerate() {
                 let allowed = rows[f.name()][col];
-                let driven = target.instance_in(*state).unwrap_or_else(|e| panic!("{id}: reaching {}: {e}", state.name()));
+                let driven = target
+                    .instance_in(*state)
+                    .unwrap_or_else(|e| panic!("{id}: reaching {}: {e}", state.name()));
                 let time = driven.time;
                 let mut slot = Some(driven.instance);
                 let mark = slot.as_ref().unwrap().log().mark();
                 let status = target.invoke(&mut slot, f, *state, time);
-                let log: Vec<String> = slot.as_ref().map(|i| i.log().take_since(mark).into_iter().map(|r| r.message).collect()).unwrap_or_default();
+                let log: Vec<String> = slot
+                    .as_ref()
+                    .map(|i| i.log().take_since(mark).into_iter().map(|r| r.message).collect())
+                    .unwrap_or_default();
                 let cell = match status {
                     0 => "OK",
                     2 => "Discard",
@@ -133,7 +149,9 @@ fn every_function_in_every_state_of_our_four_fmus() {
                 let problem = if allowed {
                     let (want, why) = expected_allowed(f);
                     if status != want {
-                        Some(format!("allowed, expected status {want} ({why}), got {status}: {log:?}"))
+                        Some(format!(
+                            "allowed, expected status {want} ({why}), got {status}: {log:?}"
+                        ))
                     } else if want != 0 && !log.iter().any(|m| m.contains(why)) {
                         Some(format!("expected the message \"{why}\", got {log:?}"))
                     } else {
@@ -141,7 +159,9 @@ fn every_function_in_every_state_of_our_four_fmus() {
                     }
                 } else if status != 3 {
                     Some(format!("illegal, expected fmi2Error, got {status}"))
-                } else if !log.iter().any(|m| m.contains(&format!("{}: illegal call in state {}", f.name(), state.name()))) {
+                } else if !log.iter().any(|m| {
+                    m.contains(&format!("{}: illegal call in state {}", f.name(), state.name()))
+                }) {
                     Some(format!("illegal: fmi2Error without the message \"{}: illegal call in state {}\": {log:?}", f.name(), state.name()))
                 } else {
                     None
@@ -151,7 +171,13 @@ fn every_function_in_every_state_of_our_four_fmus() {
                 }
                 // Still alive: a call every state allows, then fmi2FreeInstance (drop).
                 if let Some(inst) = &slot {
-                    assert_eq!(inst.set_debug_logging(false, &[]), 0, "{id} {} in {}: the instance is unusable afterwards", f.name(), state.name());
+                    assert_eq!(
+                        inst.set_debug_logging(false, &[]),
+                        0,
+                        "{id} {} in {}: the instance is unusable afterwards",
+                        f.name(),
+                        state.name()
+                    );
                 }
                 drop(slot);
             }
@@ -159,5 +185,10 @@ fn every_function_in_every_state_of_our_four_fmus() {
         }
         println!("{table}");
     }
-    assert!(mismatches.is_empty(), "{} mismatches with FMI 2.0 §4.2.4:\n{}", mismatches.len(), mismatches.join("\n"));
+    assert!(
+        mismatches.is_empty(),
+        "{} mismatches with FMI 2.0 §4.2.4:\n{}",
+        mismatches.len(),
+        mismatches.join("\n")
+    );
 }

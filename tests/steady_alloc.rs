@@ -41,7 +41,9 @@ static ALLOCATIONS: AtomicU64 = AtomicU64::new(0);
 #[inline]
 fn note() {
     // SAFETY: pthread_self has no preconditions and does not allocate.
-    if COUNTING.load(Ordering::Relaxed) && THREAD.load(Ordering::Relaxed) == unsafe { pthread_self() } {
+    if COUNTING.load(Ordering::Relaxed)
+        && THREAD.load(Ordering::Relaxed) == unsafe { pthread_self() }
+    {
         ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
     }
 }
@@ -132,7 +134,13 @@ fn the_counter_sees_allocations_in_the_master_and_inside_an_fmu_library() {
 }
 
 /// `steps` communication steps after `warm_up` ones; the allocations of the measured steps.
-fn step_allocations(loaded: &Loaded, algorithm: Algorithm, observed: &[String], warm_up: u64, steps: u64) -> u64 {
+fn step_allocations(
+    loaded: &Loaded,
+    algorithm: Algorithm,
+    observed: &[String],
+    warm_up: u64,
+    steps: u64,
+) -> u64 {
     let mut system = System::build(loaded, observed).unwrap();
     let order = system.gauss_seidel_order();
     algorithm::initialize(&mut system, &order, loaded.scenario.init_iterations).unwrap();
@@ -154,14 +162,29 @@ fn steady_state_communication_steps_do_not_allocate() {
     let _g = LOCK.lock().unwrap_or_else(|e| e.into_inner());
     // Both algorithms, the active system (all four FMUs, Real, Integer and Boolean signals),
     // with observed variables (Integer and Boolean reads) as the run's statistics need.
-    let wanted = ["catenary.contact", "catenary.wire_present", "catenary.risk", "controller.mode", "catenary.gap", "trolleybus.a2"];
-    for (file, sets) in [("active_v20.toml", &["stop_time=1"][..]), ("vehicle_bumps_v14.toml", &["stop_time=1"][..])] {
+    let wanted = [
+        "catenary.contact",
+        "catenary.wire_present",
+        "catenary.risk",
+        "controller.mode",
+        "catenary.gap",
+        "trolleybus.a2",
+    ];
+    for (file, sets) in [
+        ("active_v20.toml", &["stop_time=1"][..]),
+        ("vehicle_bumps_v14.toml", &["stop_time=1"][..]),
+    ] {
         let loaded = load(file, sets);
-        let present = |v: &&&str| v.split_once('.').is_some_and(|(i, _)| loaded.scenario.instances.contains_key(i));
+        let present = |v: &&&str| {
+            v.split_once('.').is_some_and(|(i, _)| loaded.scenario.instances.contains_key(i))
+        };
         let observed: Vec<String> = wanted.iter().filter(present).map(|s| s.to_string()).collect();
         for algorithm in [Algorithm::GaussSeidel, Algorithm::Jacobi] {
             let n = step_allocations(&loaded, algorithm, &observed, 10, 500);
-            assert_eq!(n, 0, "{file}, {algorithm}: {n} heap allocations in 500 communication steps");
+            assert_eq!(
+                n, 0,
+                "{file}, {algorithm}: {n} heap allocations in 500 communication steps"
+            );
         }
     }
 }
@@ -177,12 +200,20 @@ fn a_whole_run_allocates_the_same_for_n_and_2n_steps() {
     let mut counts = Vec::new();
     for (i, stop) in ["0.5", "0.5", "1.0"].iter().enumerate() {
         let loaded = load("active_v20.toml", &[&format!("stop_time={stop}"), "stats_from=0.1"]);
-        let opts = RunOptions { out_dir: tmp.path().join(format!("run{i}")), quiet: true, plots: false, fmus: None };
+        let opts = RunOptions {
+            out_dir: tmp.path().join(format!("run{i}")),
+            quiet: true,
+            plots: false,
+            fmus: None,
+        };
         let (n, r) = allocations(|| run(&loaded, &opts).map(|_| ()));
         r.unwrap();
         counts.push(n);
     }
     // counts[0] is a warm-up (first use of lazily initialized state in this process).
     let (n, two_n) = (counts[1], counts[2]);
-    assert!(two_n.abs_diff(n) <= 16, "allocations of a 500-step and a 1000-step run: {n} and {two_n} ({counts:?})");
+    assert!(
+        two_n.abs_diff(n) <= 16,
+        "allocations of a 500-step and a 1000-step run: {n} and {two_n} ({counts:?})"
+    );
 }

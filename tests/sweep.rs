@@ -10,7 +10,16 @@ use std::process::{Command, Output};
 use actccs::fmu_cache::FmuCache;
 use actccs::sweep::{parse_axis, Base, Shard, Sweep};
 
-const TINY: [&str; 8] = ["--axis", "trolleybus.v=14:21:7", "--axis", "catenary.hardware_length=0,15", "--set", "stop_time=2", "--set", "stats_from=0.5"];
+const TINY: [&str; 8] = [
+    "--axis",
+    "trolleybus.v=14:21:7",
+    "--axis",
+    "catenary.hardware_length=0,15",
+    "--set",
+    "stop_time=2",
+    "--set",
+    "stats_from=0.5",
+];
 
 fn actccs(args: &[&str]) -> Output {
     Command::new(env!("CARGO_BIN_EXE_actccs")).args(args).output().expect("running actccs")
@@ -25,7 +34,12 @@ fn sweep(out: &Path, extra: &[&str]) -> Output {
 }
 
 fn text(o: &Output) -> String {
-    format!("status {:?}\nstdout:\n{}\nstderr:\n{}", o.status.code(), String::from_utf8_lossy(&o.stdout), String::from_utf8_lossy(&o.stderr))
+    format!(
+        "status {:?}\nstdout:\n{}\nstderr:\n{}",
+        o.status.code(),
+        String::from_utf8_lossy(&o.stdout),
+        String::from_utf8_lossy(&o.stderr)
+    )
 }
 
 fn read(p: PathBuf) -> Vec<u8> {
@@ -43,10 +57,22 @@ fn axes_parse_and_cells_are_ordered() {
     let s = Sweep::new(Base::embedded(), vec![v, l], vec!["stop_time=2".into()]).unwrap();
     assert_eq!(s.definition.n_cells(), 54);
     // The last axis varies fastest; global overrides come first.
-    assert_eq!(s.definition.overrides(0), ["stop_time=2", "trolleybus.v=14", "catenary.hardware_length=0"]);
-    assert_eq!(s.definition.overrides(1), ["stop_time=2", "trolleybus.v=14", "catenary.hardware_length=1.5"]);
-    assert_eq!(s.definition.overrides(6), ["stop_time=2", "trolleybus.v=15", "catenary.hardware_length=0"]);
-    assert_eq!(s.definition.overrides(53), ["stop_time=2", "trolleybus.v=22", "catenary.hardware_length=15"]);
+    assert_eq!(
+        s.definition.overrides(0),
+        ["stop_time=2", "trolleybus.v=14", "catenary.hardware_length=0"]
+    );
+    assert_eq!(
+        s.definition.overrides(1),
+        ["stop_time=2", "trolleybus.v=14", "catenary.hardware_length=1.5"]
+    );
+    assert_eq!(
+        s.definition.overrides(6),
+        ["stop_time=2", "trolleybus.v=15", "catenary.hardware_length=0"]
+    );
+    assert_eq!(
+        s.definition.overrides(53),
+        ["stop_time=2", "trolleybus.v=22", "catenary.hardware_length=15"]
+    );
     assert_eq!(s.cells(None), (0..54).collect::<Vec<_>>());
     let shard = Shard::parse("3/8").unwrap();
     assert_eq!(s.cells(Some(shard)), [2, 10, 18, 26, 34, 42, 50]);
@@ -64,15 +90,25 @@ fn axes_parse_and_cells_are_ordered() {
     assert!(e.0.contains("no variable 'bogus'"), "{e}");
     let e = Sweep::new(Base::embedded(), axis("bogus=1"), vec![]).unwrap_err();
     assert!(e.0.contains("not a scenario key"), "{e}");
-    let e = Sweep::new(Base::embedded(), vec![parse_axis("stop_time=1").unwrap(), parse_axis("stop_time=2").unwrap()], vec![]).unwrap_err();
+    let e = Sweep::new(
+        Base::embedded(),
+        vec![parse_axis("stop_time=1").unwrap(), parse_axis("stop_time=2").unwrap()],
+        vec![],
+    )
+    .unwrap_err();
     assert!(e.0.contains("twice"), "{e}");
 }
 
 #[test]
 fn csv_jobs_shards_and_merge_are_identical() {
     let tmp = tempfile::tempdir().unwrap();
-    let (full, one, sharded, merged, merged_glob) =
-        (tmp.path().join("full"), tmp.path().join("one"), tmp.path().join("sharded"), tmp.path().join("merged"), tmp.path().join("merged_glob"));
+    let (full, one, sharded, merged, merged_glob) = (
+        tmp.path().join("full"),
+        tmp.path().join("one"),
+        tmp.path().join("sharded"),
+        tmp.path().join("merged"),
+        tmp.path().join("merged_glob"),
+    );
 
     let o = sweep(&full, &["--jobs", "2"]);
     assert!(o.status.success(), "{}", text(&o));
@@ -89,14 +125,19 @@ fn csv_jobs_shards_and_merge_are_identical() {
         assert!(f[4..12].iter().all(|x| x.parse::<f64>().is_ok()), "metrics of row {i}: {csv}");
         assert_eq!(f[12], "");
     }
-    for f in ["sweep.json", "sweep.md", "risk_map_gap.png", "risk_map_rank.png", "contact_loss.png"] {
+    for f in ["sweep.json", "sweep.md", "risk_map_gap.png", "risk_map_rank.png", "contact_loss.png"]
+    {
         assert!(full.join(f).is_file(), "{f} missing");
     }
     assert!(!full.join("runs").exists(), "per-run folders without --keep-runs");
 
     let o = sweep(&one, &["--jobs", "1"]);
     assert!(o.status.success(), "{}", text(&o));
-    assert_eq!(read(one.join("sweep.csv")), read(full.join("sweep.csv")), "--jobs 1 and --jobs 2 differ");
+    assert_eq!(
+        read(one.join("sweep.csv")),
+        read(full.join("sweep.csv")),
+        "--jobs 1 and --jobs 2 differ"
+    );
 
     for s in ["1/2", "2/2"] {
         let o = sweep(&sharded, &["--shard", s, "--jobs", "2"]);
@@ -106,19 +147,32 @@ fn csv_jobs_shards_and_merge_are_identical() {
     assert_eq!(shard1.lines().count(), 3, "{shard1}");
     assert!(!sharded.join("sweep.csv").exists());
 
-    let o = actccs(&["sweep", "merge", sharded.to_str().unwrap(), "--out", merged.to_str().unwrap()]);
+    let o =
+        actccs(&["sweep", "merge", sharded.to_str().unwrap(), "--out", merged.to_str().unwrap()]);
     assert!(o.status.success(), "{}", text(&o));
-    assert_eq!(read(merged.join("sweep.csv")), read(full.join("sweep.csv")), "merged shards differ from the unsharded sweep");
+    assert_eq!(
+        read(merged.join("sweep.csv")),
+        read(full.join("sweep.csv")),
+        "merged shards differ from the unsharded sweep"
+    );
     assert_eq!(read(merged.join("sweep.json")), read(full.join("sweep.json")));
     assert!(merged.join("risk_map_gap.png").is_file());
 
     // A glob the shell did not expand, and the files in reverse order.
     let glob = sharded.join("shard-*-of-2.csv");
-    let o = actccs(&["sweep", "merge", glob.to_str().unwrap(), "--out", merged_glob.to_str().unwrap()]);
+    let o =
+        actccs(&["sweep", "merge", glob.to_str().unwrap(), "--out", merged_glob.to_str().unwrap()]);
     assert!(o.status.success(), "{}", text(&o));
     assert_eq!(read(merged_glob.join("sweep.csv")), read(full.join("sweep.csv")));
     let (s2, s1) = (sharded.join("shard-2-of-2.csv"), sharded.join("shard-1-of-2.csv"));
-    let o = actccs(&["sweep", "merge", s2.to_str().unwrap(), s1.to_str().unwrap(), "--out", merged_glob.to_str().unwrap()]);
+    let o = actccs(&[
+        "sweep",
+        "merge",
+        s2.to_str().unwrap(),
+        s1.to_str().unwrap(),
+        "--out",
+        merged_glob.to_str().unwrap(),
+    ]);
     assert!(o.status.success(), "{}", text(&o));
     assert_eq!(read(merged_glob.join("sweep.csv")), read(full.join("sweep.csv")));
 }
@@ -134,27 +188,55 @@ fn merge_refuses_incomplete_and_mismatched_shards() {
     assert!(sweep(&b, &["--shard", "2/2", "--set", "catenary.c_w=100"]).status.success());
     let path = |d: &Path, f: &str| d.join(f).to_str().unwrap().to_string();
 
-    let o = actccs(&["sweep", "merge", &path(&a, "shard-1-of-2.csv"), "--out", out.to_str().unwrap()]);
+    let o =
+        actccs(&["sweep", "merge", &path(&a, "shard-1-of-2.csv"), "--out", out.to_str().unwrap()]);
     assert!(!o.status.success());
     let err = String::from_utf8_lossy(&o.stderr);
-    assert!(err.contains("incomplete: 2 of 4 cells missing") && err.contains("1 (trolleybus.v=14 catenary.hardware_length=15)") && err.contains("shards not given: 2/2"), "{err}");
+    assert!(
+        err.contains("incomplete: 2 of 4 cells missing")
+            && err.contains("1 (trolleybus.v=14 catenary.hardware_length=15)")
+            && err.contains("shards not given: 2/2"),
+        "{err}"
+    );
     assert!(!out.join("sweep.csv").exists());
 
-    let o = actccs(&["sweep", "merge", &path(&a, "shard-1-of-2.csv"), &path(&b, "shard-2-of-2.csv"), "--out", out.to_str().unwrap()]);
+    let o = actccs(&[
+        "sweep",
+        "merge",
+        &path(&a, "shard-1-of-2.csv"),
+        &path(&b, "shard-2-of-2.csv"),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
     assert!(!o.status.success());
     let err = String::from_utf8_lossy(&o.stderr);
     assert!(err.contains("different sweeps") && err.contains("--set"), "{err}");
 
-    let o = actccs(&["sweep", "merge", &path(&a, "shard-1-of-2.csv"), a.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    let o = actccs(&[
+        "sweep",
+        "merge",
+        &path(&a, "shard-1-of-2.csv"),
+        a.to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+    ]);
     assert!(!o.status.success());
     assert!(String::from_utf8_lossy(&o.stderr).contains("given twice"), "{}", text(&o));
 
     // A shard CSV whose row was edited to another cell's axis values.
-    let edited = std::fs::read_to_string(a.join("shard-2-of-2.csv")).unwrap().replacen("\n1,14,15,", "\n1,14,0,", 1);
+    let edited = std::fs::read_to_string(a.join("shard-2-of-2.csv")).unwrap().replacen(
+        "\n1,14,15,",
+        "\n1,14,0,",
+        1,
+    );
     std::fs::write(a.join("shard-2-of-2.csv"), edited).unwrap();
     let o = actccs(&["sweep", "merge", a.to_str().unwrap(), "--out", out.to_str().unwrap()]);
     assert!(!o.status.success());
-    assert!(String::from_utf8_lossy(&o.stderr).contains("catenary.hardware_length=0, the sweep has 15"), "{}", text(&o));
+    assert!(
+        String::from_utf8_lossy(&o.stderr).contains("catenary.hardware_length=0, the sweep has 15"),
+        "{}",
+        text(&o)
+    );
     assert!(!out.join("sweep.csv").exists());
 }
 
@@ -163,7 +245,18 @@ fn a_failing_cell_is_reported_and_the_rest_complete() {
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("fail");
     let o = actccs(&[
-        "sweep", "--quiet", "--out", out.to_str().unwrap(), "--axis", "catenary.k_min=-1,1000", "--axis", "trolleybus.v=14,20", "--set", "stop_time=2", "--set", "stats_from=0.5",
+        "sweep",
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+        "--axis",
+        "catenary.k_min=-1,1000",
+        "--axis",
+        "trolleybus.v=14,20",
+        "--set",
+        "stop_time=2",
+        "--set",
+        "stats_from=0.5",
     ]);
     assert!(!o.status.success(), "a failed cell must fail the sweep: {}", text(&o));
     assert!(String::from_utf8_lossy(&o.stderr).contains("2 cell(s) failed: 0, 1"), "{}", text(&o));
@@ -209,10 +302,16 @@ fn each_thread_unpacks_an_fmu_once_and_the_cache_removes_its_folders() {
         cache.open(&path).unwrap()
     });
     assert_eq!(copies.len(), 2);
-    assert!(!std::sync::Arc::ptr_eq(&copies[0], &copies[1]) && copies[0].path() != copies[1].path());
-    assert!(copies.iter().all(|c| !std::sync::Arc::ptr_eq(c, &a)), "the pool's threads are not the test's");
+    assert!(
+        !std::sync::Arc::ptr_eq(&copies[0], &copies[1]) && copies[0].path() != copies[1].path()
+    );
+    assert!(
+        copies.iter().all(|c| !std::sync::Arc::ptr_eq(c, &a)),
+        "the pool's threads are not the test's"
+    );
     assert_eq!(cache.len(), 3);
-    let folders: Vec<PathBuf> = copies.iter().map(|c| c.path().to_path_buf()).chain([a.path().to_path_buf()]).collect();
+    let folders: Vec<PathBuf> =
+        copies.iter().map(|c| c.path().to_path_buf()).chain([a.path().to_path_buf()]).collect();
     drop((a, b, copies));
     assert!(folders.iter().all(|f| f.is_dir()), "kept while the cache lives");
     drop(cache);

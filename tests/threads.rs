@@ -33,11 +33,21 @@ fn inputs(fmu: &Fmu, k: usize) -> (Vec<u32>, Vec<f64>) {
 
 /// Every Real, Integer and Boolean output after each step, as bits.
 fn run(fmus: &[Fmu], tag: &str) -> Vec<Vec<u64>> {
-    let mut slaves: Vec<_> = fmus.iter().map(|f| f.instantiate(&format!("{tag}-{}", f.description().model_name), false).unwrap()).collect();
+    let mut slaves: Vec<_> = fmus
+        .iter()
+        .map(|f| f.instantiate(&format!("{tag}-{}", f.description().model_name), false).unwrap())
+        .collect();
     let outputs: Vec<(Vec<u32>, Vec<u32>, Vec<u32>)> = fmus
         .iter()
         .map(|f| {
-            let of = |t: VarType| f.description().variables.iter().filter(|v| v.causality == Causality::Output && v.var_type == t).map(|v| v.value_reference).collect();
+            let of = |t: VarType| {
+                f.description()
+                    .variables
+                    .iter()
+                    .filter(|v| v.causality == Causality::Output && v.var_type == t)
+                    .map(|v| v.value_reference)
+                    .collect()
+            };
             (of(VarType::Real), of(VarType::Integer), of(VarType::Boolean))
         })
         .collect();
@@ -56,11 +66,17 @@ fn run(fmus: &[Fmu], tag: &str) -> Vec<Vec<u64>> {
             s.set_real(&vrs, &values).unwrap();
             s.do_step(k as f64 * 1e-3, 1e-3).unwrap();
             let (r, i, b) = &outputs[j];
-            let (mut rv, mut iv, mut bv) = (vec![0.0; r.len()], vec![0; i.len()], vec![false; b.len()]);
+            let (mut rv, mut iv, mut bv) =
+                (vec![0.0; r.len()], vec![0; i.len()], vec![false; b.len()]);
             s.get_real(r, &mut rv).unwrap();
             s.get_integer(i, &mut iv).unwrap();
             s.get_boolean(b, &mut bv).unwrap();
-            traces[j].extend(rv.iter().map(|x| x.to_bits()).chain(iv.iter().map(|x| *x as u64)).chain(bv.iter().map(|x| u64::from(*x))));
+            traces[j].extend(
+                rv.iter()
+                    .map(|x| x.to_bits())
+                    .chain(iv.iter().map(|x| *x as u64))
+                    .chain(bv.iter().map(|x| u64::from(*x))),
+            );
         }
     }
     traces
@@ -76,15 +92,21 @@ fn eight_threads_give_the_serial_results_bit_for_bit() {
         assert!(trace[..n] != trace[trace.len() - n..], "{id}: the outputs never changed");
     }
     let parallel: Vec<Vec<Vec<u64>>> = std::thread::scope(|scope| {
-        let handles: Vec<_> = (0..THREADS).map(|i| {
-            let fmus = &fmus;
-            scope.spawn(move || run(fmus, &format!("thread{i}")))
-        }).collect();
+        let handles: Vec<_> = (0..THREADS)
+            .map(|i| {
+                let fmus = &fmus;
+                scope.spawn(move || run(fmus, &format!("thread{i}")))
+            })
+            .collect();
         handles.into_iter().map(|h| h.join().unwrap()).collect()
     });
     for (i, traces) in parallel.iter().enumerate() {
         for (id, (got, want)) in FMUS.iter().zip(traces.iter().zip(&serial)) {
-            assert!(got == want, "thread {i}, {id}: differs from the serial run at value {:?}", got.iter().zip(want).position(|(a, b)| a != b));
+            assert!(
+                got == want,
+                "thread {i}, {id}: differs from the serial run at value {:?}",
+                got.iter().zip(want).position(|(a, b)| a != b)
+            );
         }
     }
 }

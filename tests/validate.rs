@@ -49,7 +49,14 @@ fn thesis_rows(md: &str) -> Vec<(String, Vec<String>)> {
 fn direct_summary(dir: &Path, name: &str, sets: &[&str]) -> Value {
     let out = dir.join(format!("direct-{name}"));
     let mut cmd = Command::new(bin());
-    cmd.args(["run", example(name).to_str().unwrap(), "--out", out.to_str().unwrap(), "--quiet", "--no-plots"]);
+    cmd.args([
+        "run",
+        example(name).to_str().unwrap(),
+        "--out",
+        out.to_str().unwrap(),
+        "--quiet",
+        "--no-plots",
+    ]);
     for s in sets {
         cmd.args(["--set", s]);
     }
@@ -63,10 +70,17 @@ fn quick_validation_report() {
     let tmp = tempfile::tempdir().unwrap();
     let out = tmp.path().join("validate");
     let started = std::time::Instant::now();
-    let o = Command::new(bin()).args(["validate", "--quick", "--quiet", "--out", out.to_str().unwrap()]).output().unwrap();
+    let o = Command::new(bin())
+        .args(["validate", "--quick", "--quiet", "--out", out.to_str().unwrap()])
+        .output()
+        .unwrap();
     let took = started.elapsed();
     let stdout = String::from_utf8_lossy(&o.stdout);
-    assert!(o.status.success(), "validate failed:\n{stdout}\n{}", String::from_utf8_lossy(&o.stderr));
+    assert!(
+        o.status.success(),
+        "validate failed:\n{stdout}\n{}",
+        String::from_utf8_lossy(&o.stderr)
+    );
     eprintln!("validate --quick took {took:?}");
 
     let md = std::fs::read_to_string(out.join("report.md")).unwrap();
@@ -90,7 +104,10 @@ fn quick_validation_report() {
         "Table 6.4.1",
         "Actuator sizing",
     ] {
-        assert!(headings.iter().any(|h| h.starts_with(want)), "no heading {want:?} in {headings:?}");
+        assert!(
+            headings.iter().any(|h| h.starts_with(want)),
+            "no heading {want:?} in {headings:?}"
+        );
     }
 
     // The "ours" column holds numbers (and the table has five columns).
@@ -98,16 +115,26 @@ fn quick_validation_report() {
     assert!(rows.len() > 200, "only {} rows", rows.len());
     for (heading, c) in &rows {
         assert_eq!(c.len(), 5, "{heading}: {c:?}");
-        assert!(c[2].parse::<f64>().is_ok_and(f64::is_finite), "{heading}: ours {:?} is not a number in {c:?}", c[2]);
+        assert!(
+            c[2].parse::<f64>().is_ok_and(f64::is_finite),
+            "{heading}: ours {:?} is not a number in {c:?}",
+            c[2]
+        );
     }
 
     // The physical checks of the planned de-wirement pass.
     assert!(md.contains("Overall: PASS"), "checks failed");
-    for line in ["the head never touches a wire-free stretch", "the head re-engages after the stretch"] {
-        let row = md.lines().find(|l| l.starts_with(&format!("| {line}"))).unwrap_or_else(|| panic!("no check {line:?}"));
+    for line in
+        ["the head never touches a wire-free stretch", "the head re-engages after the stretch"]
+    {
+        let row = md
+            .lines()
+            .find(|l| l.starts_with(&format!("| {line}")))
+            .unwrap_or_else(|| panic!("no check {line:?}"));
         assert!(row.ends_with("| PASS |"), "{row}");
     }
-    let report: Value = serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
+    let report: Value =
+        serde_json::from_str(&std::fs::read_to_string(out.join("report.json")).unwrap()).unwrap();
     assert_eq!(report["quick"], true);
     for c in report["checks"].as_array().unwrap() {
         assert_eq!(c["pass"], true, "{c}");
@@ -115,7 +142,13 @@ fn quick_validation_report() {
     let values: BTreeMap<String, f64> = serde_json::from_value(report["values"].clone()).unwrap();
 
     // The figures are beside the report.
-    for f in ["s1_contact_force.png", "s4_hybrid_vs_normal.png", "s6_passive_vs_pai_v20.png", "s7_dewire.png", "s2_body_acceleration_bumps.png"] {
+    for f in [
+        "s1_contact_force.png",
+        "s4_hybrid_vs_normal.png",
+        "s6_passive_vs_pai_v20.png",
+        "s7_dewire.png",
+        "s2_body_acceleration_bumps.png",
+    ] {
         let b = std::fs::read(out.join(f)).unwrap_or_else(|e| panic!("{f}: {e}"));
         assert!(b.len() > 1000 && b.starts_with(b"\x89PNG"), "{f}");
         assert!(md.contains(&format!("]({f})")), "{f} not linked");
@@ -131,8 +164,12 @@ fn quick_validation_report() {
         ("t534.f_act_min", a20["F_act_min"].as_f64().unwrap(), "PA-I: F_a min (N)"),
     ] {
         let ours = values[key];
-        assert!((ours - direct).abs() <= 1e-9 * direct.abs().max(1.0), "{key}: report {ours} vs direct run {direct}");
-        let row = rows.iter().find(|(_, c)| c[0] == label).unwrap_or_else(|| panic!("no row {label:?}"));
+        assert!(
+            (ours - direct).abs() <= 1e-9 * direct.abs().max(1.0),
+            "{key}: report {ours} vs direct run {direct}"
+        );
+        let row =
+            rows.iter().find(|(_, c)| c[0] == label).unwrap_or_else(|| panic!("no row {label:?}"));
         assert_eq!(row.1[2], actccs::validate::tables::fmt_num(direct), "{label}");
     }
     // And a thesis number is typed in, not computed: Table 3.2.3's 105 N at 14 m/s.

@@ -6,7 +6,10 @@
 
 use std::io::Write;
 
-use actccs_fmi2::{guid_of, validate_table, Causality, Initial, LogCategory, Model, Start, Variability, Variable, UNITS};
+use actccs_fmi2::{
+    guid_of, validate_table, Causality, Initial, LogCategory, Model, Start, Variability, Variable,
+    UNITS,
+};
 use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
 use quick_xml::Writer;
 
@@ -170,16 +173,25 @@ fn write<M: Model>() -> std::io::Result<String> {
     )?;
 
     // Only the units this FMU uses, in the order of UNITS.
-    let used: Vec<_> = UNITS.iter().filter(|u| table.iter().any(|v| v.unit == Some(u.name))).collect();
+    let used: Vec<_> =
+        UNITS.iter().filter(|u| table.iter().any(|v| v.unit == Some(u.name))).collect();
     if !used.is_empty() {
         open(&mut w, "UnitDefinitions", &[])?;
         for unit in used {
             open(&mut w, "Unit", &[("name", unit.name.into())])?;
             let exponents = [("kg", unit.kg), ("m", unit.m), ("s", unit.s), ("rad", unit.rad)];
-            let base: Vec<_> = exponents.iter().filter(|(_, e)| *e != 0).map(|(k, e)| (*k, e.to_string())).collect();
+            let base: Vec<_> = exponents
+                .iter()
+                .filter(|(_, e)| *e != 0)
+                .map(|(k, e)| (*k, e.to_string()))
+                .collect();
             empty(&mut w, "BaseUnit", &base)?;
             for (name, factor) in unit.display {
-                empty(&mut w, "DisplayUnit", &[("name", name.to_string()), ("factor", real(*factor))])?;
+                empty(
+                    &mut w,
+                    "DisplayUnit",
+                    &[("name", name.to_string()), ("factor", real(*factor))],
+                )?;
             }
             close(&mut w, "Unit")?;
         }
@@ -188,14 +200,22 @@ fn write<M: Model>() -> std::io::Result<String> {
 
     open(&mut w, "LogCategories", &[])?;
     for c in LogCategory::ALL {
-        empty(&mut w, "Category", &[("name", c.name().into()), ("description", c.description().into())])?;
+        empty(
+            &mut w,
+            "Category",
+            &[("name", c.name().into()), ("description", c.description().into())],
+        )?;
     }
     close(&mut w, "LogCategories")?;
 
     empty(
         &mut w,
         "DefaultExperiment",
-        &[("startTime", real(info.start_time)), ("stopTime", real(info.stop_time)), ("stepSize", real(info.step_size))],
+        &[
+            ("startTime", real(info.start_time)),
+            ("stopTime", real(info.stop_time)),
+            ("stepSize", real(info.step_size)),
+        ],
     )?;
 
     open(&mut w, "ModelVariables", &[])?;
@@ -207,14 +227,19 @@ fn write<M: Model>() -> std::io::Result<String> {
     // ModelStructure: indices are 1-based positions in ModelVariables.
     let index_of = |name: &str| table.iter().position(|v| v.name == name).map(|i| i + 1);
     open(&mut w, "ModelStructure", &[])?;
-    let outputs: Vec<_> = table.iter().enumerate().filter(|(_, v)| v.causality == Causality::Output).collect();
+    let outputs: Vec<_> =
+        table.iter().enumerate().filter(|(_, v)| v.causality == Causality::Output).collect();
     if !outputs.is_empty() {
         open(&mut w, "Outputs", &[])?;
         for (i, v) in &outputs {
             let mut deps: Vec<usize> = v.depends_on.iter().filter_map(|d| index_of(d)).collect();
             deps.sort_unstable();
             let deps: Vec<String> = deps.iter().map(usize::to_string).collect();
-            empty(&mut w, "Unknown", &[("index", (i + 1).to_string()), ("dependencies", deps.join(" "))])?;
+            empty(
+                &mut w,
+                "Unknown",
+                &[("index", (i + 1).to_string()), ("dependencies", deps.join(" "))],
+            )?;
         }
         close(&mut w, "Outputs")?;
     }
@@ -224,7 +249,8 @@ fn write<M: Model>() -> std::io::Result<String> {
         .iter()
         .enumerate()
         .filter(|(_, v)| {
-            (v.causality == Causality::Output && matches!(v.initial, Some(Initial::Approx | Initial::Calculated)))
+            (v.causality == Causality::Output
+                && matches!(v.initial, Some(Initial::Approx | Initial::Calculated)))
                 || v.causality == Causality::CalculatedParameter
         })
         .collect();

@@ -32,7 +32,8 @@ impl Timing {
     /// From (wall, CPU) pairs: the best wall time and the CPU time of that repetition.
     pub fn from_samples(samples: &[(f64, f64)]) -> Timing {
         let mut t = Timing::from_runs(samples.iter().map(|s| s.0).collect());
-        t.cpu_of_best = samples.iter().find(|s| s.0 == t.best).map(|s| s.1).filter(|c| c.is_finite());
+        t.cpu_of_best =
+            samples.iter().find(|s| s.0 == t.best).map(|s| s.1).filter(|c| c.is_finite());
         t
     }
 }
@@ -53,7 +54,9 @@ pub fn process_cpu() -> f64 {
         const CLOCK_PROCESS_CPUTIME_ID: i32 = 2;
         let mut ts = Timespec { tv_sec: 0, tv_nsec: 0 };
         // SAFETY: a valid clock id and a writable timespec (the C layout on 64-bit Linux).
-        if cfg!(target_pointer_width = "64") && unsafe { clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &mut ts) } == 0 {
+        if cfg!(target_pointer_width = "64")
+            && unsafe { clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &mut ts) } == 0
+        {
             return ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9;
         }
     }
@@ -82,7 +85,10 @@ pub fn timed<T>(f: impl FnOnce() -> Result<T, String>) -> Result<(f64, f64, T), 
 }
 
 /// Best of `n` (at least 1) runs of `f`, each returning its own (wall, CPU) seconds.
-pub fn best_of(n: usize, mut f: impl FnMut() -> Result<(f64, f64), String>) -> Result<Timing, String> {
+pub fn best_of(
+    n: usize,
+    mut f: impl FnMut() -> Result<(f64, f64), String>,
+) -> Result<Timing, String> {
     let mut all = Vec::new();
     for _ in 0..n.max(1) {
         all.push(f()?);
@@ -101,7 +107,8 @@ pub fn scratch(prefix: &str) -> Result<tempfile::TempDir, String> {
 /// summary. (Wall, CPU) seconds of the whole call.
 pub fn time_run(loaded: &Loaded) -> Result<(f64, f64), String> {
     let dir = scratch("actccs-bench-run-")?;
-    let opts = RunOptions { out_dir: dir.path().to_path_buf(), quiet: true, plots: false, fmus: None };
+    let opts =
+        RunOptions { out_dir: dir.path().to_path_buf(), quiet: true, plots: false, fmus: None };
     let (wall, cpu, _) = timed(|| run(loaded, &opts).map_err(|e| e.to_string()))?;
     Ok((wall, cpu))
 }
@@ -110,7 +117,8 @@ pub fn time_run(loaded: &Loaded) -> Result<(f64, f64), String> {
 /// opens the four FMUs to read their parameters, then integrates and samples the same
 /// statistics at every communication point. (Wall, CPU) seconds of the whole call.
 pub fn time_monolithic(loaded: &Loaded, fine_step: f64) -> Result<(f64, f64), String> {
-    let (wall, cpu, _) = timed(|| crate::monolithic::simulate(loaded, fine_step).map_err(|e| e.to_string()))?;
+    let (wall, cpu, _) =
+        timed(|| crate::monolithic::simulate(loaded, fine_step).map_err(|e| e.to_string()))?;
     Ok((wall, cpu))
 }
 
@@ -147,7 +155,8 @@ pub fn time_master(loaded: &Loaded, algorithm: Algorithm) -> Result<MasterPhases
     let t2 = Instant::now();
     let (start, h, n) = s.time_grid();
     for k in 0..n {
-        algorithm::step(&mut system, algorithm, &order, start + k as i64 * h, h).map_err(|e| e.to_string())?;
+        algorithm::step(&mut system, algorithm, &order, start + k as i64 * h, h)
+            .map_err(|e| e.to_string())?;
     }
     let t3 = Instant::now();
     let cpu = process_cpu() - c1;
@@ -162,7 +171,11 @@ pub fn time_master(loaded: &Loaded, algorithm: Algorithm) -> Result<MasterPhases
 }
 
 /// Best of `n` master runs, by initialization + steps.
-pub fn best_master(loaded: &Loaded, algorithm: Algorithm, n: usize) -> Result<(Timing, MasterPhases), String> {
+pub fn best_master(
+    loaded: &Loaded,
+    algorithm: Algorithm,
+    n: usize,
+) -> Result<(Timing, MasterPhases), String> {
     let mut best: Option<MasterPhases> = None;
     let mut all = Vec::new();
     for _ in 0..n.max(1) {
@@ -200,15 +213,27 @@ pub fn python(python: &Path, script: &Path, args: &[String]) -> Result<PythonRes
             String::from_utf8_lossy(&out.stderr)
         ));
     }
-    let line = stdout.lines().rev().find(|l| l.trim_start().starts_with('{')).ok_or_else(|| format!("{}: no JSON result on stdout:\n{stdout}", script.display()))?;
-    let raw: Value = serde_json::from_str(line).map_err(|e| format!("{}: {e}: {line}", script.display()))?;
-    let times: Vec<f64> = raw["times_s"].as_array().map(|a| a.iter().filter_map(Value::as_f64).collect()).unwrap_or_default();
+    let line = stdout
+        .lines()
+        .rev()
+        .find(|l| l.trim_start().starts_with('{'))
+        .ok_or_else(|| format!("{}: no JSON result on stdout:\n{stdout}", script.display()))?;
+    let raw: Value =
+        serde_json::from_str(line).map_err(|e| format!("{}: {e}: {line}", script.display()))?;
+    let times: Vec<f64> = raw["times_s"]
+        .as_array()
+        .map(|a| a.iter().filter_map(Value::as_f64).collect())
+        .unwrap_or_default();
     if times.is_empty() {
         return Err(format!("{}: no times_s in {line}", script.display()));
     }
-    let cpu: Vec<f64> = raw["cpu_s"].as_array().map(|a| a.iter().filter_map(Value::as_f64).collect()).unwrap_or_default();
+    let cpu: Vec<f64> = raw["cpu_s"]
+        .as_array()
+        .map(|a| a.iter().filter_map(Value::as_f64).collect())
+        .unwrap_or_default();
     let mut timing = Timing::from_runs(times.clone());
-    timing.cpu_of_best = times.iter().position(|&t| t == timing.best).and_then(|i| cpu.get(i).copied());
+    timing.cpu_of_best =
+        times.iter().position(|&t| t == timing.best).and_then(|i| cpu.get(i).copied());
     Ok(PythonResult { timing, timed: raw["timed"].as_str().unwrap_or_default().to_string(), raw })
 }
 
@@ -232,24 +257,34 @@ pub struct SweepTimes {
 /// Runs the sweep on 1 and 2 threads and as single runs, `n` times each (interleaved, so that
 /// a change of the machine's load hits all three alike).
 pub fn sweep_times(axes: &[String], stop_time: f64, n: usize) -> Result<SweepTimes, String> {
-    let parsed = axes.iter().map(|a| sweep::parse_axis(a)).collect::<Result<Vec<_>, _>>().map_err(|e| e.to_string())?;
+    let parsed = axes
+        .iter()
+        .map(|a| sweep::parse_axis(a))
+        .collect::<Result<Vec<_>, _>>()
+        .map_err(|e| e.to_string())?;
     let set = vec![format!("stop_time={stop_time}")];
     let sweep = Sweep::new(Base::embedded(), parsed, set).map_err(|e| e.to_string())?;
     let cells = sweep.definition.n_cells();
     let tmp = scratch("actccs-bench-sweep-")?;
     let base_file = tmp.path().join("base.toml");
-    std::fs::write(&base_file, &sweep.base.text).map_err(|e| format!("{}: {e}", base_file.display()))?;
+    std::fs::write(&base_file, &sweep.base.text)
+        .map_err(|e| format!("{}: {e}", base_file.display()))?;
     let exe = std::env::current_exe().map_err(|e| format!("the actccs executable: {e}"))?;
     let (mut one, mut two, mut singles) = (Vec::new(), Vec::new(), Vec::new());
     for rep in 0..n.max(1) {
         for jobs in [1usize, 2] {
             let out_dir = tmp.path().join(format!("sweep-{jobs}-{rep}"));
             let opts = SweepOptions { out_dir, jobs, shard: None, keep_runs: false, quiet: true };
-            let (dt, cpu, report) = timed(|| sweep::execute(&sweep, &opts).map_err(|e| e.to_string()))?;
+            let (dt, cpu, report) =
+                timed(|| sweep::execute(&sweep, &opts).map_err(|e| e.to_string()))?;
             if !report.failed.is_empty() {
                 return Err(format!("sweep: cells {:?} failed", report.failed));
             }
-            if jobs == 1 { one.push((dt, cpu)) } else { two.push((dt, cpu)) }
+            if jobs == 1 {
+                one.push((dt, cpu))
+            } else {
+                two.push((dt, cpu))
+            }
         }
         let mut sum = 0.0;
         let c0 = children_cpu();
@@ -264,7 +299,10 @@ pub fn sweep_times(axes: &[String], stop_time: f64, n: usize) -> Result<SweepTim
             let done = cmd.output().map_err(|e| format!("{}: {e}", exe.display()))?;
             sum += t0.elapsed().as_secs_f64();
             if !done.status.success() {
-                return Err(format!("single run of cell {i} failed: {}", String::from_utf8_lossy(&done.stderr)));
+                return Err(format!(
+                    "single run of cell {i} failed: {}",
+                    String::from_utf8_lossy(&done.stderr)
+                ));
             }
             let _ = std::fs::remove_dir_all(&out);
         }
@@ -317,11 +355,22 @@ pub fn growth(
 ) -> Result<Vec<GrowthRow>, String> {
     let mut rows = Vec::new();
     for &(stop, step) in points {
-        let loaded = load(&[format!("stop_time={stop}"), format!("step={step}"), format!("output_interval={stop}")])?;
+        let loaded = load(&[
+            format!("stop_time={stop}"),
+            format!("step={step}"),
+            format!("output_interval={stop}"),
+        ])?;
         let run_s = best_of(n, || time_run(&loaded))?.best;
         let (_, master) = best_master(&loaded, Algorithm::GaussSeidel, n)?;
         let monolithic_s = best_of(n, || time_monolithic(&loaded, fine_step))?.best;
-        rows.push(GrowthRow { stop_time: stop, step, n_steps: master.n_steps, run_s, master, monolithic_s });
+        rows.push(GrowthRow {
+            stop_time: stop,
+            step,
+            n_steps: master.n_steps,
+            run_s,
+            master,
+            monolithic_s,
+        });
     }
     Ok(rows)
 }
@@ -331,7 +380,11 @@ pub fn growth(
 /// communication step, the exchange).
 pub fn fit_step_cost(rows: &[GrowthRow]) -> Option<(f64, f64)> {
     let longest = rows.iter().map(|r| r.stop_time).fold(f64::NAN, f64::max);
-    let pts: Vec<(f64, f64)> = rows.iter().filter(|r| r.stop_time == longest).map(|r| (1.0 / r.step, r.per_simulated_second())).collect();
+    let pts: Vec<(f64, f64)> = rows
+        .iter()
+        .filter(|r| r.stop_time == longest)
+        .map(|r| (1.0 / r.step, r.per_simulated_second()))
+        .collect();
     if pts.len() < 2 {
         return None;
     }
@@ -353,13 +406,24 @@ mod tests {
 
     fn row(stop: f64, step: f64, steps_s: f64) -> GrowthRow {
         let n = (stop / step).round() as u64;
-        GrowthRow { stop_time: stop, step, n_steps: n, run_s: 0.0, master: MasterPhases { build: 0.0, init: 0.0, steps: steps_s, n_steps: n, cpu: 0.0 }, monolithic_s: 0.0 }
+        GrowthRow {
+            stop_time: stop,
+            step,
+            n_steps: n,
+            run_s: 0.0,
+            master: MasterPhases { build: 0.0, init: 0.0, steps: steps_s, n_steps: n, cpu: 0.0 },
+            monolithic_s: 0.0,
+        }
     }
 
     #[test]
     fn the_step_cost_fit_recovers_a_and_b() {
         // c(h) = 0.003 + 1.5e-6 / h seconds per simulated second, over 30 s.
-        let rows: Vec<GrowthRow> = [5e-4, 1e-3, 2e-3, 5e-3].iter().map(|&h| row(30.0, h, 30.0 * (0.003 + 1.5e-6 / h))).chain([row(3.0, 1e-3, 1.0)]).collect();
+        let rows: Vec<GrowthRow> = [5e-4, 1e-3, 2e-3, 5e-3]
+            .iter()
+            .map(|&h| row(30.0, h, 30.0 * (0.003 + 1.5e-6 / h)))
+            .chain([row(3.0, 1e-3, 1.0)])
+            .collect();
         let (a, b) = fit_step_cost(&rows).unwrap();
         assert!((a - 0.003).abs() < 1e-12 && (b - 1.5e-6).abs() < 1e-15, "{a} {b}");
         assert!(fit_step_cost(&rows[..1]).is_none());

@@ -25,7 +25,8 @@ use crate::scenario::{self, Algorithm, Loaded};
 use measure::{GrowthRow, MasterPhases, SweepTimes, Timing};
 
 /// The thesis risk map (the default `actccs sweep`).
-const SWEEP_AXES: [&str; 2] = ["trolleybus.v=14:22:1", "catenary.hardware_length=0,1.5,6.5,10,12.5,15"];
+const SWEEP_AXES: [&str; 2] =
+    ["trolleybus.v=14:22:1", "catenary.hardware_length=0,1.5,6.5,10,12.5,15"];
 /// `--quick`: 6 cells.
 const QUICK_SWEEP_AXES: [&str; 2] = ["trolleybus.v=14,18,22", "catenary.hardware_length=0,10"];
 const QUICK_STOP: f64 = 3.0;
@@ -126,13 +127,20 @@ fn load_average() -> [f64; 3] {
 fn cpu_model() -> String {
     std::fs::read_to_string("/proc/cpuinfo")
         .ok()
-        .and_then(|t| t.lines().find(|l| l.starts_with("model name")).and_then(|l| l.split_once(':')).map(|(_, m)| m.trim().to_string()))
+        .and_then(|t| {
+            t.lines()
+                .find(|l| l.starts_with("model name"))
+                .and_then(|l| l.split_once(':'))
+                .map(|(_, m)| m.trim().to_string())
+        })
         .unwrap_or_else(|| std::env::consts::ARCH.to_string())
 }
 
 /// UTC date and time of now, `YYYY-MM-DD HH:MM`.
 fn now_utc() -> String {
-    let secs = std::time::SystemTime::now().duration_since(std::time::UNIX_EPOCH).map_or(0, |d| d.as_secs()) as i64;
+    let secs = std::time::SystemTime::now()
+        .duration_since(std::time::UNIX_EPOCH)
+        .map_or(0, |d| d.as_secs()) as i64;
     let (days, rem) = (secs.div_euclid(86_400), secs.rem_euclid(86_400));
     // Civil from days (H. Hinnant's algorithm).
     let z = days + 719_468;
@@ -149,10 +157,11 @@ fn now_utc() -> String {
 
 /// "nice N" of this process, and its autogroup's where the kernel has them.
 fn priority() -> String {
-    let nice = std::fs::read_to_string("/proc/self/stat")
-        .ok()
-        .and_then(|s| s.rsplit_once(')').and_then(|(_, rest)| rest.split_whitespace().nth(16).map(str::to_string)));
-    let autogroup = std::fs::read_to_string("/proc/self/autogroup").ok().map(|s| s.trim().to_string());
+    let nice = std::fs::read_to_string("/proc/self/stat").ok().and_then(|s| {
+        s.rsplit_once(')').and_then(|(_, rest)| rest.split_whitespace().nth(16).map(str::to_string))
+    });
+    let autogroup =
+        std::fs::read_to_string("/proc/self/autogroup").ok().map(|s| s.trim().to_string());
     match (nice, autogroup) {
         (Some(n), Some(a)) => format!("nice {n}; {a}"),
         (Some(n), None) => format!("nice {n}"),
@@ -177,19 +186,32 @@ fn python_interpreter(args: &BenchArgs) -> Option<PathBuf> {
     if let Some(p) = std::env::var_os("ACTCCS_PYTHON") {
         return Some(PathBuf::from(p));
     }
-    [PathBuf::from(".venv/bin/python"), Path::new(env!("CARGO_MANIFEST_DIR")).join(".venv/bin/python")].into_iter().find(|p| p.is_file())
+    [
+        PathBuf::from(".venv/bin/python"),
+        Path::new(env!("CARGO_MANIFEST_DIR")).join(".venv/bin/python"),
+    ]
+    .into_iter()
+    .find(|p| p.is_file())
 }
 
 /// The pantograph's solver_step: the scenario's, else its FMU's start value, else 1e-4.
 fn internal_step(loaded: &Loaded) -> f64 {
     let Some(spec) = loaded.scenario.instances.get("pantograph") else { return 1e-4 };
-    if let Some(v) = spec.parameters.get("solver_step").and_then(|v| v.as_float().or_else(|| v.as_integer().map(|i| i as f64))) {
+    if let Some(v) = spec
+        .parameters
+        .get("solver_step")
+        .and_then(|v| v.as_float().or_else(|| v.as_integer().map(|i| i as f64)))
+    {
         return v;
     }
     let path = crate::system::resolve_fmu(&spec.fmu, &loaded.base_dir);
     crate::import::Fmu::open(&path)
         .ok()
-        .and_then(|f| f.description().variable("solver_step").and_then(|v| v.start.as_deref().and_then(|s| s.trim().parse().ok())))
+        .and_then(|f| {
+            f.description()
+                .variable("solver_step")
+                .and_then(|v| v.start.as_deref().and_then(|s| s.trim().parse().ok()))
+        })
         .unwrap_or(1e-4)
 }
 
@@ -205,7 +227,8 @@ fn say(json: bool, text: &str) {
 pub fn bench(args: &BenchArgs) -> Result<Results, String> {
     let skip = |what: &str| args.skip.iter().any(|s| s.trim() == what);
     let repeat = args.repeat.unwrap_or(if args.quick { 1 } else { 3 }).max(1);
-    let scenario_path = args.scenario.clone().unwrap_or_else(|| source_path("examples/active_v20.toml"));
+    let scenario_path =
+        args.scenario.clone().unwrap_or_else(|| source_path("examples/active_v20.toml"));
     let base = scenario::load(&scenario_path, &[]).map_err(|e| e.to_string())?;
     let stop = if args.quick { QUICK_STOP } else { base.scenario.stop_time };
     let load = |extra: &[String]| -> Result<Loaded, String> {
@@ -234,7 +257,8 @@ pub fn bench(args: &BenchArgs) -> Result<Results, String> {
     ));
 
     // Ratio 1 and the master's own times, interleaved so that load changes hit all alike.
-    let (mut run_t, mut csv_t, mut mono_t) = (Vec::<(f64, f64)>::new(), Vec::<(f64, f64)>::new(), Vec::<(f64, f64)>::new());
+    let (mut run_t, mut csv_t, mut mono_t) =
+        (Vec::<(f64, f64)>::new(), Vec::<(f64, f64)>::new(), Vec::<(f64, f64)>::new());
     let (mut jac, mut gs): (Vec<MasterPhases>, Vec<MasterPhases>) = (Vec::new(), Vec::new());
     for _ in 0..repeat {
         run_t.push(measure::time_run(&stats_only)?);
@@ -243,11 +267,15 @@ pub fn bench(args: &BenchArgs) -> Result<Results, String> {
         gs.push(measure::time_master(&gauss_seidel, Algorithm::GaussSeidel)?);
         csv_t.push(measure::time_run(&with_csv)?);
     }
-    let best_phases = |v: &[MasterPhases]| *v.iter().min_by(|a, b| a.timed().total_cmp(&b.timed())).expect("one run");
+    let best_phases = |v: &[MasterPhases]| {
+        *v.iter().min_by(|a, b| a.timed().total_cmp(&b.timed())).expect("one run")
+    };
     let ours_run = Timing::from_samples(&run_t);
     let monolithic = Timing::from_samples(&mono_t);
-    let ours_master_jacobi = Timing::from_samples(&jac.iter().map(|p| (p.timed(), p.cpu)).collect::<Vec<_>>());
-    let ours_master_gauss_seidel = Timing::from_samples(&gs.iter().map(|p| (p.timed(), p.cpu)).collect::<Vec<_>>());
+    let ours_master_jacobi =
+        Timing::from_samples(&jac.iter().map(|p| (p.timed(), p.cpu)).collect::<Vec<_>>());
+    let ours_master_gauss_seidel =
+        Timing::from_samples(&gs.iter().map(|p| (p.timed(), p.cpu)).collect::<Vec<_>>());
     let mut timings = Timings {
         ours_run_csv_every_step: Timing::from_samples(&csv_t),
         ours_master_jacobi_phases: best_phases(&jac),
@@ -262,7 +290,13 @@ pub fn bench(args: &BenchArgs) -> Result<Results, String> {
         fmpy_timed: None,
         sweep: None,
     };
-    say(json, &format!("  ours (run, statistics) {:.3} s, monolithic {:.3} s", timings.ours_run.best, timings.monolithic.best));
+    say(
+        json,
+        &format!(
+            "  ours (run, statistics) {:.3} s, monolithic {:.3} s",
+            timings.ours_run.best, timings.monolithic.best
+        ),
+    );
 
     // Ratios 2 and 3.
     if skip("python") {
@@ -306,10 +340,27 @@ pub fn bench(args: &BenchArgs) -> Result<Results, String> {
 
     // Ratio 4.
     if !skip("sweep") {
-        let (axes, sweep_stop) = if args.quick { (&QUICK_SWEEP_AXES, QUICK_STOP) } else { (&SWEEP_AXES, crate::sweep::Base::embedded().load(&[]).map_err(|e| e.to_string())?.scenario.stop_time) };
+        let (axes, sweep_stop) = if args.quick {
+            (&QUICK_SWEEP_AXES, QUICK_STOP)
+        } else {
+            (
+                &SWEEP_AXES,
+                crate::sweep::Base::embedded()
+                    .load(&[])
+                    .map_err(|e| e.to_string())?
+                    .scenario
+                    .stop_time,
+            )
+        };
         let axes: Vec<String> = axes.iter().map(|s| s.to_string()).collect();
         let s = measure::sweep_times(&axes, sweep_stop, args.sweep_repeat)?;
-        say(json, &format!("  sweep of {} runs: 1 thread {:.2} s, 2 threads {:.2} s, single runs {:.2} s", s.cells, s.one_core.best, s.two_cores.best, s.singles.best));
+        say(
+            json,
+            &format!(
+                "  sweep of {} runs: 1 thread {:.2} s, 2 threads {:.2} s, single runs {:.2} s",
+                s.cells, s.one_core.best, s.two_cores.best, s.singles.best
+            ),
+        );
         timings.sweep = Some(s);
     }
 
@@ -344,11 +395,20 @@ pub fn bench(args: &BenchArgs) -> Result<Results, String> {
         load_before,
         load_after: load_average(),
         date_utc: now_utc(),
-        command: std::iter::once("actccs".to_string()).chain(std::env::args().skip(1)).collect::<Vec<_>>().join(" "),
+        command: std::iter::once("actccs".to_string())
+            .chain(std::env::args().skip(1))
+            .collect::<Vec<_>>()
+            .join(" "),
         priority: priority(),
         cosim_over_monolithic: timings.ours_run.best / timings.monolithic.best,
-        libcosim_over_ours: ratio(timings.libcosim.as_ref().map(|t| t.best), timings.ours_master_jacobi.best),
-        fmpy_over_ours: ratio(timings.fmpy.as_ref().map(|t| t.best), timings.ours_master_jacobi.best),
+        libcosim_over_ours: ratio(
+            timings.libcosim.as_ref().map(|t| t.best),
+            timings.ours_master_jacobi.best,
+        ),
+        fmpy_over_ours: ratio(
+            timings.fmpy.as_ref().map(|t| t.best),
+            timings.ours_master_jacobi.best,
+        ),
         sweep_speedup_2cores: timings.sweep.as_ref().map(|s| s.one_core.best / s.two_cores.best),
         sweep_over_singles: timings.sweep.as_ref().map(|s| s.two_cores.best / s.singles.best),
         timings,

@@ -32,7 +32,11 @@ pub fn main(args: &CheckArgs) -> ExitCode {
         eprintln!("error: --report takes one FMU; with several, each report goes to ./actccs-out/check/<model>.md");
         return ExitCode::from(2);
     }
-    let options = Options { timeout: std::time::Duration::from_secs(args.timeout), start_values: args.set.clone(), ..Options::default() };
+    let options = Options {
+        timeout: std::time::Duration::from_secs(args.timeout),
+        start_values: args.set.clone(),
+        ..Options::default()
+    };
     let mut all_passed = true;
     let mut reports = Vec::new();
     for fmu in &args.fmus {

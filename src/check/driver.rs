@@ -7,7 +7,10 @@ use std::cell::Cell;
 use std::io::Write;
 use std::sync::atomic::{AtomicBool, Ordering};
 
-use actccs_fmi2::ffi::{fmi2FMUstate, FMI2_DO_STEP_STATUS, FMI2_LAST_SUCCESSFUL_TIME, FMI2_PENDING_STATUS, FMI2_TERMINATED};
+use actccs_fmi2::ffi::{
+    fmi2FMUstate, FMI2_DO_STEP_STATUS, FMI2_LAST_SUCCESSFUL_TIME, FMI2_PENDING_STATUS,
+    FMI2_TERMINATED,
+};
 
 use super::table::{Function, State};
 use super::xml::Md;
@@ -87,7 +90,8 @@ pub struct Driven<'a> {
 }
 
 fn messages(records: &[LogRecord]) -> String {
-    let m: Vec<String> = records.iter().map(|r| format!("[{}] {}", r.category, r.message)).collect();
+    let m: Vec<String> =
+        records.iter().map(|r| format!("[{}] {}", r.category, r.message)).collect();
     if m.is_empty() {
         "nothing logged".into()
     } else {
@@ -152,7 +156,9 @@ impl<'a> Target<'a> {
         let inst = self
             .raw
             .instantiate(&format!("check{n}"), &self.guid, &self.resource_uri, false)
-            .map_err(|log| format!("fmi2Instantiate returned NULL: {}", messages(&log.take_all())))?;
+            .map_err(|log| {
+                format!("fmi2Instantiate returned NULL: {}", messages(&log.take_all()))
+            })?;
         self.apply_start_values(&inst)?;
         Ok(inst)
     }
@@ -164,8 +170,14 @@ impl<'a> Target<'a> {
 
     /// Sets one NAME=VALUE start value.
     fn apply_start_value(&self, inst: &RawInstance<'_>, sv: &str) -> Result<(), String> {
-        let (name, value) = sv.split_once('=').ok_or_else(|| format!("start value \"{sv}\": expected NAME=VALUE"))?;
-        let v = self.vars.iter().find(|v| v.name == name.trim()).ok_or_else(|| format!("start value {sv}: no variable named {name}"))?;
+        let (name, value) = sv
+            .split_once('=')
+            .ok_or_else(|| format!("start value \"{sv}\": expected NAME=VALUE"))?;
+        let v = self
+            .vars
+            .iter()
+            .find(|v| v.name == name.trim())
+            .ok_or_else(|| format!("start value {sv}: no variable named {name}"))?;
         let value = value.trim();
         let bad = || format!("start value {sv}: not a valid {}", v.kind);
         let what = format!("fmi2Set{} {name}", v.kind);
@@ -205,21 +217,35 @@ impl<'a> Target<'a> {
         self.of_kind(kind)
             .filter(|v| v.start.is_some())
             .filter(|v| match state {
-                State::Instantiated | State::InitializationMode => v.causality == "input" || v.causality == "parameter",
-                _ => v.causality == "input" || (v.causality == "parameter" && v.variability == "tunable"),
+                State::Instantiated | State::InitializationMode => {
+                    v.causality == "input" || v.causality == "parameter"
+                }
+                _ => {
+                    v.causality == "input"
+                        || (v.causality == "parameter" && v.variability == "tunable")
+                }
             })
             .collect()
     }
 
     /// Calls `f` and fails with its messages unless it succeeded.
-    fn ok(&self, inst: &RawInstance<'_>, what: &str, f: impl FnOnce(&RawInstance<'_>) -> RawStatus) -> Result<(), String> {
+    fn ok(
+        &self,
+        inst: &RawInstance<'_>,
+        what: &str,
+        f: impl FnOnce(&RawInstance<'_>) -> RawStatus,
+    ) -> Result<(), String> {
         trace(what);
         let mark = inst.log().mark();
         let s = f(inst);
         if succeeded(s) {
             Ok(())
         } else {
-            Err(format!("{what} returned {}: {}", status_name(s), messages(&inst.log().take_since(mark))))
+            Err(format!(
+                "{what} returned {}: {}",
+                status_name(s),
+                messages(&inst.log().take_since(mark))
+            ))
         }
     }
 
@@ -265,7 +291,11 @@ impl<'a> Target<'a> {
                 self.advance(&inst, State::InitializationMode)?;
                 trace("fmi2ExitInitializationMode");
                 if inst.exit_initialization_mode() == 3 {
-                    return Ok(Driven { instance: inst, time: self.start, how: format!("malformed {} at fmi2ExitInitializationMode", v.name) });
+                    return Ok(Driven {
+                        instance: inst,
+                        time: self.start,
+                        how: format!("malformed {} at fmi2ExitInitializationMode", v.name),
+                    });
                 }
             }
             tried.push(format!("malformed {}", v.name));
@@ -284,13 +314,21 @@ impl<'a> Target<'a> {
             if succeeded(inst.set_real(&vrs, &values)) {
                 trace("fmi2DoStep");
                 if inst.do_step(time, self.step, false) == 3 {
-                    return Ok(Driven { instance: inst, time, how: format!("all Real inputs at {}1e308 (or their bound), then fmi2DoStep", if sign > 0.0 { "+" } else { "-" }) });
+                    return Ok(Driven {
+                        instance: inst,
+                        time,
+                        how: format!(
+                            "all Real inputs at {}1e308 (or their bound), then fmi2DoStep",
+                            if sign > 0.0 { "+" } else { "-" }
+                        ),
+                    });
                 }
             }
             tried.push(format!("extreme inputs ({sign:+})"));
         }
         // 3. Every Real parameter at an extreme value, then initialization.
-        let params: Vec<&Var> = self.of_kind("Real").filter(|v| v.causality == "parameter").collect();
+        let params: Vec<&Var> =
+            self.of_kind("Real").filter(|v| v.causality == "parameter").collect();
         for sign in [1.0, -1.0] {
             if params.is_empty() {
                 break;
@@ -308,7 +346,10 @@ impl<'a> Target<'a> {
             }
             tried.push(format!("extreme parameters ({sign:+})"));
         }
-        Err(format!("no safe way to provoke fmi2Error found (tried: {})", if tried.is_empty() { "nothing applicable".into() } else { tried.join(", ") }))
+        Err(format!(
+            "no safe way to provoke fmi2Error found (tried: {})",
+            if tried.is_empty() { "nothing applicable".into() } else { tried.join(", ") }
+        ))
     }
 
     /// Reads every output: Reals as bits, then Integers, Booleans, Strings.
@@ -339,11 +380,17 @@ impl<'a> Target<'a> {
     }
 
     /// `n` steps from `time`, the outputs after each.
-    pub fn steps(&self, inst: &mut RawInstance<'_>, time: &mut f64, n: usize) -> Result<Vec<Vec<String>>, String> {
+    pub fn steps(
+        &self,
+        inst: &mut RawInstance<'_>,
+        time: &mut f64,
+        n: usize,
+    ) -> Result<Vec<Vec<String>>, String> {
         let mut trace_out = Vec::with_capacity(n);
         for k in 0..n {
             let t = *time;
-            self.ok(inst, "fmi2DoStep", |i| i.do_step(t, self.step, false)).map_err(|e| format!("step {} at t = {t}: {e}", k + 1))?;
+            self.ok(inst, "fmi2DoStep", |i| i.do_step(t, self.step, false))
+                .map_err(|e| format!("step {} at t = {t}: {e}", k + 1))?;
             *time = t + self.step;
             trace_out.push(self.read_outputs(inst)?);
         }
@@ -362,14 +409,22 @@ impl<'a> Target<'a> {
     /// modelDescription, a communication point `time`), and returns its status. FMU-state
     /// functions first get a state to work on (and free what they made afterwards);
     /// fmi2FreeInstance empties the slot and counts as fmi2OK.
-    pub fn invoke(&self, slot: &mut Option<RawInstance<'a>>, f: Function, state: State, time: f64) -> RawStatus {
+    pub fn invoke(
+        &self,
+        slot: &mut Option<RawInstance<'a>>,
+        f: Function,
+        state: State,
+        time: f64,
+    ) -> RawStatus {
         if f == Function::FreeInstance {
             trace(f.name());
             drop(slot.take());
             return 0;
         }
         let Some(inst) = slot.as_mut() else { return 3 };
-        let first = |kind: &str, causality: &str| self.of_kind(kind).find(|v| v.causality == causality).map(|v| v.vr);
+        let first = |kind: &str, causality: &str| {
+            self.of_kind(kind).find(|v| v.causality == causality).map(|v| v.vr)
+        };
         let set_args = |kind: &str| -> (Vec<u32>, Vec<&Var>) {
             let vars = self.settable(kind, state);
             (vars.iter().map(|v| v.vr).collect(), vars)
@@ -426,25 +481,37 @@ impl<'a> Target<'a> {
             }
             Function::SetReal => {
                 let (vrs, vars) = set_args("Real");
-                let values: Vec<f64> = vars.iter().map(|v| v.start.as_deref().and_then(|s| s.trim().parse().ok()).unwrap_or(0.0)).collect();
+                let values: Vec<f64> = vars
+                    .iter()
+                    .map(|v| v.start.as_deref().and_then(|s| s.trim().parse().ok()).unwrap_or(0.0))
+                    .collect();
                 trace(measured);
                 inst.set_real(&vrs, &values)
             }
             Function::SetInteger => {
                 let (vrs, vars) = set_args("Integer");
-                let values: Vec<i32> = vars.iter().map(|v| v.start.as_deref().and_then(|s| s.trim().parse().ok()).unwrap_or(0)).collect();
+                let values: Vec<i32> = vars
+                    .iter()
+                    .map(|v| v.start.as_deref().and_then(|s| s.trim().parse().ok()).unwrap_or(0))
+                    .collect();
                 trace(measured);
                 inst.set_integer(&vrs, &values)
             }
             Function::SetBoolean => {
                 let (vrs, vars) = set_args("Boolean");
-                let values: Vec<i32> = vars.iter().map(|v| i32::from(matches!(v.start.as_deref().map(str::trim), Some("true" | "1")))).collect();
+                let values: Vec<i32> = vars
+                    .iter()
+                    .map(|v| {
+                        i32::from(matches!(v.start.as_deref().map(str::trim), Some("true" | "1")))
+                    })
+                    .collect();
                 trace(measured);
                 inst.set_boolean(&vrs, &values)
             }
             Function::SetString => {
                 let (vrs, vars) = set_args("String");
-                let values: Vec<&[u8]> = vars.iter().map(|v| v.start.as_deref().unwrap_or("").as_bytes()).collect();
+                let values: Vec<&[u8]> =
+                    vars.iter().map(|v| v.start.as_deref().unwrap_or("").as_bytes()).collect();
                 trace(measured);
                 inst.set_string(&vrs, &values)
             }
@@ -530,7 +597,11 @@ impl<'a> Target<'a> {
                     Function::SerializedFMUstateSize => {
                         let mut size = 0usize;
                         trace("fmi2SerializedFMUstateSize");
-                        (inst.functions().serialized_fmu_state_size)(inst.component(), state, &mut size)
+                        (inst.functions().serialized_fmu_state_size)(
+                            inst.component(),
+                            state,
+                            &mut size,
+                        )
                     }
                     Function::SerializeFMUstate => {
                         trace("fmi2SerializeFMUstate");

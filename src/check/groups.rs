@@ -21,8 +21,20 @@ pub fn all() -> Vec<String> {
 pub fn planned(group: &str) -> Vec<String> {
     let ids: &[&str] = match group {
         "binary" => &["binary.symbols", "binary.version"],
-        "lifecycle" => &["lifecycle.instantiate", "lifecycle.run", "lifecycle.reset-repeat", "lifecycle.two-instances", "lifecycle.free"],
-        "fmustate" => &["fmustate.get-set", "fmustate.serialize", "fmustate.other-instance", "fmustate.truncated", "fmustate.corrupted"],
+        "lifecycle" => &[
+            "lifecycle.instantiate",
+            "lifecycle.run",
+            "lifecycle.reset-repeat",
+            "lifecycle.two-instances",
+            "lifecycle.free",
+        ],
+        "fmustate" => &[
+            "fmustate.get-set",
+            "fmustate.serialize",
+            "fmustate.other-instance",
+            "fmustate.truncated",
+            "fmustate.corrupted",
+        ],
         g => {
             if let Some(state) = g.strip_prefix("illegal:") {
                 return vec![format!("illegal.{state}")];
@@ -79,7 +91,14 @@ impl<'e> Sink<'e> {
 }
 
 /// Runs one group against a loaded library.
-pub fn run(group: &str, library: Result<&RawFmu, &RawLoadError>, md: &Md, resource_uri: String, start_values: &[String], sink: &mut Sink<'_>) {
+pub fn run(
+    group: &str,
+    library: Result<&RawFmu, &RawLoadError>,
+    md: &Md,
+    resource_uri: String,
+    start_values: &[String],
+    sink: &mut Sink<'_>,
+) {
     let raw = match (group, library) {
         ("binary", Err(e)) => {
             sink.put(Finding::fail("binary.symbols", format!("the library {e}")));
@@ -95,12 +114,18 @@ pub fn run(group: &str, library: Result<&RawFmu, &RawLoadError>, md: &Md, resour
         (_, Ok(raw)) => raw,
     };
     if group == "binary" {
-        sink.put(Finding::pass("binary.symbols", "loads and exports all 34 FMI 2.0 Co-Simulation functions"));
+        sink.put(Finding::pass(
+            "binary.symbols",
+            "loads and exports all 34 FMI 2.0 Co-Simulation functions",
+        ));
         begin("binary.version");
         trace("fmi2GetVersion");
         let (version, platform) = raw.version_and_platform();
         if version == "2.0" && platform == "default" {
-            sink.put(Finding::pass("binary.version", "fmi2GetVersion \"2.0\", fmi2GetTypesPlatform \"default\""));
+            sink.put(Finding::pass(
+                "binary.version",
+                "fmi2GetVersion \"2.0\", fmi2GetTypesPlatform \"default\"",
+            ));
         } else {
             sink.put(Finding::fail("binary.version", format!("fmi2GetVersion \"{version}\", fmi2GetTypesPlatform \"{platform}\" (expected \"2.0\", \"default\")")));
         }
@@ -112,7 +137,10 @@ pub fn run(group: &str, library: Result<&RawFmu, &RawLoadError>, md: &Md, resour
     if group != "lifecycle" {
         if let Err(e) = target.instantiate() {
             for id in planned(group) {
-                sink.put(Finding::skip(&id, format!("cannot instantiate (see lifecycle.instantiate): {e}")));
+                sink.put(Finding::skip(
+                    &id,
+                    format!("cannot instantiate (see lifecycle.instantiate): {e}"),
+                ));
             }
             return;
         }
@@ -131,19 +159,35 @@ pub fn run(group: &str, library: Result<&RawFmu, &RawLoadError>, md: &Md, resour
 fn output_names(t: &Target<'_>) -> Vec<String> {
     ["Real", "Integer", "Boolean", "String"]
         .iter()
-        .flat_map(|k| t.of_kind(k).filter(|v| v.causality == "output").map(|v| v.name.clone()).collect::<Vec<_>>())
+        .flat_map(|k| {
+            t.of_kind(k)
+                .filter(|v| v.causality == "output")
+                .map(|v| v.name.clone())
+                .collect::<Vec<_>>()
+        })
         .collect()
 }
 
 /// The first difference between two traces of outputs, or None.
-fn first_difference(t: &Target<'_>, a: &[Vec<String>], b: &[Vec<String>], what: &str) -> Option<String> {
+fn first_difference(
+    t: &Target<'_>,
+    a: &[Vec<String>],
+    b: &[Vec<String>],
+    what: &str,
+) -> Option<String> {
     let names = output_names(t);
     if a.len() != b.len() {
         return Some(format!("{what}: {} steps vs {}", a.len(), b.len()));
     }
     for (k, (x, y)) in a.iter().zip(b).enumerate() {
         if let Some(i) = (0..x.len().min(y.len())).find(|&i| x[i] != y[i]) {
-            return Some(format!("{what}: output {} differs after step {}: {} vs {}", names.get(i).map_or("?", |s| s.as_str()), k + 1, x[i], y[i]));
+            return Some(format!(
+                "{what}: output {} differs after step {}: {} vs {}",
+                names.get(i).map_or("?", |s| s.as_str()),
+                k + 1,
+                x[i],
+                y[i]
+            ));
         }
     }
     None
@@ -154,7 +198,11 @@ struct Run {
     steps: Vec<Vec<String>>,
 }
 
-fn full_run(t: &Target<'_>, inst: &mut crate::import::raw::RawInstance<'_>, n: usize) -> Result<Run, String> {
+fn full_run(
+    t: &Target<'_>,
+    inst: &mut crate::import::raw::RawInstance<'_>,
+    n: usize,
+) -> Result<Run, String> {
     let mut time = t.advance(inst, State::InitializationMode)?;
     let init = t.read_outputs(inst)?;
     trace("fmi2ExitInitializationMode");
@@ -172,11 +220,15 @@ fn full_run(t: &Target<'_>, inst: &mut crate::import::raw::RawInstance<'_>, n: u
 }
 
 fn lifecycle(t: &Target<'_>, sink: &mut Sink<'_>) {
-    let rest = ["lifecycle.run", "lifecycle.reset-repeat", "lifecycle.two-instances", "lifecycle.free"];
+    let rest =
+        ["lifecycle.run", "lifecycle.reset-repeat", "lifecycle.two-instances", "lifecycle.free"];
     begin("lifecycle.instantiate");
     let mut inst = match t.instantiate() {
         Ok(i) => {
-            sink.put(Finding::pass("lifecycle.instantiate", "fmi2Instantiate accepts the modelDescription's GUID"));
+            sink.put(Finding::pass(
+                "lifecycle.instantiate",
+                "fmi2Instantiate accepts the modelDescription's GUID",
+            ));
             i
         }
         Err(e) => {
@@ -191,7 +243,11 @@ fn lifecycle(t: &Target<'_>, sink: &mut Sink<'_>) {
         Ok(r) => {
             sink.put(Finding::pass(
                 "lifecycle.run",
-                format!("setup, initialization, {n} steps of {} s reading {} outputs, terminate", t.step, output_names(t).len()),
+                format!(
+                    "setup, initialization, {n} steps of {} s reading {} outputs, terminate",
+                    t.step,
+                    output_names(t).len()
+                ),
             ));
             r
         }
@@ -213,10 +269,17 @@ fn lifecycle(t: &Target<'_>, sink: &mut Sink<'_>) {
     match again {
         Err(e) => sink.put(Finding::fail("lifecycle.reset-repeat", e)),
         Ok(r) => {
-            let diff = if r.init != first.init { Some("the initial outputs differ".to_string()) } else { first_difference(t, &first.steps, &r.steps, "after reset") };
+            let diff = if r.init != first.init {
+                Some("the initial outputs differ".to_string())
+            } else {
+                first_difference(t, &first.steps, &r.steps, "after reset")
+            };
             match diff {
                 Some(d) => sink.put(Finding::fail("lifecycle.reset-repeat", d)),
-                None => sink.put(Finding::pass("lifecycle.reset-repeat", "after fmi2Reset the same run gives bit-identical outputs")),
+                None => sink.put(Finding::pass(
+                    "lifecycle.reset-repeat",
+                    "after fmi2Reset the same run gives bit-identical outputs",
+                )),
             }
         }
     }
@@ -226,24 +289,31 @@ fn lifecycle(t: &Target<'_>, sink: &mut Sink<'_>) {
         sink.put(Finding::skip("lifecycle.two-instances", "canBeInstantiatedOnlyOncePerProcess"));
     } else {
         let two = (|| -> Result<Option<String>, String> {
-            let (mut a, mut b) = (t.instance_in(State::StepComplete)?, t.instance_in(State::StepComplete)?);
+            let (mut a, mut b) =
+                (t.instance_in(State::StepComplete)?, t.instance_in(State::StepComplete)?);
             let (mut ta, mut tb) = (a.time, b.time);
             let (mut ra, mut rb) = (Vec::new(), Vec::new());
             for _ in 0..n {
                 ra.extend(t.steps(&mut a.instance, &mut ta, 1)?);
                 rb.extend(t.steps(&mut b.instance, &mut tb, 1)?);
             }
-            Ok(first_difference(t, &first.steps, &ra, "instance 1 of 2").or_else(|| first_difference(t, &first.steps, &rb, "instance 2 of 2")))
+            Ok(first_difference(t, &first.steps, &ra, "instance 1 of 2")
+                .or_else(|| first_difference(t, &first.steps, &rb, "instance 2 of 2")))
         })();
         match two {
-            Ok(None) => sink.put(Finding::pass("lifecycle.two-instances", "two instances stepped alternately give the single-instance outputs")),
+            Ok(None) => sink.put(Finding::pass(
+                "lifecycle.two-instances",
+                "two instances stepped alternately give the single-instance outputs",
+            )),
             Ok(Some(d)) => sink.put(Finding::fail("lifecycle.two-instances", d)),
             Err(e) => sink.put(Finding::fail("lifecycle.two-instances", e)),
         }
     }
     begin("lifecycle.free");
     let mut freed = Vec::new();
-    for state in [State::Instantiated, State::InitializationMode, State::StepComplete, State::Terminated] {
+    for state in
+        [State::Instantiated, State::InitializationMode, State::StepComplete, State::Terminated]
+    {
         match t.instance_in(state) {
             Ok(d) => {
                 trace("fmi2FreeInstance");
@@ -251,7 +321,10 @@ fn lifecycle(t: &Target<'_>, sink: &mut Sink<'_>) {
                 freed.push(state.name());
             }
             Err(e) => {
-                sink.put(Finding::fail("lifecycle.free", format!("reaching {}: {e}", state.name())));
+                sink.put(Finding::fail(
+                    "lifecycle.free",
+                    format!("reaching {}: {e}", state.name()),
+                ));
                 return;
             }
         }
@@ -267,7 +340,8 @@ fn illegal(t: &Target<'_>, state: State, sink: &mut Sink<'_>) {
     let mut logged = 0;
     let mut bad = Vec::new();
     let mut how = String::new();
-    let functions: Vec<Function> = Function::illegal_in(state).filter(|f| *f != Function::FreeInstance).collect();
+    let functions: Vec<Function> =
+        Function::illegal_in(state).filter(|f| *f != Function::FreeInstance).collect();
     for f in &functions {
         let driven = match t.instance_in(state) {
             Ok(d) => d,
@@ -310,12 +384,26 @@ fn illegal(t: &Target<'_>, state: State, sink: &mut Sink<'_>) {
             format!("{refused} illegal calls refused{reached}: {with_error} with fmi2Error, {logged} with a log message"),
         ));
     } else {
-        sink.put(Finding::fail(&id, format!("{} of {} illegal calls succeeded{reached}: {}", bad.len(), functions.len(), bad.join(", "))));
+        sink.put(Finding::fail(
+            &id,
+            format!(
+                "{} of {} illegal calls succeeded{reached}: {}",
+                bad.len(),
+                functions.len(),
+                bad.join(", ")
+            ),
+        ));
     }
 }
 
 fn fmu_state(t: &Target<'_>, sink: &mut Sink<'_>) {
-    let ids = ["fmustate.get-set", "fmustate.serialize", "fmustate.other-instance", "fmustate.truncated", "fmustate.corrupted"];
+    let ids = [
+        "fmustate.get-set",
+        "fmustate.serialize",
+        "fmustate.other-instance",
+        "fmustate.truncated",
+        "fmustate.corrupted",
+    ];
     if !t.can_get_set {
         sink.skip_rest(&ids, "canGetAndSetFMUstate is false");
         return;
@@ -354,7 +442,10 @@ fn fmu_state(t: &Target<'_>, sink: &mut Sink<'_>) {
         let b = t.steps(inst, &mut time, n)?;
         match first_difference(t, &a, &b, "after fmi2SetFMUstate") {
             Some(diff) => sink.put(Finding::fail(ids[0], diff)),
-            None => sink.put(Finding::pass(ids[0], format!("get, {n} steps, set, the same {n} steps: bit-identical"))),
+            None => sink.put(Finding::pass(
+                ids[0],
+                format!("get, {n} steps, set, the same {n} steps: bit-identical"),
+            )),
         }
         if !t.can_serialize {
             sink.skip_rest(&ids[1..], "canSerializeFMUstate is false");
@@ -378,18 +469,31 @@ fn fmu_state(t: &Target<'_>, sink: &mut Sink<'_>) {
             trace("fmi2SetFMUstate");
             let st = unsafe { inst.set_fmu_state(s2) };
             if !succeeded(st) {
-                return Err(format!("fmi2SetFMUstate of the deserialized state returned {}", status_name(st)));
+                return Err(format!(
+                    "fmi2SetFMUstate of the deserialized state returned {}",
+                    status_name(st)
+                ));
             }
             time = tk;
             Some(t.steps(inst, &mut time, n)?)
         } else {
-            sink.put(Finding::fail(ids[1], format!("fmi2DeSerializeFMUstate of its own {} bytes returned {}", bytes.len(), status_name(st))));
+            sink.put(Finding::fail(
+                ids[1],
+                format!(
+                    "fmi2DeSerializeFMUstate of its own {} bytes returned {}",
+                    bytes.len(),
+                    status_name(st)
+                ),
+            ));
             None
         };
         if let Some(c) = c {
             match first_difference(t, &a, &c, "after serialize/deserialize") {
                 Some(diff) => sink.put(Finding::fail(ids[1], diff)),
-                None => sink.put(Finding::pass(ids[1], format!("{} bytes; deserialized, set, {n} steps: bit-identical", bytes.len()))),
+                None => sink.put(Finding::pass(
+                    ids[1],
+                    format!("{} bytes; deserialized, set, {n} steps: bit-identical", bytes.len()),
+                )),
             }
         }
         begin(ids[2]);
@@ -399,7 +503,10 @@ fn fmu_state(t: &Target<'_>, sink: &mut Sink<'_>) {
             trace("fmi2DeSerializeFMUstate");
             let st = unsafe { e.instance.deserialize_fmu_state(&bytes, &mut s3) };
             if !succeeded(st) || s3.is_null() {
-                return Err(format!("fmi2DeSerializeFMUstate into another instance returned {}", status_name(st)));
+                return Err(format!(
+                    "fmi2DeSerializeFMUstate into another instance returned {}",
+                    status_name(st)
+                ));
             }
             trace("fmi2SetFMUstate");
             let st = unsafe { e.instance.set_fmu_state(s3) };
@@ -415,14 +522,18 @@ fn fmu_state(t: &Target<'_>, sink: &mut Sink<'_>) {
             result
         })();
         match other {
-            Ok(None) => sink.put(Finding::pass(ids[2], "deserialized into a second instance: continues bit-identically")),
+            Ok(None) => sink.put(Finding::pass(
+                ids[2],
+                "deserialized into a second instance: continues bit-identically",
+            )),
             Ok(Some(diff)) => sink.put(Finding::fail(ids[2], diff)),
             Err(e) => sink.put(Finding::fail(ids[2], e)),
         }
         begin(ids[3]);
         let len = bytes.len();
         let mut accepted = Vec::new();
-        let cuts: Vec<usize> = [0, 1, len / 2, len.saturating_sub(1)].into_iter().filter(|c| *c < len).collect();
+        let cuts: Vec<usize> =
+            [0, 1, len / 2, len.saturating_sub(1)].into_iter().filter(|c| *c < len).collect();
         for &cut in &cuts {
             let mut s4: fmi2FMUstate = std::ptr::null_mut();
             trace("fmi2DeSerializeFMUstate");
@@ -435,13 +546,22 @@ fn fmu_state(t: &Target<'_>, sink: &mut Sink<'_>) {
             }
         }
         if accepted.is_empty() {
-            sink.put(Finding::pass(ids[3], format!("{} truncated blobs (of {len} bytes) refused", cuts.len())));
+            sink.put(Finding::pass(
+                ids[3],
+                format!("{} truncated blobs (of {len} bytes) refused", cuts.len()),
+            ));
         } else {
-            sink.put(Finding::fail(ids[3], format!("accepted blobs truncated to {} of {len} bytes", accepted.join(", "))));
+            sink.put(Finding::fail(
+                ids[3],
+                format!("accepted blobs truncated to {} of {len} bytes", accepted.join(", ")),
+            ));
         }
         begin(ids[4]);
         let mut accepted = 0;
-        let positions: Vec<usize> = [0, len / 4, len / 2, 3 * len / 4, len.saturating_sub(1)].into_iter().filter(|p| *p < len).collect();
+        let positions: Vec<usize> = [0, len / 4, len / 2, 3 * len / 4, len.saturating_sub(1)]
+            .into_iter()
+            .filter(|p| *p < len)
+            .collect();
         for &p in &positions {
             let mut blob = bytes.clone();
             blob[p] ^= 0x5a;
@@ -480,7 +600,8 @@ fn fmu_state(t: &Target<'_>, sink: &mut Sink<'_>) {
 /// The child process's work: one group, findings printed as `FINDING <json>` lines.
 pub fn child_main(fmu: &std::path::Path, group: &str, start_values: &[String]) -> i32 {
     enable_trace();
-    let mut print = |f: Finding| println!("FINDING {}", serde_json::to_string(&f).unwrap_or_default());
+    let mut print =
+        |f: Finding| println!("FINDING {}", serde_json::to_string(&f).unwrap_or_default());
     let mut sink = Sink::new(&mut print);
     match super::Unpacked::open(fmu) {
         Err(e) => {

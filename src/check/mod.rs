@@ -80,7 +80,11 @@ pub struct Options {
 
 impl Default for Options {
     fn default() -> Options {
-        Options { child_exe: std::env::current_exe().ok(), timeout: Duration::from_secs(120), start_values: Vec::new() }
+        Options {
+            child_exe: std::env::current_exe().ok(),
+            timeout: Duration::from_secs(120),
+            start_values: Vec::new(),
+        }
     }
 }
 
@@ -120,7 +124,11 @@ impl Report {
         let _ = writeln!(s, "- FMU: `{}`", self.fmu);
         let _ = writeln!(s, "- GUID: `{}`; platform {}", self.guid, self.platform);
         if !self.start_values.is_empty() {
-            let _ = writeln!(s, "- start values set after fmi2Instantiate: {}", self.start_values.join(", "));
+            let _ = writeln!(
+                s,
+                "- start values set after fmi2Instantiate: {}",
+                self.start_values.join(", ")
+            );
         }
         let _ = writeln!(
             s,
@@ -147,9 +155,13 @@ pub struct Unpacked {
 
 impl Unpacked {
     pub fn open(fmu: &Path) -> Result<Unpacked, String> {
-        let dir = tempfile::Builder::new().prefix("actccs-check-").tempdir().map_err(|e| e.to_string())?;
+        let dir = tempfile::Builder::new()
+            .prefix("actccs-check-")
+            .tempdir()
+            .map_err(|e| e.to_string())?;
         unzip_into(fmu, dir.path()).map_err(|e| e.to_string())?;
-        let text = std::fs::read(dir.path().join("modelDescription.xml")).map_err(|e| format!("modelDescription.xml: {e}"))?;
+        let text = std::fs::read(dir.path().join("modelDescription.xml"))
+            .map_err(|e| format!("modelDescription.xml: {e}"))?;
         let md = xml::parse(&String::from_utf8_lossy(&text))?;
         Ok(Unpacked { dir, md })
     }
@@ -160,11 +172,14 @@ impl Unpacked {
 
     pub fn library_path(&self) -> Option<PathBuf> {
         let (platform, suffix) = platform();
-        self.md.model_identifier().map(|id| self.dir.path().join("binaries").join(platform).join(format!("{id}{suffix}")))
+        self.md
+            .model_identifier()
+            .map(|id| self.dir.path().join("binaries").join(platform).join(format!("{id}{suffix}")))
     }
 
     pub fn load(&self) -> Result<RawFmu, RawLoadError> {
-        let path = self.library_path().ok_or_else(|| RawLoadError::Load("no modelIdentifier".into()))?;
+        let path =
+            self.library_path().ok_or_else(|| RawLoadError::Load("no modelIdentifier".into()))?;
         RawFmu::load(&path)
     }
 
@@ -193,25 +208,44 @@ pub fn check(fmu: &Path, options: &Options) -> Report {
     };
 
     // The archive.
-    let entries = match std::fs::File::open(fmu).map_err(|e| e.to_string()).and_then(|f| zip::ZipArchive::new(f).map_err(|e| e.to_string())) {
-        Ok(mut zip) => (0..zip.len()).filter_map(|i| zip.by_index_raw(i).ok().map(|e| e.name().to_string())).collect::<Vec<_>>(),
+    let entries = match std::fs::File::open(fmu)
+        .map_err(|e| e.to_string())
+        .and_then(|f| zip::ZipArchive::new(f).map_err(|e| e.to_string()))
+    {
+        Ok(mut zip) => (0..zip.len())
+            .filter_map(|i| zip.by_index_raw(i).ok().map(|e| e.name().to_string()))
+            .collect::<Vec<_>>(),
         Err(e) => {
-            report.findings.push(Finding::fail("archive.zip", format!("not a readable zip archive: {e}")));
+            report
+                .findings
+                .push(Finding::fail("archive.zip", format!("not a readable zip archive: {e}")));
             return report;
         }
     };
     if entries.iter().any(|e| e == "modelDescription.xml") {
-        report.findings.push(Finding::pass("archive.zip", format!("{} entries, modelDescription.xml at the root", entries.len())));
+        report.findings.push(Finding::pass(
+            "archive.zip",
+            format!("{} entries, modelDescription.xml at the root", entries.len()),
+        ));
     } else {
-        report.findings.push(Finding::fail("archive.zip", "no modelDescription.xml at the root of the archive"));
+        report.findings.push(Finding::fail(
+            "archive.zip",
+            "no modelDescription.xml at the root of the archive",
+        ));
         return report;
     }
-    let bad: Vec<String> =
-        entries.iter().filter(|e| e.contains('\\') || safe_relative_path(e).is_none()).map(|e| format!("\"{e}\"")).collect();
+    let bad: Vec<String> = entries
+        .iter()
+        .filter(|e| e.contains('\\') || safe_relative_path(e).is_none())
+        .map(|e| format!("\"{e}\""))
+        .collect();
     report.findings.push(if bad.is_empty() {
         Finding::pass("archive.paths", "no backslashes, absolute or '..' paths")
     } else {
-        Finding::fail("archive.paths", format!("entries with a backslash or an unsafe path: {}", bad.join(", ")))
+        Finding::fail(
+            "archive.paths",
+            format!("entries with a backslash or an unsafe path: {}", bad.join(", ")),
+        )
     });
 
     // The description.
@@ -219,7 +253,10 @@ pub fn check(fmu: &Path, options: &Options) -> Report {
         Ok(u) => u,
         Err(e) => {
             report.findings.push(Finding::fail("md.xml", e));
-            skip_dynamic(&mut report, "the FMU cannot be unpacked or its modelDescription.xml read");
+            skip_dynamic(
+                &mut report,
+                "the FMU cannot be unpacked or its modelDescription.xml read",
+            );
             return report;
         }
     };
@@ -233,7 +270,10 @@ pub fn check(fmu: &Path, options: &Options) -> Report {
 
     // The binary.
     let Some(id) = md.model_identifier() else {
-        report.findings.push(Finding::fail("binary.present", "no CoSimulation modelIdentifier: the binary cannot be named"));
+        report.findings.push(Finding::fail(
+            "binary.present",
+            "no CoSimulation modelIdentifier: the binary cannot be named",
+        ));
         skip_dynamic(&mut report, "no modelIdentifier");
         return report;
     };
@@ -241,8 +281,15 @@ pub fn check(fmu: &Path, options: &Options) -> Report {
     if unpacked.library_path().is_some_and(|p| p.is_file()) {
         report.findings.push(Finding::pass("binary.present", relative));
     } else {
-        let platforms: Vec<&str> = entries.iter().filter_map(|e| e.strip_prefix("binaries/")).filter_map(|e| e.split('/').next()).collect();
-        report.findings.push(Finding::fail("binary.present", format!("{relative} is not in the FMU (binaries for: {})", platforms.join(", "))));
+        let platforms: Vec<&str> = entries
+            .iter()
+            .filter_map(|e| e.strip_prefix("binaries/"))
+            .filter_map(|e| e.split('/').next())
+            .collect();
+        report.findings.push(Finding::fail(
+            "binary.present",
+            format!("{relative} is not in the FMU (binaries for: {})", platforms.join(", ")),
+        ));
         skip_dynamic(&mut report, &format!("no {platform_dir} binary"));
         return report;
     }
@@ -255,7 +302,14 @@ pub fn check(fmu: &Path, options: &Options) -> Report {
                 let mut push = |f: Finding| found.push(f);
                 let mut sink = groups::Sink::new(&mut push);
                 let library = unpacked.load();
-                groups::run(&group, library.as_ref(), md, unpacked.resource_uri(), &options.start_values, &mut sink);
+                groups::run(
+                    &group,
+                    library.as_ref(),
+                    md,
+                    unpacked.resource_uri(),
+                    &options.start_values,
+                    &mut sink,
+                );
                 found
             }
         };
@@ -278,14 +332,24 @@ fn run_child(exe: &Path, fmu: &Path, group: &str, options: &Options) -> Vec<Find
     for s in &options.start_values {
         command.arg(format!("--set={s}"));
     }
-    let spawned = command.stdin(Stdio::null()).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn();
+    let spawned =
+        command.stdin(Stdio::null()).stdout(Stdio::piped()).stderr(Stdio::piped()).spawn();
     let mut child = match spawned {
         Ok(c) => c,
-        Err(e) => return planned.iter().map(|id| Finding::skip(id, format!("cannot start {} check-child: {e}", exe.display()))).collect(),
+        Err(e) => {
+            return planned
+                .iter()
+                .map(|id| {
+                    Finding::skip(id, format!("cannot start {} check-child: {e}", exe.display()))
+                })
+                .collect()
+        }
     };
     let stdout = child.stdout.take().expect("piped");
     let mut stderr = child.stderr.take().expect("piped");
-    let out_reader = std::thread::spawn(move || BufReader::new(stdout).lines().map_while(Result::ok).collect::<Vec<String>>());
+    let out_reader = std::thread::spawn(move || {
+        BufReader::new(stdout).lines().map_while(Result::ok).collect::<Vec<String>>()
+    });
     let err_reader = std::thread::spawn(move || {
         let mut s = String::new();
         let _ = stderr.read_to_string(&mut s);
@@ -333,10 +397,25 @@ fn run_child(exe: &Path, fmu: &Path, group: &str, options: &Options) -> Vec<Find
                 Some(s) => describe_exit(s),
                 None => "ended in an unknown way".into(),
             };
-            let tail: String = stderr.lines().rev().take(3).collect::<Vec<_>>().into_iter().rev().collect::<Vec<_>>().join(" / ");
-            format!("the FMU {how} in {last_call}{}", if tail.is_empty() { String::new() } else { format!(" (stderr: {tail})") })
+            let tail: String = stderr
+                .lines()
+                .rev()
+                .take(3)
+                .collect::<Vec<_>>()
+                .into_iter()
+                .rev()
+                .collect::<Vec<_>>()
+                .join(" / ");
+            format!(
+                "the FMU {how} in {last_call}{}",
+                if tail.is_empty() { String::new() } else { format!(" (stderr: {tail})") }
+            )
         };
-        let what = if notes.is_empty() { what } else { format!("{what}; before that: {}", notes.join(", ")) };
+        let what = if notes.is_empty() {
+            what
+        } else {
+            format!("{what}; before that: {}", notes.join(", "))
+        };
         let mut crashed_at: Option<String> = None;
         for id in &planned {
             if found.iter().any(|f| &f.id == id) {
@@ -348,7 +427,8 @@ fn run_child(exe: &Path, fmu: &Path, group: &str, options: &Options) -> Vec<Find
                     found.push(Finding::fail(&at, what.clone()));
                     crashed_at = Some(at);
                 }
-                Some(at) => found.push(Finding::skip(id, format!("not run: the child process died at {at}"))),
+                Some(at) => found
+                    .push(Finding::skip(id, format!("not run: the child process died at {at}"))),
             }
         }
         if crashed_at.is_none() {
@@ -358,7 +438,13 @@ fn run_child(exe: &Path, fmu: &Path, group: &str, options: &Options) -> Vec<Find
     // A child that ended cleanly but did not report a check (not the actccs binary?).
     for id in &planned {
         if !found.iter().any(|f| &f.id == id) {
-            found.push(Finding::fail(id, format!("not reported by `{} check-child` (is it the actccs binary?)", exe.display())));
+            found.push(Finding::fail(
+                id,
+                format!(
+                    "not reported by `{} check-child` (is it the actccs binary?)",
+                    exe.display()
+                ),
+            ));
         }
     }
     // Keep the planned order; findings the plan does not know go last.
@@ -399,7 +485,11 @@ fn describe_exit(s: std::process::ExitStatus) -> String {
 
 /// Where the report goes by default: ./actccs-out/check/<model>.md.
 pub fn default_report_path(report: &Report) -> PathBuf {
-    let name: String = report.model.chars().map(|c| if c.is_ascii_alphanumeric() || "._-".contains(c) { c } else { '_' }).collect();
+    let name: String = report
+        .model
+        .chars()
+        .map(|c| if c.is_ascii_alphanumeric() || "._-".contains(c) { c } else { '_' })
+        .collect();
     let name = if name.is_empty() || name.starts_with('.') { format!("fmu{name}") } else { name };
     PathBuf::from("actccs-out").join("check").join(format!("{name}.md"))
 }

@@ -82,17 +82,20 @@ impl Case {
     }
 }
 
-const CAUSALITIES: [&str; 6] = ["parameter", "calculatedParameter", "input", "output", "local", "independent"];
+const CAUSALITIES: [&str; 6] =
+    ["parameter", "calculatedParameter", "input", "output", "local", "independent"];
 const VARIABILITIES: [&str; 5] = ["constant", "fixed", "tunable", "discrete", "continuous"];
 
 /// The effective `initial` of a variable (written, or the table's default).
 fn effective_initial(v: &Variable) -> Option<&str> {
-    v.initial().or_else(|| case(v.causality(), v.variability()).ok().and_then(Case::default_initial))
+    v.initial()
+        .or_else(|| case(v.causality(), v.variability()).ok().and_then(Case::default_initial))
 }
 
 fn is_c_identifier(s: &str) -> bool {
     let mut chars = s.chars();
-    matches!(chars.next(), Some(c) if c.is_ascii_alphabetic() || c == '_') && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
+    matches!(chars.next(), Some(c) if c.is_ascii_alphabetic() || c == '_')
+        && chars.all(|c| c.is_ascii_alphanumeric() || c == '_')
 }
 
 /// FMI 2.0 §2.2.9 "structured" names, simplified: identifier(.identifier)* with optional
@@ -116,7 +119,10 @@ fn is_structured_name(s: &str) -> bool {
             rest = &rest[end..];
             if let Some(r) = rest.strip_prefix('[') {
                 let Some(close) = r.find(']') else { return false };
-                if !r[..close].split(',').all(|i| !i.trim().is_empty() && i.trim().bytes().all(|b| b.is_ascii_digit())) {
+                if !r[..close]
+                    .split(',')
+                    .all(|i| !i.trim().is_empty() && i.trim().bytes().all(|b| b.is_ascii_digit()))
+                {
                     return false;
                 }
                 rest = &r[close + 1..];
@@ -171,24 +177,32 @@ pub fn check(md: &Md) -> Vec<Finding> {
     }
     match md.root.get("variableNamingConvention") {
         None | Some("flat" | "structured") => {}
-        Some(other) => p.push(format!("variableNamingConvention = \"{other}\" (flat or structured)")),
+        Some(other) => {
+            p.push(format!("variableNamingConvention = \"{other}\" (flat or structured)"))
+        }
     }
     match &md.co_simulation {
         None => p.push("no <CoSimulation> element: not a Co-Simulation FMU".into()),
         Some(cs) => {
             match cs.get("modelIdentifier") {
                 Some(id) if is_c_identifier(id) => {}
-                other => p.push(format!("CoSimulation modelIdentifier = {other:?}: must be a C identifier")),
+                other => p.push(format!(
+                    "CoSimulation modelIdentifier = {other:?}: must be a C identifier"
+                )),
             }
             for (name, value) in &cs.attrs {
-                let flag = name.starts_with("can") || name.starts_with("needs") || name.starts_with("provides");
+                let flag = name.starts_with("can")
+                    || name.starts_with("needs")
+                    || name.starts_with("provides");
                 if flag && !matches!(value.trim(), "true" | "false" | "1" | "0") {
                     p.push(format!("CoSimulation {name} = \"{value}\" is not a boolean"));
                 }
             }
             if let Some(order) = cs.get("maxOutputDerivativeOrder") {
                 if order.trim().parse::<u32>().is_err() {
-                    p.push(format!("maxOutputDerivativeOrder = \"{order}\" is not an unsigned integer"));
+                    p.push(format!(
+                        "maxOutputDerivativeOrder = \"{order}\" is not an unsigned integer"
+                    ));
                 }
             }
         }
@@ -238,7 +252,11 @@ pub fn check(md: &Md) -> Vec<Finding> {
             p.push(format!("{} contains a carriage return, line feed or tab", var_label(v)));
         }
     }
-    out.push(verdict("md.variable-names", p, if structured { "structured names are legal" } else { "flat names without CR, LF or tab" }));
+    out.push(verdict(
+        "md.variable-names",
+        p,
+        if structured { "structured names are legal" } else { "flat names without CR, LF or tab" },
+    ));
 
     // md.value-references: a u32 each; aliases (same type, same vr) have at most one start
     // among non-constant variables (§2.2.7 valueReference).
@@ -246,7 +264,11 @@ pub fn check(md: &Md) -> Vec<Finding> {
     let mut sets: BTreeMap<(String, u32), Vec<&Variable>> = BTreeMap::new();
     for v in vars {
         match v.value_reference() {
-            None => p.push(format!("{}: valueReference = {:?} is not an unsigned 32-bit integer", var_label(v), v.element.get("valueReference"))),
+            None => p.push(format!(
+                "{}: valueReference = {:?} is not an unsigned 32-bit integer",
+                var_label(v),
+                v.element.get("valueReference")
+            )),
             Some(vr) => {
                 let base = if v.kind() == "Enumeration" { "Integer" } else { v.kind() };
                 sets.entry((base.to_string(), vr)).or_default().push(v);
@@ -257,19 +279,35 @@ pub fn check(md: &Md) -> Vec<Finding> {
     for ((kind, vr), set) in &sets {
         if set.len() > 1 {
             aliases += set.len() - 1;
-            let starts = set.iter().filter(|v| v.start().is_some() && v.variability() != "constant").count();
+            let starts =
+                set.iter().filter(|v| v.start().is_some() && v.variability() != "constant").count();
             if starts > 1 {
                 let names: Vec<_> = set.iter().map(|v| v.name()).collect();
-                p.push(format!("aliases {} ({kind} vr {vr}) have {starts} start values (at most one allowed)", names.join(", ")));
+                p.push(format!(
+                    "aliases {} ({kind} vr {vr}) have {starts} start values (at most one allowed)",
+                    names.join(", ")
+                ));
             }
         }
     }
-    out.push(verdict("md.value-references", p, format!("{} value references, {aliases} aliases", sets.len())));
+    out.push(verdict(
+        "md.value-references",
+        p,
+        format!("{} value references, {aliases} aliases", sets.len()),
+    ));
 
     // md.types: exactly one type element, declaredType defined with the same kind, start
     // parses for the type.
-    let simple: HashMap<&str, &str> =
-        md.types.iter().map(|t| (t.element.get("name").unwrap_or(""), t.kind.first().map(|(k, _)| k.as_str()).unwrap_or(""))).collect();
+    let simple: HashMap<&str, &str> = md
+        .types
+        .iter()
+        .map(|t| {
+            (
+                t.element.get("name").unwrap_or(""),
+                t.kind.first().map(|(k, _)| k.as_str()).unwrap_or(""),
+            )
+        })
+        .collect();
     let mut p = Vec::new();
     for v in vars {
         match v.types.len() {
@@ -279,11 +317,20 @@ pub fn check(md: &Md) -> Vec<Finding> {
         }
         match v.type_attr("declaredType") {
             Some(t) => match simple.get(t) {
-                None => p.push(format!("{}: declaredType \"{t}\" is not in TypeDefinitions", var_label(v))),
-                Some(k) if *k != v.kind() => p.push(format!("{}: declaredType \"{t}\" is a {k}, the variable a {}", var_label(v), v.kind())),
+                None => p.push(format!(
+                    "{}: declaredType \"{t}\" is not in TypeDefinitions",
+                    var_label(v)
+                )),
+                Some(k) if *k != v.kind() => p.push(format!(
+                    "{}: declaredType \"{t}\" is a {k}, the variable a {}",
+                    var_label(v),
+                    v.kind()
+                )),
                 Some(_) => {}
             },
-            None if v.kind() == "Enumeration" => p.push(format!("{}: an Enumeration needs a declaredType", var_label(v))),
+            None if v.kind() == "Enumeration" => {
+                p.push(format!("{}: an Enumeration needs a declaredType", var_label(v)))
+            }
             None => {}
         }
         if let Some(s) = v.start() {
@@ -292,7 +339,11 @@ pub fn check(md: &Md) -> Vec<Finding> {
             }
         }
     }
-    out.push(verdict("md.types", p, "one type element each; declared types exist; start values parse"));
+    out.push(verdict(
+        "md.types",
+        p,
+        "one type element each; declared types exist; start values parse",
+    ));
 
     // md.variability-type: only Real may be continuous (FMPy; §2.2.7 variability).
     let p = vars
@@ -314,7 +365,11 @@ pub fn check(md: &Md) -> Vec<Finding> {
             p.push(format!("{}: causality=\"{c}\" with variability=\"{var}\" is not allowed (§2.2.7 table, note ({note}))", var_label(v)));
         }
     }
-    out.push(verdict("md.causality-variability", p, "every causality/variability combination is in the §2.2.7 table"));
+    out.push(verdict(
+        "md.causality-variability",
+        p,
+        "every causality/variability combination is in the §2.2.7 table",
+    ));
 
     // md.initial: the allowed values of initial for the combination (cases A-E); none for
     // inputs and the independent variable.
@@ -335,7 +390,11 @@ pub fn check(md: &Md) -> Vec<Finding> {
             _ => {}
         }
     }
-    out.push(verdict("md.initial", p, "every initial is allowed for its causality and variability"));
+    out.push(verdict(
+        "md.initial",
+        p,
+        "every initial is allowed for its causality and variability",
+    ));
 
     // md.start: required for initial exact/approx and inputs, forbidden for calculated and the
     // independent variable (§2.2.7 start; FMPy).
@@ -344,11 +403,24 @@ pub fn check(md: &Md) -> Vec<Finding> {
         let has = v.start().is_some();
         let initial = effective_initial(v);
         if v.causality() == "independent" && has {
-            p.push(format!("{}: the independent variable must not have a start value", var_label(v)));
+            p.push(format!(
+                "{}: the independent variable must not have a start value",
+                var_label(v)
+            ));
         } else if initial == Some("calculated") && has {
-            p.push(format!("{}: initial=\"calculated\" ({}) but a start value is given", var_label(v), v.causality()));
-        } else if (matches!(initial, Some("exact" | "approx")) || v.causality() == "input") && !has {
-            p.push(format!("{}: no start value, required for {} with initial={}", var_label(v), v.causality(), initial.unwrap_or("(none)")));
+            p.push(format!(
+                "{}: initial=\"calculated\" ({}) but a start value is given",
+                var_label(v),
+                v.causality()
+            ));
+        } else if (matches!(initial, Some("exact" | "approx")) || v.causality() == "input") && !has
+        {
+            p.push(format!(
+                "{}: no start value, required for {} with initial={}",
+                var_label(v),
+                v.causality(),
+                initial.unwrap_or("(none)")
+            ));
         }
     }
     out.push(verdict("md.start", p, "start values present exactly where required"));
@@ -357,7 +429,8 @@ pub fn check(md: &Md) -> Vec<Finding> {
     let mut p = Vec::new();
     for v in vars {
         let num = |a: &str| v.type_attr(a).and_then(|s| s.trim().parse::<f64>().ok());
-        let (min, max, start) = (num("min"), num("max"), if v.kind() == "Boolean" { None } else { num("start") });
+        let (min, max, start) =
+            (num("min"), num("max"), if v.kind() == "Boolean" { None } else { num("start") });
         if let (Some(lo), Some(hi)) = (min, max) {
             if lo > hi {
                 p.push(format!("{}: min = {lo} > max = {hi}", var_label(v)));
@@ -365,7 +438,12 @@ pub fn check(md: &Md) -> Vec<Finding> {
         }
         if let Some(s) = start {
             if min.is_some_and(|lo| s < lo) || max.is_some_and(|hi| s > hi) {
-                p.push(format!("{}: start = {s} outside [{}, {}]", var_label(v), min.unwrap_or(f64::NEG_INFINITY), max.unwrap_or(f64::INFINITY)));
+                p.push(format!(
+                    "{}: start = {s} outside [{}, {}]",
+                    var_label(v),
+                    min.unwrap_or(f64::NEG_INFINITY),
+                    max.unwrap_or(f64::INFINITY)
+                ));
             }
         }
     }
@@ -382,18 +460,26 @@ pub fn check(md: &Md) -> Vec<Finding> {
     let type_unit: HashMap<&str, &str> = md
         .types
         .iter()
-        .filter_map(|t| Some((t.element.get("name")?, t.kind.first().and_then(|(_, e)| e.get("unit"))?)))
+        .filter_map(|t| {
+            Some((t.element.get("name")?, t.kind.first().and_then(|(_, e)| e.get("unit"))?))
+        })
         .collect();
     for t in &md.types {
         if let Some(unit) = t.kind.first().and_then(|(_, e)| e.get("unit")) {
             if !units.contains_key(unit) {
-                p.push(format!("the unit \"{unit}\" of type \"{}\" (line {}) is not defined", t.element.get("name").unwrap_or(""), t.element.line));
+                p.push(format!(
+                    "the unit \"{unit}\" of type \"{}\" (line {}) is not defined",
+                    t.element.get("name").unwrap_or(""),
+                    t.element.line
+                ));
             }
         }
     }
     let mut used = 0;
     for v in vars {
-        let unit = v.type_attr("unit").or_else(|| v.type_attr("declaredType").and_then(|t| type_unit.get(t).copied()));
+        let unit = v
+            .type_attr("unit")
+            .or_else(|| v.type_attr("declaredType").and_then(|t| type_unit.get(t).copied()));
         if let Some(unit) = unit {
             used += 1;
             if !units.contains_key(unit) {
@@ -403,13 +489,22 @@ pub fn check(md: &Md) -> Vec<Finding> {
         if let Some(display) = v.type_attr("displayUnit") {
             match unit.and_then(|u| units.get(u)) {
                 Some(list) if list.iter().any(|d| d == display) => {}
-                Some(_) => p.push(format!("the display unit \"{display}\" of {} is not defined for its unit", var_label(v))),
-                None if unit.is_none() => p.push(format!("{} has displayUnit \"{display}\" but no unit", var_label(v))),
+                Some(_) => p.push(format!(
+                    "the display unit \"{display}\" of {} is not defined for its unit",
+                    var_label(v)
+                )),
+                None if unit.is_none() => {
+                    p.push(format!("{} has displayUnit \"{display}\" but no unit", var_label(v)))
+                }
                 None => {}
             }
         }
     }
-    out.push(verdict("md.units", p, format!("{} units defined, {used} variables with a unit, all defined", md.units.len())));
+    out.push(verdict(
+        "md.units",
+        p,
+        format!("{} units defined, {used} variables with a unit, all defined", md.units.len()),
+    ));
 
     // md.default-experiment: finite numbers, start < stop, step > 0 and not beyond the run,
     // tolerance > 0 (§2.2.5).
@@ -435,7 +530,10 @@ pub fn check(md: &Md) -> Vec<Finding> {
                 }
                 if let Some(step) = num.get("stepSize") {
                     if *step > stop - start {
-                        p.push(format!("stepSize = {step} is longer than the run ({})", stop - start));
+                        p.push(format!(
+                            "stepSize = {step} is longer than the run ({})",
+                            stop - start
+                        ));
                     }
                 }
             }
@@ -453,8 +551,15 @@ pub fn check(md: &Md) -> Vec<Finding> {
     // md.outputs: ModelStructure/Outputs = exactly the outputs, in ModelVariables order
     // (§2.2.8; FMPy).
     let n = vars.len();
-    let index = |e: &super::xml::Element| e.get("index").and_then(|s| s.trim().parse::<usize>().ok()).filter(|i| (1..=n).contains(i));
-    let expected: Vec<usize> = vars.iter().enumerate().filter(|(_, v)| v.causality() == "output").map(|(i, _)| i + 1).collect();
+    let index = |e: &super::xml::Element| {
+        e.get("index").and_then(|s| s.trim().parse::<usize>().ok()).filter(|i| (1..=n).contains(i))
+    };
+    let expected: Vec<usize> = vars
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| v.causality() == "output")
+        .map(|(i, _)| i + 1)
+        .collect();
     let listed: Vec<Option<usize>> = md.outputs.iter().map(index).collect();
     let mut p = Vec::new();
     if !expected.is_empty() && !md.model_structure {
@@ -465,11 +570,21 @@ pub fn check(md: &Md) -> Vec<Finding> {
     } else {
         let listed: Vec<usize> = listed.into_iter().flatten().collect();
         if listed != expected {
-            let names = |l: &[usize]| l.iter().map(|i| vars[i - 1].name().to_string()).collect::<Vec<_>>().join(" ");
-            p.push(format!("Outputs lists [{}], expected the outputs in order [{}]", names(&listed), names(&expected)));
+            let names = |l: &[usize]| {
+                l.iter().map(|i| vars[i - 1].name().to_string()).collect::<Vec<_>>().join(" ")
+            };
+            p.push(format!(
+                "Outputs lists [{}], expected the outputs in order [{}]",
+                names(&listed),
+                names(&expected)
+            ));
         }
     }
-    out.push(verdict("md.outputs", p, format!("{} outputs, listed once each, in order", expected.len())));
+    out.push(verdict(
+        "md.outputs",
+        p,
+        format!("{} outputs, listed once each, in order", expected.len()),
+    ));
 
     // md.derivatives: every Derivatives entry is a variable with a valid `derivative`.
     let mut p = Vec::new();
@@ -477,11 +592,17 @@ pub fn check(md: &Md) -> Vec<Finding> {
     for e in &md.derivatives {
         match index(e) {
             None => p.push(format!("Derivatives/Unknown on line {} has no valid index", e.line)),
-            Some(i) => match vars[i - 1].type_attr("derivative").and_then(|d| d.trim().parse::<usize>().ok()) {
+            Some(i) => match vars[i - 1]
+                .type_attr("derivative")
+                .and_then(|d| d.trim().parse::<usize>().ok())
+            {
                 Some(s) if (1..=n).contains(&s) => {
                     states.insert(s);
                 }
-                _ => p.push(format!("{} is listed in Derivatives but has no valid derivative attribute", var_label(&vars[i - 1]))),
+                _ => p.push(format!(
+                    "{} is listed in Derivatives but has no valid derivative attribute",
+                    var_label(&vars[i - 1])
+                )),
             },
         }
     }
@@ -496,7 +617,8 @@ pub fn check(md: &Md) -> Vec<Finding> {
         let approx_or_calc = matches!(effective_initial(v), Some("approx" | "calculated"));
         let wanted = (v.causality() == "output" && approx_or_calc)
             || v.causality() == "calculatedParameter"
-            || ((states.contains(&(i + 1)) || derivative_indices.contains(&(i + 1))) && approx_or_calc);
+            || ((states.contains(&(i + 1)) || derivative_indices.contains(&(i + 1)))
+                && approx_or_calc);
         if wanted {
             expected.push(i + 1);
         }
@@ -507,7 +629,8 @@ pub fn check(md: &Md) -> Vec<Finding> {
         p.push("an InitialUnknowns/Unknown has no valid index".into());
     } else {
         let listed: Vec<usize> = listed.into_iter().flatten().collect();
-        let (a, b): (HashSet<_>, HashSet<_>) = (listed.iter().copied().collect(), expected.iter().copied().collect());
+        let (a, b): (HashSet<_>, HashSet<_>) =
+            (listed.iter().copied().collect(), expected.iter().copied().collect());
         let names = |s: &HashSet<usize>| {
             let mut v: Vec<usize> = s.iter().copied().collect();
             v.sort();
@@ -516,23 +639,38 @@ pub fn check(md: &Md) -> Vec<Finding> {
         if a != b {
             let missing: HashSet<usize> = b.difference(&a).copied().collect();
             let extra: HashSet<usize> = a.difference(&b).copied().collect();
-            p.push(format!("InitialUnknowns misses [{}] and has extra [{}]", names(&missing), names(&extra)));
+            p.push(format!(
+                "InitialUnknowns misses [{}] and has extra [{}]",
+                names(&missing),
+                names(&extra)
+            ));
         } else if listed.windows(2).any(|w| w[0] >= w[1]) {
             p.push("InitialUnknowns are not in increasing index order (or repeated)".into());
         }
     }
-    out.push(verdict("md.initial-unknowns", p, format!("{} initial unknowns, the expected set in order", expected.len())));
+    out.push(verdict(
+        "md.initial-unknowns",
+        p,
+        format!("{} initial unknowns, the expected set in order", expected.len()),
+    ));
 
     // md.dependencies: indices valid; dependenciesKind matches; Outputs depend only on inputs,
     // continuous states and the independent variable; InitialUnknowns only on inputs, the
     // independent variable and variables with initial exact or approx (§2.2.8).
     let mut p = Vec::new();
     let kinds = ["dependent", "constant", "fixed", "tunable", "discrete"];
-    for (list, entries) in [("Outputs", &md.outputs), ("Derivatives", &md.derivatives), ("InitialUnknowns", &md.initial_unknowns)] {
+    for (list, entries) in [
+        ("Outputs", &md.outputs),
+        ("Derivatives", &md.derivatives),
+        ("InitialUnknowns", &md.initial_unknowns),
+    ] {
         for e in entries.iter() {
             let Some(deps) = e.get("dependencies") else {
                 if e.get("dependenciesKind").is_some() {
-                    p.push(format!("{list}/Unknown line {}: dependenciesKind without dependencies", e.line));
+                    p.push(format!(
+                        "{list}/Unknown line {}: dependenciesKind without dependencies",
+                        e.line
+                    ));
                 }
                 continue;
             };
@@ -547,22 +685,35 @@ pub fn check(md: &Md) -> Vec<Finding> {
             if let Some(k) = e.get("dependenciesKind") {
                 let k: Vec<&str> = k.split_whitespace().collect();
                 if k.len() != deps.len() {
-                    p.push(format!("{list}/Unknown line {}: {} dependenciesKind for {} dependencies", e.line, k.len(), deps.len()));
+                    p.push(format!(
+                        "{list}/Unknown line {}: {} dependenciesKind for {} dependencies",
+                        e.line,
+                        k.len(),
+                        deps.len()
+                    ));
                 }
                 if let Some(bad) = k.iter().find(|k| !kinds.contains(k)) {
-                    p.push(format!("{list}/Unknown line {}: unknown dependenciesKind \"{bad}\"", e.line));
+                    p.push(format!(
+                        "{list}/Unknown line {}: unknown dependenciesKind \"{bad}\"",
+                        e.line
+                    ));
                 }
             }
             for i in valid {
                 let w = &vars[i - 1];
                 let ok = match list {
                     "InitialUnknowns" => {
-                        matches!(w.causality(), "input" | "independent") || matches!(effective_initial(w), Some("exact" | "approx"))
+                        matches!(w.causality(), "input" | "independent")
+                            || matches!(effective_initial(w), Some("exact" | "approx"))
                     }
                     _ => matches!(w.causality(), "input" | "independent") || states.contains(&i),
                 };
                 if !ok {
-                    p.push(format!("{list}/Unknown line {}: depends on {}, which is not a known of this list", e.line, var_label(w)));
+                    p.push(format!(
+                        "{list}/Unknown line {}: depends on {}, which is not a known of this list",
+                        e.line,
+                        var_label(w)
+                    ));
                 }
             }
         }

@@ -33,7 +33,13 @@ impl State {
 
     /// The states the checker drives an FMU into (fmi2DoStep is synchronous for it, fmi2Fatal
     /// cannot be provoked safely, and after fmi2FreeInstance nothing can be called).
-    pub const TESTED: [State; 5] = [State::Instantiated, State::InitializationMode, State::StepComplete, State::Terminated, State::Error];
+    pub const TESTED: [State; 5] = [
+        State::Instantiated,
+        State::InitializationMode,
+        State::StepComplete,
+        State::Terminated,
+        State::Error,
+    ];
 
     pub fn name(self) -> &'static str {
         match self {
@@ -183,7 +189,11 @@ impl Function {
 
     /// Whether FMI 2.0 §4.2.4 allows the call in `state`.
     pub fn allowed_in(self, state: State) -> bool {
-        let row = TABLE.iter().find(|(f, _)| *f == self).map(|(_, r)| r.as_bytes()).unwrap_or(b".........");
+        let row = TABLE
+            .iter()
+            .find(|(f, _)| *f == self)
+            .map(|(_, r)| r.as_bytes())
+            .unwrap_or(b".........");
         row[state.column()] == b'x'
     }
 

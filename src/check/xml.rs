@@ -112,12 +112,18 @@ impl Md {
 
     /// A CoSimulation capability flag (xs:boolean, default false).
     pub fn flag(&self, name: &str) -> bool {
-        matches!(self.co_simulation.as_ref().and_then(|c| c.get(name)).map(str::trim), Some("true" | "1"))
+        matches!(
+            self.co_simulation.as_ref().and_then(|c| c.get(name)).map(str::trim),
+            Some("true" | "1")
+        )
     }
 
     /// DefaultExperiment attribute as a number.
     pub fn experiment(&self, name: &str) -> Option<f64> {
-        self.default_experiment.as_ref().and_then(|e| e.get(name)).and_then(|v| v.trim().parse().ok())
+        self.default_experiment
+            .as_ref()
+            .and_then(|e| e.get(name))
+            .and_then(|v| v.trim().parse().ok())
     }
 }
 
@@ -130,7 +136,9 @@ fn element(e: &BytesStart<'_>, line: usize, reader: &Reader<&[u8]>) -> Result<El
     for a in e.attributes() {
         let a = a.map_err(|err| format!("line {line}: {err}"))?;
         let key = String::from_utf8_lossy(a.key.as_ref()).into_owned();
-        let value = a.decode_and_unescape_value(reader.decoder()).map_err(|err| format!("line {line}: {err}"))?;
+        let value = a
+            .decode_and_unescape_value(reader.decoder())
+            .map_err(|err| format!("line {line}: {err}"))?;
         attrs.insert(key, value.into_owned());
     }
     Ok(Element { line, attrs })
@@ -146,7 +154,9 @@ pub fn parse(xml: &str) -> Result<Md, String> {
     let mut path: Vec<String> = Vec::new();
     loop {
         let pos = reader.buffer_position() as usize;
-        let event = reader.read_event().map_err(|e| format!("line {}: {e}", line_of(xml, reader.error_position() as usize)))?;
+        let event = reader
+            .read_event()
+            .map_err(|e| format!("line {}: {e}", line_of(xml, reader.error_position() as usize)))?;
         let (e, empty) = match &event {
             Event::Start(e) => (e.clone(), false),
             Event::Empty(e) => (e.clone(), true),
@@ -170,23 +180,33 @@ pub fn parse(xml: &str) -> Result<Md, String> {
             (["fmiModelDescription"], "ModelExchange") => md.model_exchange = Some(el),
             (["fmiModelDescription"], "DefaultExperiment") => md.default_experiment = Some(el),
             (["fmiModelDescription"], "ModelStructure") => md.model_structure = true,
-            (["fmiModelDescription", "UnitDefinitions"], "Unit") => {
-                md.units.push(Unit { name: el.get("name").unwrap_or("").to_string(), line, display_units: Vec::new() })
-            }
+            (["fmiModelDescription", "UnitDefinitions"], "Unit") => md.units.push(Unit {
+                name: el.get("name").unwrap_or("").to_string(),
+                line,
+                display_units: Vec::new(),
+            }),
             (["fmiModelDescription", "UnitDefinitions", "Unit"], "DisplayUnit") => {
                 if let Some(u) = md.units.last_mut() {
                     u.display_units.push(el.get("name").unwrap_or("").to_string());
                 }
             }
-            (["fmiModelDescription", "TypeDefinitions"], "SimpleType") => md.types.push(SimpleType { element: el, kind: Vec::new() }),
-            (["fmiModelDescription", "TypeDefinitions", "SimpleType"], k) if TYPE_KINDS.contains(&k) => {
+            (["fmiModelDescription", "TypeDefinitions"], "SimpleType") => {
+                md.types.push(SimpleType { element: el, kind: Vec::new() })
+            }
+            (["fmiModelDescription", "TypeDefinitions", "SimpleType"], k)
+                if TYPE_KINDS.contains(&k) =>
+            {
                 if let Some(t) = md.types.last_mut() {
                     t.kind.push((k.to_string(), el));
                 }
             }
             (["fmiModelDescription", "LogCategories"], "Category") => md.log_categories.push(el),
-            (["fmiModelDescription", "ModelVariables"], "ScalarVariable") => md.variables.push(Variable { element: el, types: Vec::new() }),
-            (["fmiModelDescription", "ModelVariables", "ScalarVariable"], k) if TYPE_KINDS.contains(&k) => {
+            (["fmiModelDescription", "ModelVariables"], "ScalarVariable") => {
+                md.variables.push(Variable { element: el, types: Vec::new() })
+            }
+            (["fmiModelDescription", "ModelVariables", "ScalarVariable"], k)
+                if TYPE_KINDS.contains(&k) =>
+            {
                 if let Some(v) = md.variables.last_mut() {
                     v.types.push((k.to_string(), el));
                 }

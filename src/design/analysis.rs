@@ -86,9 +86,8 @@ pub struct Margins {
 pub fn grid(plant: &Plant) -> Vec<f64> {
     let decades = (W_MAX / W_MIN).log10();
     let n = (decades * PER_DECADE as f64) as usize;
-    let mut w: Vec<f64> = (0..=n)
-        .map(|i| W_MIN * 10f64.powf(decades * i as f64 / n as f64))
-        .collect();
+    let mut w: Vec<f64> =
+        (0..=n).map(|i| W_MIN * 10f64.powf(decades * i as f64 / n as f64)).collect();
     for p in plant.ss.poles() {
         if p.im > 0.0 {
             let width = p.re.abs().max(1e-6 * p.im);
@@ -146,18 +145,13 @@ pub fn margins(lp: &Loop) -> Margins {
             let wp = refine(&imag, w[i - 1], w[i]);
             let lw = lp.open(wp);
             if lw.re < 0.0 {
-                phase_crossovers.push(Crossing {
-                    w: wp,
-                    margin: -20.0 * lw.norm().log10(),
-                });
+                phase_crossovers.push(Crossing { w: wp, margin: -20.0 * lw.norm().log10() });
             }
         }
     }
     let pm = gain_crossovers.last().copied();
-    let gm = phase_crossovers
-        .iter()
-        .copied()
-        .min_by(|a, b| a.margin.abs().total_cmp(&b.margin.abs()));
+    let gm =
+        phase_crossovers.iter().copied().min_by(|a, b| a.margin.abs().total_cmp(&b.margin.abs()));
     Margins {
         gain_margin_db: gm.map(|c| c.margin),
         phase_crossover_rad_s: gm.map(|c| c.w),
@@ -310,7 +304,13 @@ pub struct Procedure {
     pub pai: Gains,
 }
 
-pub fn procedure(plant: &Plant, wc: f64, kr: f64, delta_deg: f64, tau: f64) -> Result<Procedure, String> {
+pub fn procedure(
+    plant: &Plant,
+    wc: f64,
+    kr: f64,
+    delta_deg: f64,
+    tau: f64,
+) -> Result<Procedure, String> {
     if !(wc > 0.0 && wc.is_finite()) {
         return Err(format!("wc = {wc}: must be finite and > 0"));
     }
@@ -321,18 +321,8 @@ pub fn procedure(plant: &Plant, wc: f64, kr: f64, delta_deg: f64, tau: f64) -> R
         return Err(format!("delta = {delta_deg}: must be in (0, 90) degrees"));
     }
     let tl = 1.0 / (wc * kr.sqrt());
-    let unit = Gains {
-        k: 1.0,
-        kr,
-        tl,
-        ti: 0.0,
-    };
-    let l1 = Loop {
-        plant,
-        gains: unit,
-        tau,
-    }
-    .open(wc);
+    let unit = Gains { k: 1.0, kr, tl, ti: 0.0 };
+    let l1 = Loop { plant, gains: unit, tau }.open(wc);
     let k = 1.0 / l1.norm();
     let g = plant.ss.freq(wc);
     let ti = 1.0 / (wc * delta_deg.to_radians().tan());

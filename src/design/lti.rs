@@ -20,12 +20,7 @@ pub struct Ss {
 impl Ss {
     /// A static gain: no states, y = d·u.
     pub fn gain(d: f64) -> Ss {
-        Ss {
-            a: DMatrix::zeros(0, 0),
-            b: DVector::zeros(0),
-            c: DVector::zeros(0),
-            d,
-        }
+        Ss { a: DMatrix::zeros(0, 0), b: DVector::zeros(0), c: DVector::zeros(0), d }
     }
 
     /// Number of states.
@@ -124,20 +119,14 @@ impl Ss {
         let mut a = DMatrix::zeros(n1 + n2, n1 + n2);
         a.view_mut((0, 0), (n1, n1)).copy_from(&first.a);
         a.view_mut((n1, n1), (n2, n2)).copy_from(&second.a);
-        a.view_mut((n1, 0), (n2, n1))
-            .copy_from(&(&second.b * first.c.transpose()));
+        a.view_mut((n1, 0), (n2, n1)).copy_from(&(&second.b * first.c.transpose()));
         let mut b = DVector::zeros(n1 + n2);
         b.rows_mut(0, n1).copy_from(&first.b);
         b.rows_mut(n1, n2).copy_from(&(&second.b * first.d));
         let mut c = DVector::zeros(n1 + n2);
         c.rows_mut(0, n1).copy_from(&(&first.c * second.d));
         c.rows_mut(n1, n2).copy_from(&second.c);
-        Ss {
-            a,
-            b,
-            c,
-            d: second.d * first.d,
-        }
+        Ss { a, b, c, d: second.d * first.d }
     }
 
     /// The closed loop r → y of `forward` (e → y) with `back` (y → m) in the feedback path,
@@ -214,7 +203,9 @@ mod tests {
         let ss = Ss::from_tf(&num, &den).unwrap();
         for w in [0.1, 1.0, 7.0, 100.0] {
             let s = C64::new(0.0, w);
-            assert!((ss.freq(w) - tf_eval(&num, &den, s)).norm() < 1e-9 * tf_eval(&num, &den, s).norm());
+            assert!(
+                (ss.freq(w) - tf_eval(&num, &den, s)).norm() < 1e-9 * tf_eval(&num, &den, s).norm()
+            );
         }
         let g = Ss::from_tf(&[3.0], &[1.0]).unwrap();
         assert_eq!((g.order(), g.d), (0, 3.0));

@@ -25,20 +25,10 @@ pub use plant::Mode;
 use plant::{linearize, Plant, PlantSpec};
 
 /// The thesis's own force-loop gains (5.3.4): K 59.6, Kr 12, Tl 0.0126 s at ωlc = 22.5 rad/s.
-pub const THESIS_FORCE: Gains = Gains {
-    k: 59.6,
-    kr: 12.0,
-    tl: 0.0126,
-    ti: 0.0,
-};
+pub const THESIS_FORCE: Gains = Gains { k: 59.6, kr: 12.0, tl: 0.0126, ti: 0.0 };
 pub const THESIS_FORCE_WC: f64 = 22.5;
 /// The thesis's position-loop gains (6.3.4): K 2371 N/m, Kr 8, Tl 0.048 s at ωlc = 7.31 rad/s.
-pub const THESIS_POSITION: Gains = Gains {
-    k: 2371.0,
-    kr: 8.0,
-    tl: 0.048,
-    ti: 0.0,
-};
+pub const THESIS_POSITION: Gains = Gains { k: 2371.0, kr: 8.0, tl: 0.048, ti: 0.0 };
 pub const THESIS_POSITION_WC: f64 = 7.31;
 /// The phase the integrator may cost at the crossover: Table 5.3.2's PA → PA-I drop (61.1° −
 /// 53.3°) and 6.3.4's (60° − 56°).
@@ -120,9 +110,8 @@ impl DesignOptions {
             };
             return Ok(());
         }
-        let v: f64 = value
-            .parse()
-            .map_err(|_| format!("--set {assignment}: '{value}' is not a number"))?;
+        let v: f64 =
+            value.parse().map_err(|_| format!("--set {assignment}: '{value}' is not a number"))?;
         if !v.is_finite() {
             return Err(format!("--set {assignment}: must be finite"));
         }
@@ -214,12 +203,7 @@ pub struct Study {
 }
 
 fn p_of(g: Gains) -> Gains {
-    Gains {
-        k: g.k,
-        kr: 1.0,
-        tl: 0.0,
-        ti: 0.0,
-    }
+    Gains { k: g.k, kr: 1.0, tl: 0.0, ti: 0.0 }
 }
 
 fn pa_of(g: Gains) -> Gains {
@@ -251,29 +235,15 @@ pub fn study(options: &DesignOptions) -> Result<Study, String> {
         ("thesis P", "thesis K, P only".into(), p_of(thesis)),
         (
             "thesis PA",
-            format!(
-                "thesis {}",
-                if options.mode() == Mode::Force {
-                    "5.3.4"
-                } else {
-                    "6.3.4"
-                }
-            ),
+            format!("thesis {}", if options.mode() == Mode::Force { "5.3.4" } else { "6.3.4" }),
             thesis,
         ),
         (
             "thesis PA-I",
             format!("thesis PA + Ti = 1/(ωlc·tan δ) = {thesis_ti:.3} s (the thesis gives no Ti)"),
-            Gains {
-                ti: thesis_ti,
-                ..thesis
-            },
+            Gains { ti: thesis_ti, ..thesis },
         ),
-        (
-            "designed PA",
-            format!("procedure at ωc = {} rad/s", options.wc),
-            proc_.pa,
-        ),
+        ("designed PA", format!("procedure at ωc = {} rad/s", options.wc), proc_.pa),
         (
             "designed PA-I",
             format!("procedure at ωc = {} rad/s, δ = {}°", options.wc, options.delta_deg),
@@ -393,11 +363,15 @@ pub struct Written {
 
 /// `actccs design`: runs the study and writes DIR/design_<mode>.md, bode_<mode>.png,
 /// nichols_<mode>.png and step_<mode>.png (no figures with `plots = false`).
-pub fn run(mode: Mode, out: &Path, set: &[String], delta: Option<f64>, plots: bool) -> Result<Written, RunError> {
-    let scenario_err = |message: String| RunError::Scenario {
-        file: "actccs design".into(),
-        message,
-    };
+pub fn run(
+    mode: Mode,
+    out: &Path,
+    set: &[String],
+    delta: Option<f64>,
+    plots: bool,
+) -> Result<Written, RunError> {
+    let scenario_err =
+        |message: String| RunError::Scenario { file: "actccs design".into(), message };
     let mut options = DesignOptions::new(mode);
     if let Some(d) = delta {
         options.delta_deg = d;
@@ -414,11 +388,7 @@ pub fn run(mode: Mode, out: &Path, set: &[String], delta: Option<f64>, plots: bo
     if plots {
         files.extend(plots::write_all(&st, out).map_err(|e| RunError::Plot(e.to_string()))?);
     }
-    let json = serde_json::to_string_pretty(&st.records()).map_err(|e| scenario_err(e.to_string()))?;
-    Ok(Written {
-        dir: out.to_path_buf(),
-        files,
-        json,
-        summary: report::summary(&st),
-    })
+    let json =
+        serde_json::to_string_pretty(&st.records()).map_err(|e| scenario_err(e.to_string()))?;
+    Ok(Written { dir: out.to_path_buf(), files, json, summary: report::summary(&st) })
 }

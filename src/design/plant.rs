@@ -12,8 +12,12 @@
 //! States [z3, ż3, z4, ż4] (§4.3), input F_act; A, B and C by central differences of
 //! [`pantograph::derivatives`] and of the output.
 
-use actccs_model::catenary::{self, ContactModel, ContactParams, FreeWire, Line, SpanParams, WirePoint};
-use actccs_model::pantograph::{self, Derived, PantographInputs, PantographParams, PantographState};
+use actccs_model::catenary::{
+    self, ContactModel, ContactParams, FreeWire, Line, SpanParams, WirePoint,
+};
+use actccs_model::pantograph::{
+    self, Derived, PantographInputs, PantographParams, PantographState,
+};
 use nalgebra::{DMatrix, DVector};
 use serde::Serialize;
 
@@ -115,31 +119,36 @@ impl Model {
     fn f_applied(&self, x: &[f64; 4]) -> f64 {
         match self.mode {
             Mode::Force => {
-                catenary::contact_forces(ContactModel::Normal, &self.wire, self.f_static, x[2], x[3]).f_applied
+                catenary::contact_forces(
+                    ContactModel::Normal,
+                    &self.wire,
+                    self.f_static,
+                    x[2],
+                    x[3],
+                )
+                .f_applied
             }
             Mode::Position => 0.0,
         }
     }
 
     fn rhs(&self, x: &[f64; 4], f_act: f64) -> [f64; 4] {
-        let u = PantographInputs {
-            f_applied: self.f_applied(x),
-            f_act,
-            ..self.base
-        };
-        let s = PantographState {
-            z3: x[0],
-            v3: x[1],
-            z4: x[2],
-            v4: x[3],
-        };
+        let u = PantographInputs { f_applied: self.f_applied(x), f_act, ..self.base };
+        let s = PantographState { z3: x[0], v3: x[1], z4: x[2], v4: x[3] };
         pantograph::derivatives(&self.p, &self.d, &u, &s)
     }
 
     fn output(&self, x: &[f64; 4]) -> f64 {
         match self.mode {
             Mode::Force => {
-                catenary::contact_forces(ContactModel::Hybrid, &self.wire, self.f_static, x[2], x[3]).f_contact
+                catenary::contact_forces(
+                    ContactModel::Hybrid,
+                    &self.wire,
+                    self.f_static,
+                    x[2],
+                    x[3],
+                )
+                .f_contact
             }
             Mode::Position => x[2],
         }
@@ -156,16 +165,8 @@ fn model(spec: &PlantSpec) -> Result<(Model, WirePoint), String> {
     if !(spec.c_w >= 0.0 && spec.c_w.is_finite()) {
         return Err(format!("c_w = {}: must be finite and >= 0", spec.c_w));
     }
-    let point = WirePoint {
-        kc: spec.k_wire,
-        slope: 0.0,
-        ..mid
-    };
-    let contact = ContactParams {
-        c_w: spec.c_w,
-        h_cw: spec.h_cw,
-        model: ContactModel::Hybrid,
-    };
+    let point = WirePoint { kc: spec.k_wire, slope: 0.0, ..mid };
+    let contact = ContactParams { c_w: spec.c_w, h_cw: spec.h_cw, model: ContactModel::Hybrid };
     let wire = catenary::free_wire(&point, &contact, 0.0);
     let d = spec.pantograph.derived();
     let base = PantographInputs {
@@ -179,17 +180,7 @@ fn model(spec: &PlantSpec) -> Result<(Model, WirePoint), String> {
         f_act: spec.f_act0,
     };
     let f_static = pantograph::f_static(&d, wire.h_wire, wire.k_wire);
-    Ok((
-        Model {
-            p: spec.pantograph,
-            d,
-            base,
-            wire,
-            f_static,
-            mode: spec.mode,
-        },
-        point,
-    ))
+    Ok((Model { p: spec.pantograph, d, base, wire, f_static, mode: spec.mode }, point))
 }
 
 /// Position mode: (z3, F_act) with ż = 0 at the given z4 (Newton on the two accelerations).
@@ -222,9 +213,7 @@ fn held_equilibrium(m: &Model, z4: f64) -> Result<(f64, f64), String> {
             return Ok((z3, f));
         }
     }
-    Err(format!(
-        "position mode: no equilibrium found with the head held at z_head = {z4} m"
-    ))
+    Err(format!("position mode: no equilibrium found with the head held at z_head = {z4} m"))
 }
 
 /// The operating point and the numerical linearization of `spec`.
@@ -261,17 +250,8 @@ pub fn linearize(spec: &PlantSpec) -> Result<Plant, String> {
     let hu = 1e-3 * f0.abs().max(1.0);
     let (fp, fm) = (m.rhs(&x0, f0 + hu), m.rhs(&x0, f0 - hu));
     let b = DVector::from_iterator(n, (0..n).map(|i| (fp[i] - fm[i]) / (2.0 * hu)));
-    let s = PantographState {
-        z3: x0[0],
-        v3: 0.0,
-        z4: x0[2],
-        v4: 0.0,
-    };
-    let u = PantographInputs {
-        f_applied: m.f_applied(&x0),
-        f_act: f0,
-        ..m.base
-    };
+    let s = PantographState { z3: x0[0], v3: 0.0, z4: x0[2], v4: 0.0 };
+    let u = PantographInputs { f_applied: m.f_applied(&x0), f_act: f0, ..m.base };
     let k = pantograph::kinematics(&m.p, &m.d, &u, &s);
     let residual = m.rhs(&x0, f0);
     if residual.iter().any(|r| r.abs() > 1e-6) {
@@ -292,11 +272,7 @@ pub fn linearize(spec: &PlantSpec) -> Result<Plant, String> {
         h_head: k.h_head,
         theta_deg: k.theta.to_degrees(),
     };
-    Ok(Plant {
-        spec: spec.clone(),
-        op,
-        ss: Ss { a, b, c, d: 0.0 },
-    })
+    Ok(Plant { spec: spec.clone(), op, ss: Ss { a, b, c, d: 0.0 } })
 }
 
 /// The same plant written out by hand from model.md §4.3 (for the tests): the state matrix with

@@ -43,11 +43,7 @@ fn curves(st: &Study) -> Vec<Curve> {
         marks: Vec::new(),
     });
     for c in &st.cases {
-        let lp = Loop {
-            plant: &st.plant,
-            gains: c.analysis.gains,
-            tau: st.options.tau(),
-        };
+        let lp = Loop { plant: &st.plant, gains: c.analysis.gains, tau: st.options.tau() };
         let l: Vec<C64> = w.iter().map(|&w| lp.open(w)).collect();
         let phase = unwrap_deg(&l);
         let at = |x: f64| {
@@ -108,18 +104,13 @@ pub fn bode(st: &Study, path: &Path) -> Result<(), PlotError> {
             String::new()
         }
     );
-    let root = root
-        .titled(&title, (FONT, 24).into_font().style(FontStyle::Bold))
-        .map_err(&e)?;
+    let root = root.titled(&title, (FONT, 24).into_font().style(FontStyle::Bold)).map_err(&e)?;
     let panels = root.split_evenly((2, 1));
     let (db0, db1) = range(cs.iter().flat_map(|c| c.db.iter().copied()), -120.0, 100.0);
     let (ph0, ph1) = range(cs.iter().flat_map(|c| c.phase.iter().copied()), -720.0, 360.0);
     for (k, area) in panels.iter().enumerate() {
-        let (y0, y1, ylab) = if k == 0 {
-            (db0, db1, "|·| (dB)")
-        } else {
-            (ph0, ph1, "phase (deg)")
-        };
+        let (y0, y1, ylab) =
+            if k == 0 { (db0, db1, "|·| (dB)") } else { (ph0, ph1, "phase (deg)") };
         let mut chart = ChartBuilder::on(area)
             .margin(14)
             .x_label_area_size(44)
@@ -149,18 +140,11 @@ pub fn bode(st: &Study, path: &Path) -> Result<(), PlotError> {
                 .map_err(&e)?;
         }
         for (i, c) in cs.iter().enumerate() {
-            let colour = if i == 0 {
-                RGBColor(60, 60, 60)
-            } else {
-                PALETTE[(i - 1) % PALETTE.len()]
-            };
+            let colour =
+                if i == 0 { RGBColor(60, 60, 60) } else { PALETTE[(i - 1) % PALETTE.len()] };
             let style = colour.stroke_width(2);
             let ys = if k == 0 { &c.db } else { &c.phase };
-            let pts =
-                c.w.iter()
-                    .zip(ys)
-                    .map(|(&w, &y)| (w, y))
-                    .filter(|p| p.1 >= y0 && p.1 <= y1);
+            let pts = c.w.iter().zip(ys).map(|(&w, &y)| (w, y)).filter(|p| p.1 >= y0 && p.1 <= y1);
             let s = chart.draw_series(LineSeries::new(pts, style)).map_err(&e)?;
             if k == 0 {
                 s.label(c.label.as_str())
@@ -171,9 +155,7 @@ pub fn bode(st: &Study, path: &Path) -> Result<(), PlotError> {
                 .iter()
                 .map(|&(w, db, ph)| (w, if k == 0 { db } else { ph }))
                 .filter(|p| p.1 >= y0 && p.1 <= y1);
-            chart
-                .draw_series(marks.map(|p| Circle::new(p, 5, colour.filled())))
-                .map_err(&e)?;
+            chart.draw_series(marks.map(|p| Circle::new(p, 5, colour.filled()))).map_err(&e)?;
         }
         if k == 0 {
             chart
@@ -231,13 +213,9 @@ pub fn nichols(st: &Study, path: &Path) -> Result<(), PlotError> {
         .draw()
         .map_err(&e)?;
     let grey = BLACK.stroke_width(1);
-    chart
-        .draw_series(DashedLineSeries::new(vec![(x0, 0.0), (x1, 0.0)], 8, 5, grey))
-        .map_err(&e)?;
+    chart.draw_series(DashedLineSeries::new(vec![(x0, 0.0), (x1, 0.0)], 8, 5, grey)).map_err(&e)?;
     for r in [-180.0, -540.0, 180.0].into_iter().filter(|r| *r > x0 && *r < x1) {
-        chart
-            .draw_series(DashedLineSeries::new(vec![(r, y0), (r, y1)], 8, 5, grey))
-            .map_err(&e)?;
+        chart.draw_series(DashedLineSeries::new(vec![(r, y0), (r, y1)], 8, 5, grey)).map_err(&e)?;
         chart
             .draw_series(std::iter::once(Cross::new((r, 0.0), 8, RED.stroke_width(3))))
             .map_err(&e)?;
@@ -255,9 +233,7 @@ pub fn nichols(st: &Study, path: &Path) -> Result<(), PlotError> {
             .iter()
             .map(|&(_, db, ph)| (ph, db))
             .filter(|p| p.0 > x0 && p.0 < x1 && p.1 > y0 && p.1 < y1);
-        chart
-            .draw_series(marks.map(|p| Circle::new(p, 5, colour.filled())))
-            .map_err(&e)?;
+        chart.draw_series(marks.map(|p| Circle::new(p, 5, colour.filled()))).map_err(&e)?;
     }
     chart
         .configure_series_labels()
@@ -287,20 +263,12 @@ pub fn step(st: &Study, path: &Path) -> Result<(), PlotError> {
             (c.name.clone(), s.t[..n].to_vec(), s.y[..n].to_vec())
         })
         .collect();
-    let unstable: Vec<&str> = st
-        .cases
-        .iter()
-        .filter(|c| !c.analysis.stable)
-        .map(|c| c.name.as_str())
-        .collect();
+    let unstable: Vec<&str> =
+        st.cases.iter().filter(|c| !c.analysis.stable).map(|c| c.name.as_str()).collect();
     let title = format!(
         "Closed-loop unit step, {} loop (reference → {}){}",
         st.options.mode().name(),
-        if st.options.mode() == super::Mode::Force {
-            "F_contact"
-        } else {
-            "z_head"
-        },
+        if st.options.mode() == super::Mode::Force { "F_contact" } else { "z_head" },
         if unstable.is_empty() {
             String::new()
         } else {

@@ -170,16 +170,8 @@ fn gm(v: Option<f64>) -> String {
 }
 
 fn gains_cell(g: &Gains) -> (String, String, String, String) {
-    let ti = if g.ti > 0.0 {
-        format!("{:.3}", g.ti)
-    } else {
-        "—".into()
-    };
-    let tl = if g.tl > 0.0 {
-        format!("{:.4}", g.tl)
-    } else {
-        "—".into()
-    };
+    let ti = if g.ti > 0.0 { format!("{:.3}", g.ti) } else { "—".into() };
+    let tl = if g.tl > 0.0 { format!("{:.4}", g.tl) } else { "—".into() };
     (format!("{:.4}", g.k), format!("{}", g.kr), tl, ti)
 }
 
@@ -330,11 +322,7 @@ pub fn markdown(st: &Study) -> String {
         pr.kr, pr.max_lead_deg, pr.centre_gain_db, if pr.tau > 0.0 { " (with the filter)" } else { " (no filter, as the thesis and E8)" }, pr.delta_deg);
     let _ = writeln!(s, "| ωc (rad/s) | G(jωc) (dB) | ∠G(jωc) (deg) | K | Tl (s) | Ti (s) | PA phase at ωc (deg) |\n| --- | --- | --- | --- | --- | --- | --- |");
     let both = [&st.procedure, &st.procedure_at_thesis_wc];
-    for p in if st.procedure.wc == st.procedure_at_thesis_wc.wc {
-        &both[..1]
-    } else {
-        &both[..]
-    } {
+    for p in if st.procedure.wc == st.procedure_at_thesis_wc.wc { &both[..1] } else { &both[..] } {
         let _ = writeln!(
             s,
             "| {} | {:.2} | {:.1} | {:.4} | {:.4} | {:.3} | {:.1} |",
@@ -484,10 +472,8 @@ fn e8_section(st: &Study) -> String {
     };
     let _ = writeln!(s, "## model.md E8 against this tool\n");
     let _ = writeln!(s, "Computed with E8's settings (c_w, K_wire, tau_meas as the claim says) and every other parameter as given to this run.\n");
-    let _ = writeln!(
-        s,
-        "| claim (E8) | E8 | ours | agrees | why |\n| --- | --- | --- | --- | --- |"
-    );
+    let _ =
+        writeln!(s, "| claim (E8) | E8 | ours | agrees | why |\n| --- | --- | --- | --- | --- |");
     for r in rows {
         let _ = writeln!(
             s,
@@ -517,8 +503,7 @@ pub struct E8Row {
 pub const E8_TAU: f64 = 0.01;
 
 fn range_of(v: impl Iterator<Item = Option<f64>>) -> (f64, f64) {
-    v.flatten()
-        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(x), b.max(x)))
+    v.flatten().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), x| (a.min(x), b.max(x)))
 }
 
 fn within(x: Option<f64>, target: f64, tol: f64) -> bool {
@@ -553,7 +538,9 @@ pub fn e8_comparison(st: &Study) -> Result<Vec<E8Row>, String> {
                     cells.push((c_w, k, analyse(&p, g, 0.0)?, analyse(&p, THESIS_FORCE, 0.0)?));
                 }
             }
-            let at = |c_w: f64, k: f64| cells.iter().find(|c| c.0 == c_w && c.1 == k).expect("in the sweep");
+            let at = |c_w: f64, k: f64| {
+                cells.iter().find(|c| c.0 == c_w && c.1 == k).expect("in the sweep")
+            };
             let d0 = &at(0.0, 2000.0).2;
             let m = &d0.margins_unfiltered;
             rows.push(row(
@@ -593,7 +580,9 @@ pub fn e8_comparison(st: &Study) -> Result<Vec<E8Row>, String> {
                 let a = analyse(&plant_at(c_w, 2000.0)?, g, E8_TAU)?;
                 let m = &a.margins;
                 rows.push(row(
-                    &format!("§6.3 gains, c_w = {c_w}, K_wire = 2000, tau_meas = 0.01 s in the loop"),
+                    &format!(
+                        "§6.3 gains, c_w = {c_w}, K_wire = 2000, tau_meas = 0.01 s in the loop"
+                    ),
                     e8,
                     format!(
                         "PM {}°, GM {} dB, stable {}",
@@ -601,7 +590,9 @@ pub fn e8_comparison(st: &Study) -> Result<Vec<E8Row>, String> {
                         gm(m.gain_margin_db),
                         a.stable
                     ),
-                    a.stable && within(m.phase_margin_deg, pm_t, 2.0) && within(m.gain_margin_db, gm_t, 0.5),
+                    a.stable
+                        && within(m.phase_margin_deg, pm_t, 2.0)
+                        && within(m.gain_margin_db, gm_t, 0.5),
                     "same plant, same gains, first-order filter in the feedback path",
                 ));
             }

@@ -132,8 +132,18 @@ mod tests {
 
     #[test]
     fn fmi_error_display_joins_messages() {
-        let record = |m: &str| LogRecord { instance: "pantograph".into(), status: Status::Error, category: "logStatusError".into(), message: m.into() };
-        let e = FmiError { instance: "pantograph".into(), function: "fmi2DoStep", status: Status::Error, messages: vec![record("a"), record("b")] };
+        let record = |m: &str| LogRecord {
+            instance: "pantograph".into(),
+            status: Status::Error,
+            category: "logStatusError".into(),
+            message: m.into(),
+        };
+        let e = FmiError {
+            instance: "pantograph".into(),
+            function: "fmi2DoStep",
+            status: Status::Error,
+            messages: vec![record("a"), record("b")],
+        };
         assert_eq!(e.to_string(), "instance 'pantograph': fmi2DoStep returned fmi2Error: a; b");
         let e = FmiError { messages: vec![], ..e };
         assert_eq!(e.to_string(), "instance 'pantograph': fmi2DoStep returned fmi2Error");

@@ -11,7 +11,8 @@ use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
 use std::sync::Arc;
 
 use actccs_fmi2::ffi::{
-    fmi2Boolean, fmi2Byte, fmi2CallbackFunctions, fmi2Component, fmi2FMUstate, fmi2String, FMI2_CO_SIMULATION, FMI2_FALSE, FMI2_TRUE,
+    fmi2Boolean, fmi2Byte, fmi2CallbackFunctions, fmi2Component, fmi2FMUstate, fmi2String,
+    FMI2_CO_SIMULATION, FMI2_FALSE, FMI2_TRUE,
 };
 use libloading::Library;
 use tempfile::TempDir;
@@ -52,7 +53,11 @@ pub struct Fmu {
 
 impl fmt::Debug for Fmu {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.debug_struct("Fmu").field("archive", &self.archive).field("dir", &self.dir).field("model", &self.description.model_name).finish()
+        f.debug_struct("Fmu")
+            .field("archive", &self.archive)
+            .field("dir", &self.dir)
+            .field("model", &self.description.model_name)
+            .finish()
     }
 }
 
@@ -77,7 +82,8 @@ impl Fmu {
     /// Unzips `path` into a new temporary folder, parses modelDescription.xml and loads
     /// binaries/<platform>/<modelIdentifier><suffix> with all 34 FMI 2.0 CS functions.
     pub fn open(path: &Path) -> Result<Fmu, ImportError> {
-        let file = fs::File::open(path).map_err(|source| ImportError::Io { path: path.to_path_buf(), source })?;
+        let file = fs::File::open(path)
+            .map_err(|source| ImportError::Io { path: path.to_path_buf(), source })?;
         let dir = tempfile::Builder::new()
             .prefix("actccs-fmu-")
             .tempdir()
@@ -89,41 +95,62 @@ impl Fmu {
         let xml = match fs::read(dir.path().join("modelDescription.xml")) {
             Ok(bytes) => String::from_utf8(bytes).map_err(|e| ImportError::Invalid {
                 path: shown_xml.clone(),
-                message: format!("not UTF-8 (FMI 2.0 requires UTF-8): invalid byte at offset {}", e.utf8_error().valid_up_to()),
+                message: format!(
+                    "not UTF-8 (FMI 2.0 requires UTF-8): invalid byte at offset {}",
+                    e.utf8_error().valid_up_to()
+                ),
             })?,
             Err(e) if e.kind() == io::ErrorKind::NotFound => {
-                return Err(ImportError::Invalid { path: path.to_path_buf(), message: "the archive has no modelDescription.xml: not an FMU".into() })
+                return Err(ImportError::Invalid {
+                    path: path.to_path_buf(),
+                    message: "the archive has no modelDescription.xml: not an FMU".into(),
+                })
             }
             Err(source) => return Err(ImportError::Io { path: shown_xml, source }),
         };
         let description = ModelDescription::parse(&xml, &shown_xml)?;
 
         let (platform, suffix) = platform();
-        let relative = format!("binaries/{platform}/{}{suffix}", description.co_simulation.model_identifier);
+        let relative =
+            format!("binaries/{platform}/{}{suffix}", description.co_simulation.model_identifier);
         let library_path = dir.path().join(&relative);
         let shown_library = path.join(&relative);
         if !library_path.is_file() {
-            return Err(ImportError::Library { path: shown_library, message: missing_binary(dir.path(), platform, &relative) });
+            return Err(ImportError::Library {
+                path: shown_library,
+                message: missing_binary(dir.path(), platform, &relative),
+            });
         }
         // SAFETY: loading runs the library's initializers. Importing an FMU means running its
         // code; the file is the one the FMU ships for this platform. libloading opens it with
         // RTLD_LOCAL, so two FMUs exporting the same fmi2 names do not interfere.
-        let library = unsafe { Library::new(&library_path) }
-            .map_err(|e| ImportError::Library { path: shown_library.clone(), message: format!("cannot be loaded: {e}") })?;
-        // SAFETY: the types in fmi2_functions! are those of fmi2FunctionTypes.h.
-        let functions = unsafe { Functions::resolve(&library) }.map_err(|missing| ImportError::Library {
+        let library = unsafe { Library::new(&library_path) }.map_err(|e| ImportError::Library {
             path: shown_library.clone(),
-            message: match missing.split_first() {
-                Some((first, [])) => format!("the FMI 2.0 function {first} is missing"),
-                Some((first, rest)) => format!("the FMI 2.0 function {first} is missing (also: {})", rest.join(", ")),
-                None => "an FMI 2.0 function is missing".to_string(),
-            },
+            message: format!("cannot be loaded: {e}"),
         })?;
+        // SAFETY: the types in fmi2_functions! are those of fmi2FunctionTypes.h.
+        let functions =
+            unsafe { Functions::resolve(&library) }.map_err(|missing| ImportError::Library {
+                path: shown_library.clone(),
+                message: match missing.split_first() {
+                    Some((first, [])) => format!("the FMI 2.0 function {first} is missing"),
+                    Some((first, rest)) => format!(
+                        "the FMI 2.0 function {first} is missing (also: {})",
+                        rest.join(", ")
+                    ),
+                    None => "an FMI 2.0 function is missing".to_string(),
+                },
+            })?;
         // SAFETY: both functions take no arguments and return a static string (or, for a broken
         // FMU, possibly null, which static_str handles).
-        let (version, types_platform) = unsafe { (static_str((functions.get_version)()), static_str((functions.get_types_platform)())) };
+        let (version, types_platform) = unsafe {
+            (static_str((functions.get_version)()), static_str((functions.get_types_platform)()))
+        };
         if version != "2.0" {
-            return Err(ImportError::Library { path: shown_library, message: format!("fmi2GetVersion returned \"{version}\", not \"2.0\"") });
+            return Err(ImportError::Library {
+                path: shown_library,
+                message: format!("fmi2GetVersion returned \"{version}\", not \"2.0\""),
+            });
         }
         if types_platform != "default" {
             return Err(ImportError::Library {
@@ -133,7 +160,10 @@ impl Fmu {
         }
 
         let resource_uri = file_uri(&dir.path().join("resources"));
-        let invalid = |what: &str| ImportError::Invalid { path: shown_xml.clone(), message: format!("{what} contains a NUL character") };
+        let invalid = |what: &str| ImportError::Invalid {
+            path: shown_xml.clone(),
+            message: format!("{what} contains a NUL character"),
+        };
         let binary = Arc::new(Binary {
             functions,
             model_name: description.model_name.clone(),
@@ -181,9 +211,14 @@ impl Fmu {
             status: Status::Error,
             messages: vec![importer_record(instance_name, message)],
         };
-        let name = CString::new(instance_name).map_err(|_| refuse("the instance name contains a NUL character".into()))?;
+        let name = CString::new(instance_name)
+            .map_err(|_| refuse("the instance name contains a NUL character".into()))?;
         if binary.only_once {
-            if binary.live_instances.compare_exchange(0, 1, Ordering::AcqRel, Ordering::Acquire).is_err() {
+            if binary
+                .live_instances
+                .compare_exchange(0, 1, Ordering::AcqRel, Ordering::Acquire)
+                .is_err()
+            {
                 return Err(refuse(format!(
                     "{} declares canBeInstantiatedOnlyOncePerProcess and already has a live instance",
                     binary.model_name
@@ -194,15 +229,28 @@ impl Fmu {
         }
 
         // The Slave keeps the callbacks and their log sink until it frees the instance.
-        let Instantiated { component, log, callbacks } =
-            binary.functions.instantiate_logged(&name, FMI2_CO_SIMULATION, &binary.guid, &binary.resource_uri, logging_on);
+        let Instantiated { component, log, callbacks } = binary.functions.instantiate_logged(
+            &name,
+            FMI2_CO_SIMULATION,
+            &binary.guid,
+            &binary.resource_uri,
+            logging_on,
+        );
         if component.is_null() {
             binary.live_instances.fetch_sub(1, Ordering::AcqRel);
             let mut messages = log.take_all();
             if messages.is_empty() {
-                messages.push(importer_record(instance_name, "fmi2Instantiate returned NULL without logging a reason".into()));
+                messages.push(importer_record(
+                    instance_name,
+                    "fmi2Instantiate returned NULL without logging a reason".into(),
+                ));
             }
-            return Err(FmiError { instance: instance_name.to_string(), function: "fmi2Instantiate", status: Status::Error, messages });
+            return Err(FmiError {
+                instance: instance_name.to_string(),
+                function: "fmi2Instantiate",
+                status: Status::Error,
+                messages,
+            });
         }
         Ok(Slave {
             component,
@@ -233,14 +281,24 @@ unsafe fn static_str(s: *const c_char) -> String {
 }
 
 fn importer_record(instance: &str, message: String) -> LogRecord {
-    LogRecord { instance: instance.to_string(), status: Status::Error, category: "importer".into(), message }
+    LogRecord {
+        instance: instance.to_string(),
+        status: Status::Error,
+        category: "importer".into(),
+        message,
+    }
 }
 
 /// Why binaries/<platform>/<id><suffix> is not there, naming what the FMU does have.
 fn missing_binary(dir: &Path, platform: &str, relative: &str) -> String {
     let names = |p: &Path| -> Vec<String> {
         let mut names: Vec<String> = fs::read_dir(p)
-            .map(|entries| entries.filter_map(|e| e.ok()).map(|e| e.file_name().to_string_lossy().into_owned()).collect())
+            .map(|entries| {
+                entries
+                    .filter_map(|e| e.ok())
+                    .map(|e| e.file_name().to_string_lossy().into_owned())
+                    .collect()
+            })
             .unwrap_or_default();
         names.sort();
         names
@@ -254,11 +312,17 @@ fn missing_binary(dir: &Path, platform: &str, relative: &str) -> String {
         return if platforms.is_empty() {
             format!("not in the FMU: binaries/ is empty, there is no {platform} binary")
         } else {
-            format!("not in the FMU: no {platform} binary; platform folders present: {}", platforms.join(", "))
+            format!(
+                "not in the FMU: no {platform} binary; platform folders present: {}",
+                platforms.join(", ")
+            )
         };
     }
     let files = names(&binaries.join(platform));
-    format!("not in the FMU ({relative} expected from modelIdentifier); binaries/{platform} holds: {}", if files.is_empty() { "nothing".to_string() } else { files.join(", ") })
+    format!(
+        "not in the FMU ({relative} expected from modelIdentifier); binaries/{platform} holds: {}",
+        if files.is_empty() { "nothing".to_string() } else { files.join(", ") }
+    )
 }
 
 /// `file://` URI of an absolute path, percent-encoding all but unreserved characters, '/' and ':'.
@@ -311,18 +375,21 @@ pub fn safe_relative_path(name: &str) -> Option<PathBuf> {
 /// that would escape the folder or is a symbolic link is [`ImportError::UnsafePath`], and at
 /// most [`MAX_UNPACKED_BYTES`] are written.
 pub fn unzip_into(archive: &Path, dest: &Path) -> Result<(), ImportError> {
-    let file = fs::File::open(archive).map_err(|source| ImportError::Io { path: archive.to_path_buf(), source })?;
+    let file = fs::File::open(archive)
+        .map_err(|source| ImportError::Io { path: archive.to_path_buf(), source })?;
     unzip(file, archive, dest, MAX_UNPACKED_BYTES)
 }
 
 fn unzip(file: fs::File, archive: &Path, dest: &Path, max_bytes: u64) -> Result<(), ImportError> {
     let zip_error = |message: String| ImportError::Zip { path: archive.to_path_buf(), message };
-    let mut zip = zip::ZipArchive::new(io::BufReader::new(file)).map_err(|e| zip_error(e.to_string()))?;
+    let mut zip =
+        zip::ZipArchive::new(io::BufReader::new(file)).map_err(|e| zip_error(e.to_string()))?;
     let mut total: u64 = 0;
     for i in 0..zip.len() {
         let mut entry = zip.by_index(i).map_err(|e| zip_error(e.to_string()))?;
         let name = entry.name().to_string();
-        let unsafe_path = || ImportError::UnsafePath { path: archive.to_path_buf(), entry: name.clone() };
+        let unsafe_path =
+            || ImportError::UnsafePath { path: archive.to_path_buf(), entry: name.clone() };
         let relative = safe_relative_path(&name).ok_or_else(unsafe_path)?;
         if entry.is_symlink() {
             return Err(unsafe_path());
@@ -342,7 +409,8 @@ fn unzip(file: fs::File, archive: &Path, dest: &Path, max_bytes: u64) -> Result<
         let mut out = fs::File::create(&target).map_err(io_error(&target))?;
         // Never trust the declared size: read at most one byte past the budget.
         let budget = max_bytes - total;
-        let copied = io::copy(&mut (&mut entry).take(budget + 1), &mut out).map_err(|e| zip_error(format!("extracting {name}: {e}")))?;
+        let copied = io::copy(&mut (&mut entry).take(budget + 1), &mut out)
+            .map_err(|e| zip_error(format!("extracting {name}: {e}")))?;
         total += copied;
         if total > max_bytes {
             return Err(zip_error(format!("unpacks to more than {max_bytes} bytes (at {name}): refused as a possible zip bomb")));
@@ -396,7 +464,10 @@ unsafe impl Send for Slave {}
 
 impl fmt::Debug for Slave {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.debug_struct("Slave").field("name", &self.name).field("model", &self.binary.model_name).finish()
+        f.debug_struct("Slave")
+            .field("name", &self.name)
+            .field("model", &self.binary.model_name)
+            .finish()
     }
 }
 
@@ -424,14 +495,22 @@ impl Slave {
     fn error(&self, function: &'static str, status: Status, raw: RawStatus, mark: u64) -> FmiError {
         let mut messages = self.log.take_since(mark);
         if !(0..=5).contains(&raw) {
-            messages.push(importer_record(&self.name, format!("{function} returned {raw}, which is not an fmi2Status")));
+            messages.push(importer_record(
+                &self.name,
+                format!("{function} returned {raw}, which is not an fmi2Status"),
+            ));
         }
         FmiError { instance: self.name.clone(), function, status, messages }
     }
 
     #[cold]
     fn refuse(&self, function: &'static str, message: String) -> FmiError {
-        FmiError { instance: self.name.clone(), function, status: Status::Error, messages: vec![importer_record(&self.name, message)] }
+        FmiError {
+            instance: self.name.clone(),
+            function,
+            status: Status::Error,
+            messages: vec![importer_record(&self.name, message)],
+        }
     }
 
     /// fmi2SetupExperiment without a tolerance.
@@ -439,7 +518,16 @@ impl Slave {
         let mark = self.log.mark();
         let stop_defined = if stop.is_some() { FMI2_TRUE } else { FMI2_FALSE };
         // SAFETY: a live component of this library; scalar arguments only.
-        let raw = unsafe { (self.functions().setup_experiment)(self.component, FMI2_FALSE, 0.0, start, stop_defined, stop.unwrap_or(0.0)) };
+        let raw = unsafe {
+            (self.functions().setup_experiment)(
+                self.component,
+                FMI2_FALSE,
+                0.0,
+                start,
+                stop_defined,
+                stop.unwrap_or(0.0),
+            )
+        };
         self.check("fmi2SetupExperiment", mark, raw)
     }
 
@@ -474,56 +562,117 @@ impl Slave {
     /// fmi2SetDebugLogging; an empty `categories` switches all categories.
     pub fn set_debug_logging(&mut self, on: bool, categories: &[&str]) -> Result<(), FmiError> {
         const F: &str = "fmi2SetDebugLogging";
-        let names = categories.iter().map(|c| CString::new(*c)).collect::<Result<Vec<_>, _>>().map_err(|_| self.refuse(F, "a category name contains a NUL character".into()))?;
+        let names = categories
+            .iter()
+            .map(|c| CString::new(*c))
+            .collect::<Result<Vec<_>, _>>()
+            .map_err(|_| self.refuse(F, "a category name contains a NUL character".into()))?;
         let pointers: Vec<fmi2String> = names.iter().map(|c| c.as_ptr()).collect();
         let mark = self.log.mark();
         // SAFETY: a live component; `pointers` holds `len` NUL-terminated strings (owned by
         // `names`) that outlive the call.
-        let raw = unsafe { (self.functions().set_debug_logging)(self.component, if on { FMI2_TRUE } else { FMI2_FALSE }, pointers.len(), pointers.as_ptr()) };
+        let raw = unsafe {
+            (self.functions().set_debug_logging)(
+                self.component,
+                if on { FMI2_TRUE } else { FMI2_FALSE },
+                pointers.len(),
+                pointers.as_ptr(),
+            )
+        };
         self.check(F, mark, raw)
     }
 
     pub fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Result<(), FmiError> {
-        assert_eq!(vrs.len(), out.len(), "get_real: {} value references but {} values", vrs.len(), out.len());
+        assert_eq!(
+            vrs.len(),
+            out.len(),
+            "get_real: {} value references but {} values",
+            vrs.len(),
+            out.len()
+        );
         let mark = self.log.mark();
         // SAFETY: a live component; both slices hold `vrs.len()` elements, `out` writable.
-        let raw = unsafe { (self.functions().get_real)(self.component, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) };
+        let raw = unsafe {
+            (self.functions().get_real)(self.component, vrs.as_ptr(), vrs.len(), out.as_mut_ptr())
+        };
         self.check("fmi2GetReal", mark, raw)
     }
 
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), FmiError> {
-        assert_eq!(vrs.len(), values.len(), "set_real: {} value references but {} values", vrs.len(), values.len());
+        assert_eq!(
+            vrs.len(),
+            values.len(),
+            "set_real: {} value references but {} values",
+            vrs.len(),
+            values.len()
+        );
         let mark = self.log.mark();
         // SAFETY: a live component; both slices hold `vrs.len()` elements.
-        let raw = unsafe { (self.functions().set_real)(self.component, vrs.as_ptr(), vrs.len(), values.as_ptr()) };
+        let raw = unsafe {
+            (self.functions().set_real)(self.component, vrs.as_ptr(), vrs.len(), values.as_ptr())
+        };
         self.check("fmi2SetReal", mark, raw)
     }
 
     pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Result<(), FmiError> {
-        assert_eq!(vrs.len(), out.len(), "get_integer: {} value references but {} values", vrs.len(), out.len());
+        assert_eq!(
+            vrs.len(),
+            out.len(),
+            "get_integer: {} value references but {} values",
+            vrs.len(),
+            out.len()
+        );
         let mark = self.log.mark();
         // SAFETY: a live component; both slices hold `vrs.len()` elements, `out` writable;
         // fmi2Integer is i32.
-        let raw = unsafe { (self.functions().get_integer)(self.component, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) };
+        let raw = unsafe {
+            (self.functions().get_integer)(
+                self.component,
+                vrs.as_ptr(),
+                vrs.len(),
+                out.as_mut_ptr(),
+            )
+        };
         self.check("fmi2GetInteger", mark, raw)
     }
 
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), FmiError> {
-        assert_eq!(vrs.len(), values.len(), "set_integer: {} value references but {} values", vrs.len(), values.len());
+        assert_eq!(
+            vrs.len(),
+            values.len(),
+            "set_integer: {} value references but {} values",
+            vrs.len(),
+            values.len()
+        );
         let mark = self.log.mark();
         // SAFETY: a live component; both slices hold `vrs.len()` elements.
-        let raw = unsafe { (self.functions().set_integer)(self.component, vrs.as_ptr(), vrs.len(), values.as_ptr()) };
+        let raw = unsafe {
+            (self.functions().set_integer)(self.component, vrs.as_ptr(), vrs.len(), values.as_ptr())
+        };
         self.check("fmi2SetInteger", mark, raw)
     }
 
     pub fn get_boolean(&mut self, vrs: &[u32], out: &mut [bool]) -> Result<(), FmiError> {
-        assert_eq!(vrs.len(), out.len(), "get_boolean: {} value references but {} values", vrs.len(), out.len());
+        assert_eq!(
+            vrs.len(),
+            out.len(),
+            "get_boolean: {} value references but {} values",
+            vrs.len(),
+            out.len()
+        );
         self.int_buffer.clear();
         self.int_buffer.resize(vrs.len(), FMI2_FALSE);
         let mark = self.log.mark();
         // SAFETY: a live component; `vrs` and `int_buffer` hold `vrs.len()` elements, the
         // buffer writable.
-        let raw = unsafe { (self.functions().get_boolean)(self.component, vrs.as_ptr(), vrs.len(), self.int_buffer.as_mut_ptr()) };
+        let raw = unsafe {
+            (self.functions().get_boolean)(
+                self.component,
+                vrs.as_ptr(),
+                vrs.len(),
+                self.int_buffer.as_mut_ptr(),
+            )
+        };
         self.check("fmi2GetBoolean", mark, raw)?;
         for (o, &b) in out.iter_mut().zip(&self.int_buffer) {
             *o = b != FMI2_FALSE;
@@ -532,12 +681,25 @@ impl Slave {
     }
 
     pub fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Result<(), FmiError> {
-        assert_eq!(vrs.len(), values.len(), "set_boolean: {} value references but {} values", vrs.len(), values.len());
+        assert_eq!(
+            vrs.len(),
+            values.len(),
+            "set_boolean: {} value references but {} values",
+            vrs.len(),
+            values.len()
+        );
         self.int_buffer.clear();
         self.int_buffer.extend(values.iter().map(|&b| if b { FMI2_TRUE } else { FMI2_FALSE }));
         let mark = self.log.mark();
         // SAFETY: a live component; `vrs` and `int_buffer` hold `vrs.len()` elements.
-        let raw = unsafe { (self.functions().set_boolean)(self.component, vrs.as_ptr(), vrs.len(), self.int_buffer.as_ptr()) };
+        let raw = unsafe {
+            (self.functions().set_boolean)(
+                self.component,
+                vrs.as_ptr(),
+                vrs.len(),
+                self.int_buffer.as_ptr(),
+            )
+        };
         self.check("fmi2SetBoolean", mark, raw)
     }
 
@@ -548,7 +710,14 @@ impl Slave {
         let mark = self.log.mark();
         // SAFETY: a live component; `vrs` and `string_ptrs` hold `vrs.len()` elements, the
         // latter writable.
-        let raw = unsafe { (self.functions().get_string)(self.component, vrs.as_ptr(), vrs.len(), self.string_ptrs.as_mut_ptr()) };
+        let raw = unsafe {
+            (self.functions().get_string)(
+                self.component,
+                vrs.as_ptr(),
+                vrs.len(),
+                self.string_ptrs.as_mut_ptr(),
+            )
+        };
         self.check("fmi2GetString", mark, raw)?;
         Ok(self
             .string_ptrs
@@ -562,9 +731,22 @@ impl Slave {
     /// fmi2SetString. A value with a NUL character is refused (FmiError, nothing set).
     pub fn set_string(&mut self, vrs: &[u32], values: &[&str]) -> Result<(), FmiError> {
         const F: &str = "fmi2SetString";
-        assert_eq!(vrs.len(), values.len(), "set_string: {} value references but {} values", vrs.len(), values.len());
+        assert_eq!(
+            vrs.len(),
+            values.len(),
+            "set_string: {} value references but {} values",
+            vrs.len(),
+            values.len()
+        );
         if let Some(bad) = values.iter().position(|v| v.contains('\0')) {
-            return Err(self.refuse(F, format!("value {} for value reference {} contains a NUL character", bad + 1, vrs[bad])));
+            return Err(self.refuse(
+                F,
+                format!(
+                    "value {} for value reference {} contains a NUL character",
+                    bad + 1,
+                    vrs[bad]
+                ),
+            ));
         }
         // All strings, NUL-terminated, in one reused buffer; pointers taken once it is complete.
         self.string_bytes.clear();
@@ -584,7 +766,14 @@ impl Slave {
         let mark = self.log.mark();
         // SAFETY: a live component; `vrs` and `string_ptrs` hold `vrs.len()` elements, each a
         // NUL-terminated string inside `string_bytes`, which is not touched until after the call.
-        let raw = unsafe { (self.functions().set_string)(self.component, vrs.as_ptr(), vrs.len(), self.string_ptrs.as_ptr()) };
+        let raw = unsafe {
+            (self.functions().set_string)(
+                self.component,
+                vrs.as_ptr(),
+                vrs.len(),
+                self.string_ptrs.as_ptr(),
+            )
+        };
         self.check(F, mark, raw)
     }
 
@@ -596,12 +785,22 @@ impl Slave {
         self.check("fmi2DoStep", mark, raw)
     }
 
-    fn require_state_support(&self, function: &'static str, serialize: bool) -> Result<(), FmiError> {
+    fn require_state_support(
+        &self,
+        function: &'static str,
+        serialize: bool,
+    ) -> Result<(), FmiError> {
         if !self.binary.can_get_and_set_fmu_state {
-            return Err(self.refuse(function, format!("{} does not declare canGetAndSetFMUstate", self.binary.model_name)));
+            return Err(self.refuse(
+                function,
+                format!("{} does not declare canGetAndSetFMUstate", self.binary.model_name),
+            ));
         }
         if serialize && !self.binary.can_serialize_fmu_state {
-            return Err(self.refuse(function, format!("{} does not declare canSerializeFMUstate", self.binary.model_name)));
+            return Err(self.refuse(
+                function,
+                format!("{} does not declare canSerializeFMUstate", self.binary.model_name),
+            ));
         }
         Ok(())
     }
@@ -610,13 +809,22 @@ impl Slave {
         if state.owner == self.id && self.states.contains(&state.ptr) {
             Ok(())
         } else {
-            Err(self.refuse(function, "the FMU state belongs to another instance (or was freed)".into()))
+            Err(self.refuse(
+                function,
+                "the FMU state belongs to another instance (or was freed)".into(),
+            ))
         }
     }
 
-    fn new_state(&mut self, ptr: fmi2FMUstate, function: &'static str) -> Result<FmuState, FmiError> {
+    fn new_state(
+        &mut self,
+        ptr: fmi2FMUstate,
+        function: &'static str,
+    ) -> Result<FmuState, FmiError> {
         if ptr.is_null() {
-            return Err(self.refuse(function, format!("{function} succeeded but returned no state")));
+            return Err(
+                self.refuse(function, format!("{function} succeeded but returned no state"))
+            );
         }
         self.states.push(ptr);
         Ok(FmuState { ptr, owner: self.id })
@@ -693,12 +901,21 @@ impl Slave {
         let mut size = 0usize;
         let mark = self.log.mark();
         // SAFETY: a live component; a live state of this instance; `size` writable.
-        let raw = unsafe { (self.functions().serialized_fmu_state_size)(self.component, state.ptr, &mut size) };
+        let raw = unsafe {
+            (self.functions().serialized_fmu_state_size)(self.component, state.ptr, &mut size)
+        };
         self.check("fmi2SerializedFMUstateSize", mark, raw)?;
         let mut bytes = vec![0u8; size];
         let mark = self.log.mark();
         // SAFETY: as above; `bytes` holds `size` writable bytes (fmi2Byte is a char).
-        let raw = unsafe { (self.functions().serialize_fmu_state)(self.component, state.ptr, bytes.as_mut_ptr() as *mut fmi2Byte, size) };
+        let raw = unsafe {
+            (self.functions().serialize_fmu_state)(
+                self.component,
+                state.ptr,
+                bytes.as_mut_ptr() as *mut fmi2Byte,
+                size,
+            )
+        };
         self.check("fmi2SerializeFMUstate", mark, raw)?;
         Ok(bytes)
     }
@@ -711,7 +928,14 @@ impl Slave {
         let mark = self.log.mark();
         // SAFETY: a live component; `bytes` holds `len` readable bytes; `state` is a writable
         // slot holding NULL.
-        let raw = unsafe { (self.functions().deserialize_fmu_state)(self.component, bytes.as_ptr() as *const fmi2Byte, bytes.len(), &mut state) };
+        let raw = unsafe {
+            (self.functions().deserialize_fmu_state)(
+                self.component,
+                bytes.as_ptr() as *const fmi2Byte,
+                bytes.len(),
+                &mut state,
+            )
+        };
         self.check(F, mark, raw)?;
         self.new_state(state, F)
     }
@@ -742,10 +966,23 @@ mod tests {
 
     #[test]
     fn safe_relative_paths() {
-        assert_eq!(safe_relative_path("binaries/linux64/X.so"), Some(PathBuf::from("binaries/linux64/X.so")));
+        assert_eq!(
+            safe_relative_path("binaries/linux64/X.so"),
+            Some(PathBuf::from("binaries/linux64/X.so"))
+        );
         assert_eq!(safe_relative_path("./resources/"), Some(PathBuf::from("resources")));
         assert_eq!(safe_relative_path("a\\b"), Some(PathBuf::from("a/b")));
-        for bad in ["../evil", "a/../../evil", "a/..", "/etc/passwd", "\\evil", "C:/x", "c:evil", "a\0b", "..\\evil"] {
+        for bad in [
+            "../evil",
+            "a/../../evil",
+            "a/..",
+            "/etc/passwd",
+            "\\evil",
+            "C:/x",
+            "c:evil",
+            "a\0b",
+            "..\\evil",
+        ] {
             assert_eq!(safe_relative_path(bad), None, "{bad}");
         }
     }
@@ -764,7 +1001,10 @@ mod tests {
         let dest = tmp.path().join("out");
         fs::create_dir(&dest).unwrap();
         let err = unzip(fs::File::open(&path).unwrap(), &path, &dest, 1000).unwrap_err();
-        assert!(matches!(&err, ImportError::Zip { message, .. } if message.contains("more than 1000 bytes (at b)")), "{err}");
+        assert!(
+            matches!(&err, ImportError::Zip { message, .. } if message.contains("more than 1000 bytes (at b)")),
+            "{err}"
+        );
         assert!(unzip(fs::File::open(&path).unwrap(), &path, &dest, 1200).is_ok());
     }
 

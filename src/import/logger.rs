@@ -117,7 +117,13 @@ extern "C" {
 /// `env` is null or the `*const LogSink` a Slave passed as fmi2ComponentEnvironment, still
 /// alive; the strings are null or NUL-terminated and valid for the call.
 #[no_mangle]
-pub unsafe extern "C" fn actccs_fmi2_log_message(env: *mut c_void, instance: *const c_char, status: c_int, category: *const c_char, message: *const c_char) {
+pub unsafe extern "C" fn actccs_fmi2_log_message(
+    env: *mut c_void,
+    instance: *const c_char,
+    status: c_int,
+    category: *const c_char,
+    message: *const c_char,
+) {
     let _ = catch_unwind(AssertUnwindSafe(|| {
         if env.is_null() {
             return;
@@ -159,7 +165,12 @@ mod tests {
     use std::ffi::CString;
 
     fn record(i: usize) -> LogRecord {
-        LogRecord { instance: "i".into(), status: Status::Ok, category: "c".into(), message: i.to_string() }
+        LogRecord {
+            instance: "i".into(),
+            status: Status::Ok,
+            category: "c".into(),
+            message: i.to_string(),
+        }
     }
 
     #[test]
@@ -183,7 +194,11 @@ mod tests {
         }
         let all = sink.take_all();
         assert_eq!(all.len(), LOG_CAPACITY + 1);
-        assert!(all[0].message.contains("5 earlier log messages were dropped"), "{}", all[0].message);
+        assert!(
+            all[0].message.contains("5 earlier log messages were dropped"),
+            "{}",
+            all[0].message
+        );
         assert_eq!(all[1].message, "5");
     }
 
@@ -197,14 +212,50 @@ mod tests {
         // SAFETY: valid NUL-terminated strings; the format's conversions match the arguments;
         // env points to a live LogSink.
         unsafe {
-            actccs_fmi2_logger(env, c"inst".as_ptr(), fmi2Status::fmi2Warning, c"logEvents".as_ptr(), c"a=%d b=%s %.2f".as_ptr(), 7 as c_int, c"bee".as_ptr(), 1.5f64);
-            actccs_fmi2_logger(env, c"inst".as_ptr(), fmi2Status::fmi2Error, c"logStatusError".as_ptr(), c"%s!".as_ptr(), long_c.as_ptr());
-            actccs_fmi2_logger(env, std::ptr::null(), fmi2Status::fmi2OK, std::ptr::null(), std::ptr::null());
-            actccs_fmi2_logger(std::ptr::null_mut(), c"inst".as_ptr(), fmi2Status::fmi2OK, c"c".as_ptr(), c"dropped".as_ptr());
+            actccs_fmi2_logger(
+                env,
+                c"inst".as_ptr(),
+                fmi2Status::fmi2Warning,
+                c"logEvents".as_ptr(),
+                c"a=%d b=%s %.2f".as_ptr(),
+                7 as c_int,
+                c"bee".as_ptr(),
+                1.5f64,
+            );
+            actccs_fmi2_logger(
+                env,
+                c"inst".as_ptr(),
+                fmi2Status::fmi2Error,
+                c"logStatusError".as_ptr(),
+                c"%s!".as_ptr(),
+                long_c.as_ptr(),
+            );
+            actccs_fmi2_logger(
+                env,
+                std::ptr::null(),
+                fmi2Status::fmi2OK,
+                std::ptr::null(),
+                std::ptr::null(),
+            );
+            actccs_fmi2_logger(
+                std::ptr::null_mut(),
+                c"inst".as_ptr(),
+                fmi2Status::fmi2OK,
+                c"c".as_ptr(),
+                c"dropped".as_ptr(),
+            );
         }
         let records = sink.take_all();
         assert_eq!(records.len(), 3);
-        assert_eq!(records[0], LogRecord { instance: "inst".into(), status: Status::Warning, category: "logEvents".into(), message: "a=7 b=bee 1.50".into() });
+        assert_eq!(
+            records[0],
+            LogRecord {
+                instance: "inst".into(),
+                status: Status::Warning,
+                category: "logEvents".into(),
+                message: "a=7 b=bee 1.50".into()
+            }
+        );
         assert_eq!(records[1].status, Status::Error);
         assert_eq!(records[1].message, format!("{long}!"));
         assert_eq!(records[2].message, "");

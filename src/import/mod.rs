@@ -20,4 +20,6 @@ pub use actccs_fmi2::{Causality, Initial, VarType, Variability};
 pub use error::{FmiError, ImportError, Status};
 pub use fmu::{Fmu, FmuState, Slave};
 pub use logger::LogRecord;
-pub use model_description::{CoSimulation, DefaultExperiment, ModelDescription, ScalarVariable, Unknown};
+pub use model_description::{
+    CoSimulation, DefaultExperiment, ModelDescription, ScalarVariable, Unknown,
+};

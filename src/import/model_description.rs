@@ -82,8 +82,15 @@ impl ModelDescription {
     pub fn parse(xml: &str, path: &Path) -> Result<ModelDescription, ImportError> {
         let xml = xml.strip_prefix('\u{feff}').unwrap_or(xml);
         check_well_formed(xml, path)?;
-        let raw: RawModelDescription = quick_xml::de::from_str(xml)
-            .map_err(|e| invalid(path, format!("does not match the FMI 2.0 schema: {}", e.to_string().replace("`@", "attribute `"))))?;
+        let raw: RawModelDescription = quick_xml::de::from_str(xml).map_err(|e| {
+            invalid(
+                path,
+                format!(
+                    "does not match the FMI 2.0 schema: {}",
+                    e.to_string().replace("`@", "attribute `")
+                ),
+            )
+        })?;
         convert(raw, path)
     }
 
@@ -129,19 +136,24 @@ fn check_well_formed(xml: &str, path: &Path) -> Result<(), ImportError> {
     let mut root_seen = false;
     loop {
         let tag_start = reader.buffer_position();
-        let event = reader.read_event().map_err(|e| syntax(reader.error_position(), e.to_string()))?;
+        let event =
+            reader.read_event().map_err(|e| syntax(reader.error_position(), e.to_string()))?;
         match event {
             Event::Start(ref e) | Event::Empty(ref e) => {
                 let name = String::from_utf8_lossy(e.name().as_ref()).into_owned();
                 if open.is_empty() {
                     if root_seen {
-                        return Err(syntax(tag_start, format!("element <{name}> after the end of the root element")));
+                        return Err(syntax(
+                            tag_start,
+                            format!("element <{name}> after the end of the root element"),
+                        ));
                     }
                     root_seen = true;
                     check_root(e, &name, path, &reader)?;
                 }
                 for attribute in e.attributes() {
-                    let attribute = attribute.map_err(|err| syntax(tag_start, format!("in <{name}>: {err}")))?;
+                    let attribute = attribute
+                        .map_err(|err| syntax(tag_start, format!("in <{name}>: {err}")))?;
                     attribute
                         .decode_and_unescape_value(reader.decoder())
                         .map_err(|err| syntax(tag_start, format!("in <{name}>: {err}")))?;
@@ -162,7 +174,10 @@ fn check_well_formed(xml: &str, path: &Path) -> Result<(), ImportError> {
         }
     }
     if let Some((name, pos)) = open.last() {
-        return Err(syntax(*pos, format!("element <{name}> is not closed before the end of the document")));
+        return Err(syntax(
+            *pos,
+            format!("element <{name}> is not closed before the end of the document"),
+        ));
     }
     if !root_seen {
         return Err(syntax(0, "no root element (empty document?)".to_string()));
@@ -170,19 +185,28 @@ fn check_well_formed(xml: &str, path: &Path) -> Result<(), ImportError> {
     Ok(())
 }
 
-fn check_root(e: &quick_xml::events::BytesStart<'_>, name: &str, path: &Path, reader: &Reader<&[u8]>) -> Result<(), ImportError> {
+fn check_root(
+    e: &quick_xml::events::BytesStart<'_>,
+    name: &str,
+    path: &Path,
+    reader: &Reader<&[u8]>,
+) -> Result<(), ImportError> {
     if name != "fmiModelDescription" {
         return Err(invalid(path, format!("the root element is <{name}>, not <fmiModelDescription>: not an FMI model description")));
     }
-    let version = e
-        .try_get_attribute("fmiVersion")
-        .ok()
-        .flatten()
-        .and_then(|a| a.decode_and_unescape_value(reader.decoder()).ok().map(|v| v.into_owned()));
+    let version =
+        e.try_get_attribute("fmiVersion").ok().flatten().and_then(|a| {
+            a.decode_and_unescape_value(reader.decoder()).ok().map(|v| v.into_owned())
+        });
     match version.as_deref() {
         Some("2.0") => Ok(()),
-        Some(other) => Err(invalid(path, format!("fmiVersion=\"{other}\": only FMI 2.0 is supported"))),
-        None => Err(invalid(path, "<fmiModelDescription> has no fmiVersion attribute; only FMI 2.0 is supported")),
+        Some(other) => {
+            Err(invalid(path, format!("fmiVersion=\"{other}\": only FMI 2.0 is supported")))
+        }
+        None => Err(invalid(
+            path,
+            "<fmiModelDescription> has no fmiVersion attribute; only FMI 2.0 is supported",
+        )),
     }
 }
 
@@ -318,22 +342,41 @@ struct RawUnknown {
 fn convert(raw: RawModelDescription, path: &Path) -> Result<ModelDescription, ImportError> {
     let c = Converter { path: path.to_path_buf() };
     if raw.fmi_version != "2.0" {
-        return Err(c.error(format!("fmiVersion=\"{}\": only FMI 2.0 is supported", raw.fmi_version)));
+        return Err(
+            c.error(format!("fmiVersion=\"{}\": only FMI 2.0 is supported", raw.fmi_version))
+        );
     }
-    let model_name = raw.model_name.ok_or_else(|| c.error("<fmiModelDescription> has no modelName attribute"))?;
+    let model_name = raw
+        .model_name
+        .ok_or_else(|| c.error("<fmiModelDescription> has no modelName attribute"))?;
     let guid = raw.guid.ok_or_else(|| c.error("<fmiModelDescription> has no guid attribute"))?;
     let cs = raw
         .co_simulation
         .ok_or_else(|| c.error("no <CoSimulation> element: not a Co-Simulation FMU (Model Exchange only?); the master imports Co-Simulation FMUs"))?;
-    let model_identifier = cs.model_identifier.filter(|s| !s.is_empty()).ok_or_else(|| c.error("<CoSimulation> has no modelIdentifier"))?;
+    let model_identifier = cs
+        .model_identifier
+        .filter(|s| !s.is_empty())
+        .ok_or_else(|| c.error("<CoSimulation> has no modelIdentifier"))?;
     // The identifier names the shared library file: it must not be able to point elsewhere.
     if model_identifier.contains(['/', '\\', '\0']) || model_identifier.starts_with('.') {
         return Err(c.error(format!("modelIdentifier=\"{model_identifier}\" is not a valid file name (FMI 2.0 requires a C identifier)")));
     }
     let co_simulation = CoSimulation {
-        can_handle_variable_communication_step_size: c.boolean("CoSimulation", "canHandleVariableCommunicationStepSize", cs.can_handle_variable_communication_step_size)?,
-        can_get_and_set_fmu_state: c.boolean("CoSimulation", "canGetAndSetFMUstate", cs.can_get_and_set_fmu_state)?,
-        can_serialize_fmu_state: c.boolean("CoSimulation", "canSerializeFMUstate", cs.can_serialize_fmu_state)?,
+        can_handle_variable_communication_step_size: c.boolean(
+            "CoSimulation",
+            "canHandleVariableCommunicationStepSize",
+            cs.can_handle_variable_communication_step_size,
+        )?,
+        can_get_and_set_fmu_state: c.boolean(
+            "CoSimulation",
+            "canGetAndSetFMUstate",
+            cs.can_get_and_set_fmu_state,
+        )?,
+        can_serialize_fmu_state: c.boolean(
+            "CoSimulation",
+            "canSerializeFMUstate",
+            cs.can_serialize_fmu_state,
+        )?,
         can_be_instantiated_only_once_per_process: c.boolean(
             "CoSimulation",
             "canBeInstantiatedOnlyOncePerProcess",
@@ -356,7 +399,10 @@ fn convert(raw: RawModelDescription, path: &Path) -> Result<ModelDescription, Im
         .unwrap_or_default()
         .into_iter()
         .enumerate()
-        .map(|(i, cat)| cat.name.ok_or_else(|| c.error(format!("LogCategories: Category {} has no name", i + 1))))
+        .map(|(i, cat)| {
+            cat.name
+                .ok_or_else(|| c.error(format!("LogCategories: Category {} has no name", i + 1)))
+        })
         .collect::<Result<Vec<_>, _>>()?;
 
     let raw_variables = raw.model_variables.map(|m| m.variables).unwrap_or_default();
@@ -365,7 +411,10 @@ fn convert(raw: RawModelDescription, path: &Path) -> Result<ModelDescription, Im
     for (i, v) in raw_variables.into_iter().enumerate() {
         let variable = c.variable(i + 1, v)?;
         if !names.insert(variable.name.clone()) {
-            return Err(c.error(format!("two variables are named '{}' (FMI 2.0 requires unique names)", variable.name)));
+            return Err(c.error(format!(
+                "two variables are named '{}' (FMI 2.0 requires unique names)",
+                variable.name
+            )));
         }
         variables.push(variable);
     }
@@ -380,7 +429,10 @@ fn convert(raw: RawModelDescription, path: &Path) -> Result<ModelDescription, Im
     for u in &outputs {
         let v = &variables[u.index - 1];
         if v.causality != Causality::Output {
-            return Err(c.error(format!("ModelStructure/Outputs lists index {} ('{}'), which is not an output", u.index, v.name)));
+            return Err(c.error(format!(
+                "ModelStructure/Outputs lists index {} ('{}'), which is not an output",
+                u.index, v.name
+            )));
         }
     }
 
@@ -408,35 +460,65 @@ impl Converter {
     }
 
     /// xs:boolean; a missing attribute is false (the FMI 2.0 default of every flag read here).
-    fn boolean(&self, element: &str, attribute: &str, value: Option<String>) -> Result<bool, ImportError> {
+    fn boolean(
+        &self,
+        element: &str,
+        attribute: &str,
+        value: Option<String>,
+    ) -> Result<bool, ImportError> {
         match value.as_deref().map(str::trim) {
             None => Ok(false),
             Some("true" | "1") => Ok(true),
             Some("false" | "0") => Ok(false),
-            Some(other) => Err(self.error(format!("{element}: {attribute}=\"{other}\" is not a boolean (true/false)"))),
+            Some(other) => Err(self.error(format!(
+                "{element}: {attribute}=\"{other}\" is not a boolean (true/false)"
+            ))),
         }
     }
 
-    fn real(&self, element: &str, attribute: &str, value: Option<String>) -> Result<Option<f64>, ImportError> {
+    fn real(
+        &self,
+        element: &str,
+        attribute: &str,
+        value: Option<String>,
+    ) -> Result<Option<f64>, ImportError> {
         value
-            .map(|s| s.trim().parse::<f64>().map_err(|_| self.error(format!("{element}: {attribute}=\"{s}\" is not a number"))))
+            .map(|s| {
+                s.trim().parse::<f64>().map_err(|_| {
+                    self.error(format!("{element}: {attribute}=\"{s}\" is not a number"))
+                })
+            })
             .transpose()
     }
 
     fn variable(&self, index: usize, v: RawScalarVariable) -> Result<ScalarVariable, ImportError> {
-        let name = v.name.filter(|n| !n.is_empty()).ok_or_else(|| self.error(format!("ScalarVariable {index} has no name")))?;
+        let name = v
+            .name
+            .filter(|n| !n.is_empty())
+            .ok_or_else(|| self.error(format!("ScalarVariable {index} has no name")))?;
         let context = format!("variable '{name}' (index {index})");
-        let vr = v.value_reference.ok_or_else(|| self.error(format!("{context} has no valueReference")))?;
-        let value_reference =
-            vr.trim().parse::<u32>().map_err(|_| self.error(format!("{context}: valueReference=\"{vr}\" is not an unsigned 32-bit integer")))?;
+        let vr = v
+            .value_reference
+            .ok_or_else(|| self.error(format!("{context} has no valueReference")))?;
+        let value_reference = vr.trim().parse::<u32>().map_err(|_| {
+            self.error(format!(
+                "{context}: valueReference=\"{vr}\" is not an unsigned 32-bit integer"
+            ))
+        })?;
         let causality = match v.causality.as_deref() {
             None | Some("local") => Causality::Local,
             Some("parameter") => Causality::Parameter,
             Some("calculatedParameter") => Causality::CalculatedParameter,
             Some("input") => Causality::Input,
             Some("output") => Causality::Output,
-            Some("independent") => return Err(self.error(format!("{context}: causality=\"independent\" is not supported by this importer"))),
-            Some(other) => return Err(self.error(format!("{context}: unknown causality=\"{other}\""))),
+            Some("independent") => {
+                return Err(self.error(format!(
+                    "{context}: causality=\"independent\" is not supported by this importer"
+                )))
+            }
+            Some(other) => {
+                return Err(self.error(format!("{context}: unknown causality=\"{other}\"")))
+            }
         };
         let variability = match v.variability.as_deref() {
             None | Some("continuous") => Variability::Continuous,
@@ -444,14 +526,18 @@ impl Converter {
             Some("fixed") => Variability::Fixed,
             Some("tunable") => Variability::Tunable,
             Some("discrete") => Variability::Discrete,
-            Some(other) => return Err(self.error(format!("{context}: unknown variability=\"{other}\""))),
+            Some(other) => {
+                return Err(self.error(format!("{context}: unknown variability=\"{other}\"")))
+            }
         };
         let initial = match v.initial.as_deref() {
             None => None,
             Some("exact") => Some(Initial::Exact),
             Some("approx") => Some(Initial::Approx),
             Some("calculated") => Some(Initial::Calculated),
-            Some(other) => return Err(self.error(format!("{context}: unknown initial=\"{other}\""))),
+            Some(other) => {
+                return Err(self.error(format!("{context}: unknown initial=\"{other}\"")))
+            }
         };
         let mut types = [
             (VarType::Real, v.real),
@@ -462,7 +548,11 @@ impl Converter {
         ]
         .into_iter()
         .filter_map(|(t, raw)| raw.map(|raw| (t, raw)));
-        let (var_type, ty) = types.next().ok_or_else(|| self.error(format!("{context} has no type element (Real, Integer, Boolean, String or Enumeration)")))?;
+        let (var_type, ty) = types.next().ok_or_else(|| {
+            self.error(format!(
+                "{context} has no type element (Real, Integer, Boolean, String or Enumeration)"
+            ))
+        })?;
         if types.next().is_some() {
             return Err(self.error(format!("{context} has more than one type element")));
         }
@@ -481,7 +571,12 @@ impl Converter {
         })
     }
 
-    fn unknowns(&self, list: &str, raw: Option<RawUnknowns>, n_variables: usize) -> Result<Vec<Unknown>, ImportError> {
+    fn unknowns(
+        &self,
+        list: &str,
+        raw: Option<RawUnknowns>,
+        n_variables: usize,
+    ) -> Result<Vec<Unknown>, ImportError> {
         let index = |context: &str, s: &str| -> Result<usize, ImportError> {
             match s.parse::<usize>() {
                 Ok(i) if (1..=n_variables).contains(&i) => Ok(i),
@@ -492,11 +587,17 @@ impl Converter {
             .unwrap_or_default()
             .into_iter()
             .map(|u| {
-                let i = u.index.ok_or_else(|| self.error(format!("ModelStructure/{list}: an Unknown has no index")))?;
+                let i = u.index.ok_or_else(|| {
+                    self.error(format!("ModelStructure/{list}: an Unknown has no index"))
+                })?;
                 let i = index("index", i.trim())?;
                 let dependencies = u
                     .dependencies
-                    .map(|d| d.split_whitespace().map(|s| index("dependency", s)).collect::<Result<Vec<_>, _>>())
+                    .map(|d| {
+                        d.split_whitespace()
+                            .map(|s| index("dependency", s))
+                            .collect::<Result<Vec<_>, _>>()
+                    })
                     .transpose()?;
                 Ok(Unknown { index: i, dependencies })
             })
@@ -551,12 +652,20 @@ mod tests {
             }
         );
         assert_eq!(md.default_experiment, None);
-        assert!(md.log_categories.is_empty() && md.outputs.is_empty() && md.initial_unknowns.is_empty());
+        assert!(
+            md.log_categories.is_empty() && md.outputs.is_empty() && md.initial_unknowns.is_empty()
+        );
         let a = md.variable("a").unwrap();
-        assert_eq!((a.value_reference, a.causality, a.variability, a.initial, a.var_type), (7, Causality::Local, Variability::Continuous, None, VarType::Real));
+        assert_eq!(
+            (a.value_reference, a.causality, a.variability, a.initial, a.var_type),
+            (7, Causality::Local, Variability::Continuous, None, VarType::Real)
+        );
         assert_eq!((a.start.as_deref(), a.unit.as_deref(), a.min, a.max), (None, None, None, None));
         let b = md.variable("b").unwrap();
-        assert_eq!((b.causality, b.variability, b.initial, b.var_type), (Causality::Output, Variability::Discrete, Some(Initial::Exact), VarType::Integer));
+        assert_eq!(
+            (b.causality, b.variability, b.initial, b.var_type),
+            (Causality::Output, Variability::Discrete, Some(Initial::Exact), VarType::Integer)
+        );
         assert_eq!((b.start.as_deref(), b.min, b.max), (Some("3"), Some(0.0), Some(9.0)));
         assert_eq!(md.variable("c").unwrap().var_type, VarType::Boolean);
         assert_eq!(md.variable("d").unwrap().start.as_deref(), Some("x & y"));
@@ -595,7 +704,15 @@ mod tests {
         assert!(md.co_simulation.can_get_and_set_fmu_state);
         assert!(!md.co_simulation.can_serialize_fmu_state);
         assert!(md.co_simulation.can_be_instantiated_only_once_per_process);
-        assert_eq!(md.default_experiment, Some(DefaultExperiment { start_time: Some(0.5), stop_time: Some(3.0), step_size: Some(1e-3), tolerance: None }));
+        assert_eq!(
+            md.default_experiment,
+            Some(DefaultExperiment {
+                start_time: Some(0.5),
+                stop_time: Some(3.0),
+                step_size: Some(1e-3),
+                tolerance: None
+            })
+        );
         assert_eq!(md.log_categories, ["logEvents", "logCalls"]);
         assert_eq!(md.variable("u1").unwrap().unit.as_deref(), Some("m"));
         assert_eq!(
@@ -609,7 +726,8 @@ mod tests {
         assert_eq!(md.initial_unknowns, [Unknown { index: 3, dependencies: Some(vec![1]) }]);
         assert!(md.output_dependencies("y_all").is_none());
         assert!(md.output_dependencies("y_none").unwrap().is_empty());
-        let names: Vec<_> = md.output_dependencies("y_some").unwrap().iter().map(|v| v.name.as_str()).collect();
+        let names: Vec<_> =
+            md.output_dependencies("y_some").unwrap().iter().map(|v| v.name.as_str()).collect();
         assert_eq!(names, ["u2", "u1"]);
         assert!(md.output_dependencies("u1").is_none());
         assert!(md.output_dependencies("nope").is_none());
@@ -627,9 +745,13 @@ mod tests {
 
     #[test]
     fn rejects_other_versions_and_model_exchange_only() {
-        let m = invalid_message(r#"<fmiModelDescription fmiVersion="3.0" modelName="M" instantiationToken="x"><CoSimulation modelIdentifier="M"/></fmiModelDescription>"#);
+        let m = invalid_message(
+            r#"<fmiModelDescription fmiVersion="3.0" modelName="M" instantiationToken="x"><CoSimulation modelIdentifier="M"/></fmiModelDescription>"#,
+        );
         assert!(m.contains("fmiVersion=\"3.0\"") && m.contains("only FMI 2.0"), "{m}");
-        let m = invalid_message(r#"<fmiModelDescription fmiVersion="2.0" modelName="M" guid="g"><ModelExchange modelIdentifier="M"/></fmiModelDescription>"#);
+        let m = invalid_message(
+            r#"<fmiModelDescription fmiVersion="2.0" modelName="M" guid="g"><ModelExchange modelIdentifier="M"/></fmiModelDescription>"#,
+        );
         assert!(m.contains("no <CoSimulation> element"), "{m}");
         let m = invalid_message(r#"<fmiModelDescription modelName="M"/>"#);
         assert!(m.contains("no fmiVersion"), "{m}");
@@ -639,13 +761,21 @@ mod tests {
 
     #[test]
     fn rejects_bad_attributes_with_context() {
-        let m = invalid_message(&wrap(r#"<ModelVariables><ScalarVariable name="a" valueReference="-1"><Real/></ScalarVariable></ModelVariables>"#));
+        let m = invalid_message(&wrap(
+            r#"<ModelVariables><ScalarVariable name="a" valueReference="-1"><Real/></ScalarVariable></ModelVariables>"#,
+        ));
         assert!(m.contains("variable 'a'") && m.contains("valueReference=\"-1\""), "{m}");
-        let m = invalid_message(&wrap(r#"<ModelVariables><ScalarVariable name="a" valueReference="1" causality="sideways"><Real/></ScalarVariable></ModelVariables>"#));
+        let m = invalid_message(&wrap(
+            r#"<ModelVariables><ScalarVariable name="a" valueReference="1" causality="sideways"><Real/></ScalarVariable></ModelVariables>"#,
+        ));
         assert!(m.contains("causality=\"sideways\""), "{m}");
-        let m = invalid_message(&wrap(r#"<ModelVariables><ScalarVariable name="a" valueReference="1"/></ModelVariables>"#));
+        let m = invalid_message(&wrap(
+            r#"<ModelVariables><ScalarVariable name="a" valueReference="1"/></ModelVariables>"#,
+        ));
         assert!(m.contains("no type element"), "{m}");
-        let m = invalid_message(&wrap(r#"<ModelVariables><ScalarVariable name="a" valueReference="1"><Real min="x"/></ScalarVariable></ModelVariables>"#));
+        let m = invalid_message(&wrap(
+            r#"<ModelVariables><ScalarVariable name="a" valueReference="1"><Real min="x"/></ScalarVariable></ModelVariables>"#,
+        ));
         assert!(m.contains("min=\"x\""), "{m}");
         let m = invalid_message(&wrap(
             r#"<ModelVariables><ScalarVariable name="a" valueReference="1" causality="output"><Real/></ScalarVariable></ModelVariables>
@@ -656,7 +786,9 @@ mod tests {
             r#"<ModelVariables><ScalarVariable name="a" valueReference="1"><Real/></ScalarVariable><ScalarVariable name="a" valueReference="2"><Real/></ScalarVariable></ModelVariables>"#,
         ));
         assert!(m.contains("two variables are named 'a'"), "{m}");
-        let m = invalid_message(r#"<fmiModelDescription fmiVersion="2.0" modelName="M" guid="g"><CoSimulation modelIdentifier="../x"/></fmiModelDescription>"#);
+        let m = invalid_message(
+            r#"<fmiModelDescription fmiVersion="2.0" modelName="M" guid="g"><CoSimulation modelIdentifier="../x"/></fmiModelDescription>"#,
+        );
         assert!(m.contains("modelIdentifier=\"../x\""), "{m}");
     }
 

@@ -20,8 +20,9 @@ use std::path::Path;
 use std::ptr;
 
 use actccs_fmi2::ffi::{
-    fmi2Boolean, fmi2Byte, fmi2CallbackFunctions, fmi2Component, fmi2FMUstate, fmi2Integer, fmi2Real, fmi2StatusKind, fmi2String, fmi2Type,
-    fmi2ValueReference, FMI2_CO_SIMULATION, FMI2_FALSE, FMI2_TRUE,
+    fmi2Boolean, fmi2Byte, fmi2CallbackFunctions, fmi2Component, fmi2FMUstate, fmi2Integer,
+    fmi2Real, fmi2StatusKind, fmi2String, fmi2Type, fmi2ValueReference, FMI2_CO_SIMULATION,
+    FMI2_FALSE, FMI2_TRUE,
 };
 use libloading::Library;
 
@@ -139,9 +140,11 @@ impl RawFmu {
     /// Loading runs the library's initializers: only load the binary of an FMU you mean to run.
     pub fn load(path: &Path) -> Result<RawFmu, RawLoadError> {
         // SAFETY: loading an FMU's binary runs its code, which is what importing means.
-        let library = unsafe { Library::new(path) }.map_err(|e| RawLoadError::Load(e.to_string()))?;
+        let library =
+            unsafe { Library::new(path) }.map_err(|e| RawLoadError::Load(e.to_string()))?;
         // SAFETY: the types are those of fmi2FunctionTypes.h.
-        let functions = unsafe { RawFunctions::resolve(&library) }.map_err(RawLoadError::Missing)?;
+        let functions =
+            unsafe { RawFunctions::resolve(&library) }.map_err(RawLoadError::Missing)?;
         Ok(RawFmu { functions, _library: library })
     }
 
@@ -152,25 +155,47 @@ impl RawFmu {
     /// fmi2GetVersion and fmi2GetTypesPlatform ("" for NULL).
     pub fn version_and_platform(&self) -> (String, String) {
         // SAFETY: both take no argument and return NULL or a static string.
-        unsafe { (c_str((self.functions.get_version)()), c_str((self.functions.get_types_platform)())) }
+        unsafe {
+            (c_str((self.functions.get_version)()), c_str((self.functions.get_types_platform)()))
+        }
     }
 
     /// fmi2Instantiate as Co-Simulation with a logger into the instance's [`LogSink`]. On NULL,
     /// the messages the FMU logged.
-    pub fn instantiate(&self, name: &str, guid: &str, resource_uri: &str, logging_on: bool) -> Result<RawInstance<'_>, LogSink> {
+    pub fn instantiate(
+        &self,
+        name: &str,
+        guid: &str,
+        resource_uri: &str,
+        logging_on: bool,
+    ) -> Result<RawInstance<'_>, LogSink> {
         self.instantiate_as(name, FMI2_CO_SIMULATION, guid, resource_uri, logging_on)
     }
 
     /// fmi2Instantiate with any fmuType; the strings must not contain NUL (they are cut there).
-    pub fn instantiate_as(&self, name: &str, fmu_type: fmi2Type, guid: &str, resource_uri: &str, logging_on: bool) -> Result<RawInstance<'_>, LogSink> {
-        let cstring = |s: &str| CString::new(s.split('\0').next().unwrap_or("")).unwrap_or_default();
+    pub fn instantiate_as(
+        &self,
+        name: &str,
+        fmu_type: fmi2Type,
+        guid: &str,
+        resource_uri: &str,
+        logging_on: bool,
+    ) -> Result<RawInstance<'_>, LogSink> {
+        let cstring =
+            |s: &str| CString::new(s.split('\0').next().unwrap_or("")).unwrap_or_default();
         let (name, guid, uri) = (cstring(name), cstring(guid), cstring(resource_uri));
         let made = self.functions.instantiate_logged(&name, fmu_type, &guid, &uri, logging_on);
         if made.component.is_null() {
             return Err(*made.log);
         }
         // The RawInstance frees the instance before it drops the callbacks and their sink.
-        Ok(RawInstance { fmu: self, component: made.component, log: made.log, _callbacks: made.callbacks, string_ptrs: Vec::new() })
+        Ok(RawInstance {
+            fmu: self,
+            component: made.component,
+            log: made.log,
+            _callbacks: made.callbacks,
+            string_ptrs: Vec::new(),
+        })
     }
 }
 
@@ -188,7 +213,14 @@ impl RawFunctions {
     /// fmi2Instantiate, visible false, with the C library's allocator and a logger into a fresh
     /// [`LogSink`]: the one place both importers (the safe `Slave` and [`RawInstance`]) set
     /// the callbacks up. The caller keeps `log` and `callbacks` alive until fmi2FreeInstance.
-    pub(crate) fn instantiate_logged(&self, name: &CStr, fmu_type: fmi2Type, guid: &CStr, resource_uri: &CStr, logging_on: bool) -> Instantiated {
+    pub(crate) fn instantiate_logged(
+        &self,
+        name: &CStr,
+        fmu_type: fmi2Type,
+        guid: &CStr,
+        resource_uri: &CStr,
+        logging_on: bool,
+    ) -> Instantiated {
         let log = Box::new(LogSink::default());
         let callbacks = Box::new(fmi2CallbackFunctions {
             logger: Some(actccs_fmi2_logger),
@@ -276,17 +308,39 @@ impl RawInstance<'_> {
     // passed, NUL-terminated strings that outlive the call.
 
     pub fn set_debug_logging(&self, on: bool, categories: &[&str]) -> RawStatus {
-        let names: Vec<CString> = categories.iter().map(|c| CString::new(c.replace('\0', "")).unwrap_or_default()).collect();
+        let names: Vec<CString> = categories
+            .iter()
+            .map(|c| CString::new(c.replace('\0', "")).unwrap_or_default())
+            .collect();
         let ptrs: Vec<fmi2String> = names.iter().map(|c| c.as_ptr()).collect();
         // SAFETY: see above.
-        unsafe { (self.functions().set_debug_logging)(self.component, if on { FMI2_TRUE } else { FMI2_FALSE }, ptrs.len(), non_null(&ptrs)) }
+        unsafe {
+            (self.functions().set_debug_logging)(
+                self.component,
+                if on { FMI2_TRUE } else { FMI2_FALSE },
+                ptrs.len(),
+                non_null(&ptrs),
+            )
+        }
     }
 
-    pub fn setup_experiment(&self, tolerance: Option<f64>, start: f64, stop: Option<f64>) -> RawStatus {
+    pub fn setup_experiment(
+        &self,
+        tolerance: Option<f64>,
+        start: f64,
+        stop: Option<f64>,
+    ) -> RawStatus {
         let flag = |b: bool| if b { FMI2_TRUE } else { FMI2_FALSE };
         // SAFETY: scalars only.
         unsafe {
-            (self.functions().setup_experiment)(self.component, flag(tolerance.is_some()), tolerance.unwrap_or(0.0), start, flag(stop.is_some()), stop.unwrap_or(0.0))
+            (self.functions().setup_experiment)(
+                self.component,
+                flag(tolerance.is_some()),
+                tolerance.unwrap_or(0.0),
+                start,
+                flag(stop.is_some()),
+                stop.unwrap_or(0.0),
+            )
         }
     }
 
@@ -314,20 +368,36 @@ impl RawInstance<'_> {
     pub fn get_real(&self, vrs: &[u32], out: &mut [f64]) -> RawStatus {
         assert_eq!(vrs.len(), out.len());
         // SAFETY: see above.
-        unsafe { (self.functions().get_real)(self.component, non_null(vrs), vrs.len(), non_null_mut(out)) }
+        unsafe {
+            (self.functions().get_real)(self.component, non_null(vrs), vrs.len(), non_null_mut(out))
+        }
     }
 
     pub fn get_integer(&self, vrs: &[u32], out: &mut [i32]) -> RawStatus {
         assert_eq!(vrs.len(), out.len());
         // SAFETY: see above.
-        unsafe { (self.functions().get_integer)(self.component, non_null(vrs), vrs.len(), non_null_mut(out)) }
+        unsafe {
+            (self.functions().get_integer)(
+                self.component,
+                non_null(vrs),
+                vrs.len(),
+                non_null_mut(out),
+            )
+        }
     }
 
     /// fmi2GetBoolean into raw fmi2Boolean (int) values.
     pub fn get_boolean(&self, vrs: &[u32], out: &mut [i32]) -> RawStatus {
         assert_eq!(vrs.len(), out.len());
         // SAFETY: see above.
-        unsafe { (self.functions().get_boolean)(self.component, non_null(vrs), vrs.len(), non_null_mut(out)) }
+        unsafe {
+            (self.functions().get_boolean)(
+                self.component,
+                non_null(vrs),
+                vrs.len(),
+                non_null_mut(out),
+            )
+        }
     }
 
     /// fmi2GetString, copying the strings (NULL is `None`).
@@ -335,7 +405,14 @@ impl RawInstance<'_> {
         self.string_ptrs.clear();
         self.string_ptrs.resize(vrs.len(), ptr::null());
         // SAFETY: see above; the returned pointers are copied before any other call.
-        let status = unsafe { (self.fmu.functions.get_string)(self.component, non_null(vrs), vrs.len(), non_null_mut(&mut self.string_ptrs)) };
+        let status = unsafe {
+            (self.fmu.functions.get_string)(
+                self.component,
+                non_null(vrs),
+                vrs.len(),
+                non_null_mut(&mut self.string_ptrs),
+            )
+        };
         let strings = self
             .string_ptrs
             .iter()
@@ -348,30 +425,53 @@ impl RawInstance<'_> {
     pub fn set_real(&self, vrs: &[u32], values: &[f64]) -> RawStatus {
         assert_eq!(vrs.len(), values.len());
         // SAFETY: see above.
-        unsafe { (self.functions().set_real)(self.component, non_null(vrs), vrs.len(), non_null(values)) }
+        unsafe {
+            (self.functions().set_real)(self.component, non_null(vrs), vrs.len(), non_null(values))
+        }
     }
 
     pub fn set_integer(&self, vrs: &[u32], values: &[i32]) -> RawStatus {
         assert_eq!(vrs.len(), values.len());
         // SAFETY: see above.
-        unsafe { (self.functions().set_integer)(self.component, non_null(vrs), vrs.len(), non_null(values)) }
+        unsafe {
+            (self.functions().set_integer)(
+                self.component,
+                non_null(vrs),
+                vrs.len(),
+                non_null(values),
+            )
+        }
     }
 
     /// fmi2SetBoolean with raw fmi2Boolean (int) values: any int is passed unchanged.
     pub fn set_boolean(&self, vrs: &[u32], values: &[i32]) -> RawStatus {
         assert_eq!(vrs.len(), values.len());
         // SAFETY: see above.
-        unsafe { (self.functions().set_boolean)(self.component, non_null(vrs), vrs.len(), non_null(values)) }
+        unsafe {
+            (self.functions().set_boolean)(
+                self.component,
+                non_null(vrs),
+                vrs.len(),
+                non_null(values),
+            )
+        }
     }
 
     /// fmi2SetString with arbitrary bytes (cut at a NUL: C strings cannot hold one).
     pub fn set_string(&self, vrs: &[u32], values: &[&[u8]]) -> RawStatus {
         assert_eq!(vrs.len(), values.len());
-        let owned: Vec<CString> =
-            values.iter().map(|v| CString::new(v.split(|b| *b == 0).next().unwrap_or(&[]).to_vec()).unwrap_or_default()).collect();
+        let owned: Vec<CString> = values
+            .iter()
+            .map(|v| {
+                CString::new(v.split(|b| *b == 0).next().unwrap_or(&[]).to_vec())
+                    .unwrap_or_default()
+            })
+            .collect();
         let ptrs: Vec<fmi2String> = owned.iter().map(|c| c.as_ptr()).collect();
         // SAFETY: see above.
-        unsafe { (self.functions().set_string)(self.component, non_null(vrs), vrs.len(), non_null(&ptrs)) }
+        unsafe {
+            (self.functions().set_string)(self.component, non_null(vrs), vrs.len(), non_null(&ptrs))
+        }
     }
 
     /// fmi2GetFMUstate into `*state` (NULL: a new state).
@@ -406,7 +506,9 @@ impl RawInstance<'_> {
     pub unsafe fn serialize_fmu_state(&self, state: fmi2FMUstate) -> (RawStatus, Vec<u8>) {
         let mut size = 0usize;
         // SAFETY: the caller's contract; `size` is writable.
-        let status = unsafe { (self.functions().serialized_fmu_state_size)(self.component, state, &mut size) };
+        let status = unsafe {
+            (self.functions().serialized_fmu_state_size)(self.component, state, &mut size)
+        };
         if status != 0 && status != 1 {
             return (status, Vec::new());
         }
@@ -416,7 +518,14 @@ impl RawInstance<'_> {
         }
         let mut bytes = vec![0u8; size];
         // SAFETY: `bytes` holds `size` writable bytes.
-        let status = unsafe { (self.functions().serialize_fmu_state)(self.component, state, non_null_mut(&mut bytes) as *mut fmi2Byte, size) };
+        let status = unsafe {
+            (self.functions().serialize_fmu_state)(
+                self.component,
+                state,
+                non_null_mut(&mut bytes) as *mut fmi2Byte,
+                size,
+            )
+        };
         (status, bytes)
     }
 
@@ -424,13 +533,30 @@ impl RawInstance<'_> {
     ///
     /// # Safety
     /// As [`RawInstance::get_fmu_state`], for `*state`.
-    pub unsafe fn deserialize_fmu_state(&self, bytes: &[u8], state: &mut fmi2FMUstate) -> RawStatus {
+    pub unsafe fn deserialize_fmu_state(
+        &self,
+        bytes: &[u8],
+        state: &mut fmi2FMUstate,
+    ) -> RawStatus {
         // SAFETY: `bytes` holds `len` readable bytes; the rest is the caller's contract.
-        unsafe { (self.functions().deserialize_fmu_state)(self.component, non_null(bytes) as *const fmi2Byte, bytes.len(), state) }
+        unsafe {
+            (self.functions().deserialize_fmu_state)(
+                self.component,
+                non_null(bytes) as *const fmi2Byte,
+                bytes.len(),
+                state,
+            )
+        }
     }
 
     /// fmi2GetDirectionalDerivative with `unknowns.len()` outputs written to `out`.
-    pub fn get_directional_derivative(&self, unknowns: &[u32], knowns: &[u32], seed: &[f64], out: &mut [f64]) -> RawStatus {
+    pub fn get_directional_derivative(
+        &self,
+        unknowns: &[u32],
+        knowns: &[u32],
+        seed: &[f64],
+        out: &mut [f64],
+    ) -> RawStatus {
         assert!(seed.len() == knowns.len() && out.len() == unknowns.len());
         // SAFETY: see above.
         unsafe {
@@ -446,21 +572,54 @@ impl RawInstance<'_> {
         }
     }
 
-    pub fn set_real_input_derivatives(&self, vrs: &[u32], order: &[i32], values: &[f64]) -> RawStatus {
+    pub fn set_real_input_derivatives(
+        &self,
+        vrs: &[u32],
+        order: &[i32],
+        values: &[f64],
+    ) -> RawStatus {
         assert!(order.len() == vrs.len() && values.len() == vrs.len());
         // SAFETY: see above.
-        unsafe { (self.functions().set_real_input_derivatives)(self.component, non_null(vrs), vrs.len(), non_null(order), non_null(values)) }
+        unsafe {
+            (self.functions().set_real_input_derivatives)(
+                self.component,
+                non_null(vrs),
+                vrs.len(),
+                non_null(order),
+                non_null(values),
+            )
+        }
     }
 
-    pub fn get_real_output_derivatives(&self, vrs: &[u32], order: &[i32], out: &mut [f64]) -> RawStatus {
+    pub fn get_real_output_derivatives(
+        &self,
+        vrs: &[u32],
+        order: &[i32],
+        out: &mut [f64],
+    ) -> RawStatus {
         assert!(order.len() == vrs.len() && out.len() == vrs.len());
         // SAFETY: see above.
-        unsafe { (self.functions().get_real_output_derivatives)(self.component, non_null(vrs), vrs.len(), non_null(order), non_null_mut(out)) }
+        unsafe {
+            (self.functions().get_real_output_derivatives)(
+                self.component,
+                non_null(vrs),
+                vrs.len(),
+                non_null(order),
+                non_null_mut(out),
+            )
+        }
     }
 
     pub fn do_step(&self, t: f64, h: f64, no_set_prior: bool) -> RawStatus {
         // SAFETY: scalars only.
-        unsafe { (self.functions().do_step)(self.component, t, h, if no_set_prior { FMI2_TRUE } else { FMI2_FALSE }) }
+        unsafe {
+            (self.functions().do_step)(
+                self.component,
+                t,
+                h,
+                if no_set_prior { FMI2_TRUE } else { FMI2_FALSE },
+            )
+        }
     }
 
     pub fn cancel_step(&self) -> RawStatus {

@@ -82,9 +82,7 @@ pub fn ensure_font() -> Result<(), PlotError> {
 
 fn load_fonts() -> Result<(), String> {
     let from_env = std::env::var_os(FONT_ENV).map(PathBuf::from);
-    let regular = from_env
-        .clone()
-        .unwrap_or_else(|| Path::new(DEJAVU_DIR).join("DejaVuSans.ttf"));
+    let regular = from_env.clone().unwrap_or_else(|| Path::new(DEJAVU_DIR).join("DejaVuSans.ttf"));
     register(&regular, FontStyle::Normal).map_err(|e| {
         format!(
             "{e}; install the Debian package fonts-dejavu-core (apt-get install fonts-dejavu-core) \
@@ -93,10 +91,7 @@ fn load_fonts() -> Result<(), String> {
     })?;
     if from_env.is_none() {
         // Bold titles when available; plotters falls back to the regular face otherwise.
-        let _ = register(
-            &Path::new(DEJAVU_DIR).join("DejaVuSans-Bold.ttf"),
-            FontStyle::Bold,
-        );
+        let _ = register(&Path::new(DEJAVU_DIR).join("DejaVuSans-Bold.ttf"), FontStyle::Bold);
     }
     Ok(())
 }
@@ -116,9 +111,8 @@ fn with_path<T>(path: &Path, r: Result<T, PlotError>) -> Result<T, PlotError> {
 
 /// Finite (min, max) of an iterator, None if it has no finite value.
 fn finite_range(it: impl Iterator<Item = f64>) -> Option<(f64, f64)> {
-    it.filter(|v| v.is_finite()).fold(None, |acc, v| {
-        Some(acc.map_or((v, v), |(a, b): (f64, f64)| (a.min(v), b.max(v))))
-    })
+    it.filter(|v| v.is_finite())
+        .fold(None, |acc, v| Some(acc.map_or((v, v), |(a, b): (f64, f64)| (a.min(v), b.max(v)))))
 }
 
 /// Widen a degenerate range and add a relative margin.
@@ -191,10 +185,7 @@ fn decimate(x: &[f64], y: &[f64], x0: f64, x1: f64, columns: usize) -> Vec<(f64,
 
 /// Split at non-finite points into drawable runs.
 fn segments(points: &[(f64, f64)]) -> Vec<&[(f64, f64)]> {
-    points
-        .split(|p| !(p.0.is_finite() && p.1.is_finite()))
-        .filter(|s| !s.is_empty())
-        .collect()
+    points.split(|p| !(p.0.is_finite() && p.1.is_finite())).filter(|s| !s.is_empty()).collect()
 }
 
 /// A line chart of several series, 1200×600 px.
@@ -223,20 +214,10 @@ fn draw_line_chart(path: &Path, fig: &Figure) -> Result<(), PlotError> {
     root.fill(&WHITE)?;
     // Pixel columns of the plotting area, for decimation (≈ width less label area/margins).
     let columns = (LINE_SIZE.0 as usize).saturating_sub(130).max(100);
-    let data: Vec<Vec<(f64, f64)>> = fig
-        .series
-        .iter()
-        .map(|s| decimate(s.x, s.y, x0, x1, columns))
-        .collect();
-    let (y0, y1) = padded(
-        finite_range(
-            data.iter()
-                .flatten()
-                .filter(|p| p.0.is_finite())
-                .map(|p| p.1),
-        ),
-        0.05,
-    );
+    let data: Vec<Vec<(f64, f64)>> =
+        fig.series.iter().map(|s| decimate(s.x, s.y, x0, x1, columns)).collect();
+    let (y0, y1) =
+        padded(finite_range(data.iter().flatten().filter(|p| p.0.is_finite()).map(|p| p.1)), 0.05);
 
     let mut chart = ChartBuilder::on(&root)
         .caption(fig.title, (FONT, 26).into_font().style(FontStyle::Bold))
@@ -267,20 +248,14 @@ fn draw_line_chart(path: &Path, fig: &Figure) -> Result<(), PlotError> {
     if !bands.is_empty() {
         chart
             .draw_series(
-                bands
-                    .iter()
-                    .map(|&(a, b)| Rectangle::new([(a, y0), (b, y1)], band.filled())),
+                bands.iter().map(|&(a, b)| Rectangle::new([(a, y0), (b, y1)], band.filled())),
             )?
             .label("wire-free")
             .legend(move |(x, y)| Rectangle::new([(x, y - 7), (x + 22, y + 7)], band.filled()));
     }
 
     let grey = RGBColor(140, 140, 140).stroke_width(1);
-    for &m in fig
-        .vertical_markers
-        .iter()
-        .filter(|m| **m >= x0 && **m <= x1)
-    {
+    for &m in fig.vertical_markers.iter().filter(|m| **m >= x0 && **m <= x1) {
         chart.draw_series(DashedLineSeries::new(vec![(m, y0), (m, y1)], 6, 5, grey))?;
     }
 
@@ -414,17 +389,7 @@ pub fn heat_map(
     with_path(
         path,
         ensure_font().and_then(|_| {
-            draw_heat_map(
-                path,
-                title,
-                x_label,
-                y_label,
-                x,
-                y,
-                z,
-                contour_levels,
-                colorbar_label,
-            )
+            draw_heat_map(path, title, x_label, y_label, x, y, z, contour_levels, colorbar_label)
         }),
     )
 }
@@ -444,9 +409,7 @@ fn draw_heat_map(
     let increasing =
         |v: &[f64]| v.iter().all(|a| a.is_finite()) && v.windows(2).all(|w| w[1] > w[0]);
     if x.is_empty() || y.is_empty() || !increasing(x) || !increasing(y) {
-        return Err(PlotError(
-            "heat map: x and y must be non-empty, finite and increasing".into(),
-        ));
+        return Err(PlotError("heat map: x and y must be non-empty, finite and increasing".into()));
     }
     if z.len() != y.len() || z.iter().any(|row| row.len() != x.len()) {
         return Err(PlotError(format!(
@@ -470,9 +433,8 @@ fn draw_heat_map(
 
     let root = BitMapBackend::new(path, HEAT_SIZE).into_drawing_area();
     root.fill(&WHITE)?;
-    let root = root
-        .margin(14, 0, 0, 0)
-        .titled(title, (FONT, 26).into_font().style(FontStyle::Bold))?;
+    let root =
+        root.margin(14, 0, 0, 0).titled(title, (FONT, 26).into_font().style(FontStyle::Bold))?;
     let (main, bar) = root.split_horizontally(HEAT_SIZE.0 - 190);
 
     let mut chart = ChartBuilder::on(&main)
@@ -503,29 +465,16 @@ fn draw_heat_map(
 
     // Cell values where every cell has room for them.
     let px = |p: (f64, f64)| chart.backend_coord(&p);
-    let min_w = xe
-        .windows(2)
-        .map(|w| px((w[1], ye0)).0 - px((w[0], ye0)).0)
-        .min()
-        .unwrap_or(0);
-    let min_h = ye
-        .windows(2)
-        .map(|w| px((xe0, w[0])).1 - px((xe0, w[1])).1)
-        .min()
-        .unwrap_or(0);
+    let min_w = xe.windows(2).map(|w| px((w[1], ye0)).0 - px((w[0], ye0)).0).min().unwrap_or(0);
+    let min_h = ye.windows(2).map(|w| px((xe0, w[0])).1 - px((xe0, w[1])).1).min().unwrap_or(0);
     if min_w >= 44 && min_h >= 24 {
         let centre = Pos::new(HPos::Center, VPos::Center);
         let mut labels = Vec::new();
         for (iy, row) in z.iter().enumerate() {
             for (ix, &v) in row.iter().enumerate() {
-                let text_colour: &RGBColor = if luminance(colour(v)) > 140.0 {
-                    &BLACK
-                } else {
-                    &WHITE
-                };
-                let style = TextStyle::from((FONT, 15).into_font())
-                    .color(text_colour)
-                    .pos(centre);
+                let text_colour: &RGBColor =
+                    if luminance(colour(v)) > 140.0 { &BLACK } else { &WHITE };
+                let style = TextStyle::from((FONT, 15).into_font()).color(text_colour).pos(centre);
                 labels.push(Text::new(fmt_num(v), (x[ix], y[iy]), style));
             }
         }
@@ -549,10 +498,7 @@ fn draw_heat_map(
         chart.draw_series(std::iter::once(
             EmptyElement::at(mid)
                 + Rectangle::new(
-                    [
-                        (-(4 + 4 * label.len() as i32), -9),
-                        (4 + 4 * label.len() as i32, 9),
-                    ],
+                    [(-(4 + 4 * label.len() as i32), -9), (4 + 4 * label.len() as i32, 9)],
                     WHITE.mix(0.85).filled(),
                 )
                 + Text::new(label, (0, 0), style),
@@ -595,15 +541,9 @@ fn draw_colour_bar(
         Rectangle::new([(0.0, a), (1.0, a + dz)], colour(a + 0.5 * dz).filled())
     }))?;
     bar.draw_series(levels.iter().filter(|l| **l >= z0 && **l <= z1).map(|&l| {
-        PathElement::new(
-            vec![(0.0, l), (1.0, l)],
-            RGBColor(20, 20, 20).stroke_width(2),
-        )
+        PathElement::new(vec![(0.0, l), (1.0, l)], RGBColor(20, 20, 20).stroke_width(2))
     }))?;
-    bar.draw_series(std::iter::once(Rectangle::new(
-        [(0.0, z0), (1.0, z1)],
-        RGBColor(60, 60, 60),
-    )))?;
+    bar.draw_series(std::iter::once(Rectangle::new([(0.0, z0), (1.0, z1)], RGBColor(60, 60, 60))))?;
     Ok(())
 }
 
@@ -614,12 +554,7 @@ mod tests {
     /// Width and height from a PNG file's IHDR chunk, after checking the signature.
     fn png_size(path: &Path) -> (u32, u32) {
         let b = std::fs::read(path).unwrap();
-        assert!(
-            b.len() > 1000,
-            "{} is only {} bytes",
-            path.display(),
-            b.len()
-        );
+        assert!(b.len() > 1000, "{} is only {} bytes", path.display(), b.len());
         assert_eq!(&b[..8], b"\x89PNG\r\n\x1a\n", "PNG signature");
         assert_eq!(&b[12..16], b"IHDR");
         let be = |i: usize| u32::from_be_bytes([b[i], b[i + 1], b[i + 2], b[i + 3]]);
@@ -636,10 +571,7 @@ mod tests {
     fn decimation_keeps_peaks_and_order() {
         let n = 30_000;
         let x: Vec<f64> = (0..n).map(|i| i as f64 * 1e-3).collect();
-        let mut y: Vec<f64> = x
-            .iter()
-            .map(|t| (2.0 * std::f64::consts::PI * t).sin())
-            .collect();
+        let mut y: Vec<f64> = x.iter().map(|t| (2.0 * std::f64::consts::PI * t).sin()).collect();
         y[12_345] = 9.0;
         y[20_000] = -7.0;
         y[25_000] = f64::NAN;
@@ -685,26 +617,16 @@ mod tests {
             .zip(&t)
             .map(|(v, t)| if (18.0..21.0).contains(t) { 0.0 } else { v })
             .collect();
-        let f_act: Vec<f64> = t
-            .iter()
-            .map(|&t| 60.0 * (2.0 * std::f64::consts::PI * 0.67 * t).sin())
-            .collect();
+        let f_act: Vec<f64> =
+            t.iter().map(|&t| 60.0 * (2.0 * std::f64::consts::PI * 0.67 * t).sin()).collect();
         let supports: Vec<f64> = (0..21).map(|k| k as f64 * 1.5).collect();
         let fig = Figure {
             title: "Contact force, PA-I control, v = 20 m/s",
             x_label: "t (s)",
             y_label: "force (N)",
             series: vec![
-                Series {
-                    label: "catenary.F_contact",
-                    x: &t,
-                    y: &f,
-                },
-                Series {
-                    label: "controller.F_act",
-                    x: &t,
-                    y: &f_act,
-                },
+                Series { label: "catenary.F_contact", x: &t, y: &f },
+                Series { label: "controller.F_act", x: &t, y: &f_act },
             ],
             vertical_markers: &supports,
             shaded: &[(18.0, 21.0)],
@@ -724,9 +646,7 @@ mod tests {
         let z: Vec<Vec<f64>> = l
             .iter()
             .map(|&l| {
-                v.iter()
-                    .map(|&v| ((v - 16.0) * 0.6 + l * 0.2).clamp(0.0, 5.0).floor())
-                    .collect()
+                v.iter().map(|&v| ((v - 16.0) * 0.6 + l * 0.2).clamp(0.0, 5.0).floor()).collect()
             })
             .collect();
         let path = out_dir().join("heat_map.png");

@@ -129,13 +129,7 @@ struct RunningMeanSquare {
 
 impl RunningMeanSquare {
     fn new(n: usize) -> Self {
-        RunningMeanSquare {
-            buf: vec![0.0; n.max(1)],
-            pos: 0,
-            filled: 0,
-            sum: 0.0,
-            max_ms: None,
-        }
+        RunningMeanSquare { buf: vec![0.0; n.max(1)], pos: 0, filled: 0, sum: 0.0, max_ms: None }
     }
     fn push(&mut self, x2: f64) {
         let n = self.buf.len();
@@ -304,9 +298,7 @@ impl DewireTracker {
         // Keep following the event after the stretch until the impact window has passed.
         !self.in_stretch
             && (ev.t_contact_lost.is_none()
-                || ev
-                    .t_recontact
-                    .is_some_and(|t_rc| s.t > t_rc + IMPACT_WINDOW + 1e-9))
+                || ev.t_recontact.is_some_and(|t_rc| s.t > t_rc + IMPACT_WINDOW + 1e-9))
     }
 }
 
@@ -349,10 +341,7 @@ pub struct Statistics {
 impl Statistics {
     /// Panics if `cfg.step` is not positive.
     pub fn new(cfg: StatsConfig) -> Self {
-        assert!(
-            cfg.step.is_finite() && cfg.step > 0.0,
-            "StatsConfig.step must be > 0"
-        );
+        assert!(cfg.step.is_finite() && cfg.step > 0.0, "StatsConfig.step must be > 0");
         let n_mtvv = (MTVV_TAU / cfg.step).round().max(1.0) as usize;
         Statistics {
             cfg,
@@ -464,12 +453,7 @@ impl Statistics {
             }
         }
 
-        self.prev = Some(Prev {
-            t: s.t,
-            in_window: win,
-            contact: s.contact,
-            f_act: s.f_act,
-        });
+        self.prev = Some(Prev { t: s.t, in_window: win, contact: s.contact, f_act: s.f_act });
     }
 
     pub fn summary(&self) -> Summary {
@@ -567,20 +551,11 @@ mod tests {
     }
 
     fn passive(t: f64, f: f64) -> Sample {
-        Sample {
-            t,
-            f_contact: f,
-            contact: f > 0.0,
-            wire_present: true,
-            ..Default::default()
-        }
+        Sample { t, f_contact: f, contact: f > 0.0, wire_present: true, ..Default::default() }
     }
 
     fn stats(stats_from: f64) -> Statistics {
-        Statistics::new(StatsConfig {
-            stats_from,
-            step: STEP,
-        })
+        Statistics::new(StatsConfig { stats_from, step: STEP })
     }
 
     #[test]
@@ -735,11 +710,7 @@ mod tests {
         }
         let s = st.summary();
         let rms = amp / 2f64.sqrt();
-        assert!(
-            (s.a2_rms.unwrap() / rms - 1.0).abs() < 1e-3,
-            "{:?}",
-            s.a2_rms
-        );
+        assert!((s.a2_rms.unwrap() / rms - 1.0).abs() < 1e-3, "{:?}", s.a2_rms);
         let w = WkFilter::new(STEP).magnitude(f);
         let wk = s.a2_rms_wk.unwrap();
         assert!((wk / (w * rms) - 1.0).abs() < 2e-3, "{wk} vs {}", w * rms);
@@ -758,20 +729,14 @@ mod tests {
             let t = i as f64 * STEP;
             let mut s = passive(t, 100.0);
             let burst = (10.0..11.0).contains(&t);
-            s.a2 = Some(if burst {
-                amp * (2.0 * std::f64::consts::PI * 5.0 * t).sin()
-            } else {
-                0.0
-            });
+            s.a2 =
+                Some(if burst { amp * (2.0 * std::f64::consts::PI * 5.0 * t).sin() } else { 0.0 });
             st.push(&s);
         }
         let s = st.summary();
         let burst_rms = WkFilter::new(STEP).magnitude(5.0) * amp / 2f64.sqrt();
         let mtvv = s.a2_mtvv.unwrap();
-        assert!(
-            (mtvv / burst_rms - 1.0).abs() < 0.05,
-            "{mtvv} vs {burst_rms}"
-        );
+        assert!((mtvv / burst_rms - 1.0).abs() < 0.05, "{mtvv} vs {burst_rms}");
         let ratio = s.a2_rms_wk.unwrap() / mtvv;
         assert!((ratio - 0.1f64.sqrt()).abs() < 0.02, "{ratio}");
 
@@ -792,10 +757,7 @@ mod tests {
     #[test]
     fn dewire_stretch_reported_on_its_own() {
         let dt = 0.1;
-        let mut st = Statistics::new(StatsConfig {
-            stats_from: 0.0,
-            step: dt,
-        });
+        let mut st = Statistics::new(StatsConfig { stats_from: 0.0, step: dt });
         let mut push =
             |i: usize, mode: i32, wire: bool, contact: bool, f: f64, f_act: f64, vh: f64| {
                 st.push(&Sample {
@@ -817,15 +779,7 @@ mod tests {
         }
         for i in 10..15 {
             let c = i < 12;
-            push(
-                i,
-                2,
-                true,
-                c,
-                if c { 50.0 } else { 0.0 },
-                -800.0 - i as f64,
-                -0.4,
-            );
+            push(i, 2, true, c, if c { 50.0 } else { 0.0 }, -800.0 - i as f64, -0.4);
         }
         for i in 15..20 {
             push(i, 2, false, false, 0.0, -870.0, 0.0);
@@ -836,15 +790,7 @@ mod tests {
         push(25, 1, true, false, 0.0, 30.0, 0.7);
         push(26, 1, true, true, 300.0, 20.0, 0.0);
         for i in 27..37 {
-            push(
-                i,
-                1,
-                true,
-                true,
-                if i == 30 { 180.0 } else { 150.0 },
-                10.0,
-                0.0,
-            );
+            push(i, 1, true, true, if i == 30 { 180.0 } else { 150.0 }, 10.0, 0.0);
         }
         let s = st.summary();
         let d = s.dewire.as_ref().expect("dewire summary");

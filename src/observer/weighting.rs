@@ -58,17 +58,9 @@ fn wk_stages() -> [AnalogBiquad; 4] {
     let (w1, w2, w3, w4, w5, w6) = (w(F1), w(F2), w(F3), w(F4), w(F5), w(F6));
     [
         // high-pass, Q1 = 1/√2
-        AnalogBiquad {
-            b: [0.0, 0.0, 1.0],
-            a: [w1 * w1, SQRT_2 * w1, 1.0],
-            f_warp: F1,
-        },
+        AnalogBiquad { b: [0.0, 0.0, 1.0], a: [w1 * w1, SQRT_2 * w1, 1.0], f_warp: F1 },
         // low-pass, Q2 = 1/√2
-        AnalogBiquad {
-            b: [w2 * w2, 0.0, 0.0],
-            a: [w2 * w2, SQRT_2 * w2, 1.0],
-            f_warp: F2,
-        },
+        AnalogBiquad { b: [w2 * w2, 0.0, 0.0], a: [w2 * w2, SQRT_2 * w2, 1.0], f_warp: F2 },
         // acceleration–velocity transition
         AnalogBiquad {
             b: [1.0, 1.0 / w3, 0.0],
@@ -86,10 +78,7 @@ fn wk_stages() -> [AnalogBiquad; 4] {
 
 /// |Wk(j·2πf)| of the analogue weighting of ISO 2631-1 (all four stages).
 pub fn wk_analog_magnitude(f: f64) -> f64 {
-    wk_stages()
-        .iter()
-        .fold(Complex::from(1.0), |h, st| h * st.response(f))
-        .abs()
+    wk_stages().iter().fold(Complex::from(1.0), |h, st| h * st.response(f)).abs()
 }
 
 /// Digital biquad, transposed direct form II.
@@ -108,11 +97,7 @@ impl Biquad {
         let c = wc / (wc / (2.0 * fs)).tan();
         let c2 = c * c;
         let map = |p: &[f64; 3]| {
-            [
-                p[2] * c2 + p[1] * c + p[0],
-                2.0 * (p[0] - p[2] * c2),
-                p[2] * c2 - p[1] * c + p[0],
-            ]
+            [p[2] * c2 + p[1] * c + p[0], 2.0 * (p[0] - p[2] * c2), p[2] * c2 - p[1] * c + p[0]]
         };
         let nb = map(&an.b);
         let na = map(&an.a);
@@ -153,10 +138,7 @@ pub struct WkFilter {
 impl WkFilter {
     /// Panics if `step` is not a positive finite number.
     pub fn new(step: f64) -> Self {
-        assert!(
-            step.is_finite() && step > 0.0,
-            "WkFilter: step must be > 0, got {step}"
-        );
+        assert!(step.is_finite() && step > 0.0, "WkFilter: step must be > 0, got {step}");
         let fs = 1.0 / step;
         let mut stages = Vec::with_capacity(4);
         let mut omitted = Vec::new();
@@ -167,11 +149,7 @@ impl WkFilter {
                 stages.push(Biquad::bilinear(&st, fs));
             }
         }
-        WkFilter {
-            stages,
-            fs,
-            omitted,
-        }
+        WkFilter { stages, fs, omitted }
     }
 
     /// Filter one sample (call once per communication step, in time order).
@@ -190,10 +168,7 @@ impl WkFilter {
 
     /// |H(e^{j2πf/fs})| of the digital filter.
     pub fn magnitude(&self, f: f64) -> f64 {
-        self.stages
-            .iter()
-            .fold(Complex::from(1.0), |h, st| h * st.response(f, self.fs))
-            .abs()
+        self.stages.iter().fold(Complex::from(1.0), |h, st| h * st.response(f, self.fs)).abs()
     }
 
     /// Characteristic frequencies (Hz) of the stages left out because they are at or above
@@ -235,10 +210,7 @@ impl std::ops::Add for Complex {
 impl std::ops::Mul for Complex {
     type Output = Complex;
     fn mul(self, o: Complex) -> Complex {
-        Complex::new(
-            self.re * o.re - self.im * o.im,
-            self.re * o.im + self.im * o.re,
-        )
+        Complex::new(self.re * o.re - self.im * o.im, self.re * o.im + self.im * o.re)
     }
 }
 
@@ -253,10 +225,7 @@ impl std::ops::Div for Complex {
     type Output = Complex;
     fn div(self, o: Complex) -> Complex {
         let d = o.re * o.re + o.im * o.im;
-        Complex::new(
-            (self.re * o.re + self.im * o.im) / d,
-            (self.im * o.re - self.re * o.im) / d,
-        )
+        Complex::new((self.re * o.re + self.im * o.im) / d, (self.im * o.re - self.re * o.im) / d)
     }
 }
 
@@ -295,10 +264,7 @@ mod tests {
             for f in TEST_F.into_iter().filter(|f| *f <= f_top) {
                 let a = wk_analog_magnitude(f);
                 let d = wk.magnitude(f);
-                assert!(
-                    (d / a - 1.0).abs() < 0.02,
-                    "step {step} f {f}: digital {d} analogue {a}"
-                );
+                assert!((d / a - 1.0).abs() < 0.02, "step {step} f {f}: digital {d} analogue {a}");
             }
         }
     }
@@ -308,10 +274,7 @@ mod tests {
         for f in TEST_F {
             let a = wk_analog_magnitude(f);
             let g = sine_gain(1e-3, f);
-            assert!(
-                (g / a - 1.0).abs() < 0.02,
-                "f {f}: sine gain {g} analogue {a}"
-            );
+            assert!((g / a - 1.0).abs() < 0.02, "f {f}: sine gain {g} analogue {a}");
         }
     }
 

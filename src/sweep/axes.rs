@@ -55,7 +55,8 @@ fn decimals(text: &str) -> Option<usize> {
 /// Formats `x` with `places` decimals, without trailing zeros (`14.000` → `14`, `1.50` → `1.5`).
 fn format_decimal(x: f64, places: usize) -> String {
     let s = format!("{x:.places$}");
-    let s = if s.contains('.') { s.trim_end_matches('0').trim_end_matches('.').to_string() } else { s };
+    let s =
+        if s.contains('.') { s.trim_end_matches('0').trim_end_matches('.').to_string() } else { s };
     if s == "-0" {
         "0".into()
     } else {
@@ -69,7 +70,12 @@ pub fn parse_range(spec: &str) -> Result<Vec<String>, String> {
     let [a, b, s] = parts.as_slice() else {
         return Err(format!("'{spec}': a range is START:STOP:STEP"));
     };
-    let num = |t: &str| t.parse::<f64>().ok().filter(|x| x.is_finite()).ok_or_else(|| format!("'{spec}': '{t}' is not a finite number"));
+    let num = |t: &str| {
+        t.parse::<f64>()
+            .ok()
+            .filter(|x| x.is_finite())
+            .ok_or_else(|| format!("'{spec}': '{t}' is not a finite number"))
+    };
     let (start, stop, step) = (num(a)?, num(b)?, num(s)?);
     if step == 0.0 || (stop - start) * step < 0.0 {
         return Err(format!("'{spec}': the step must be non-zero and go from START towards STOP"));
@@ -87,11 +93,14 @@ pub fn parse_range(spec: &str) -> Result<Vec<String>, String> {
 
 /// `KEY=START:STOP:STEP` or `KEY=V1,V2,...` (a single value is a list of one).
 pub fn parse_axis(spec: &str) -> Result<Axis, String> {
-    let (key, values) = spec.split_once('=').ok_or_else(|| format!("--axis {spec}: expected NAME=START:STOP:STEP or NAME=V1,V2,..."))?;
+    let (key, values) = spec
+        .split_once('=')
+        .ok_or_else(|| format!("--axis {spec}: expected NAME=START:STOP:STEP or NAME=V1,V2,..."))?;
     let key = key.trim();
     check_key(key).map_err(|m| format!("--axis {spec}: {m}"))?;
     let values = values.trim();
-    let is_range = values.split(':').count() == 3 && values.split(':').all(|p| p.trim().parse::<f64>().is_ok());
+    let is_range = values.split(':').count() == 3
+        && values.split(':').all(|p| p.trim().parse::<f64>().is_ok());
     let values = if is_range {
         parse_range(values).map_err(|m| format!("--axis {spec}: {m}"))?
     } else {
@@ -128,7 +137,10 @@ impl<'de> Deserialize<'de> for Ordered {
             fn expecting(&self, f: &mut std::fmt::Formatter) -> std::fmt::Result {
                 f.write_str("a table of axes")
             }
-            fn visit_map<A: serde::de::MapAccess<'de>>(self, mut map: A) -> Result<Ordered, A::Error> {
+            fn visit_map<A: serde::de::MapAccess<'de>>(
+                self,
+                mut map: A,
+            ) -> Result<Ordered, A::Error> {
                 let mut out = Vec::new();
                 while let Some(entry) = map.next_entry::<String, toml::Value>()? {
                     out.push(entry);
@@ -179,7 +191,10 @@ mod tests {
 
     #[test]
     fn ranges_are_inclusive_and_clean() {
-        assert_eq!(parse_range("14:22:1").unwrap(), ["14", "15", "16", "17", "18", "19", "20", "21", "22"]);
+        assert_eq!(
+            parse_range("14:22:1").unwrap(),
+            ["14", "15", "16", "17", "18", "19", "20", "21", "22"]
+        );
         assert_eq!(parse_range("0:0.3:0.1").unwrap(), ["0", "0.1", "0.2", "0.3"]);
         assert_eq!(parse_range("1:0:-0.5").unwrap(), ["1", "0.5", "0"]);
         assert_eq!(parse_range("0:1:0.3").unwrap(), ["0", "0.3", "0.6", "0.9"]);
@@ -217,7 +232,10 @@ mod tests {
 
     #[test]
     fn last_axis_fastest() {
-        let axes = [Axis { key: "a".into(), values: vec!["1".into(), "2".into()] }, Axis { key: "b".into(), values: vec!["x".into(), "y".into(), "z".into()] }];
+        let axes = [
+            Axis { key: "a".into(), values: vec!["1".into(), "2".into()] },
+            Axis { key: "b".into(), values: vec!["x".into(), "y".into(), "z".into()] },
+        ];
         let cells: Vec<_> = (0..6).map(|i| cell_coordinates(&axes, i)).collect();
         assert_eq!(cells, [vec![0, 0], vec![0, 1], vec![0, 2], vec![1, 0], vec![1, 1], vec![1, 2]]);
     }

@@ -11,7 +11,9 @@ use super::{io_error, SweepError, SweepReport};
 fn wildcard(pattern: &[u8], name: &[u8]) -> bool {
     match (pattern.first(), name.first()) {
         (None, None) => true,
-        (Some(b'*'), _) => wildcard(&pattern[1..], name) || (!name.is_empty() && wildcard(pattern, &name[1..])),
+        (Some(b'*'), _) => {
+            wildcard(&pattern[1..], name) || (!name.is_empty() && wildcard(pattern, &name[1..]))
+        }
         (Some(b'?'), Some(_)) => wildcard(&pattern[1..], &name[1..]),
         (Some(p), Some(n)) if p == n => wildcard(&pattern[1..], &name[1..]),
         _ => false,
@@ -48,7 +50,8 @@ pub fn shard_files(inputs: &[PathBuf]) -> Result<Vec<PathBuf>, SweepError> {
         } else if input.is_file() {
             files.push(input.clone());
         } else if name.contains(['*', '?']) {
-            let parent = input.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
+            let parent =
+                input.parent().filter(|p| !p.as_os_str().is_empty()).unwrap_or(Path::new("."));
             let found = list_dir(parent, |n| wildcard(name.as_bytes(), n.as_bytes()))?;
             if found.is_empty() {
                 return Err(io_error(input, "the pattern matches no file"));
@@ -63,10 +66,15 @@ pub fn shard_files(inputs: &[PathBuf]) -> Result<Vec<PathBuf>, SweepError> {
 
 fn read_sidecar(csv: &Path) -> Result<Sidecar, SweepError> {
     let path = csv.with_extension("json");
-    let text = std::fs::read_to_string(&path).map_err(|e| io_error(&path, format!("the shard's definition cannot be read: {e}")))?;
-    let s: Sidecar = serde_json::from_str(&text).map_err(|e| io_error(&path, format!("not a sweep definition: {e}")))?;
+    let text = std::fs::read_to_string(&path)
+        .map_err(|e| io_error(&path, format!("the shard's definition cannot be read: {e}")))?;
+    let s: Sidecar = serde_json::from_str(&text)
+        .map_err(|e| io_error(&path, format!("not a sweep definition: {e}")))?;
     if s.hash != s.definition.hash() || s.n_cells != s.definition.n_cells() {
-        return Err(io_error(&path, "the hash does not match the definition (edited, or written by another version)"));
+        return Err(io_error(
+            &path,
+            "the hash does not match the definition (edited, or written by another version)",
+        ));
     }
     Ok(s)
 }
@@ -93,7 +101,10 @@ pub fn merge(inputs: &[PathBuf], out: &Path) -> Result<SweepReport, SweepError> 
                     let d0 = &s0.definition;
                     let d = &side.definition;
                     let what = if d.base_hash != d0.base_hash || d.base != d0.base {
-                        format!("base scenario {} ({}) vs {} ({})", d.base, d.base_hash, d0.base, d0.base_hash)
+                        format!(
+                            "base scenario {} ({}) vs {} ({})",
+                            d.base, d.base_hash, d0.base, d0.base_hash
+                        )
                     } else if d.axes != d0.axes {
                         "the axes differ".to_string()
                     } else if d.set != d0.set {
@@ -101,29 +112,61 @@ pub fn merge(inputs: &[PathBuf], out: &Path) -> Result<SweepReport, SweepError> 
                     } else {
                         "the definitions differ".to_string()
                     };
-                    return Err(SweepError(format!("{} and {} are from different sweeps (hash {} vs {}): {what}", file.display(), f0.display(), side.hash, s0.hash)));
+                    return Err(SweepError(format!(
+                        "{} and {} are from different sweeps (hash {} vs {}): {what}",
+                        file.display(),
+                        f0.display(),
+                        side.hash,
+                        s0.hash
+                    )));
                 }
                 let c0 = s0.shard.map_or(0, |s| s.count);
                 if shard.count != c0 {
-                    return Err(SweepError(format!("{} is shard {}/{}, {} is one of {c0}: shard counts differ", file.display(), shard.index, shard.count, f0.display())));
+                    return Err(SweepError(format!(
+                        "{} is shard {}/{}, {} is one of {c0}: shard counts differ",
+                        file.display(),
+                        shard.index,
+                        shard.count,
+                        f0.display()
+                    )));
                 }
             }
         }
         if let Some((_, other)) = shards_seen.iter().find(|(i, _)| *i == shard.index) {
-            return Err(SweepError(format!("shard {}/{} given twice: {} and {}", shard.index, shard.count, other.display(), file.display())));
+            return Err(SweepError(format!(
+                "shard {}/{} given twice: {} and {}",
+                shard.index,
+                shard.count,
+                other.display(),
+                file.display()
+            )));
         }
         shards_seen.push((shard.index, file.clone()));
         let Some((_, s0)) = &first else { unreachable!() };
         let rows = read_csv(file, &s0.definition)?;
         if rows.len() != side.rows {
-            return Err(io_error(file, format!("{} rows, its definition says {} (truncated?)", rows.len(), side.rows)));
+            return Err(io_error(
+                file,
+                format!("{} rows, its definition says {} (truncated?)", rows.len(), side.rows),
+            ));
         }
         for r in rows {
             if r.index % shard.count != shard.index - 1 {
-                return Err(io_error(file, format!("cell {} does not belong to shard {}/{}", r.index, shard.index, shard.count)));
+                return Err(io_error(
+                    file,
+                    format!(
+                        "cell {} does not belong to shard {}/{}",
+                        r.index, shard.index, shard.count
+                    ),
+                ));
             }
             if let Some((_, other)) = &cells[r.index] {
-                return Err(SweepError(format!("cell {} appears twice: in {} and {}", r.index, other.display(), file.display())));
+                return Err(SweepError(format!(
+                    "cell {} appears twice: in {} and {}",
+                    r.index,
+                    other.display(),
+                    file.display()
+                )));
             }
             let i = r.index;
             cells[i] = Some((r, file.clone()));
@@ -133,25 +176,39 @@ pub fn merge(inputs: &[PathBuf], out: &Path) -> Result<SweepReport, SweepError> 
         return Err(SweepError("no shard files".into()));
     };
     let def = &side.definition;
-    let missing: Vec<usize> = cells.iter().enumerate().filter(|(_, c)| c.is_none()).map(|(i, _)| i).collect();
+    let missing: Vec<usize> =
+        cells.iter().enumerate().filter(|(_, c)| c.is_none()).map(|(i, _)| i).collect();
     if !missing.is_empty() {
         let count = side.shard.map_or(1, |s| s.count);
-        let absent: Vec<String> = (1..=count).filter(|i| !shards_seen.iter().any(|(s, _)| s == i)).map(|i| format!("{i}/{count}")).collect();
-        let shown: Vec<String> = missing.iter().take(10).map(|&i| format!("{i} ({})", def.describe(i))).collect();
+        let absent: Vec<String> = (1..=count)
+            .filter(|i| !shards_seen.iter().any(|(s, _)| s == i))
+            .map(|i| format!("{i}/{count}"))
+            .collect();
+        let shown: Vec<String> =
+            missing.iter().take(10).map(|&i| format!("{i} ({})", def.describe(i))).collect();
         return Err(SweepError(format!(
             "incomplete: {} of {} cells missing: {}{}; shards not given: {}",
             missing.len(),
             def.n_cells(),
             shown.join(", "),
             if missing.len() > 10 { ", ..." } else { "" },
-            if absent.is_empty() { "none (a shard file is short)".into() } else { absent.join(", ") }
+            if absent.is_empty() {
+                "none (a shard file is short)".into()
+            } else {
+                absent.join(", ")
+            }
         )));
     }
     let results: Vec<CellResult> = cells.into_iter().flatten().map(|(r, _)| r).collect();
     let failed: Vec<usize> = results.iter().filter(|r| !r.ok).map(|r| r.index).collect();
     let note = format!("Merged from {} shards.", shards_seen.len());
     let files = write_outputs(out, def, &results, &note)?;
-    Ok(SweepReport { cells: results.len(), failed, files, seconds: started.elapsed().as_secs_f64() })
+    Ok(SweepReport {
+        cells: results.len(),
+        failed,
+        files,
+        seconds: started.elapsed().as_secs_f64(),
+    })
 }
 
 #[cfg(test)]

@@ -34,7 +34,8 @@ pub use output::{CellResult, Metrics};
 pub const DEFAULT_BASE: &str = include_str!("../../examples/passive_v20.toml");
 pub const DEFAULT_BASE_FILE: &str = "examples/passive_v20.toml";
 /// Thesis Table 4.4.4 speeds and Table 4.4.3 hardware lengths.
-pub const DEFAULT_AXES: [&str; 2] = ["trolleybus.v=14:22:1", "catenary.hardware_length=0,1.5,6.5,10,12.5,15"];
+pub const DEFAULT_AXES: [&str; 2] =
+    ["trolleybus.v=14:22:1", "catenary.hardware_length=0,1.5,6.5,10,12.5,15"];
 /// Version tag of the sweep files; part of the definition hash.
 pub const FORMAT: &str = "actccs-sweep/1";
 /// Most cells one sweep may have.
@@ -117,7 +118,12 @@ impl Definition {
     /// `key=label` of each axis for cell `index`, for messages.
     pub fn describe(&self, index: usize) -> String {
         let coords = cell_coordinates(&self.axes, index);
-        self.axes.iter().zip(&coords).map(|(a, &i)| format!("{}={}", a.key, a.label(i))).collect::<Vec<_>>().join(" ")
+        self.axes
+            .iter()
+            .zip(&coords)
+            .map(|(a, &i)| format!("{}={}", a.key, a.label(i)))
+            .collect::<Vec<_>>()
+            .join(" ")
     }
 }
 
@@ -131,12 +137,21 @@ pub struct Base {
 
 impl Base {
     pub fn embedded() -> Base {
-        Base { text: DEFAULT_BASE.to_string(), file: DEFAULT_BASE_FILE.to_string(), base_dir: Path::new(env!("CARGO_MANIFEST_DIR")).join("examples") }
+        Base {
+            text: DEFAULT_BASE.to_string(),
+            file: DEFAULT_BASE_FILE.to_string(),
+            base_dir: Path::new(env!("CARGO_MANIFEST_DIR")).join("examples"),
+        }
     }
 
     pub fn read(path: &Path) -> Result<Base, SweepError> {
-        let text = std::fs::read_to_string(path).map_err(|e| io_error(path, format!("cannot read: {e}")))?;
-        Ok(Base { text, file: path.display().to_string(), base_dir: path.parent().map(Path::to_path_buf).unwrap_or_default() })
+        let text = std::fs::read_to_string(path)
+            .map_err(|e| io_error(path, format!("cannot read: {e}")))?;
+        Ok(Base {
+            text,
+            file: path.display().to_string(),
+            base_dir: path.parent().map(Path::to_path_buf).unwrap_or_default(),
+        })
     }
 
     pub fn load(&self, overrides: &[String]) -> Result<Loaded, ScenarioError> {
@@ -165,12 +180,22 @@ impl Sweep {
                 return Err(SweepError(format!("axis '{}' given twice", a.key)));
             }
         }
-        let n = axes.iter().try_fold(1usize, |n, a| n.checked_mul(a.values.len()).filter(|&n| n <= MAX_CELLS));
+        let n = axes
+            .iter()
+            .try_fold(1usize, |n, a| n.checked_mul(a.values.len()).filter(|&n| n <= MAX_CELLS));
         if n.is_none() {
             return Err(SweepError(format!("more than {MAX_CELLS} cells")));
         }
-        let name = Path::new(&base.file).file_name().map_or_else(|| base.file.clone(), |n| n.to_string_lossy().into_owned());
-        let definition = Definition { format: FORMAT.into(), base: name, base_hash: fnv1a(base.text.as_bytes()), set, axes };
+        let name = Path::new(&base.file)
+            .file_name()
+            .map_or_else(|| base.file.clone(), |n| n.to_string_lossy().into_owned());
+        let definition = Definition {
+            format: FORMAT.into(),
+            base: name,
+            base_hash: fnv1a(base.text.as_bytes()),
+            set,
+            axes,
+        };
         let sweep = Sweep { base, definition };
         sweep.validate()?;
         Ok(sweep)
@@ -180,18 +205,32 @@ impl Sweep {
         let loaded = self.base.load(&self.definition.set)?;
         let s = &loaded.scenario;
         let keys = serde_json::to_value(s).map_err(|e| SweepError(e.to_string()))?;
-        let keys: Vec<String> = keys.as_object().map(|m| m.keys().filter(|k| *k != "instances").cloned().collect()).unwrap_or_default();
+        let keys: Vec<String> = keys
+            .as_object()
+            .map(|m| m.keys().filter(|k| *k != "instances").cloned().collect())
+            .unwrap_or_default();
         for axis in &self.definition.axes {
             match axis.key.split_once('.') {
                 None if keys.contains(&axis.key) => {}
-                None => return Err(SweepError(format!("axis '{}': not a scenario key ({})", axis.key, keys.join(", ")))),
+                None => {
+                    return Err(SweepError(format!(
+                        "axis '{}': not a scenario key ({})",
+                        axis.key,
+                        keys.join(", ")
+                    )))
+                }
                 Some((instance, parameter)) => {
                     let Some(spec) = s.instances.get(instance) else {
                         let known: Vec<&str> = s.instances.keys().map(String::as_str).collect();
-                        return Err(SweepError(format!("axis '{}': unknown instance '{instance}' (instances: {})", axis.key, known.join(", "))));
+                        return Err(SweepError(format!(
+                            "axis '{}': unknown instance '{instance}' (instances: {})",
+                            axis.key,
+                            known.join(", ")
+                        )));
                     };
                     let path = crate::system::resolve_fmu(&spec.fmu, &loaded.base_dir);
-                    let fmu = crate::import::Fmu::open(&path).map_err(|e| SweepError(format!("axis '{}': {e}", axis.key)))?;
+                    let fmu = crate::import::Fmu::open(&path)
+                        .map_err(|e| SweepError(format!("axis '{}': {e}", axis.key)))?;
                     if fmu.description().variable(parameter).is_none() {
                         return Err(SweepError(format!(
                             "axis '{}': instance '{instance}' ({}) has no variable '{parameter}'",
@@ -226,7 +265,10 @@ impl Shard {
     pub fn parse(text: &str) -> Result<Shard, SweepError> {
         let bad = || SweepError(format!("--shard {text}: expected I/N with 1 <= I <= N"));
         let (i, n) = text.split_once('/').ok_or_else(bad)?;
-        let (index, count) = (i.trim().parse::<usize>().map_err(|_| bad())?, n.trim().parse::<usize>().map_err(|_| bad())?);
+        let (index, count) = (
+            i.trim().parse::<usize>().map_err(|_| bad())?,
+            n.trim().parse::<usize>().map_err(|_| bad())?,
+        );
         if index == 0 || index > count {
             return Err(bad());
         }
@@ -264,9 +306,17 @@ fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
 
 /// One cell: the ordinary `run` of the base with the cell's overrides, taking the FMUs this
 /// thread unpacked for earlier cells from `fmus`.
-pub fn run_cell(sweep: &Sweep, index: usize, opts: &SweepOptions, fmus: &Arc<FmuCache>) -> CellResult {
+pub fn run_cell(
+    sweep: &Sweep,
+    index: usize,
+    opts: &SweepOptions,
+    fmus: &Arc<FmuCache>,
+) -> CellResult {
     let attempt = || -> Result<Summary, String> {
-        let mut loaded = sweep.base.load(&sweep.definition.overrides(index)).map_err(|e| RunError::from(e).to_string())?;
+        let mut loaded = sweep
+            .base
+            .load(&sweep.definition.overrides(index))
+            .map_err(|e| RunError::from(e).to_string())?;
         if !opts.keep_runs {
             // Nobody reads the CSV of a run that is not kept (only its summary): write just its
             // first and last rows instead of one per step (a third of a 30 s cell's time).
@@ -276,21 +326,35 @@ pub fn run_cell(sweep: &Sweep, index: usize, opts: &SweepOptions, fmus: &Arc<Fmu
         let (out_dir, _temp) = if opts.keep_runs {
             (opts.out_dir.join("runs").join(format!("cell-{index:04}")), None)
         } else {
-            let t = tempfile::Builder::new().prefix("actccs-sweep-").tempdir().map_err(|e| format!("temporary folder: {e}"))?;
+            let t = tempfile::Builder::new()
+                .prefix("actccs-sweep-")
+                .tempdir()
+                .map_err(|e| format!("temporary folder: {e}"))?;
             (t.path().to_path_buf(), Some(t))
         };
-        let run_opts = RunOptions { out_dir, quiet: true, plots: opts.keep_runs, fmus: Some(Arc::clone(fmus)) };
+        let run_opts = RunOptions {
+            out_dir,
+            quiet: true,
+            plots: opts.keep_runs,
+            fmus: Some(Arc::clone(fmus)),
+        };
         run(&loaded, &run_opts).map(|o| o.summary).map_err(|e| e.to_string())
     };
     match catch_unwind(AssertUnwindSafe(attempt)) {
         Ok(Ok(summary)) => CellResult::ok(index, &summary),
         Ok(Err(message)) => CellResult::failed(index, message),
-        Err(payload) => CellResult::failed(index, format!("panicked: {}", panic_message(payload.as_ref()))),
+        Err(payload) => {
+            CellResult::failed(index, format!("panicked: {}", panic_message(payload.as_ref())))
+        }
     }
 }
 
 /// Runs `cells` on `opts.jobs` threads; results in the order of `cells`, whatever the schedule.
-pub fn run_cells(sweep: &Sweep, cells: &[usize], opts: &SweepOptions) -> Result<Vec<CellResult>, SweepError> {
+pub fn run_cells(
+    sweep: &Sweep,
+    cells: &[usize],
+    opts: &SweepOptions,
+) -> Result<Vec<CellResult>, SweepError> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(opts.jobs.max(1))
         .thread_name(|i| format!("sweep-{i}"))
@@ -299,11 +363,14 @@ pub fn run_cells(sweep: &Sweep, cells: &[usize], opts: &SweepOptions) -> Result<
     let bar = if opts.quiet {
         ProgressBar::hidden()
     } else {
-        let bar = ProgressBar::with_draw_target(Some(cells.len() as u64), ProgressDrawTarget::stderr());
+        let bar =
+            ProgressBar::with_draw_target(Some(cells.len() as u64), ProgressDrawTarget::stderr());
         bar.set_style(
-            ProgressStyle::with_template("sweep [{bar:40}] {pos}/{len} runs  {elapsed_precise}  eta {eta}  {msg}")
-                .unwrap_or_else(|_| ProgressStyle::default_bar())
-                .progress_chars("=> "),
+            ProgressStyle::with_template(
+                "sweep [{bar:40}] {pos}/{len} runs  {elapsed_precise}  eta {eta}  {msg}",
+            )
+            .unwrap_or_else(|_| ProgressStyle::default_bar())
+            .progress_chars("=> "),
         );
         bar
     };
@@ -319,7 +386,11 @@ pub fn run_cells(sweep: &Sweep, cells: &[usize], opts: &SweepOptions) -> Result<
                     let n = failed.fetch_add(1, Ordering::Relaxed) + 1;
                     bar.set_message(format!("{n} failed"));
                     if !opts.quiet {
-                        bar.println(format!("cell {i} ({}) failed: {}", sweep.definition.describe(i), r.error));
+                        bar.println(format!(
+                            "cell {i} ({}) failed: {}",
+                            sweep.definition.describe(i),
+                            r.error
+                        ));
                     }
                 }
                 bar.inc(1);
@@ -351,7 +422,11 @@ pub fn execute(sweep: &Sweep, opts: &SweepOptions) -> Result<SweepReport, SweepE
     let files = match opts.shard {
         Some(shard) => output::write_shard(&opts.out_dir, &sweep.definition, shard, &results)?,
         None => {
-            let note = format!("{} runs in {seconds:.1} s with {} parallel jobs.", results.len(), opts.jobs);
+            let note = format!(
+                "{} runs in {seconds:.1} s with {} parallel jobs.",
+                results.len(),
+                opts.jobs
+            );
             output::write_outputs(&opts.out_dir, &sweep.definition, &results, &note)?
         }
     };
@@ -422,7 +497,8 @@ pub fn sweep_from_args(args: &SweepRunArgs) -> Result<Sweep, SweepError> {
     };
     let mut axes = match &args.axes_file {
         Some(p) => {
-            let text = std::fs::read_to_string(p).map_err(|e| io_error(p, format!("cannot read: {e}")))?;
+            let text =
+                std::fs::read_to_string(p).map_err(|e| io_error(p, format!("cannot read: {e}")))?;
             parse_axes_file(&text, &p.display().to_string())?
         }
         None => Vec::new(),
@@ -447,7 +523,11 @@ fn finish(report: Result<SweepReport, SweepError>, what: &str) -> ExitCode {
                 ExitCode::SUCCESS
             } else {
                 let list: Vec<String> = r.failed.iter().map(ToString::to_string).collect();
-                eprintln!("error: {} cell(s) failed: {} (see the status and error columns)", r.failed.len(), list.join(", "));
+                eprintln!(
+                    "error: {} cell(s) failed: {} (see the status and error columns)",
+                    r.failed.len(),
+                    list.join(", ")
+                );
                 ExitCode::FAILURE
             }
         }
@@ -471,8 +551,12 @@ pub fn main(args: SweepArgs) -> ExitCode {
                 if jobs == 0 {
                     return Err(SweepError("--jobs 0: at least one".into()));
                 }
-                let out_dir = a.out.clone().unwrap_or_else(|| PathBuf::from("actccs-out").join("sweep"));
-                execute(&sweep, &SweepOptions { out_dir, jobs, shard, keep_runs: a.keep_runs, quiet: a.quiet })
+                let out_dir =
+                    a.out.clone().unwrap_or_else(|| PathBuf::from("actccs-out").join("sweep"));
+                execute(
+                    &sweep,
+                    &SweepOptions { out_dir, jobs, shard, keep_runs: a.keep_runs, quiet: a.quiet },
+                )
             })();
             finish(report, "sweep")
         }

@@ -14,7 +14,16 @@ use crate::observer::plots::{heat_map, line_chart, Figure, Series};
 use crate::observer::statistics::Summary;
 
 /// The metric columns, in CSV order.
-pub const METRICS: [&str; 8] = ["gap_max_mm", "contact_loss_pct", "risk_max", "n_separations", "t_arcing", "F_contact_min", "F_contact_max", "F_contact_std"];
+pub const METRICS: [&str; 8] = [
+    "gap_max_mm",
+    "contact_loss_pct",
+    "risk_max",
+    "n_separations",
+    "t_arcing",
+    "F_contact_min",
+    "F_contact_max",
+    "F_contact_std",
+];
 /// Risk-rank bounds of model.md §3.4 (mm).
 pub const RISK_BOUNDS_MM: [f64; 4] = [0.035, 7.5, 12.5, 17.5];
 
@@ -65,7 +74,16 @@ impl CellResult {
         let f = |v: Option<f64>| v.map_or_else(String::new, |x| format!("{x}"));
         let i = |v: Option<i64>| v.map_or_else(String::new, |x| format!("{x}"));
         let m = &self.metrics;
-        [f(m.gap_max_mm), f(m.contact_loss_pct), i(m.risk_max), i(m.n_separations), f(m.t_arcing), f(m.F_contact_min), f(m.F_contact_max), f(m.F_contact_std)]
+        [
+            f(m.gap_max_mm),
+            f(m.contact_loss_pct),
+            i(m.risk_max),
+            i(m.n_separations),
+            f(m.t_arcing),
+            f(m.F_contact_min),
+            f(m.F_contact_max),
+            f(m.F_contact_std),
+        ]
     }
 }
 
@@ -99,23 +117,36 @@ pub fn csv_bytes(def: &Definition, results: &[CellResult]) -> Result<Vec<u8>, Sw
 /// Reads a sweep or shard CSV written for `def`, checking its header and each row's axis values.
 pub fn read_csv(path: &Path, def: &Definition) -> Result<Vec<CellResult>, SweepError> {
     let mut r = csv::Reader::from_path(path).map_err(|e| io_error(path, e))?;
-    let header: Vec<String> = r.headers().map_err(|e| io_error(path, e))?.iter().map(str::to_string).collect();
+    let header: Vec<String> =
+        r.headers().map_err(|e| io_error(path, e))?.iter().map(str::to_string).collect();
     if header != columns(def) {
-        return Err(io_error(path, format!("header {header:?} is not this sweep's {:?}", columns(def))));
+        return Err(io_error(
+            path,
+            format!("header {header:?} is not this sweep's {:?}", columns(def)),
+        ));
     }
     let n_axes = def.axes.len();
     let mut out = Vec::new();
     for (line, record) in r.records().enumerate() {
         let record = record.map_err(|e| io_error(path, e))?;
         let bad = |m: String| io_error(path, format!("row {}: {m}", line + 1));
-        let index: usize = record[0].parse().map_err(|_| bad(format!("cell '{}' is not an index", &record[0])))?;
+        let index: usize =
+            record[0].parse().map_err(|_| bad(format!("cell '{}' is not an index", &record[0])))?;
         if index >= def.n_cells() {
-            return Err(bad(format!("cell {index} is outside the sweep's {} cells", def.n_cells())));
+            return Err(bad(format!(
+                "cell {index} is outside the sweep's {} cells",
+                def.n_cells()
+            )));
         }
         let coords = cell_coordinates(&def.axes, index);
         for (k, (a, &i)) in def.axes.iter().zip(&coords).enumerate() {
             if record[1 + k] != a.label(i) {
-                return Err(bad(format!("cell {index} has {}={}, the sweep has {}", a.key, &record[1 + k], a.label(i))));
+                return Err(bad(format!(
+                    "cell {index} has {}={}, the sweep has {}",
+                    a.key,
+                    &record[1 + k],
+                    a.label(i)
+                )));
             }
         }
         let ok = match &record[1 + n_axes] {
@@ -129,7 +160,9 @@ pub fn read_csv(path: &Path, def: &Definition) -> Result<Vec<CellResult>, SweepE
             if t.is_empty() {
                 Ok(None)
             } else {
-                t.parse().map(Some).map_err(|_| bad(format!("{} = '{t}' is not a number", METRICS[k])))
+                t.parse()
+                    .map(Some)
+                    .map_err(|_| bad(format!("{} = '{t}' is not a number", METRICS[k])))
             }
         };
         let i = |k: usize| -> Result<Option<i64>, SweepError> {
@@ -137,7 +170,9 @@ pub fn read_csv(path: &Path, def: &Definition) -> Result<Vec<CellResult>, SweepE
             if t.is_empty() {
                 Ok(None)
             } else {
-                t.parse().map(Some).map_err(|_| bad(format!("{} = '{t}' is not an integer", METRICS[k])))
+                t.parse()
+                    .map(Some)
+                    .map_err(|_| bad(format!("{} = '{t}' is not an integer", METRICS[k])))
             }
         };
         let metrics = Metrics {
@@ -150,7 +185,12 @@ pub fn read_csv(path: &Path, def: &Definition) -> Result<Vec<CellResult>, SweepE
             F_contact_max: f(6)?,
             F_contact_std: f(7)?,
         };
-        out.push(CellResult { index, ok, metrics, error: record[2 + n_axes + METRICS.len()].to_string() });
+        out.push(CellResult {
+            index,
+            ok,
+            metrics,
+            error: record[2 + n_axes + METRICS.len()].to_string(),
+        });
     }
     Ok(out)
 }
@@ -174,7 +214,11 @@ fn write(path: PathBuf, bytes: &[u8], files: &mut Vec<PathBuf>) -> Result<(), Sw
     Ok(())
 }
 
-fn sidecar(def: &Definition, shard: Option<Shard>, results: &[CellResult]) -> Result<Vec<u8>, SweepError> {
+fn sidecar(
+    def: &Definition,
+    shard: Option<Shard>,
+    results: &[CellResult],
+) -> Result<Vec<u8>, SweepError> {
     let s = Sidecar {
         format: FORMAT.into(),
         hash: def.hash(),
@@ -184,11 +228,18 @@ fn sidecar(def: &Definition, shard: Option<Shard>, results: &[CellResult]) -> Re
         failed: results.iter().filter(|r| !r.ok).map(|r| r.index).collect(),
         definition: def.clone(),
     };
-    serde_json::to_string_pretty(&s).map(|t| (t + "\n").into_bytes()).map_err(|e| SweepError(e.to_string()))
+    serde_json::to_string_pretty(&s)
+        .map(|t| (t + "\n").into_bytes())
+        .map_err(|e| SweepError(e.to_string()))
 }
 
 /// `shard-I-of-N.csv` and `shard-I-of-N.json`.
-pub fn write_shard(dir: &Path, def: &Definition, shard: Shard, results: &[CellResult]) -> Result<Vec<PathBuf>, SweepError> {
+pub fn write_shard(
+    dir: &Path,
+    def: &Definition,
+    shard: Shard,
+    results: &[CellResult],
+) -> Result<Vec<PathBuf>, SweepError> {
     let mut files = Vec::new();
     let stem = shard.file_stem();
     write(dir.join(format!("{stem}.csv")), &csv_bytes(def, results)?, &mut files)?;
@@ -203,7 +254,8 @@ fn plot_axis(def: &Definition, k: usize) -> Option<(Vec<f64>, Vec<usize>)> {
     let mut order: Vec<usize> = (0..nums.len()).collect();
     order.sort_by(|&a, &b| nums[a].total_cmp(&nums[b]));
     let sorted: Vec<f64> = order.iter().map(|&i| nums[i]).collect();
-    (sorted.iter().all(|v| v.is_finite()) && sorted.windows(2).all(|w| w[1] > w[0])).then_some((sorted, order))
+    (sorted.iter().all(|v| v.is_finite()) && sorted.windows(2).all(|w| w[1] > w[0]))
+        .then_some((sorted, order))
 }
 
 fn axis_label(key: &str) -> String {
@@ -221,37 +273,90 @@ const GAP: Get = |m| m.gap_max_mm;
 const RANK: Get = |m| m.risk_max.map(|r| r as f64);
 const LOSS: Get = |m| m.contact_loss_pct;
 
-fn plots(dir: &Path, def: &Definition, results: &[CellResult], files: &mut Vec<PathBuf>) -> Result<(), SweepError> {
+fn plots(
+    dir: &Path,
+    def: &Definition,
+    results: &[CellResult],
+    files: &mut Vec<PathBuf>,
+) -> Result<(), SweepError> {
     let by_index = |i: usize| results.iter().find(|r| r.index == i);
-    let value = |i: usize, get: Get| by_index(i).filter(|r| r.ok).and_then(|r| get(&r.metrics)).unwrap_or(f64::NAN);
+    let value = |i: usize, get: Get| {
+        by_index(i).filter(|r| r.ok).and_then(|r| get(&r.metrics)).unwrap_or(f64::NAN)
+    };
     let plot_err = |e: crate::observer::plots::PlotError| SweepError(e.to_string());
     let maps: [(&str, &str, Get, &[f64], &str); 3] = [
-        ("risk_map_gap.png", "Largest head-wire gap (cf. thesis Fig. 4.4.10); contours: risk-rank bounds [mm]", GAP, &RISK_BOUNDS_MM, "largest gap [mm]"),
-        ("risk_map_rank.png", "Worst arcing/de-wirement risk rank (cf. thesis Fig. 4.4.11)", RANK, &[0.5, 1.5, 2.5, 3.5, 4.5], "risk rank (0 contact, 1 arcing, 3 de-wirement, 5 extreme)"),
-        ("contact_loss.png", "Contact loss [% of the statistics window]", LOSS, &[], "contact loss [%]"),
+        (
+            "risk_map_gap.png",
+            "Largest head-wire gap (cf. thesis Fig. 4.4.10); contours: risk-rank bounds [mm]",
+            GAP,
+            &RISK_BOUNDS_MM,
+            "largest gap [mm]",
+        ),
+        (
+            "risk_map_rank.png",
+            "Worst arcing/de-wirement risk rank (cf. thesis Fig. 4.4.11)",
+            RANK,
+            &[0.5, 1.5, 2.5, 3.5, 4.5],
+            "risk rank (0 contact, 1 arcing, 3 de-wirement, 5 extreme)",
+        ),
+        (
+            "contact_loss.png",
+            "Contact loss [% of the statistics window]",
+            LOSS,
+            &[],
+            "contact loss [%]",
+        ),
     ];
     match def.axes.len() {
         1 => {
             let Some((x, order)) = plot_axis(def, 0) else { return Ok(()) };
             for (file, title, get, _, y_label) in maps {
                 let title = title.split(';').next().unwrap_or(title);
-                let (xs, ys): (Vec<f64>, Vec<f64>) = x.iter().zip(&order).map(|(&xv, &i)| (xv, value(i, get))).filter(|(_, y)| y.is_finite()).unzip();
+                let (xs, ys): (Vec<f64>, Vec<f64>) = x
+                    .iter()
+                    .zip(&order)
+                    .map(|(&xv, &i)| (xv, value(i, get)))
+                    .filter(|(_, y)| y.is_finite())
+                    .unzip();
                 if xs.is_empty() {
                     continue;
                 }
-                let fig = Figure { title, x_label: &axis_label(&def.axes[0].key), y_label, series: vec![Series { label: y_label, x: &xs, y: &ys }], vertical_markers: &[], shaded: &[] };
+                let fig = Figure {
+                    title,
+                    x_label: &axis_label(&def.axes[0].key),
+                    y_label,
+                    series: vec![Series { label: y_label, x: &xs, y: &ys }],
+                    vertical_markers: &[],
+                    shaded: &[],
+                };
                 let path = dir.join(file);
                 line_chart(&path, &fig).map_err(plot_err)?;
                 files.push(path);
             }
         }
         2 => {
-            let (Some((x, ox)), Some((y, oy))) = (plot_axis(def, 0), plot_axis(def, 1)) else { return Ok(()) };
+            let (Some((x, ox)), Some((y, oy))) = (plot_axis(def, 0), plot_axis(def, 1)) else {
+                return Ok(());
+            };
             let n1 = def.axes[1].values.len();
             for (file, title, get, levels, bar) in maps {
-                let z: Vec<Vec<f64>> = oy.iter().map(|&iy| ox.iter().map(|&ix| value(ix * n1 + iy, get)).collect()).collect();
+                let z: Vec<Vec<f64>> = oy
+                    .iter()
+                    .map(|&iy| ox.iter().map(|&ix| value(ix * n1 + iy, get)).collect())
+                    .collect();
                 let path = dir.join(file);
-                heat_map(&path, title, &axis_label(&def.axes[0].key), &axis_label(&def.axes[1].key), &x, &y, &z, levels, bar).map_err(plot_err)?;
+                heat_map(
+                    &path,
+                    title,
+                    &axis_label(&def.axes[0].key),
+                    &axis_label(&def.axes[1].key),
+                    &x,
+                    &y,
+                    &z,
+                    levels,
+                    bar,
+                )
+                .map_err(plot_err)?;
                 files.push(path);
             }
         }
@@ -278,27 +383,64 @@ pub fn markdown(def: &Definition, results: &[CellResult], note: &str) -> String 
         let n1 = a1.values.len();
         let table = |md: &mut String, title: &str, cell: &dyn Fn(&CellResult) -> String| {
             let _ = writeln!(md, "## {title}\n");
-            let _ = writeln!(md, "| {} \\ {} | {} |", a1.key, a0.key, (0..a0.values.len()).map(|i| a0.label(i)).collect::<Vec<_>>().join(" | "));
+            let _ = writeln!(
+                md,
+                "| {} \\ {} | {} |",
+                a1.key,
+                a0.key,
+                (0..a0.values.len()).map(|i| a0.label(i)).collect::<Vec<_>>().join(" | ")
+            );
             let _ = writeln!(md, "| --- |{}", " ---: |".repeat(a0.values.len()));
             for iy in 0..n1 {
-                let row: Vec<String> = (0..a0.values.len()).map(|ix| by(ix * n1 + iy).map_or("?".into(), |r| if r.ok { cell(r) } else { "failed".into() })).collect();
+                let row: Vec<String> = (0..a0.values.len())
+                    .map(|ix| {
+                        by(ix * n1 + iy).map_or("?".into(), |r| {
+                            if r.ok {
+                                cell(r)
+                            } else {
+                                "failed".into()
+                            }
+                        })
+                    })
+                    .collect();
                 let _ = writeln!(md, "| {} | {} |", a1.label(iy), row.join(" | "));
             }
             md.push('\n');
         };
-        table(&mut md, "Largest gap [mm] (worst risk rank)", &|r| format!("{} ({})", num(r.metrics.gap_max_mm, 3), r.metrics.risk_max.map_or("–".into(), |x| x.to_string())));
-        table(&mut md, "Contact loss [%] / separations", &|r| format!("{} / {}", num(r.metrics.contact_loss_pct, 2), r.metrics.n_separations.map_or("–".into(), |x| x.to_string())));
+        table(&mut md, "Largest gap [mm] (worst risk rank)", &|r| {
+            format!(
+                "{} ({})",
+                num(r.metrics.gap_max_mm, 3),
+                r.metrics.risk_max.map_or("–".into(), |x| x.to_string())
+            )
+        });
+        table(&mut md, "Contact loss [%] / separations", &|r| {
+            format!(
+                "{} / {}",
+                num(r.metrics.contact_loss_pct, 2),
+                r.metrics.n_separations.map_or("–".into(), |x| x.to_string())
+            )
+        });
         table(&mut md, "Minimum contact force [N]", &|r| num(r.metrics.F_contact_min, 1));
         if keys == ["trolleybus.v", "catenary.hardware_length"] {
             thesis_comparison(&mut md, def, results);
         }
         md.push_str("![largest gap](risk_map_gap.png)\n\n![risk rank](risk_map_rank.png)\n\n![contact loss](contact_loss.png)\n\n");
     } else {
-        let _ = writeln!(md, "| cell | {} | status | gap max [mm] | risk | contact loss [%] | separations |", keys.join(" | "));
-        let _ = writeln!(md, "| ---: |{} --- | ---: | ---: | ---: | ---: |", " ---: |".repeat(keys.len()));
+        let _ = writeln!(
+            md,
+            "| cell | {} | status | gap max [mm] | risk | contact loss [%] | separations |",
+            keys.join(" | ")
+        );
+        let _ = writeln!(
+            md,
+            "| ---: |{} --- | ---: | ---: | ---: | ---: |",
+            " ---: |".repeat(keys.len())
+        );
         for r in results {
             let coords = cell_coordinates(&def.axes, r.index);
-            let labels: Vec<String> = def.axes.iter().zip(&coords).map(|(a, &i)| a.label(i)).collect();
+            let labels: Vec<String> =
+                def.axes.iter().zip(&coords).map(|(a, &i)| a.label(i)).collect();
             let m = &r.metrics;
             let _ = writeln!(
                 md,
@@ -320,7 +462,13 @@ pub fn markdown(def: &Definition, results: &[CellResult], note: &str) -> String 
     if !failed.is_empty() {
         md.push_str("## Failed cells\n\n");
         for r in failed {
-            let _ = writeln!(md, "- cell {} ({}): {}", r.index, def.describe(r.index), r.error.replace('\n', " "));
+            let _ = writeln!(
+                md,
+                "- cell {} ({}): {}",
+                r.index,
+                def.describe(r.index),
+                r.error.replace('\n', " ")
+            );
         }
         md.push('\n');
     }
@@ -331,7 +479,11 @@ pub fn markdown(def: &Definition, results: &[CellResult], note: &str) -> String 
 fn thesis_comparison(md: &mut String, def: &Definition, results: &[CellResult]) {
     let (Some(v), Some(l)) = (def.axes[0].numbers(), def.axes[1].numbers()) else { return };
     let n1 = l.len();
-    let ok: Vec<(f64, f64, &Metrics)> = results.iter().filter(|r| r.ok).map(|r| (v[r.index / n1], l[r.index % n1], &r.metrics)).collect();
+    let ok: Vec<(f64, f64, &Metrics)> = results
+        .iter()
+        .filter(|r| r.ok)
+        .map(|r| (v[r.index / n1], l[r.index % n1], &r.metrics))
+        .collect();
     let lost = |m: &Metrics| m.n_separations.unwrap_or(0) > 0;
     let rank = |m: &Metrics| m.risk_max.unwrap_or(0);
     let fmt_cells = |cells: Vec<(f64, f64)>| -> String {
@@ -344,7 +496,8 @@ fn thesis_comparison(md: &mut String, def: &Definition, results: &[CellResult]) 
     md.push_str("## Against the thesis (4.4.4, Figs. 4.4.10/4.4.11; model.md §8 S5, E7)\n\n");
     md.push_str("Cells are (v [m/s], L_rh [m]). Every loss of contact passes the arcing band (gap ≤ 0.035 mm, model.md §3.4), so \"arcing\" below means at least one separation.\n\n");
     let first_loss = ok.iter().filter(|c| lost(c.2)).map(|c| c.0).fold(f64::INFINITY, f64::min);
-    let below17: Vec<(f64, f64)> = ok.iter().filter(|c| c.0 < 17.0 && lost(c.2)).map(|c| (c.0, c.1)).collect();
+    let below17: Vec<(f64, f64)> =
+        ok.iter().filter(|c| c.0 < 17.0 && lost(c.2)).map(|c| (c.0, c.1)).collect();
     let _ = writeln!(
         md,
         "- Thesis: no arcing or de-wirement below 17 m/s. Here: contact is first lost at v = {} m/s; cells below 17 m/s with contact loss: {} — {}.",
@@ -353,12 +506,22 @@ fn thesis_comparison(md: &mut String, def: &Definition, results: &[CellResult]) 
         if below17.is_empty() { "agrees" } else { "departs from the thesis" }
     );
     for &lv in &l {
-        let speeds: Vec<String> = ok.iter().filter(|c| c.1 == lv && lost(c.2)).map(|c| c.0.to_string()).collect();
-        let _ = writeln!(md, "  - L_rh = {lv} m: contact lost at v = {}", if speeds.is_empty() { "none".into() } else { speeds.join(", ") });
+        let speeds: Vec<String> =
+            ok.iter().filter(|c| c.1 == lv && lost(c.2)).map(|c| c.0.to_string()).collect();
+        let _ = writeln!(
+            md,
+            "  - L_rh = {lv} m: contact lost at v = {}",
+            if speeds.is_empty() { "none".into() } else { speeds.join(", ") }
+        );
     }
-    let arcing_1719: Vec<(f64, f64)> = ok.iter().filter(|c| (17.0..=19.0).contains(&c.0) && c.2.t_arcing.unwrap_or(0.0) > 0.0).map(|c| (c.0, c.1)).collect();
+    let arcing_1719: Vec<(f64, f64)> = ok
+        .iter()
+        .filter(|c| (17.0..=19.0).contains(&c.0) && c.2.t_arcing.unwrap_or(0.0) > 0.0)
+        .map(|c| (c.0, c.1))
+        .collect();
     let _ = writeln!(md, "- Thesis: arcing normally between 17 and 19 m/s. Here, cells in 17–19 m/s with arcing time (t_arcing > 0): {}.", fmt_cells(arcing_1719));
-    let dewire: Vec<(f64, f64)> = ok.iter().filter(|c| rank(c.2) >= 3).map(|c| (c.0, c.1)).collect();
+    let dewire: Vec<(f64, f64)> =
+        ok.iter().filter(|c| rank(c.2) >= 3).map(|c| (c.0, c.1)).collect();
     let l_max = l.iter().copied().fold(f64::NEG_INFINITY, f64::max);
     let l_min = l.iter().copied().fold(f64::INFINITY, f64::min);
     let count_at = |lv: f64| dewire.iter().filter(|c| c.1 == lv).count();
@@ -369,8 +532,14 @@ fn thesis_comparison(md: &mut String, def: &Definition, results: &[CellResult]) 
         count_at(l_max),
         count_at(l_min)
     );
-    let gap_at = |vv: f64, lv: f64| ok.iter().find(|c| c.0 == vv && c.1 == lv).and_then(|c| c.2.gap_max_mm);
-    let speeds_grow = v.iter().filter(|&&vv| matches!((gap_at(vv, l_min), gap_at(vv, l_max)), (Some(a), Some(b)) if b >= a)).count();
+    let gap_at =
+        |vv: f64, lv: f64| ok.iter().find(|c| c.0 == vv && c.1 == lv).and_then(|c| c.2.gap_max_mm);
+    let speeds_grow = v
+        .iter()
+        .filter(
+            |&&vv| matches!((gap_at(vv, l_min), gap_at(vv, l_max)), (Some(a), Some(b)) if b >= a),
+        )
+        .count();
     let _ = writeln!(md, "- Thesis Fig. 4.4.10: the gap grows with hardware length and speed. Here the largest gap at L_rh = {l_max} m is at least that at {l_min} m for {speeds_grow} of {} speeds.", v.len());
     if let Some(c) = ok.iter().find(|c| c.0 == 20.0 && c.1 == 15.0) {
         let _ = writeln!(
@@ -390,7 +559,12 @@ fn thesis_comparison(md: &mut String, def: &Definition, results: &[CellResult]) 
 }
 
 /// Everything an unsharded sweep (or a merge) writes into `dir`; returns the files.
-pub fn write_outputs(dir: &Path, def: &Definition, results: &[CellResult], note: &str) -> Result<Vec<PathBuf>, SweepError> {
+pub fn write_outputs(
+    dir: &Path,
+    def: &Definition,
+    results: &[CellResult],
+    note: &str,
+) -> Result<Vec<PathBuf>, SweepError> {
     std::fs::create_dir_all(dir).map_err(|e| io_error(dir, e))?;
     let mut files = Vec::new();
     write(dir.join("sweep.csv"), &csv_bytes(def, results)?, &mut files)?;

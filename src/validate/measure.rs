@@ -7,7 +7,7 @@ use actccs_model::controller::ControllerParams;
 use actccs_model::pantograph::PantographParams;
 use actccs_model::trolleybus::TrolleybusParams;
 
-use crate::observer::statistics::{Sample, StatsConfig, Statistics, Summary};
+use crate::observer::statistics::{Sample, Statistics, StatsConfig, Summary};
 use crate::run::Recorded;
 use crate::scenario::Loaded;
 
@@ -186,7 +186,13 @@ pub struct VehiclePeaks {
 /// the body's acceleration is the recorded a2. `road_rate_zero`: the road has no rate (a step,
 /// §5.3), else the road rate is the difference of z0. `final_value`: where the displacements
 /// settle (the step height, or 0 after a bump); `band` the settling band (m).
-pub fn vehicle_peaks(rec: &Recorded, p: &TrolleybusParams, road_rate_zero: bool, final_value: f64, band: f64) -> Result<VehiclePeaks, String> {
+pub fn vehicle_peaks(
+    rec: &Recorded,
+    p: &TrolleybusParams,
+    road_rate_zero: bool,
+    final_value: f64,
+    band: f64,
+) -> Result<VehiclePeaks, String> {
     let h = step_of(rec);
     let t = &rec.time;
     let (z0f, z0r) = (col(rec, "trolleybus.z0f")?, col(rec, "trolleybus.z0r")?);
@@ -205,13 +211,19 @@ pub fn vehicle_peaks(rec: &Recorded, p: &TrolleybusParams, road_rate_zero: bool,
     let back = (i_front..n).find(|&i| !off(z0f[i]));
     let i_next = back.and_then(|b| (b..n).find(|&i| off(z0f[i]))).unwrap_or(n);
     if i_rear >= i_next {
-        return Err("the next bump reaches the front tyre before the first reaches the rear one".into());
+        return Err(
+            "the next bump reaches the front tyre before the first reaches the rear one".into()
+        );
     }
     let v1f = derivative(z1f, h);
     let v1r = derivative(z1r, h);
     let v2 = derivative(z2, h);
     let vb = derivative(beta, h);
-    let (v0f, v0r) = if road_rate_zero { (vec![0.0; n], vec![0.0; n]) } else { (derivative(z0f, h), derivative(z0r, h)) };
+    let (v0f, v0r) = if road_rate_zero {
+        (vec![0.0; n], vec![0.0; n])
+    } else {
+        (derivative(z0f, h), derivative(z0r, h))
+    };
     let a1f: Vec<f64> = (0..n)
         .map(|i| {
             let (z2f, v2f) = (z2[i] + p.lf * beta[i], v2[i] + p.lf * vb[i]);
@@ -229,7 +241,12 @@ pub fn vehicle_peaks(rec: &Recorded, p: &TrolleybusParams, road_rate_zero: bool,
     let mass = |z: &[f64], v: &[f64], a: &[f64]| {
         let phase = |r: std::ops::Range<usize>| {
             let peak = r.clone().fold(r.start, |best, i| if z[i] > z[best] { i } else { best });
-            PhasePeaks { disp: extremes(z, r.clone()), vel: extremes(v, r.clone()), acc: extremes(a, r.clone()), trough: extremes(z, peak..r.end).1 }
+            PhasePeaks {
+                disp: extremes(z, r.clone()),
+                vel: extremes(v, r.clone()),
+                acc: extremes(a, r.clone()),
+                trough: extremes(z, peak..r.end).1,
+            }
         };
         let last_out = (i_rear..i_next).rev().find(|&i| (z[i] - final_value).abs() > band);
         let (settle, settled) = match last_out {
@@ -256,7 +273,13 @@ pub fn a2_summary(rec: &Recorded, stats_from: f64) -> Result<Summary, String> {
     let a2 = col(rec, "trolleybus.a2")?;
     let mut st = Statistics::new(StatsConfig { stats_from, step: step_of(rec) });
     for (i, &t) in rec.time.iter().enumerate() {
-        st.push(&Sample { t, wire_present: true, contact: true, a2: Some(a2[i]), ..Default::default() });
+        st.push(&Sample {
+            t,
+            wire_present: true,
+            contact: true,
+            a2: Some(a2[i]),
+            ..Default::default()
+        });
     }
     Ok(st.summary())
 }
@@ -310,10 +333,20 @@ pub struct Flight {
 
 /// The flights that start at t ≥ `t_from` and end (re-impact) in the run. `span`: span length
 /// for the position within the span; `rebound_window`: s after impact for rebound and force.
-pub fn flights(rec: &Recorded, t_from: f64, span: f64, rebound_window: f64) -> Result<Vec<Flight>, String> {
+pub fn flights(
+    rec: &Recorded,
+    t_from: f64,
+    span: f64,
+    rebound_window: f64,
+) -> Result<Vec<Flight>, String> {
     let t = &rec.time;
-    let (x, c, f) = (col(rec, "trolleybus.x")?, col(rec, "catenary.contact")?, col(rec, "catenary.F_contact")?);
-    let (vh, vw, k) = (col(rec, "pantograph.v_head")?, col(rec, "catenary.v_wire")?, col(rec, "catenary.K_wire")?);
+    let (x, c, f) =
+        (col(rec, "trolleybus.x")?, col(rec, "catenary.contact")?, col(rec, "catenary.F_contact")?);
+    let (vh, vw, k) = (
+        col(rec, "pantograph.v_head")?,
+        col(rec, "catenary.v_wire")?,
+        col(rec, "catenary.K_wire")?,
+    );
     let wire = col(rec, "catenary.wire_present")?;
     let n = t.len();
     let in_contact = |i: usize| c[i] != 0.0;
@@ -328,7 +361,10 @@ pub fn flights(rec: &Recorded, t_from: f64, span: f64, rebound_window: f64) -> R
                 continue;
             }
             let next_sep = (imp + 1..n).find(|&j| !in_contact(j));
-            let end = (imp..n).take_while(|&j| t[j] <= t[imp] + rebound_window + 1e-9).last().unwrap_or(imp);
+            let end = (imp..n)
+                .take_while(|&j| t[j] <= t[imp] + rebound_window + 1e-9)
+                .last()
+                .unwrap_or(imp);
             let v_imp = vh[imp - 1] - vw[imp - 1];
             let min_rel = (imp..=end).map(|j| vh[j] - vw[j]).fold(f64::INFINITY, f64::min);
             out.push(Flight {
@@ -390,10 +426,20 @@ pub struct DewireTimeline {
 pub fn dewire_timeline(rec: &Recorded, d_de: f64, h_cw: f64) -> Result<DewireTimeline, String> {
     let t = &rec.time;
     let h = step_of(rec);
-    let (mode, zd, zh) = (col(rec, "controller.mode")?, col(rec, "controller.z_demand")?, col(rec, "pantograph.z_head")?);
-    let (wire, hh, fa, vh) = (col(rec, "catenary.wire_present")?, col(rec, "pantograph.h_head")?, col(rec, "controller.F_act")?, col(rec, "pantograph.v_head")?);
+    let (mode, zd, zh) = (
+        col(rec, "controller.mode")?,
+        col(rec, "controller.z_demand")?,
+        col(rec, "pantograph.z_head")?,
+    );
+    let (wire, hh, fa, vh) = (
+        col(rec, "catenary.wire_present")?,
+        col(rec, "pantograph.h_head")?,
+        col(rec, "controller.F_act")?,
+        col(rec, "pantograph.v_head")?,
+    );
     let n = t.len();
-    let i0 = (0..n).find(|&i| mode[i] == 2.0).ok_or("no planned de-wirement (mode 2) in the run")?;
+    let i0 =
+        (0..n).find(|&i| mode[i] == 2.0).ok_or("no planned de-wirement (mode 2) in the run")?;
     let i_end = (i0..n).find(|&i| mode[i] != 2.0 && mode[i] != 3.0).unwrap_or(n);
     let z_start = zh[i0];
     let target = z_start + 0.9 * (-d_de - z_start);
@@ -417,7 +463,9 @@ pub fn dewire_timeline(rec: &Recorded, d_de: f64, h_cw: f64) -> Result<DewireTim
         t_gap_start: gap_start.map(|i| t[i]),
         t_gap_end: gap_end.map(|i| t[i]),
         clearance_at_gap_start: gap_start.map(|i| h_cw - hh[i]),
-        clearance_min_in_gap: gap_range.clone().map(|r| r.map(|i| h_cw - hh[i]).fold(f64::INFINITY, f64::min)),
+        clearance_min_in_gap: gap_range
+            .clone()
+            .map(|r| r.map(|i| h_cw - hh[i]).fold(f64::INFINITY, f64::min)),
         t_raise: (i0..n).find(|&i| mode[i] == 3.0).map(|i| t[i]),
         t_mode1: (i0..n).find(|&i| mode[i] == 1.0).map(|i| t[i]),
         f_hold: gap_range.filter(|r| !r.is_empty()).map(|r| {
@@ -455,9 +503,16 @@ pub fn duty(rec: &Recorded, idx: &[usize], d_ap: f64, l_pb: f64) -> Result<Duty,
     if idx.is_empty() {
         return Err("no samples for the actuator duty".into());
     }
-    let (fa, va, vh, zb) = (col(rec, "controller.F_act")?, col(rec, "pantograph.v_act")?, col(rec, "pantograph.v_head")?, col(rec, "pantograph.z_boom")?);
+    let (fa, va, vh, zb) = (
+        col(rec, "controller.F_act")?,
+        col(rec, "pantograph.v_act")?,
+        col(rec, "pantograph.v_head")?,
+        col(rec, "pantograph.z_boom")?,
+    );
     let zh = col(rec, "pantograph.z_head")?;
-    let (zh_lo, zh_hi) = idx.iter().fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &i| (a.min(zh[i]), b.max(zh[i])));
+    let (zh_lo, zh_hi) = idx
+        .iter()
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), &i| (a.min(zh[i]), b.max(zh[i])));
     let t = &rec.time;
     let h = step_of(rec);
     let mut d = Duty { f_max: f64::NEG_INFINITY, f_min: f64::INFINITY, ..Default::default() };
@@ -516,9 +571,25 @@ mod tests {
         let contact = vec![1.0, 1.0, 0.0, 0.0, 0.0, 1.0, 1.0, 1.0, 0.0, 0.0];
         let vh = vec![0.0, 0.0, -0.2, 0.0, 0.3, 0.1, -0.05, 0.0, 0.0, 0.0];
         let r = rec(
-            &["trolleybus.x", "catenary.contact", "catenary.F_contact", "pantograph.v_head", "catenary.v_wire", "catenary.K_wire", "catenary.wire_present"],
+            &[
+                "trolleybus.x",
+                "catenary.contact",
+                "catenary.F_contact",
+                "pantograph.v_head",
+                "catenary.v_wire",
+                "catenary.K_wire",
+                "catenary.wire_present",
+            ],
             t.clone(),
-            vec![t.iter().map(|x| 20.0 * x).collect(), contact, vec![50.0; 10], vh, vec![0.0; 10], vec![3000.0; 10], vec![1.0; 10]],
+            vec![
+                t.iter().map(|x| 20.0 * x).collect(),
+                contact,
+                vec![50.0; 10],
+                vh,
+                vec![0.0; 10],
+                vec![3000.0; 10],
+                vec![1.0; 10],
+            ],
         );
         let f = flights(&r, 0.0, 30.0, 0.002).unwrap();
         assert_eq!(f.len(), 1);
@@ -534,9 +605,21 @@ mod tests {
     fn duty_of_a_ramp() {
         let t: Vec<f64> = (0..5).map(|i| i as f64 * 0.1).collect();
         let r = rec(
-            &["controller.F_act", "pantograph.v_act", "pantograph.v_head", "pantograph.z_boom", "pantograph.z_head"],
+            &[
+                "controller.F_act",
+                "pantograph.v_act",
+                "pantograph.v_head",
+                "pantograph.z_boom",
+                "pantograph.z_head",
+            ],
             t,
-            vec![vec![0.0, 10.0, 20.0, 10.0, -10.0], vec![1.0; 5], vec![0.5; 5], vec![0.0, 0.6, 1.2, 1.8, 2.4], vec![0.0, -0.1, 0.2, 0.0, 0.0]],
+            vec![
+                vec![0.0, 10.0, 20.0, 10.0, -10.0],
+                vec![1.0; 5],
+                vec![0.5; 5],
+                vec![0.0, 0.6, 1.2, 1.8, 2.4],
+                vec![0.0, -0.1, 0.2, 0.0, 0.0],
+            ],
         );
         let d = duty(&r, &[0, 1, 2, 3, 4], 0.5, 6.0).unwrap();
         assert_eq!((d.f_max, d.f_min), (20.0, -10.0));

@@ -85,7 +85,9 @@ pub fn main(args: ValidateArgs) -> ExitCode {
             if v.passed() {
                 ExitCode::SUCCESS
             } else {
-                eprintln!("error: a physical check of the planned de-wirement failed (see the report)");
+                eprintln!(
+                    "error: a physical check of the planned de-wirement failed (see the report)"
+                );
                 ExitCode::FAILURE
             }
         }
@@ -121,8 +123,15 @@ pub fn validate(args: &ValidateArgs) -> Result<Validation, RunError> {
     let md = markdown(args, &built, &done, &figures, &out, n_runs, run_time);
     std::fs::write(&report, md).map_err(|e| RunError::io(&report, e))?;
     let json_path = out.join("report.json");
-    let checks: Vec<_> = built.checks.iter().map(|c| json!({"name": c.name, "required": c.required, "ours": c.ours, "pass": c.pass})).collect();
-    let text = serde_json::to_string_pretty(&json!({"quick": args.quick, "set": args.set, "values": values, "checks": checks})).map_err(|e| err(e.to_string()))?;
+    let checks: Vec<_> = built
+        .checks
+        .iter()
+        .map(|c| json!({"name": c.name, "required": c.required, "ours": c.ours, "pass": c.pass}))
+        .collect();
+    let text = serde_json::to_string_pretty(
+        &json!({"quick": args.quick, "set": args.set, "values": values, "checks": checks}),
+    )
+    .map_err(|e| err(e.to_string()))?;
     std::fs::write(&json_path, text + "\n").map_err(|e| RunError::io(&json_path, e))?;
     Ok(Validation { report, values, checks: built.checks, figures })
 }
@@ -176,7 +185,15 @@ fn build(ctx: &Ctx) -> Res<Built> {
     })
 }
 
-fn markdown(args: &ValidateArgs, b: &Built, done: &BTreeMap<String, Done>, figures: &[PathBuf], out: &Path, n_runs: usize, run_time: f64) -> String {
+fn markdown(
+    args: &ValidateArgs,
+    b: &Built,
+    done: &BTreeMap<String, Done>,
+    figures: &[PathBuf],
+    out: &Path,
+    n_runs: usize,
+    run_time: f64,
+) -> String {
     let mut s = String::new();
     let _ = writeln!(s, "# ACTCCS: the thesis's studies S1–S7 reproduced\n");
     let _ = writeln!(
@@ -193,12 +210,25 @@ fn markdown(args: &ValidateArgs, b: &Built, done: &BTreeMap<String, Done>, figur
         if args.quick { format!("{} s (--quick)", fmt_num(runs::QUICK_STOP_TIME)) } else { "30 s (the scenarios' own stop time)".into() },
         run_time
     );
-    let _ = writeln!(s, "## Physical checks (S7, planned de-/re-wiring)\n\n{}", checks_markdown(&b.checks));
-    let _ = writeln!(s, "Overall: {}\n", if b.checks.iter().all(|c| c.pass) { "PASS" } else { "FAIL" });
+    let _ = writeln!(
+        s,
+        "## Physical checks (S7, planned de-/re-wiring)\n\n{}",
+        checks_markdown(&b.checks)
+    );
+    let _ =
+        writeln!(s, "Overall: {}\n", if b.checks.iter().all(|c| c.pass) { "PASS" } else { "FAIL" });
     let fig = |name: &str| -> String {
-        figures.iter().find(|f| f.file_name().is_some_and(|n| n == name)).map_or(String::new(), |_| format!("![{name}]({name})\n\n"))
+        figures
+            .iter()
+            .find(|f| f.file_name().is_some_and(|n| n == name))
+            .map_or(String::new(), |_| format!("![{name}]({name})\n\n"))
     };
-    let _ = writeln!(s, "## S1 — catenary and passive pantograph (thesis 3.2)\n\n{}{}", b.s1.markdown(), fig("s1_contact_force.png"));
+    let _ = writeln!(
+        s,
+        "## S1 — catenary and passive pantograph (thesis 3.2)\n\n{}{}",
+        b.s1.markdown(),
+        fig("s1_contact_force.png")
+    );
     let _ = writeln!(s, "## S2 — half trolleybus alone (thesis 3.3)\n");
     for (i, t) in b.s2.iter().enumerate() {
         s.push_str(&t.markdown());
@@ -208,7 +238,11 @@ fn markdown(args: &ValidateArgs, b: &Built, done: &BTreeMap<String, Done>, figur
             _ => {}
         }
     }
-    let _ = writeln!(s, "## S3 — vehicle, pantograph and catenary combined (thesis 3.4)\n\n{}", b.s3.markdown());
+    let _ = writeln!(
+        s,
+        "## S3 — vehicle, pantograph and catenary combined (thesis 3.4)\n\n{}",
+        b.s3.markdown()
+    );
     let _ = writeln!(
         s,
         "## S4 — hybrid (bouncing) contact (thesis 4.2–4.3)\n\n{}{}{}{}",
@@ -217,7 +251,13 @@ fn markdown(args: &ValidateArgs, b: &Built, done: &BTreeMap<String, Done>, figur
         b.bounces.markdown(),
         fig("s4_bounce.png")
     );
-    let _ = writeln!(s, "## S5 — risk map (thesis 4.4)\n\n{}{}\n{}", b.s5.markdown(), b.s5_grid, fig("s5_risk_map.png"));
+    let _ = writeln!(
+        s,
+        "## S5 — risk map (thesis 4.4)\n\n{}{}\n{}",
+        b.s5.markdown(),
+        b.s5_grid,
+        fig("s5_risk_map.png")
+    );
     let _ = writeln!(s, "## S6 — active control at 20 m/s (thesis 5.3)\n");
     for t in &b.s6 {
         s.push_str(&t.markdown());
@@ -228,11 +268,28 @@ fn markdown(args: &ValidateArgs, b: &Built, done: &BTreeMap<String, Done>, figur
         s.push_str(&t.markdown());
     }
     s.push_str(&fig("s7_dewire.png"));
-    let _ = writeln!(s, "## Actuator sizing (thesis 6.4)\n\n{}\n{}", b.duty_md, b.sizing.markdown());
-    let _ = writeln!(s, "## Runs\n\n| key | purpose | scenario | overrides |\n| --- | --- | --- | --- |");
+    let _ =
+        writeln!(s, "## Actuator sizing (thesis 6.4)\n\n{}\n{}", b.duty_md, b.sizing.markdown());
+    let _ = writeln!(
+        s,
+        "## Runs\n\n| key | purpose | scenario | overrides |\n| --- | --- | --- | --- |"
+    );
     for d in done.values() {
-        let sets: Vec<String> = d.spec.sets.iter().filter(|x| !x.starts_with("outputs=")).map(|x| format!("`{x}`")).collect();
-        let _ = writeln!(s, "| {} | {} | {} | {} |", d.spec.key, d.spec.purpose, d.spec.file, sets.join(" "));
+        let sets: Vec<String> = d
+            .spec
+            .sets
+            .iter()
+            .filter(|x| !x.starts_with("outputs="))
+            .map(|x| format!("`{x}`"))
+            .collect();
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} |",
+            d.spec.key,
+            d.spec.purpose,
+            d.spec.file,
+            sets.join(" ")
+        );
     }
     let _ = writeln!(s, "\n(The `outputs` override of each run, the columns its results.csv records, is not shown.) Output folder: {}", out.display());
     s
@@ -264,7 +321,8 @@ fn figures_of(ctx: &Ctx, out: &Path, risk_gap: &[Vec<f64>]) -> Res<Vec<PathBuf>>
 
     // S1: passive contact force along the last two spans of each run.
     let mut lines = Vec::new();
-    for (key, label) in [(runs::S1_V1, "1 m/s"), (runs::S1_V14, "14 m/s"), (runs::S1_V20, "20 m/s")] {
+    for (key, label) in [(runs::S1_V1, "1 m/s"), (runs::S1_V14, "14 m/s"), (runs::S1_V20, "20 m/s")]
+    {
         let (x, f) = along(ctx.run(key)?, "catenary.F_contact")?;
         let (a, b) = last_spans(x, span, 2.0);
         lines.push(Line::cropped(label, x, f, a, b, a));
@@ -288,7 +346,12 @@ fn figures_of(ctx: &Ctx, out: &Path, risk_gap: &[Vec<f64>]) -> Res<Vec<PathBuf>>
     let t1 = t0 + 5.0;
     let t = &rec.time;
     let mut disp = Vec::new();
-    for (c, l) in [("trolleybus.z0f", "z0f road, front"), ("trolleybus.z1f", "z1f"), ("trolleybus.z1r", "z1r"), ("trolleybus.z2", "z2 body")] {
+    for (c, l) in [
+        ("trolleybus.z0f", "z0f road, front"),
+        ("trolleybus.z1f", "z1f"),
+        ("trolleybus.z1r", "z1r"),
+        ("trolleybus.z2", "z2 body"),
+    ] {
         disp.push(Line::cropped(l, t, measure::col(rec, c)?, t0, t1, 0.0));
     }
     files.push(draw(
@@ -298,7 +361,17 @@ fn figures_of(ctx: &Ctx, out: &Path, risk_gap: &[Vec<f64>]) -> Res<Vec<PathBuf>>
             x_label: "t [s]",
             panels: vec![
                 Panel { y_label: "displacement [m]".into(), lines: disp },
-                Panel { y_label: "a2 body [m/s²]".into(), lines: vec![Line::cropped("a2", t, measure::col(rec, "trolleybus.a2")?, t0, t1, 0.0)] },
+                Panel {
+                    y_label: "a2 body [m/s²]".into(),
+                    lines: vec![Line::cropped(
+                        "a2",
+                        t,
+                        measure::col(rec, "trolleybus.a2")?,
+                        t0,
+                        t1,
+                        0.0,
+                    )],
+                },
             ],
             markers: vec![],
             shaded: vec![],
@@ -318,17 +391,29 @@ fn figures_of(ctx: &Ctx, out: &Path, risk_gap: &[Vec<f64>]) -> Res<Vec<PathBuf>>
         let end = rec.time.last().copied().unwrap_or(from);
         panels.push(Panel {
             y_label: format!("{v} m/s: a2 [m/s²]"),
-            lines: vec![Line::cropped("a2", &rec.time, a2, from, end, 0.0), Line::cropped("a2, Wk-weighted", &rec.time, &weighted, from, end, 0.0)],
+            lines: vec![
+                Line::cropped("a2", &rec.time, a2, from, end, 0.0),
+                Line::cropped("a2, Wk-weighted", &rec.time, &weighted, from, end, 0.0),
+            ],
         });
     }
     files.push(draw(
         "s2_body_acceleration_bumps.png",
-        &Stack { title: "S2: body vertical acceleration over bumps (Table 3.3.4), statistics window", x_label: "t [s]", panels, markers: vec![], shaded: vec![] },
+        &Stack {
+            title: "S2: body vertical acceleration over bumps (Table 3.3.4), statistics window",
+            x_label: "t [s]",
+            panels,
+            markers: vec![],
+            shaded: vec![],
+        },
     )?);
 
     // S4: normal vs hybrid, with defaults and with 15 m of rigid hardware.
     let mut panels = Vec::new();
-    for (pair, label) in [((runs::S4_NORMAL_V20, runs::S1_V20), "20 m/s"), ((runs::S4_HW15_NORMAL, runs::S4_HW15), "20 m/s, L_rh 15 m")] {
+    for (pair, label) in [
+        ((runs::S4_NORMAL_V20, runs::S1_V20), "20 m/s"),
+        ((runs::S4_HW15_NORMAL, runs::S4_HW15), "20 m/s, L_rh 15 m"),
+    ] {
         let mut lines = Vec::new();
         for (key, l) in [(pair.0, "normal (bilateral)"), (pair.1, "hybrid (unilateral)")] {
             let (x, f) = along(ctx.run(key)?, "catenary.F_contact")?;
@@ -339,7 +424,13 @@ fn figures_of(ctx: &Ctx, out: &Path, risk_gap: &[Vec<f64>]) -> Res<Vec<PathBuf>>
     }
     files.push(draw(
         "s4_hybrid_vs_normal.png",
-        &Stack { title: "S4: normal vs hybrid contact (Table 4.3.1), last two spans", x_label: "position from a support [m]", panels, markers: vec![0.0, span, 2.0 * span], shaded: vec![] },
+        &Stack {
+            title: "S4: normal vs hybrid contact (Table 4.3.1), last two spans",
+            x_label: "position from a support [m]",
+            panels,
+            markers: vec![0.0, span, 2.0 * span],
+            shaded: vec![],
+        },
     )?);
 
     // S4: one bouncing span with 15 m of hardware.
@@ -357,11 +448,35 @@ fn figures_of(ctx: &Ctx, out: &Path, risk_gap: &[Vec<f64>]) -> Res<Vec<PathBuf>>
                     y_label: "displacement [m]".into(),
                     lines: vec![
                         Line::cropped("z_head", x, zh, a, b, a),
-                        Line::cropped("z_touch (contact begins)", x, measure::col(rec, "catenary.z_touch")?, a, b, a),
-                        Line::cropped("Z_wire (free wire)", x, measure::col(rec, "catenary.Z_wire")?, a, b, a),
+                        Line::cropped(
+                            "z_touch (contact begins)",
+                            x,
+                            measure::col(rec, "catenary.z_touch")?,
+                            a,
+                            b,
+                            a,
+                        ),
+                        Line::cropped(
+                            "Z_wire (free wire)",
+                            x,
+                            measure::col(rec, "catenary.Z_wire")?,
+                            a,
+                            b,
+                            a,
+                        ),
                     ],
                 },
-                Panel { y_label: "F_contact [N]".into(), lines: vec![Line::cropped("F_contact", x, measure::col(rec, "catenary.F_contact")?, a, b, a)] },
+                Panel {
+                    y_label: "F_contact [N]".into(),
+                    lines: vec![Line::cropped(
+                        "F_contact",
+                        x,
+                        measure::col(rec, "catenary.F_contact")?,
+                        a,
+                        b,
+                        a,
+                    )],
+                },
             ],
             markers: vec![0.0, span],
             shaded: vec![],
@@ -401,7 +516,10 @@ fn figures_of(ctx: &Ctx, out: &Path, risk_gap: &[Vec<f64>]) -> Res<Vec<PathBuf>>
             x_label: "position from a support [m]",
             panels: vec![
                 Panel { y_label: "F_contact [N]".into(), lines },
-                Panel { y_label: "F_act [N]".into(), lines: vec![Line::cropped("F_act (PA-I)", x, fa, a, b, a)] },
+                Panel {
+                    y_label: "F_act [N]".into(),
+                    lines: vec![Line::cropped("F_act (PA-I)", x, fa, a, b, a)],
+                },
             ],
             markers: vec![0.0, span, 2.0 * span],
             shaded: vec![],
@@ -415,9 +533,12 @@ fn figures_of(ctx: &Ctx, out: &Path, risk_gap: &[Vec<f64>]) -> Res<Vec<PathBuf>>
     let c = measure::controller_params(&d.loaded);
     let wire = measure::col(rec, "catenary.wire_present")?;
     let gap_start = x.iter().zip(wire).find(|(_, w)| **w == 0.0).map(|(x, _)| *x);
-    let gap_end = gap_start.and_then(|g| x.iter().zip(wire).find(|(x, w)| **x > g && **w != 0.0).map(|(x, _)| *x));
+    let gap_end = gap_start
+        .and_then(|g| x.iter().zip(wire).find(|(x, w)| **x > g && **w != 0.0).map(|(x, _)| *x));
     let (a, b) = (c.x_dewire - 15.0, c.x_rewire + 30.0);
-    let cr = |name: &str, label: &str| -> Res<Line> { Ok(Line::cropped(label, x, measure::col(rec, name)?, a, b, 0.0)) };
+    let cr = |name: &str, label: &str| -> Res<Line> {
+        Ok(Line::cropped(label, x, measure::col(rec, name)?, a, b, 0.0))
+    };
     let shaded = match (gap_start, gap_end) {
         (Some(g0), Some(g1)) => vec![(g0, g1)],
         (Some(g0), None) => vec![(g0, b)],

@@ -21,7 +21,12 @@ pub struct Line {
 impl Line {
     /// The points of `x`, `y` with x in [x0, x1], shifted by −`shift` in x.
     pub fn cropped(label: &str, x: &[f64], y: &[f64], x0: f64, x1: f64, shift: f64) -> Line {
-        let points = x.iter().zip(y).filter(|(a, _)| **a >= x0 && **a <= x1).map(|(a, b)| (a - shift, *b)).collect();
+        let points = x
+            .iter()
+            .zip(y)
+            .filter(|(a, _)| **a >= x0 && **a <= x1)
+            .map(|(a, b)| (a - shift, *b))
+            .collect();
         Line { label: label.into(), points }
     }
 }
@@ -80,7 +85,9 @@ fn decimate(points: &[(f64, f64)], x0: f64, x1: f64, columns: usize) -> Vec<(f64
 }
 
 fn range(it: impl Iterator<Item = f64>) -> (f64, f64) {
-    let (a, b) = it.filter(|v| v.is_finite()).fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
+    let (a, b) = it
+        .filter(|v| v.is_finite())
+        .fold((f64::INFINITY, f64::NEG_INFINITY), |(a, b), v| (a.min(v), b.max(v)));
     if !a.is_finite() {
         (0.0, 1.0)
     } else if b > a {
@@ -105,12 +112,18 @@ fn draw(path: &Path, fig: &Stack) -> Result<(), PlotError> {
     let root = root.titled(fig.title, (FONT, 24).into_font().style(FontStyle::Bold))?;
     let areas = root.split_evenly((fig.panels.len().max(1), 1));
     let (x0, x1) = {
-        let (a, b) = range(fig.panels.iter().flat_map(|p| p.lines.iter()).flat_map(|l| l.points.iter().map(|p| p.0)));
+        let (a, b) = range(
+            fig.panels
+                .iter()
+                .flat_map(|p| p.lines.iter())
+                .flat_map(|l| l.points.iter().map(|p| p.0)),
+        );
         let pad = 0.05 / 1.1 * (b - a);
         (a + pad, b - pad)
     };
     for (k, (panel, area)) in fig.panels.iter().zip(areas.iter()).enumerate() {
-        let data: Vec<Vec<(f64, f64)>> = panel.lines.iter().map(|l| decimate(&l.points, x0, x1, 1100)).collect();
+        let data: Vec<Vec<(f64, f64)>> =
+            panel.lines.iter().map(|l| decimate(&l.points, x0, x1, 1100)).collect();
         let (y0, y1) = range(data.iter().flatten().map(|p| p.1));
         let last = k + 1 == fig.panels.len();
         let mut chart = ChartBuilder::on(area)
@@ -135,11 +148,19 @@ fn draw(path: &Path, fig: &Stack) -> Result<(), PlotError> {
         for &(a, b) in &fig.shaded {
             let (a, b) = (a.max(x0), b.min(x1));
             if b > a {
-                chart.draw_series(std::iter::once(Rectangle::new([(a, y0), (b, y1)], band.filled())))?;
+                chart.draw_series(std::iter::once(Rectangle::new(
+                    [(a, y0), (b, y1)],
+                    band.filled(),
+                )))?;
             }
         }
         for &m in fig.markers.iter().filter(|m| **m >= x0 && **m <= x1) {
-            chart.draw_series(DashedLineSeries::new(vec![(m, y0), (m, y1)], 6, 5, RGBColor(150, 150, 150).stroke_width(1)))?;
+            chart.draw_series(DashedLineSeries::new(
+                vec![(m, y0), (m, y1)],
+                6,
+                5,
+                RGBColor(150, 150, 150).stroke_width(1),
+            ))?;
         }
         for (i, (line, pts)) in panel.lines.iter().zip(&data).enumerate() {
             let style = PALETTE[i % PALETTE.len()].stroke_width(2);
@@ -166,7 +187,9 @@ mod tests {
 
     #[test]
     fn decimation_keeps_extremes() {
-        let pts: Vec<(f64, f64)> = (0..100_000).map(|i| (i as f64, if i == 4321 { 9.0 } else { (i as f64 * 0.01).sin() })).collect();
+        let pts: Vec<(f64, f64)> = (0..100_000)
+            .map(|i| (i as f64, if i == 4321 { 9.0 } else { (i as f64 * 0.01).sin() }))
+            .collect();
         let d = decimate(&pts, 0.0, 99_999.0, 1000);
         assert!(d.len() <= 4100);
         assert!(d.iter().any(|p| p.1 == 9.0));

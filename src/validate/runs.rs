@@ -24,7 +24,8 @@ pub const VEHICLE_STEP_V14: &str = include_str!("../../examples/vehicle_step_v14
 pub const VEHICLE_RANDOM_V20: &str = include_str!("../../examples/vehicle_random_v20.toml");
 pub const TROLLEYBUS_STEP_V14: &str = include_str!("../../examples/s2/trolleybus_step_v14.toml");
 pub const TROLLEYBUS_BUMPS_V14: &str = include_str!("../../examples/s2/trolleybus_bumps_v14.toml");
-pub const TROLLEYBUS_RANDOM_V20: &str = include_str!("../../examples/s2/trolleybus_random_v20.toml");
+pub const TROLLEYBUS_RANDOM_V20: &str =
+    include_str!("../../examples/s2/trolleybus_random_v20.toml");
 
 /// Stop time of every run with `--quick` (s).
 pub const QUICK_STOP_TIME: f64 = 10.0;
@@ -34,7 +35,8 @@ pub const S1_V1: &str = "s1_passive_v1";
 pub const S1_V14: &str = "s1_passive_v14";
 pub const S1_V20: &str = "s1_passive_v20";
 pub const S2_STEP_V14: &str = "s2_step_v14";
-pub const S2_BUMPS: [(&str, f64); 3] = [("s2_bumps_v1", 1.0), ("s2_bumps_v14", 14.0), ("s2_bumps_v20", 20.0)];
+pub const S2_BUMPS: [(&str, f64); 3] =
+    [("s2_bumps_v1", 1.0), ("s2_bumps_v14", 14.0), ("s2_bumps_v20", 20.0)];
 pub const S2_RANDOM: [(&str, f64); 2] = [("s2_random_v14", 14.0), ("s2_random_v20", 20.0)];
 pub const S3_SMOOTH_V14: &str = "s3_vehicle_smooth_v14";
 pub const S3_STEP_V14: &str = "s3_vehicle_step_v14";
@@ -77,7 +79,8 @@ const CP_COLUMNS: &[&str] = &[
     "pantograph.F_static",
 ];
 const CONTROLLER_COLUMNS: &[&str] = &["controller.F_act", "controller.mode", "controller.z_demand"];
-const VEHICLE_COLUMNS: &[&str] = &["trolleybus.z2", "trolleybus.a2", "trolleybus.z_base", "trolleybus.z0f", "trolleybus.z0r"];
+const VEHICLE_COLUMNS: &[&str] =
+    &["trolleybus.z2", "trolleybus.a2", "trolleybus.z_base", "trolleybus.z0f", "trolleybus.z0r"];
 
 /// One run to make.
 #[derive(Debug, Clone)]
@@ -101,7 +104,8 @@ pub struct Done {
 }
 
 fn outputs(groups: &[&[&str]]) -> String {
-    let cols: Vec<String> = groups.iter().flat_map(|g| g.iter()).map(|c| format!("\"{c}\"")).collect();
+    let cols: Vec<String> =
+        groups.iter().flat_map(|g| g.iter()).map(|c| format!("\"{c}\"")).collect();
     format!("outputs=[{}]", cols.join(","))
 }
 
@@ -118,10 +122,34 @@ pub fn specs(quick: bool) -> Vec<Spec> {
     let cpv = outputs(&[CP_COLUMNS, VEHICLE_COLUMNS]);
     let s = |v: &str| v.to_string();
     let mut out = vec![
-        spec(S1_V1, "S1 Table 3.2.3, passive, 1 m/s", PASSIVE_V1, "examples/passive_v1.toml", std::slice::from_ref(&cp)),
-        spec(S1_V14, "S1 Table 3.2.3, passive, 14 m/s", PASSIVE_V14, "examples/passive_v14.toml", std::slice::from_ref(&cp)),
-        spec(S1_V20, "S1 Table 3.2.3 / S4 hybrid / S6 passive, 20 m/s", PASSIVE_V20, "examples/passive_v20.toml", std::slice::from_ref(&cp)),
-        spec(S2_STEP_V14, "S2 Table 3.3.2, trolleybus alone, 0.05 m step, 14 m/s", TROLLEYBUS_STEP_V14, "examples/s2/trolleybus_step_v14.toml", &[]),
+        spec(
+            S1_V1,
+            "S1 Table 3.2.3, passive, 1 m/s",
+            PASSIVE_V1,
+            "examples/passive_v1.toml",
+            std::slice::from_ref(&cp),
+        ),
+        spec(
+            S1_V14,
+            "S1 Table 3.2.3, passive, 14 m/s",
+            PASSIVE_V14,
+            "examples/passive_v14.toml",
+            std::slice::from_ref(&cp),
+        ),
+        spec(
+            S1_V20,
+            "S1 Table 3.2.3 / S4 hybrid / S6 passive, 20 m/s",
+            PASSIVE_V20,
+            "examples/passive_v20.toml",
+            std::slice::from_ref(&cp),
+        ),
+        spec(
+            S2_STEP_V14,
+            "S2 Table 3.3.2, trolleybus alone, 0.05 m step, 14 m/s",
+            TROLLEYBUS_STEP_V14,
+            "examples/s2/trolleybus_step_v14.toml",
+            &[],
+        ),
     ];
     for (key, v) in S2_BUMPS {
         out.push(spec(
@@ -142,22 +170,92 @@ pub fn specs(quick: bool) -> Vec<Spec> {
         ));
     }
     out.extend([
-        spec(S3_SMOOTH_V14, "S3, vehicle on a smooth road, 14 m/s", VEHICLE_BUMPS_V14, "examples/vehicle_bumps_v14.toml", &[cpv.clone(), s("trolleybus.road=0")]),
-        spec(S3_STEP_V14, "S3, vehicle over a 0.05 m step, 14 m/s", VEHICLE_STEP_V14, "examples/vehicle_step_v14.toml", std::slice::from_ref(&cpv)),
-        spec(S3_BUMPS_V14, "S3, vehicle over bumps, 14 m/s", VEHICLE_BUMPS_V14, "examples/vehicle_bumps_v14.toml", std::slice::from_ref(&cpv)),
-        spec(S3_RANDOM_V14, "S3, vehicle on a random road, 14 m/s", VEHICLE_RANDOM_V20, "examples/vehicle_random_v20.toml", &[cpv.clone(), s("trolleybus.v=14.0")]),
-        spec(S3_RANDOM_V20, "S3, vehicle on a random road, 20 m/s", VEHICLE_RANDOM_V20, "examples/vehicle_random_v20.toml", std::slice::from_ref(&cpv)),
-        spec(S4_NORMAL_V20, "S4 Table 4.3.1, normal (bilateral) contact, 20 m/s", NORMAL_V20, "examples/normal_v20.toml", std::slice::from_ref(&cp)),
-        spec(S4_HW15, "S4 bounces: hybrid contact, L_rh = 15 m, 20 m/s", HARDWARE15_V20, "examples/hardware15_v20.toml", std::slice::from_ref(&cp)),
-        spec(S4_HW15_NORMAL, "S4: normal contact, L_rh = 15 m, 20 m/s", HARDWARE15_V20, "examples/hardware15_v20.toml", &[cp.clone(), s("catenary.contact_model=0")]),
-        spec(S4_V21, "S4 bounces: hybrid contact, 21 m/s", PASSIVE_V20, "examples/passive_v20.toml", &[cp.clone(), s("trolleybus.v=21.0")]),
-        spec(S6_ACTIVE_V20, "S6 Tables 5.3.4/6.4.1, PA-I force control, 20 m/s", ACTIVE_V20, "examples/active_v20.toml", std::slice::from_ref(&cpc)),
+        spec(
+            S3_SMOOTH_V14,
+            "S3, vehicle on a smooth road, 14 m/s",
+            VEHICLE_BUMPS_V14,
+            "examples/vehicle_bumps_v14.toml",
+            &[cpv.clone(), s("trolleybus.road=0")],
+        ),
+        spec(
+            S3_STEP_V14,
+            "S3, vehicle over a 0.05 m step, 14 m/s",
+            VEHICLE_STEP_V14,
+            "examples/vehicle_step_v14.toml",
+            std::slice::from_ref(&cpv),
+        ),
+        spec(
+            S3_BUMPS_V14,
+            "S3, vehicle over bumps, 14 m/s",
+            VEHICLE_BUMPS_V14,
+            "examples/vehicle_bumps_v14.toml",
+            std::slice::from_ref(&cpv),
+        ),
+        spec(
+            S3_RANDOM_V14,
+            "S3, vehicle on a random road, 14 m/s",
+            VEHICLE_RANDOM_V20,
+            "examples/vehicle_random_v20.toml",
+            &[cpv.clone(), s("trolleybus.v=14.0")],
+        ),
+        spec(
+            S3_RANDOM_V20,
+            "S3, vehicle on a random road, 20 m/s",
+            VEHICLE_RANDOM_V20,
+            "examples/vehicle_random_v20.toml",
+            std::slice::from_ref(&cpv),
+        ),
+        spec(
+            S4_NORMAL_V20,
+            "S4 Table 4.3.1, normal (bilateral) contact, 20 m/s",
+            NORMAL_V20,
+            "examples/normal_v20.toml",
+            std::slice::from_ref(&cp),
+        ),
+        spec(
+            S4_HW15,
+            "S4 bounces: hybrid contact, L_rh = 15 m, 20 m/s",
+            HARDWARE15_V20,
+            "examples/hardware15_v20.toml",
+            std::slice::from_ref(&cp),
+        ),
+        spec(
+            S4_HW15_NORMAL,
+            "S4: normal contact, L_rh = 15 m, 20 m/s",
+            HARDWARE15_V20,
+            "examples/hardware15_v20.toml",
+            &[cp.clone(), s("catenary.contact_model=0")],
+        ),
+        spec(
+            S4_V21,
+            "S4 bounces: hybrid contact, 21 m/s",
+            PASSIVE_V20,
+            "examples/passive_v20.toml",
+            &[cp.clone(), s("trolleybus.v=21.0")],
+        ),
+        spec(
+            S6_ACTIVE_V20,
+            "S6 Tables 5.3.4/6.4.1, PA-I force control, 20 m/s",
+            ACTIVE_V20,
+            "examples/active_v20.toml",
+            std::slice::from_ref(&cpc),
+        ),
     ]);
     let mut dewire = vec![cpc];
     if quick {
-        dewire.extend([s("catenary.line=[{spans=2},{gap=30.0}]"), s("controller.x_dewire=35.0"), s("controller.x_rewire=92.0")]);
+        dewire.extend([
+            s("catenary.line=[{spans=2},{gap=30.0}]"),
+            s("controller.x_dewire=35.0"),
+            s("controller.x_rewire=92.0"),
+        ]);
     }
-    out.push(spec(S7_DEWIRE_V14, "S7 Tables 6.2.1/6.4.1, planned de-/re-wiring, 14 m/s", DEWIRE_V14, "examples/dewire_v14.toml", &dewire));
+    out.push(spec(
+        S7_DEWIRE_V14,
+        "S7 Tables 6.2.1/6.4.1, planned de-/re-wiring, 14 m/s",
+        DEWIRE_V14,
+        "examples/dewire_v14.toml",
+        &dewire,
+    ));
     for v in S5_SPEEDS {
         for l in S5_HARDWARE {
             out.push(spec(
@@ -165,7 +263,12 @@ pub fn specs(quick: bool) -> Vec<Spec> {
                 &format!("S5 risk map cell v = {v} m/s, L_rh = {l} m"),
                 PASSIVE_V20,
                 "examples/passive_v20.toml",
-                &[format!("trolleybus.v={v:.1}"), format!("catenary.hardware_length={l:.1}"), s("outputs=[\"catenary.gap\"]"), s("output_interval=0.1")],
+                &[
+                    format!("trolleybus.v={v:.1}"),
+                    format!("catenary.hardware_length={l:.1}"),
+                    s("outputs=[\"catenary.gap\"]"),
+                    s("output_interval=0.1"),
+                ],
             ));
         }
     }
@@ -193,7 +296,12 @@ fn applicable(text: &str, file: &str, user: &[String]) -> Result<Vec<String>, Ru
 
 /// Runs every spec into `out/runs/<key>/` in parallel (the global rayon pool: one thread per
 /// core), returns them by key. The first failure is returned as the error.
-pub fn run_all(specs: Vec<Spec>, out: &Path, user: &[String], quiet: bool) -> Result<BTreeMap<String, Done>, RunError> {
+pub fn run_all(
+    specs: Vec<Spec>,
+    out: &Path,
+    user: &[String],
+    quiet: bool,
+) -> Result<BTreeMap<String, Done>, RunError> {
     let total = specs.len();
     let finished = AtomicUsize::new(0);
     let results: Vec<Result<Done, RunError>> = specs
@@ -201,8 +309,16 @@ pub fn run_all(specs: Vec<Spec>, out: &Path, user: &[String], quiet: bool) -> Re
         .map(|mut sp| {
             sp.sets.extend(applicable(sp.text, sp.file, user)?);
             let loaded = embedded(sp.text, sp.file, &sp.sets)?;
-            let opts = RunOptions { out_dir: out.join("runs").join(&sp.key), quiet: true, plots: false, fmus: None };
-            let outcome = run(&loaded, &opts).map_err(|e| RunError::Scenario { file: format!("run {}", sp.key), message: e.to_string() })?;
+            let opts = RunOptions {
+                out_dir: out.join("runs").join(&sp.key),
+                quiet: true,
+                plots: false,
+                fmus: None,
+            };
+            let outcome = run(&loaded, &opts).map_err(|e| RunError::Scenario {
+                file: format!("run {}", sp.key),
+                message: e.to_string(),
+            })?;
             let n = finished.fetch_add(1, Ordering::Relaxed) + 1;
             if !quiet {
                 eprintln!("[{n:>3}/{total}] {}", sp.key);

@@ -189,7 +189,14 @@ const T333: [PeakRef; 6] = [
     ("m2", "after", [(0.014, -0.0019), (14.94, -0.15), (2.15, -2.84)], None),
 ];
 
-fn peak_table(t: &mut Table, prefix: &str, refs: &[PeakRef], vp: &VehiclePeaks, p: &TrolleybusParams, step: bool) {
+fn peak_table(
+    t: &mut Table,
+    prefix: &str,
+    refs: &[PeakRef],
+    vp: &VehiclePeaks,
+    p: &TrolleybusParams,
+    step: bool,
+) {
     let names = ["displacement (m)", "velocity (m/s)", "acceleration (m/s²)"];
     let abs_tol = [0.002, 0.02, 0.5];
     for (obj, phase, q, lasting) in refs {
@@ -216,7 +223,10 @@ fn peak_table(t: &mut Table, prefix: &str, refs: &[PeakRef], vp: &VehiclePeaks, 
                 );
             }
         }
-        let settle_q = format!("{obj}: vibration lasting after m1r hits (s, to ±1 % of the {})", if step { "step" } else { "bump height around 0" });
+        let settle_q = format!(
+            "{obj}: vibration lasting after m1r hits (s, to ±1 % of the {})",
+            if step { "step" } else { "bump height around 0" }
+        );
         let why = if !m.settled {
             "not settled before the front tyre meets the next bump (a lower bound), as the thesis says for m2".to_string()
         } else if step {
@@ -225,15 +235,37 @@ fn peak_table(t: &mut Table, prefix: &str, refs: &[PeakRef], vp: &VehiclePeaks, 
             "E11 (assumed bump shape); read by eye in the thesis".to_string()
         };
         match lasting {
-            Some(v) => t.num(&format!("{prefix}.{obj}.{phase}.settle"), &settle_q, *v, Some(m.settle), (0.15, 0.0), &why),
-            None if *phase == "after" => t.text(&format!("{prefix}.{obj}.{phase}.settle"), &settle_q, "still vibrating when m1f hits the next bump", Some(m.settle), &why),
+            Some(v) => t.num(
+                &format!("{prefix}.{obj}.{phase}.settle"),
+                &settle_q,
+                *v,
+                Some(m.settle),
+                (0.15, 0.0),
+                &why,
+            ),
+            None if *phase == "after" => t.text(
+                &format!("{prefix}.{obj}.{phase}.settle"),
+                &settle_q,
+                "still vibrating when m1f hits the next bump",
+                Some(m.settle),
+                &why,
+            ),
             None => t,
         };
     }
 }
 
 #[allow(clippy::too_many_arguments)]
-fn peak_why(obj: &str, phase: &str, k: usize, which: &str, step: bool, thesis: f64, vp: &VehiclePeaks, p: &TrolleybusParams) -> String {
+fn peak_why(
+    obj: &str,
+    phase: &str,
+    k: usize,
+    which: &str,
+    step: bool,
+    thesis: f64,
+    vp: &VehiclePeaks,
+    p: &TrolleybusParams,
+) -> String {
     if !step {
         if obj == "m2" && phase == "after" && k == 1 && which == "max" {
             return format!("as printed: {thesis} m/s is no body velocity (the line's columns look shifted); E11");
@@ -321,10 +353,37 @@ pub fn s2(ctx: &Ctx) -> Res<Vec<Table>> {
         let why = "E11: the bump shape (0.05 m × 3 m trapezoid) is assumed, and the thesis does not say over \
                    which interval or with which weighting its RMS is taken";
         let k = format!("t334.v{v}");
-        t.num(&format!("{k}.a2_rms"), &format!("{v} m/s: a2 RMS (m/s²)"), thesis, s.a2_rms, (0.10, 0.0), why)
-            .num(&format!("{k}.a2_rms_wk"), &format!("{v} m/s: a2 RMS, Wk-weighted (m/s²)"), thesis, s.a2_rms_wk, (0.10, 0.0), why)
-            .num(&format!("{k}.a2_mtvv"), &format!("{v} m/s: a2 MTVV, 1 s running RMS (m/s²)"), thesis, s.a2_mtvv, (0.10, 0.0), why)
-            .text(&format!("{k}.a2_peak"), &format!("{v} m/s: |a2| peak (m/s²)"), "", Some(peak), "for scale: the largest instantaneous body acceleration");
+        t.num(
+            &format!("{k}.a2_rms"),
+            &format!("{v} m/s: a2 RMS (m/s²)"),
+            thesis,
+            s.a2_rms,
+            (0.10, 0.0),
+            why,
+        )
+        .num(
+            &format!("{k}.a2_rms_wk"),
+            &format!("{v} m/s: a2 RMS, Wk-weighted (m/s²)"),
+            thesis,
+            s.a2_rms_wk,
+            (0.10, 0.0),
+            why,
+        )
+        .num(
+            &format!("{k}.a2_mtvv"),
+            &format!("{v} m/s: a2 MTVV, 1 s running RMS (m/s²)"),
+            thesis,
+            s.a2_mtvv,
+            (0.10, 0.0),
+            why,
+        )
+        .text(
+            &format!("{k}.a2_peak"),
+            &format!("{v} m/s: |a2| peak (m/s²)"),
+            "",
+            Some(peak),
+            "for scale: the largest instantaneous body acceleration",
+        );
     }
     out.push(t);
 
@@ -343,10 +402,38 @@ pub fn s2(ctx: &Ctx) -> Res<Vec<Table>> {
         let (amax, amin) = measure::range_over(rec, "trolleybus.a2", &idx)?;
         let why = "E11: the thesis's random-road gain 0.45 cannot be read; ISO 8608 class A (the smoothest) replaces it, so the body moves far less than on the thesis's road";
         let k = format!("s2rand.v{v}");
-        t.num(&format!("{k}.z2_min"), &format!("{v} m/s: z2 min (m)"), -0.007, Some(zmin), (0.2, 0.0), why)
-            .num(&format!("{k}.z2_max"), &format!("{v} m/s: z2 max (m)"), 0.015, Some(zmax), (0.2, 0.0), why)
-            .num(&format!("{k}.a2_min"), &format!("{v} m/s: a2 min (m/s²)"), -3.0, Some(amin), (0.2, 0.0), why)
-            .num(&format!("{k}.a2_max"), &format!("{v} m/s: a2 max (m/s²)"), 3.0, Some(amax), (0.2, 0.0), why);
+        t.num(
+            &format!("{k}.z2_min"),
+            &format!("{v} m/s: z2 min (m)"),
+            -0.007,
+            Some(zmin),
+            (0.2, 0.0),
+            why,
+        )
+        .num(
+            &format!("{k}.z2_max"),
+            &format!("{v} m/s: z2 max (m)"),
+            0.015,
+            Some(zmax),
+            (0.2, 0.0),
+            why,
+        )
+        .num(
+            &format!("{k}.a2_min"),
+            &format!("{v} m/s: a2 min (m/s²)"),
+            -3.0,
+            Some(amin),
+            (0.2, 0.0),
+            why,
+        )
+        .num(
+            &format!("{k}.a2_max"),
+            &format!("{v} m/s: a2 max (m/s²)"),
+            3.0,
+            Some(amax),
+            (0.2, 0.0),
+            why,
+        );
     }
     out.push(t);
     Ok(out)
@@ -363,9 +450,27 @@ pub fn s3(ctx: &Ctx) -> Res<Table> {
          vehicle runs s3_* against the catenary–pantograph runs s1_* at the same speed.",
     );
     let cases = [
-        (runs::S3_SMOOTH_V14, runs::S1_V14, "14 m/s smooth", 105.0, "effectively overlap (Fig. 3.4.7)"),
-        (runs::S3_STEP_V14, runs::S1_V14, "14 m/s step 0.05 m", 105.0, "no significant difference (Fig. 3.4.10)"),
-        (runs::S3_BUMPS_V14, runs::S1_V14, "14 m/s bumps", 105.0, "effectively overlap (Fig. 3.4.15)"),
+        (
+            runs::S3_SMOOTH_V14,
+            runs::S1_V14,
+            "14 m/s smooth",
+            105.0,
+            "effectively overlap (Fig. 3.4.7)",
+        ),
+        (
+            runs::S3_STEP_V14,
+            runs::S1_V14,
+            "14 m/s step 0.05 m",
+            105.0,
+            "no significant difference (Fig. 3.4.10)",
+        ),
+        (
+            runs::S3_BUMPS_V14,
+            runs::S1_V14,
+            "14 m/s bumps",
+            105.0,
+            "effectively overlap (Fig. 3.4.15)",
+        ),
         (runs::S3_RANDOM_V14, runs::S1_V14, "14 m/s random", 105.0, "< 5 N (≤ 4 %)"),
         (runs::S3_RANDOM_V20, runs::S1_V20, "20 m/s random", 110.0, "< 5 N (≤ 4 %)"),
     ];
@@ -396,10 +501,24 @@ pub fn s4(ctx: &Ctx) -> Res<Table> {
     let offset = 89.0 - req(ctx.summary(runs::S1_V1)?.F_contact_rms, "rms")?;
     let preload = format!("the preload offset of Table 3.2.3 (≈ {} N)", fmt_num(offset));
     t.num("t431.normal.rms", "normal: F_ic RMS (N)", 108.0, n.F_contact_rms, (0.05, 0.0), &preload)
-        .num("t431.normal.max", "normal: F_ic max (N)", 152.0, n.F_contact_max, (0.05, 0.0), "E7's damper jump at the supports, see Table 3.2.3 (20 m/s max)")
+        .num(
+            "t431.normal.max",
+            "normal: F_ic max (N)",
+            152.0,
+            n.F_contact_max,
+            (0.05, 0.0),
+            "E7's damper jump at the supports, see Table 3.2.3 (20 m/s max)",
+        )
         .num("t431.normal.min", "normal: F_ic min (N)", 0.0, n.F_contact_min, (0.0, 2.0), "")
         .num("t431.hybrid.rms", "hybrid: F_ic RMS (N)", 94.5, hy.F_contact_rms, (0.05, 0.0), no_sep)
-        .num("t431.hybrid.max", "hybrid: F_ic max (N)", 142.0, hy.F_contact_max, (0.05, 0.0), no_sep)
+        .num(
+            "t431.hybrid.max",
+            "hybrid: F_ic max (N)",
+            142.0,
+            hy.F_contact_max,
+            (0.05, 0.0),
+            no_sep,
+        )
         .num("t431.hybrid.min", "hybrid: F_ic min (N)", 0.0, hy.F_contact_min, (0.0, 2.0), "")
         .num(
             "t431.rms_change",
@@ -411,13 +530,42 @@ pub fn s4(ctx: &Ctx) -> Res<Table> {
         );
     let (n15, h15) = (ctx.summary(runs::S4_HW15_NORMAL)?, ctx.summary(runs::S4_HW15)?);
     for (label, s, key, note) in [
-        ("L_rh 15 m, normal", n15, "normal15", "bilateral: the head stays glued; F_raw < 0 is reported as F_contact = 0"),
+        (
+            "L_rh 15 m, normal",
+            n15,
+            "normal15",
+            "bilateral: the head stays glued; F_raw < 0 is reported as F_contact = 0",
+        ),
         ("L_rh 15 m, hybrid", h15, "hybrid15", "unilateral: the head leaves the wire and flies"),
     ] {
-        t.text(&format!("t431.{key}.rms"), &format!("{label}: F_ic RMS (N)"), "", s.F_contact_rms, "not in the thesis")
-            .text(&format!("t431.{key}.max"), &format!("{label}: F_ic max (N)"), "", s.F_contact_max, "not in the thesis")
-            .text(&format!("t431.{key}.loss"), &format!("{label}: time with F_contact = 0 (%)"), "", s.contact_loss_pct, note)
-            .text(&format!("t431.{key}.sep"), &format!("{label}: separations"), "", Some(s.n_separations as f64), "");
+        t.text(
+            &format!("t431.{key}.rms"),
+            &format!("{label}: F_ic RMS (N)"),
+            "",
+            s.F_contact_rms,
+            "not in the thesis",
+        )
+        .text(
+            &format!("t431.{key}.max"),
+            &format!("{label}: F_ic max (N)"),
+            "",
+            s.F_contact_max,
+            "not in the thesis",
+        )
+        .text(
+            &format!("t431.{key}.loss"),
+            &format!("{label}: time with F_contact = 0 (%)"),
+            "",
+            s.contact_loss_pct,
+            note,
+        )
+        .text(
+            &format!("t431.{key}.sep"),
+            &format!("{label}: separations"),
+            "",
+            Some(s.n_separations as f64),
+            "",
+        );
     }
     let change15 = pct(req(h15.F_contact_rms, "rms")?, req(n15.F_contact_rms, "rms")?);
     t.text(
@@ -496,7 +644,12 @@ pub fn bounces(ctx: &Ctx) -> Res<Table> {
         let d = ctx.run(key)?;
         let span = measure::span_params(&d.loaded);
         let from = d.loaded.scenario.stats_from;
-        let fl: Vec<Flight> = measure::flights(&d.outcome.recorded, from, span.span_length, bounce(d, span.k_max).dt_kv)?;
+        let fl: Vec<Flight> = measure::flights(
+            &d.outcome.recorded,
+            from,
+            span.span_length,
+            bounce(d, span.k_max).dt_kv,
+        )?;
         let x = col(&d.outcome.recorded, "trolleybus.x")?;
         let idx = measure::window(&d.outcome.recorded, from);
         let spans = match (idx.first(), idx.last()) {
@@ -551,7 +704,9 @@ pub fn s5(ctx: &Ctx) -> Res<RiskMap> {
             loss[il][iv] = s.contact_loss_pct.unwrap_or(0.0);
         }
     }
-    let first_loss = |il: usize| runs::S5_SPEEDS.iter().enumerate().find(|(iv, _)| loss[il][*iv] > 0.0).map(|(_, v)| *v);
+    let first_loss = |il: usize| {
+        runs::S5_SPEEDS.iter().enumerate().find(|(iv, _)| loss[il][*iv] > 0.0).map(|(_, v)| *v)
+    };
     let last = runs::S5_HARDWARE.len() - 1;
     let iv22 = runs::S5_SPEEDS.len() - 1;
     let iv20 = runs::S5_SPEEDS.iter().position(|v| *v == 20.0).unwrap_or(iv22);
@@ -574,7 +729,8 @@ pub fn s5(ctx: &Ctx) -> Res<RiskMap> {
         )
         .text("s5.gap_l15_v22", "L_rh 15 m, 22 m/s: largest gap (mm)", "largest at high speed and long hardware", Some(gap[last][iv22]), "agrees: the largest gaps are at 21–22 m/s with the longest hardware")
         .text("s5.risk_l0_v22", "L_rh 0, 22 m/s: worst risk rank", "arcing from 17–19 m/s", Some(risk[0][iv22]), "above its loss threshold (21 m/s here) the head flies far (rank 5): the threshold moves with c_w (E7)");
-    let mut md = String::from("Largest gap (mm) / worst risk rank per cell:\n\n| L_rh (m) \\ v (m/s) |");
+    let mut md =
+        String::from("Largest gap (mm) / worst risk rank per cell:\n\n| L_rh (m) \\ v (m/s) |");
     for v in runs::S5_SPEEDS {
         let _ = write!(md, " {v} |");
     }
@@ -595,7 +751,11 @@ pub fn s5(ctx: &Ctx) -> Res<RiskMap> {
 // S6
 
 fn case<'a>(st: &'a Study, name: &str) -> Res<&'a Analysis> {
-    st.cases.iter().find(|c| c.name == name).map(|c| &c.analysis).ok_or_else(|| format!("design case {name} missing"))
+    st.cases
+        .iter()
+        .find(|c| c.name == name)
+        .map(|c| &c.analysis)
+        .ok_or_else(|| format!("design case {name} missing"))
 }
 
 /// The design study of one mode, with the validate `--set`s that name its parameters.
@@ -641,14 +801,52 @@ pub fn s6(ctx: &Ctx) -> Res<Vec<Table>> {
     ] {
         let a = case(st, name)?;
         let key = name.replace(' ', "_");
-        t.num(&format!("t532.{key}.pm"), &format!("{name}: PM (°)"), pm, a.margins.phase_margin_deg, (0.10, 2.0), why)
-            .num(&format!("t532.{key}.gm"), &format!("{name}: GM (dB)"), gm, a.margins.gain_margin_db, (0.10, 1.0), why)
-            .text(&format!("t532.{key}.wc"), &format!("{name}: crossover ωc (rad/s)"), if name.contains("PA") { "22.5 (5.3.4)" } else { "" }, a.margins.crossover_rad_s, "")
-            .text(&format!("t532.{key}.stable"), &format!("{name}: closed loop stable (1 = yes)"), "1", Some(if a.stable { 1.0 } else { 0.0 }), "");
+        t.num(
+            &format!("t532.{key}.pm"),
+            &format!("{name}: PM (°)"),
+            pm,
+            a.margins.phase_margin_deg,
+            (0.10, 2.0),
+            why,
+        )
+        .num(
+            &format!("t532.{key}.gm"),
+            &format!("{name}: GM (dB)"),
+            gm,
+            a.margins.gain_margin_db,
+            (0.10, 1.0),
+            why,
+        )
+        .text(
+            &format!("t532.{key}.wc"),
+            &format!("{name}: crossover ωc (rad/s)"),
+            if name.contains("PA") { "22.5 (5.3.4)" } else { "" },
+            a.margins.crossover_rad_s,
+            "",
+        )
+        .text(
+            &format!("t532.{key}.stable"),
+            &format!("{name}: closed loop stable (1 = yes)"),
+            "1",
+            Some(if a.stable { 1.0 } else { 0.0 }),
+            "",
+        );
     }
     let pai = case(st, "PA-I")?;
-    t.text("t532.PA-I.pm_unfiltered", "PA-I without the measurement filter: PM (°)", "53.3", pai.margins_unfiltered.phase_margin_deg, "E8 quotes margins without and with tau_meas")
-        .text("t532.PA-I.gm_unfiltered", "PA-I without the measurement filter: GM (dB)", "29.8", pai.margins_unfiltered.gain_margin_db, "");
+    t.text(
+        "t532.PA-I.pm_unfiltered",
+        "PA-I without the measurement filter: PM (°)",
+        "53.3",
+        pai.margins_unfiltered.phase_margin_deg,
+        "E8 quotes margins without and with tau_meas",
+    )
+    .text(
+        "t532.PA-I.gm_unfiltered",
+        "PA-I without the measurement filter: GM (dB)",
+        "29.8",
+        pai.margins_unfiltered.gain_margin_db,
+        "",
+    );
     let mut out = vec![t];
 
     let mut t = Table::new(
@@ -667,12 +865,38 @@ pub fn s6(ctx: &Ctx) -> Res<Vec<Table>> {
         let m = &case(st, name)?.step.metrics;
         let k = format!("t533.{}", name.replace(' ', "_"));
         match rise {
-            Some(r) => t.num(&format!("{k}.rise"), &format!("{name}: rise time 10–90 % (s)"), r, m.rise_time_s, (0.15, 0.0), if name == "PA-I" { e_step_i } else { e_step }),
-            None => t.text(&format!("{k}.rise"), &format!("{name}: rise time 10–90 % (s)"), "", m.rise_time_s, ""),
+            Some(r) => t.num(
+                &format!("{k}.rise"),
+                &format!("{name}: rise time 10–90 % (s)"),
+                r,
+                m.rise_time_s,
+                (0.15, 0.0),
+                if name == "PA-I" { e_step_i } else { e_step },
+            ),
+            None => t.text(
+                &format!("{k}.rise"),
+                &format!("{name}: rise time 10–90 % (s)"),
+                "",
+                m.rise_time_s,
+                "",
+            ),
         };
         match settle {
-            Some(s) => t.num(&format!("{k}.settle"), &format!("{name}: settling time ±2 % (s)"), s, m.settling_time_s, (0.15, 0.0), if name == "PA-I" { e_step_i } else { e_step }),
-            None => t.text(&format!("{k}.settle"), &format!("{name}: settling time ±2 % (s)"), "", m.settling_time_s, ""),
+            Some(s) => t.num(
+                &format!("{k}.settle"),
+                &format!("{name}: settling time ±2 % (s)"),
+                s,
+                m.settling_time_s,
+                (0.15, 0.0),
+                if name == "PA-I" { e_step_i } else { e_step },
+            ),
+            None => t.text(
+                &format!("{k}.settle"),
+                &format!("{name}: settling time ±2 % (s)"),
+                "",
+                m.settling_time_s,
+                "",
+            ),
         };
         match os {
             Some("0") => t.num(&format!("{k}.overshoot"), &format!("{name}: overshoot (%)"), 0.0, m.overshoot_pct, (0.0, 2.0), "relative to its low final value (steady-state error below): without the integrator the PA settles at K·G(0)/(1 + K·G(0))"),
@@ -686,11 +910,20 @@ pub fn s6(ctx: &Ctx) -> Res<Vec<Table>> {
     }
     let a = ctx.summary(runs::S6_ACTIVE_V20)?;
     let f_ref = measure::controller_params(&ctx.run(runs::S6_ACTIVE_V20)?.loaded).f_ref;
-    t.num("t533.sim.sse", "PA-I, 20 m/s run: (F_ref − mean F_ic)/F_ref (%)", 0.0, Some(100.0 * (f_ref - req(a.F_contact_mean, "mean")?) / f_ref), (0.0, 1.0), "the support kinks are not symmetric about the mean");
+    t.num(
+        "t533.sim.sse",
+        "PA-I, 20 m/s run: (F_ref − mean F_ic)/F_ref (%)",
+        0.0,
+        Some(100.0 * (f_ref - req(a.F_contact_mean, "mean")?) / f_ref),
+        (0.0, 1.0),
+        "the support kinks are not symmetric about the mean",
+    );
     out.push(t);
 
     let (p, ac) = (ctx.summary(runs::S1_V20)?, a);
-    let var = |s: &Summary| -> Res<f64> { Ok(req(s.F_contact_max, "max")? - req(s.F_contact_min, "min")?) };
+    let var = |s: &Summary| -> Res<f64> {
+        Ok(req(s.F_contact_max, "max")? - req(s.F_contact_min, "min")?)
+    };
     let disp = |key: &str| -> Res<f64> {
         let d = ctx.run(key)?;
         let idx = measure::window(&d.outcome.recorded, d.loaded.scenario.stats_from);
@@ -703,7 +936,9 @@ pub fn s6(ctx: &Ctx) -> Res<Vec<Table>> {
         let rec = &d.outcome.recorded;
         let idx = measure::window(rec, d.loaded.scenario.stats_from);
         let (zh, zw) = (col(rec, "pantograph.z_head")?, col(rec, "catenary.Z_wire")?);
-        let (hi, lo) = idx.iter().fold((f64::NEG_INFINITY, f64::INFINITY), |(a, b), &i| (a.max(zh[i] - zw[i]), b.min(zh[i] - zw[i])));
+        let (hi, lo) = idx.iter().fold((f64::NEG_INFINITY, f64::INFINITY), |(a, b), &i| {
+            (a.max(zh[i] - zw[i]), b.min(zh[i] - zw[i]))
+        });
         Ok(1000.0 * (hi - lo))
     };
     let (up, ua) = (uplift(runs::S1_V20)?, uplift(runs::S6_ACTIVE_V20)?);
@@ -750,7 +985,12 @@ pub fn s7(ctx: &Ctx) -> Res<S7> {
     let dw = s.dewire.as_ref().ok_or("the de-wiring run has no de-wirement summary")?;
     let ev = dw.events.first().ok_or("no de-wirement event")?;
     let mut checks = vec![
-        Check { name: "a planned de-wirement took place".into(), required: "≥ 1 event".into(), ours: format!("{} event(s)", dw.n_dewirements), pass: dw.n_dewirements >= 1 },
+        Check {
+            name: "a planned de-wirement took place".into(),
+            required: "≥ 1 event".into(),
+            ours: format!("{} event(s)", dw.n_dewirements),
+            pass: dw.n_dewirements >= 1,
+        },
         Check {
             name: "the head never touches a wire-free stretch".into(),
             required: "touched_wire_free = false".into(),
@@ -868,12 +1108,53 @@ pub fn s7(ctx: &Ctx) -> Res<S7> {
         let m = &a.step.metrics;
         let k = format!("t631.{}", name.replace(' ', "_"));
         let why = if name.starts_with("thesis") { e8p } else { e8d };
-        t.num(&format!("{k}.rise"), &format!("{name}: rise time (s)"), rise, m.rise_time_s, (0.10, 0.0), why)
-            .num(&format!("{k}.settle"), &format!("{name}: settling time (s)"), settle, m.settling_time_s, (0.15, 0.0), why)
-            .num(&format!("{k}.sse"), &format!("{name}: steady-state error (%)"), sse, m.steady_state_error_pct, (0.0, 0.5), why)
-            .text(&format!("{k}.overshoot"), &format!("{name}: overshoot (%)"), "< 20", m.overshoot_pct, why)
-            .num(&format!("{k}.pm"), &format!("{name}: PM (°)"), pm, a.margins.phase_margin_deg, (0.10, 2.0), why)
-            .num(&format!("{k}.gm"), &format!("{name}: GM (dB)"), gm, a.margins.gain_margin_db, (0.10, 1.0), why);
+        t.num(
+            &format!("{k}.rise"),
+            &format!("{name}: rise time (s)"),
+            rise,
+            m.rise_time_s,
+            (0.10, 0.0),
+            why,
+        )
+        .num(
+            &format!("{k}.settle"),
+            &format!("{name}: settling time (s)"),
+            settle,
+            m.settling_time_s,
+            (0.15, 0.0),
+            why,
+        )
+        .num(
+            &format!("{k}.sse"),
+            &format!("{name}: steady-state error (%)"),
+            sse,
+            m.steady_state_error_pct,
+            (0.0, 0.5),
+            why,
+        )
+        .text(
+            &format!("{k}.overshoot"),
+            &format!("{name}: overshoot (%)"),
+            "< 20",
+            m.overshoot_pct,
+            why,
+        )
+        .num(
+            &format!("{k}.pm"),
+            &format!("{name}: PM (°)"),
+            pm,
+            a.margins.phase_margin_deg,
+            (0.10, 2.0),
+            why,
+        )
+        .num(
+            &format!("{k}.gm"),
+            &format!("{name}: GM (dB)"),
+            gm,
+            a.margins.gain_margin_db,
+            (0.10, 1.0),
+            why,
+        );
     }
     tables.push(t);
 
@@ -916,7 +1197,8 @@ pub fn sizing(ctx: &Ctx, tl: &DewireTimeline) -> Res<(String, Table)> {
     let idx_force = measure::window(&a.outcome.recorded, a.loaded.scenario.stats_from);
     let force: Duty = measure::duty(&a.outcome.recorded, &idx_force, pp.d_ap, pp.l_pb)?;
     let mode = col(&dw.outcome.recorded, "controller.mode")?;
-    let idx_dw: Vec<usize> = (0..mode.len()).filter(|&i| mode[i] == 2.0 || mode[i] == 3.0).collect();
+    let idx_dw: Vec<usize> =
+        (0..mode.len()).filter(|&i| mode[i] == 2.0 || mode[i] == 3.0).collect();
     let pd = measure::pantograph_params(&dw.loaded);
     let dewire: Duty = measure::duty(&dw.outcome.recorded, &idx_dw, pd.d_ap, pd.l_pb)?;
     let idx_dw_force = measure::window(&dw.outcome.recorded, dw.loaded.scenario.stats_from);
@@ -951,7 +1233,8 @@ pub fn sizing(ctx: &Ctx, tl: &DewireTimeline) -> Res<(String, Table)> {
     let all = [&force, &dewire, &after];
     // The re-contact transient runs into the limit F_act_max: its force says only "at least the
     // limit", so the force rating comes from the two unsaturated duties.
-    let peak_f = [&force, &dewire].iter().map(|d| d.f_max.abs().max(d.f_min.abs())).fold(0.0, f64::max);
+    let peak_f =
+        [&force, &dewire].iter().map(|d| d.f_max.abs().max(d.f_min.abs())).fold(0.0, f64::max);
     let peak_v = all.iter().map(|d| d.v_act_max).fold(0.0, f64::max);
     let peak_stroke = all.iter().map(|d| d.stroke_boom.max(d.stroke_integral)).fold(0.0, f64::max);
     let peak_p = all.iter().map(|d| d.power_max).fold(0.0, f64::max);

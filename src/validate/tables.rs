@@ -54,15 +54,44 @@ impl Table {
     }
 
     /// Adds a row with a thesis number.
-    pub fn num(&mut self, key: &str, quantity: &str, thesis: f64, ours: Option<f64>, tol: (f64, f64), why: &str) -> &mut Self {
-        self.rows.push(Row { key: key.into(), quantity: quantity.into(), thesis: Ref::Num(thesis), ours, tol, why: why.into() });
+    pub fn num(
+        &mut self,
+        key: &str,
+        quantity: &str,
+        thesis: f64,
+        ours: Option<f64>,
+        tol: (f64, f64),
+        why: &str,
+    ) -> &mut Self {
+        self.rows.push(Row {
+            key: key.into(),
+            quantity: quantity.into(),
+            thesis: Ref::Num(thesis),
+            ours,
+            tol,
+            why: why.into(),
+        });
         self
     }
 
     /// Adds a row with a thesis statement (or bound) in words.
-    pub fn text(&mut self, key: &str, quantity: &str, thesis: &str, ours: Option<f64>, why: &str) -> &mut Self {
+    pub fn text(
+        &mut self,
+        key: &str,
+        quantity: &str,
+        thesis: &str,
+        ours: Option<f64>,
+        why: &str,
+    ) -> &mut Self {
         let thesis = if thesis.is_empty() { Ref::None } else { Ref::Text(thesis.into()) };
-        self.rows.push(Row { key: key.into(), quantity: quantity.into(), thesis, ours, tol: (0.0, 0.0), why: why.into() });
+        self.rows.push(Row {
+            key: key.into(),
+            quantity: quantity.into(),
+            thesis,
+            ours,
+            tol: (0.0, 0.0),
+            why: why.into(),
+        });
         self
     }
 
@@ -87,7 +116,14 @@ impl Table {
                 Ref::None => "–".into(),
             };
             let ours = r.ours.map_or_else(|| "n/a".to_string(), fmt_num);
-            let _ = writeln!(s, "| {} | {} | {ours} | {} | {} |", cell(&r.quantity), cell(&thesis), difference(r), cell(&why(r)));
+            let _ = writeln!(
+                s,
+                "| {} | {} | {ours} | {} | {} |",
+                cell(&r.quantity),
+                cell(&thesis),
+                difference(r),
+                cell(&why(r))
+            );
         }
         s.push('\n');
         for n in &self.notes {
@@ -204,7 +240,14 @@ pub struct Check {
 pub fn checks_markdown(checks: &[Check]) -> String {
     let mut s = String::from("| check | required | ours | result |\n| --- | --- | --- | --- |\n");
     for c in checks {
-        let _ = writeln!(s, "| {} | {} | {} | {} |", cell(&c.name), cell(&c.required), cell(&c.ours), if c.pass { "PASS" } else { "FAIL" });
+        let _ = writeln!(
+            s,
+            "| {} | {} | {} | {} |",
+            cell(&c.name),
+            cell(&c.required),
+            cell(&c.ours),
+            if c.pass { "PASS" } else { "FAIL" }
+        );
     }
     s
 }
@@ -215,10 +258,16 @@ mod tests {
 
     #[test]
     fn numbers_parse_back() {
-        for v in [0.0, 1.0, -1.0, 98.145, 208.89, 0.1027, 1.2e-5, -2408.2, 131.58, 0.00071, 4.5e6, -0.00004] {
+        for v in [
+            0.0, 1.0, -1.0, 98.145, 208.89, 0.1027, 1.2e-5, -2408.2, 131.58, 0.00071, 4.5e6,
+            -0.00004,
+        ] {
             let s = fmt_num(v);
             let back: f64 = s.parse().unwrap_or_else(|_| panic!("{s}"));
-            assert!((back - v).abs() <= 1e-3 * v.abs().max(1e-9) + 1e-12 || v.abs() < 1e-12, "{v} -> {s}");
+            assert!(
+                (back - v).abs() <= 1e-3 * v.abs().max(1e-9) + 1e-12 || v.abs() < 1e-12,
+                "{v} -> {s}"
+            );
             assert!(!s.contains('e'), "{s}");
         }
         assert_eq!(fmt_num(98.14532), "98.15");
@@ -233,7 +282,10 @@ mod tests {
         t.num("b", "b", 100.0, Some(120.0), (0.05, 0.0), "reason b");
         t.num("c", "c", 0.0, Some(0.4), (0.05, 1.0), "");
         let md = t.markdown();
-        assert!(md.contains("| a | 100.0 | 103.0 | +3.000 (+3 %) | agrees (within ±5 %) |"), "{md}");
+        assert!(
+            md.contains("| a | 100.0 | 103.0 | +3.000 (+3 %) | agrees (within ±5 %) |"),
+            "{md}"
+        );
         assert!(md.contains("| b | 100.0 | 120.0 | +20.00 (+20 %) | reason b |"), "{md}");
         assert!(md.contains("| c | 0 | 0.4000 | +0.4000 | agrees"), "{md}");
         assert_eq!(cell("|a|"), "\\|a\\|");

@@ -8,7 +8,9 @@
 
 use actccs_fmi2::{declare_variables, Context, Model, ModelInfo, StepError, Variable};
 use actccs_fmu_glue::lookup;
-use actccs_model::catenary::{contact, ContactInputs, ContactOutputs, ContactParams, Line, Monitors};
+use actccs_model::catenary::{
+    contact, ContactInputs, ContactOutputs, ContactParams, Line, Monitors,
+};
 use actccs_model::error::require_finite;
 use serde::{Deserialize, Serialize};
 

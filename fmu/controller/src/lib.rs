@@ -83,13 +83,18 @@ impl Model for ControllerFmu {
     const VARIABLES: &'static [Variable] = VARIABLES;
 
     fn initialize(&mut self, ctx: &mut Context<'_>, last: bool) -> Result<(), String> {
-        let params = ControllerParams::from_lookup(&mut lookup::<ControllerFmu>(ctx.values)).map_err(|e| e.to_string())?;
+        let params = ControllerParams::from_lookup(&mut lookup::<ControllerFmu>(ctx.values))
+            .map_err(|e| e.to_string())?;
         let mut controller = Controller::new(params).map_err(|e| e.to_string())?;
         let u = inputs(ctx);
         controller.start(&u);
         write_outputs(ctx, &controller.outputs(&u));
         if last {
-            ctx.event(&format!("initialized in mode {:?} with {} de-wirement window(s)", controller.mode(), controller.windows().len()));
+            ctx.event(&format!(
+                "initialized in mode {:?} with {} de-wirement window(s)",
+                controller.mode(),
+                controller.windows().len()
+            ));
         }
         self.solver_step = ctx.values.real(Var::SolverStep);
         self.controller = Some(controller);
@@ -112,7 +117,11 @@ impl Model for ControllerFmu {
         controller.step(&u, h, self.solver_step).map_err(|e| StepError::Refused(e.to_string()))?;
         let after = controller.mode();
         if after != before {
-            ctx.event(&format!("t = {:.4} s, x = {:.3} m: mode {before:?} -> {after:?}", time + h, u.x));
+            ctx.event(&format!(
+                "t = {:.4} s, x = {:.3} m: mode {before:?} -> {after:?}",
+                time + h,
+                u.x
+            ));
         }
         let out = controller.outputs(&u);
         write_outputs(ctx, &out);

@@ -144,7 +144,14 @@ pub unsafe fn instantiate<M: Model>(
         let environment = functions.component_environment;
         let name = string_arg(instance_name).map(CStr::to_owned).unwrap_or_default();
         let early_error = |message: &str| {
-            log_to(callback, environment, &name, fmi2Error, LogCategory::Error, &format!("fmi2Instantiate: {message}"));
+            log_to(
+                callback,
+                environment,
+                &name,
+                fmi2Error,
+                LogCategory::Error,
+                &format!("fmi2Instantiate: {message}"),
+            );
             std::ptr::null_mut()
         };
         if instance_name.is_null() || name.as_bytes().is_empty() {
@@ -170,16 +177,19 @@ pub unsafe fn instantiate<M: Model>(
         let logger = Logger::new(callback, environment, name, logging_on != FMI2_FALSE);
         // The physics needs no resource files, so a location we cannot read is worth a warning,
         // not a refusal.
-        let resource_dir = match string_arg(resource_location).map(|s| s.to_string_lossy().into_owned()) {
-            None => None,
-            Some(uri) => match resource_path(&uri) {
-                Ok(path) => Some(path),
-                Err(message) => {
-                    logger.warning(&format!("fmi2Instantiate: {message}; continuing without resources"));
-                    None
-                }
-            },
-        };
+        let resource_dir =
+            match string_arg(resource_location).map(|s| s.to_string_lossy().into_owned()) {
+                None => None,
+                Some(uri) => match resource_path(&uri) {
+                    Ok(path) => Some(path),
+                    Err(message) => {
+                        logger.warning(&format!(
+                            "fmi2Instantiate: {message}; continuing without resources"
+                        ));
+                        None
+                    }
+                },
+            };
         let instance = Box::new(Instance::<M>::new(logger, resource_dir));
         instance.logger.event(&format!("fmi2Instantiate: {} instance created", M::INFO.identifier));
         Box::into_raw(instance) as fmi2Component
@@ -233,7 +243,14 @@ pub unsafe fn set_debug_logging<M: Model>(
                 Some(category) => parsed.push(category),
                 None => {
                     let known: Vec<_> = LogCategory::ALL.iter().map(|c| c.name()).collect();
-                    return refuse(instance, F, &format!("unknown log category \"{name}\" (declared: {})", known.join(", ")));
+                    return refuse(
+                        instance,
+                        F,
+                        &format!(
+                            "unknown log category \"{name}\" (declared: {})",
+                            known.join(", ")
+                        ),
+                    );
                 }
             }
         }
@@ -263,7 +280,13 @@ pub fn setup_experiment<M: Model>(
         }
         let stop = if stop_time_defined != FMI2_FALSE {
             if !(stop_time.is_finite() && stop_time >= start_time) {
-                return refuse(instance, F, &format!("stopTime = {stop_time}: must be finite and >= startTime = {start_time}"));
+                return refuse(
+                    instance,
+                    F,
+                    &format!(
+                        "stopTime = {stop_time}: must be finite and >= startTime = {start_time}"
+                    ),
+                );
             }
             Some(stop_time)
         } else {
@@ -277,22 +300,29 @@ pub fn setup_experiment<M: Model>(
 
 /// fmi2EnterInitializationMode
 pub fn enter_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status {
-    with_instance::<M>(c, "fmi2EnterInitializationMode", Call::EnterInitializationMode, |instance| {
-        instance.state = LifeState::InitializationMode;
-        instance.init_dirty = true;
-        fmi2OK
-    })
+    with_instance::<M>(
+        c,
+        "fmi2EnterInitializationMode",
+        Call::EnterInitializationMode,
+        |instance| {
+            instance.state = LifeState::InitializationMode;
+            instance.init_dirty = true;
+            fmi2OK
+        },
+    )
 }
 
 /// fmi2ExitInitializationMode
 pub fn exit_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status {
     const F: &str = "fmi2ExitInitializationMode";
-    with_instance::<M>(c, F, Call::ExitInitializationMode, |instance| match instance.initialize(true) {
-        Ok(()) => {
-            instance.state = LifeState::StepComplete;
-            fmi2OK
+    with_instance::<M>(c, F, Call::ExitInitializationMode, |instance| {
+        match instance.initialize(true) {
+            Ok(()) => {
+                instance.state = LifeState::StepComplete;
+                fmi2OK
+            }
+            Err(message) => fail(instance, F, &message),
         }
-        Err(message) => fail(instance, F, &message),
     })
 }
 
@@ -316,7 +346,10 @@ pub fn reset<M: Model>(c: fmi2Component) -> fmi2Status {
 // Getting and setting values
 
 /// Resolves a value reference to an index of the expected type, or the message why not.
-fn lookup<M: Model>(vr: fmi2ValueReference, expected: VarType) -> Result<(usize, &'static Variable), String> {
+fn lookup<M: Model>(
+    vr: fmi2ValueReference,
+    expected: VarType,
+) -> Result<(usize, &'static Variable), String> {
     let index = vr as usize;
     match M::VARIABLES.get(index) {
         Some(var) if var.var_type() == expected => Ok((index, var)),
@@ -326,7 +359,11 @@ fn lookup<M: Model>(vr: fmi2ValueReference, expected: VarType) -> Result<(usize,
             var.var_type().name(),
             expected.name()
         )),
-        None => Err(format!("value reference {vr} does not exist in {} (0..{})", M::INFO.identifier, M::VARIABLES.len())),
+        None => Err(format!(
+            "value reference {vr} does not exist in {} (0..{})",
+            M::INFO.identifier,
+            M::VARIABLES.len()
+        )),
     }
 }
 
@@ -349,12 +386,18 @@ unsafe fn get_values<M: Model, T>(
         };
         if instance.state == LifeState::InitializationMode && instance.init_dirty {
             if let Err(message) = instance.initialize(false) {
-                return refuse(instance, function, &format!("cannot compute the initial values: {message}"));
+                return refuse(
+                    instance,
+                    function,
+                    &format!("cannot compute the initial values: {message}"),
+                );
             }
         }
         for (r, slot) in vrs.iter().zip(out.iter_mut()) {
             match lookup::<M>(*r, var_type) {
-                Ok((index, _)) => *slot = read(instance.values.get(index).expect("index checked by lookup")),
+                Ok((index, _)) => {
+                    *slot = read(instance.values.get(index).expect("index checked by lookup"))
+                }
                 Err(message) => return refuse(instance, function, &message),
             }
         }
@@ -398,7 +441,13 @@ unsafe fn set_values<M: Model, T: Copy>(
                 return refuse(
                     instance,
                     function,
-                    &format!("{} ({:?}, {:?}) cannot be set in state {}", var.name, var.causality, var.variability, instance.state.name()),
+                    &format!(
+                        "{} ({:?}, {:?}) cannot be set in state {}",
+                        var.name,
+                        var.causality,
+                        var.variability,
+                        instance.state.name()
+                    ),
                 );
             }
             if let Err(message) = convert(var, *v) {
@@ -421,7 +470,12 @@ unsafe fn set_values<M: Model, T: Copy>(
 ///
 /// # Safety
 /// See [`get_values`].
-pub unsafe fn get_real<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Real) -> fmi2Status {
+pub unsafe fn get_real<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Real,
+) -> fmi2Status {
     get_values::<M, fmi2Real>(c, "fmi2GetReal", VarType::Real, vr, nvr, value, |v| match v {
         Value::Real(x) => *x,
         _ => f64::NAN,
@@ -432,8 +486,14 @@ pub unsafe fn get_real<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference
 ///
 /// # Safety
 /// See [`get_values`].
-pub unsafe fn get_integer<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Integer) -> fmi2Status {
-    get_values::<M, fmi2Integer>(c, "fmi2GetInteger", VarType::Integer, vr, nvr, value, |v| match v {
+pub unsafe fn get_integer<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Integer,
+) -> fmi2Status {
+    get_values::<M, fmi2Integer>(c, "fmi2GetInteger", VarType::Integer, vr, nvr, value, |v| match v
+    {
         Value::Integer(x) => *x,
         _ => 0,
     })
@@ -443,8 +503,14 @@ pub unsafe fn get_integer<M: Model>(c: fmi2Component, vr: *const fmi2ValueRefere
 ///
 /// # Safety
 /// See [`get_values`].
-pub unsafe fn get_boolean<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2Boolean) -> fmi2Status {
-    get_values::<M, fmi2Boolean>(c, "fmi2GetBoolean", VarType::Boolean, vr, nvr, value, |v| match v {
+pub unsafe fn get_boolean<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2Boolean,
+) -> fmi2Status {
+    get_values::<M, fmi2Boolean>(c, "fmi2GetBoolean", VarType::Boolean, vr, nvr, value, |v| match v
+    {
         Value::Boolean(true) => FMI2_TRUE,
         _ => FMI2_FALSE,
     })
@@ -454,7 +520,12 @@ pub unsafe fn get_boolean<M: Model>(c: fmi2Component, vr: *const fmi2ValueRefere
 ///
 /// # Safety
 /// See [`get_values`].
-pub unsafe fn get_string<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *mut fmi2String) -> fmi2Status {
+pub unsafe fn get_string<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *mut fmi2String,
+) -> fmi2Status {
     const F: &str = "fmi2GetString";
     // Collect into the instance's buffers first, then hand out pointers into them.
     let status = with_instance::<M>(c, F, Call::GetValues, |instance| {
@@ -463,7 +534,11 @@ pub unsafe fn get_string<M: Model>(c: fmi2Component, vr: *const fmi2ValueReferen
         };
         if instance.state == LifeState::InitializationMode && instance.init_dirty {
             if let Err(message) = instance.initialize(false) {
-                return refuse(instance, F, &format!("cannot compute the initial values: {message}"));
+                return refuse(
+                    instance,
+                    F,
+                    &format!("cannot compute the initial values: {message}"),
+                );
             }
         }
         let mut buffers = Vec::with_capacity(nvr);
@@ -494,10 +569,17 @@ pub unsafe fn get_string<M: Model>(c: fmi2Component, vr: *const fmi2ValueReferen
 ///
 /// # Safety
 /// See [`set_values`].
-pub unsafe fn set_real<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Real) -> fmi2Status {
-    set_values::<M, fmi2Real>(c, "fmi2SetReal", VarType::Real, vr, nvr, value, |var, v| match var.check_real(v) {
-        None => Ok(Value::Real(v)),
-        Some(message) => Err(message),
+pub unsafe fn set_real<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Real,
+) -> fmi2Status {
+    set_values::<M, fmi2Real>(c, "fmi2SetReal", VarType::Real, vr, nvr, value, |var, v| {
+        match var.check_real(v) {
+            None => Ok(Value::Real(v)),
+            Some(message) => Err(message),
+        }
     })
 }
 
@@ -505,10 +587,17 @@ pub unsafe fn set_real<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference
 ///
 /// # Safety
 /// See [`set_values`].
-pub unsafe fn set_integer<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Integer) -> fmi2Status {
-    set_values::<M, fmi2Integer>(c, "fmi2SetInteger", VarType::Integer, vr, nvr, value, |var, v| match var.check_integer(v) {
-        None => Ok(Value::Integer(v)),
-        Some(message) => Err(message),
+pub unsafe fn set_integer<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Integer,
+) -> fmi2Status {
+    set_values::<M, fmi2Integer>(c, "fmi2SetInteger", VarType::Integer, vr, nvr, value, |var, v| {
+        match var.check_integer(v) {
+            None => Ok(Value::Integer(v)),
+            Some(message) => Err(message),
+        }
     })
 }
 
@@ -516,15 +605,27 @@ pub unsafe fn set_integer<M: Model>(c: fmi2Component, vr: *const fmi2ValueRefere
 ///
 /// # Safety
 /// See [`set_values`].
-pub unsafe fn set_boolean<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2Boolean) -> fmi2Status {
-    set_values::<M, fmi2Boolean>(c, "fmi2SetBoolean", VarType::Boolean, vr, nvr, value, |_, v| Ok(Value::Boolean(v != FMI2_FALSE)))
+pub unsafe fn set_boolean<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2Boolean,
+) -> fmi2Status {
+    set_values::<M, fmi2Boolean>(c, "fmi2SetBoolean", VarType::Boolean, vr, nvr, value, |_, v| {
+        Ok(Value::Boolean(v != FMI2_FALSE))
+    })
 }
 
 /// fmi2SetString: the strings are copied; NULL and invalid UTF-8 are refused.
 ///
 /// # Safety
 /// See [`set_values`]; each string must be NULL or NUL-terminated.
-pub unsafe fn set_string<M: Model>(c: fmi2Component, vr: *const fmi2ValueReference, nvr: usize, value: *const fmi2String) -> fmi2Status {
+pub unsafe fn set_string<M: Model>(
+    c: fmi2Component,
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+    value: *const fmi2String,
+) -> fmi2Status {
     set_values::<M, fmi2String>(c, "fmi2SetString", VarType::String, vr, nvr, value, |var, v| {
         let s = string_arg(v).ok_or_else(|| format!("{}: the string pointer is NULL", var.name))?;
         s.to_str()
@@ -557,7 +658,11 @@ pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate
         let existing = *slot as *mut Snapshot<M>;
         if !existing.is_null() {
             if !instance.snapshots.contains(&existing) {
-                return refuse(instance, F, "*FMUstate is neither NULL nor a state of this instance");
+                return refuse(
+                    instance,
+                    F,
+                    "*FMUstate is neither NULL nor a state of this instance",
+                );
             }
             *existing = snapshot;
         } else {
@@ -611,7 +716,11 @@ pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstat
 ///
 /// # Safety
 /// `size` must be NULL or writable.
-pub unsafe fn serialized_fmu_state_size<M: Model>(c: fmi2Component, state: fmi2FMUstate, size: *mut usize) -> fmi2Status {
+pub unsafe fn serialized_fmu_state_size<M: Model>(
+    c: fmi2Component,
+    state: fmi2FMUstate,
+    size: *mut usize,
+) -> fmi2Status {
     const F: &str = "fmi2SerializedFMUstateSize";
     with_instance::<M>(c, F, Call::FmuState, |instance| {
         let Some(size) = size.as_mut() else {
@@ -634,7 +743,12 @@ pub unsafe fn serialized_fmu_state_size<M: Model>(c: fmi2Component, state: fmi2F
 ///
 /// # Safety
 /// `bytes` must be NULL or point to `size` writable bytes.
-pub unsafe fn serialize_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate, bytes: *mut fmi2Byte, size: usize) -> fmi2Status {
+pub unsafe fn serialize_fmu_state<M: Model>(
+    c: fmi2Component,
+    state: fmi2FMUstate,
+    bytes: *mut fmi2Byte,
+    size: usize,
+) -> fmi2Status {
     const F: &str = "fmi2SerializeFMUstate";
     with_instance::<M>(c, F, Call::FmuState, |instance| {
         let Some(snapshot) = own_snapshot(instance, state) else {
@@ -645,7 +759,14 @@ pub unsafe fn serialize_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstat
             Err(message) => return refuse(instance, F, &message),
         };
         if data.len() != size {
-            return refuse(instance, F, &format!("size = {size}, but the state needs {} bytes (fmi2SerializedFMUstateSize)", data.len()));
+            return refuse(
+                instance,
+                F,
+                &format!(
+                    "size = {size}, but the state needs {} bytes (fmi2SerializedFMUstateSize)",
+                    data.len()
+                ),
+            );
         }
         let Some(out) = slice_mut(bytes as *mut u8, size) else {
             return refuse(instance, F, "serializedState must not be NULL");
@@ -659,7 +780,12 @@ pub unsafe fn serialize_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstat
 ///
 /// # Safety
 /// `bytes` must be NULL or point to `size` readable bytes; `state` NULL or writable.
-pub unsafe fn deserialize_fmu_state<M: Model>(c: fmi2Component, bytes: *const fmi2Byte, size: usize, state: *mut fmi2FMUstate) -> fmi2Status {
+pub unsafe fn deserialize_fmu_state<M: Model>(
+    c: fmi2Component,
+    bytes: *const fmi2Byte,
+    size: usize,
+    state: *mut fmi2FMUstate,
+) -> fmi2Status {
     const F: &str = "fmi2DeSerializeFMUstate";
     with_instance::<M>(c, F, Call::FmuState, |instance| {
         let Some(slot) = state.as_mut() else {
@@ -699,7 +825,11 @@ pub fn get_directional_derivative<M: Model>(c: fmi2Component) -> fmi2Status {
 pub fn set_real_input_derivatives<M: Model>(c: fmi2Component) -> fmi2Status {
     const F: &str = "fmi2SetRealInputDerivatives";
     with_instance::<M>(c, F, Call::SetRealInputDerivatives, |instance| {
-        refuse(instance, F, "not supported (canInterpolateInputs = false): inputs are held over a step")
+        refuse(
+            instance,
+            F,
+            "not supported (canInterpolateInputs = false): inputs are held over a step",
+        )
     })
 }
 
@@ -726,22 +856,38 @@ fn time_tolerance(t: f64) -> f64 {
 }
 
 /// fmi2DoStep
-pub fn do_step<M: Model>(c: fmi2Component, current: fmi2Real, h: fmi2Real, _no_set_prior: fmi2Boolean) -> fmi2Status {
+pub fn do_step<M: Model>(
+    c: fmi2Component,
+    current: fmi2Real,
+    h: fmi2Real,
+    _no_set_prior: fmi2Boolean,
+) -> fmi2Status {
     const F: &str = "fmi2DoStep";
     with_instance::<M>(c, F, Call::DoStep, |instance| {
         if !(h.is_finite() && h > 0.0) {
-            return refuse(instance, F, &format!("communicationStepSize = {h}: must be finite and > 0"));
+            return refuse(
+                instance,
+                F,
+                &format!("communicationStepSize = {h}: must be finite and > 0"),
+            );
         }
         if !current.is_finite() || (current - instance.time).abs() > time_tolerance(instance.time) {
             return refuse(
                 instance,
                 F,
-                &format!("currentCommunicationPoint = {current} does not match the FMU's time {}", instance.time),
+                &format!(
+                    "currentCommunicationPoint = {current} does not match the FMU's time {}",
+                    instance.time
+                ),
             );
         }
         if let Some(stop) = instance.stop_time {
             if current + h > stop + time_tolerance(stop) {
-                return refuse(instance, F, &format!("a step from {current} by {h} passes the stop time {stop}"));
+                return refuse(
+                    instance,
+                    F,
+                    &format!("a step from {current} by {h} passes the stop time {stop}"),
+                );
             }
         }
         match instance.step(current, h) {
@@ -759,7 +905,11 @@ pub fn do_step<M: Model>(c: fmi2Component, current: fmi2Real, h: fmi2Real, _no_s
 ///
 /// # Safety
 /// `value` must be NULL or writable.
-pub unsafe fn get_status<M: Model>(c: fmi2Component, kind: fmi2StatusKind, value: *mut fmi2Status) -> fmi2Status {
+pub unsafe fn get_status<M: Model>(
+    c: fmi2Component,
+    kind: fmi2StatusKind,
+    value: *mut fmi2Status,
+) -> fmi2Status {
     const F: &str = "fmi2GetStatus";
     with_instance::<M>(c, F, Call::GetStatus, |instance| {
         let Some(value) = value.as_mut() else {
@@ -779,7 +929,11 @@ pub unsafe fn get_status<M: Model>(c: fmi2Component, kind: fmi2StatusKind, value
 ///
 /// # Safety
 /// `value` must be NULL or writable.
-pub unsafe fn get_real_status<M: Model>(c: fmi2Component, kind: fmi2StatusKind, value: *mut fmi2Real) -> fmi2Status {
+pub unsafe fn get_real_status<M: Model>(
+    c: fmi2Component,
+    kind: fmi2StatusKind,
+    value: *mut fmi2Real,
+) -> fmi2Status {
     const F: &str = "fmi2GetRealStatus";
     with_instance::<M>(c, F, Call::GetStatus, |instance| {
         let Some(value) = value.as_mut() else {
@@ -799,10 +953,16 @@ pub unsafe fn get_real_status<M: Model>(c: fmi2Component, kind: fmi2StatusKind, 
 ///
 /// # Safety
 /// `value` must be NULL or writable.
-pub unsafe fn get_integer_status<M: Model>(c: fmi2Component, kind: fmi2StatusKind, _value: *mut fmi2Integer) -> fmi2Status {
+pub unsafe fn get_integer_status<M: Model>(
+    c: fmi2Component,
+    kind: fmi2StatusKind,
+    _value: *mut fmi2Integer,
+) -> fmi2Status {
     const F: &str = "fmi2GetIntegerStatus";
     with_instance::<M>(c, F, Call::GetStatus, |instance| {
-        instance.logger.error(&format!("{F}: status kind {kind}: FMI 2.0 defines no Integer status"));
+        instance
+            .logger
+            .error(&format!("{F}: status kind {kind}: FMI 2.0 defines no Integer status"));
         fmi2Discard
     })
 }
@@ -811,7 +971,11 @@ pub unsafe fn get_integer_status<M: Model>(c: fmi2Component, kind: fmi2StatusKin
 ///
 /// # Safety
 /// `value` must be NULL or writable.
-pub unsafe fn get_boolean_status<M: Model>(c: fmi2Component, kind: fmi2StatusKind, value: *mut fmi2Boolean) -> fmi2Status {
+pub unsafe fn get_boolean_status<M: Model>(
+    c: fmi2Component,
+    kind: fmi2StatusKind,
+    value: *mut fmi2Boolean,
+) -> fmi2Status {
     const F: &str = "fmi2GetBooleanStatus";
     with_instance::<M>(c, F, Call::GetStatus, |instance| {
         let Some(value) = value.as_mut() else {
@@ -831,7 +995,11 @@ pub unsafe fn get_boolean_status<M: Model>(c: fmi2Component, kind: fmi2StatusKin
 ///
 /// # Safety
 /// `value` must be NULL or writable.
-pub unsafe fn get_string_status<M: Model>(c: fmi2Component, kind: fmi2StatusKind, _value: *mut fmi2String) -> fmi2Status {
+pub unsafe fn get_string_status<M: Model>(
+    c: fmi2Component,
+    kind: fmi2StatusKind,
+    _value: *mut fmi2String,
+) -> fmi2Status {
     const F: &str = "fmi2GetStringStatus";
     with_instance::<M>(c, F, Call::GetStatus, |instance| {
         instance.logger.error(&format!("{F}: status kind {kind}: no asynchronous step is pending"));

@@ -54,7 +54,8 @@ impl<M: Model> Snapshot<M> {
     }
 
     pub(crate) fn to_bytes(&self) -> Result<Vec<u8>, String> {
-        let payload = postcard::to_stdvec(self).map_err(|e| format!("cannot serialize the FMU state: {e}"))?;
+        let payload = postcard::to_stdvec(self)
+            .map_err(|e| format!("cannot serialize the FMU state: {e}"))?;
         let guid = guid_of::<M>();
         let id = M::INFO.identifier.as_bytes();
         let mut out = Vec::with_capacity(payload.len() + 64);
@@ -87,9 +88,14 @@ impl<M: Model> Snapshot<M> {
         let guid_len = reader.u32()? as usize;
         let guid = reader.take(guid_len)?;
         if guid != guid_of::<M>().as_bytes() {
-            return Err(format!("the state was made by another version of {} (GUID {})", M::INFO.identifier, String::from_utf8_lossy(guid)));
+            return Err(format!(
+                "the state was made by another version of {} (GUID {})",
+                M::INFO.identifier,
+                String::from_utf8_lossy(guid)
+            ));
         }
-        let payload_len = usize::try_from(reader.u64()?).map_err(|_| "payload length out of range")?;
+        let payload_len =
+            usize::try_from(reader.u64()?).map_err(|_| "payload length out of range")?;
         let payload = reader.take(payload_len)?;
         let body_len = reader.at;
         let checksum = reader.u64()?;
@@ -99,11 +105,17 @@ impl<M: Model> Snapshot<M> {
         if fnv1a(&bytes[..body_len], 0) != checksum {
             return Err("checksum mismatch: the state is corrupted".into());
         }
-        let snapshot: Snapshot<M> = postcard::from_bytes(payload).map_err(|e| format!("cannot decode the FMU state: {e}"))?;
-        if !snapshot.values.matches_table(M::VARIABLES) || usize::from(snapshot.state) >= LifeState::ALL.len() {
+        let snapshot: Snapshot<M> = postcard::from_bytes(payload)
+            .map_err(|e| format!("cannot decode the FMU state: {e}"))?;
+        if !snapshot.values.matches_table(M::VARIABLES)
+            || usize::from(snapshot.state) >= LifeState::ALL.len()
+        {
             return Err("the state does not fit this FMU's variables".into());
         }
-        snapshot.model.check_restored().map_err(|e| format!("the state is not one this FMU can be in: {e}"))?;
+        snapshot
+            .model
+            .check_restored()
+            .map_err(|e| format!("the state is not one this FMU can be in: {e}"))?;
         Ok(snapshot)
     }
 }
@@ -116,7 +128,14 @@ struct Reader<'a> {
 impl<'a> Reader<'a> {
     fn take(&mut self, n: usize) -> Result<&'a [u8], String> {
         let end = self.at.checked_add(n).filter(|end| *end <= self.bytes.len());
-        let end = end.ok_or_else(|| format!("truncated: {} bytes, needed {} more at offset {}", self.bytes.len(), n, self.at))?;
+        let end = end.ok_or_else(|| {
+            format!(
+                "truncated: {} bytes, needed {} more at offset {}",
+                self.bytes.len(),
+                n,
+                self.at
+            )
+        })?;
         let slice = &self.bytes[self.at..end];
         self.at = end;
         Ok(slice)

@@ -64,7 +64,11 @@ impl<M: Model> Instance<M> {
             checked_outputs: M::VARIABLES
                 .iter()
                 .enumerate()
-                .filter(|(_, v)| v.var_type() == VarType::Real && v.causality != Causality::Input && v.causality != Causality::Parameter)
+                .filter(|(_, v)| {
+                    v.var_type() == VarType::Real
+                        && v.causality != Causality::Input
+                        && v.causality != Causality::Parameter
+                })
                 .map(|(i, _)| i)
                 .collect(),
         }
@@ -123,7 +127,11 @@ impl<M: Model> Instance<M> {
         });
         match first {
             None => Ok(()),
-            Some((var, value)) => Err(format!("{} = {value} after {}: the model diverged or got inconsistent inputs", var.name, when())),
+            Some((var, value)) => Err(format!(
+                "{} = {value} after {}: the model diverged or got inconsistent inputs",
+                var.name,
+                when()
+            )),
         }
     }
 

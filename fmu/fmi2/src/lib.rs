@@ -24,6 +24,6 @@ pub use instance::guid_of;
 pub use model::{Context, Model, StepError};
 pub use values::{Value, Values};
 pub use variables::{
-    validate_table, Causality, Initial, LogCategory, ModelInfo, SetPhase, Start, UnitDef, VarId, VarType, Variability, Variable,
-    UNITS,
+    validate_table, Causality, Initial, LogCategory, ModelInfo, SetPhase, Start, UnitDef, VarId,
+    VarType, Variability, Variable, UNITS,
 };

@@ -8,7 +8,9 @@ use crate::variables::LogCategory;
 
 /// Errors, fatal errors and warnings are always reported (an importer that switched logging off
 /// still needs to know why a call failed); events and calls only when switched on.
-const ALWAYS_ON: u8 = (1 << LogCategory::Warning as u8) | (1 << LogCategory::Error as u8) | (1 << LogCategory::Fatal as u8);
+const ALWAYS_ON: u8 = (1 << LogCategory::Warning as u8)
+    | (1 << LogCategory::Error as u8)
+    | (1 << LogCategory::Fatal as u8);
 
 pub struct Logger {
     callback: fmi2CallbackLogger,
@@ -18,7 +20,12 @@ pub struct Logger {
 }
 
 impl Logger {
-    pub fn new(callback: fmi2CallbackLogger, environment: fmi2ComponentEnvironment, instance_name: CString, logging_on: bool) -> Logger {
+    pub fn new(
+        callback: fmi2CallbackLogger,
+        environment: fmi2ComponentEnvironment,
+        instance_name: CString,
+        logging_on: bool,
+    ) -> Logger {
         let mut logger = Logger { callback, environment, instance_name, enabled: ALWAYS_ON };
         logger.set_all(logging_on);
         logger
@@ -30,7 +37,8 @@ impl Logger {
 
     /// fmi2SetDebugLogging with no categories: all on, or only the always-on ones.
     pub fn set_all(&mut self, on: bool) {
-        self.enabled = if on { LogCategory::ALL.iter().fold(0, |bits, c| bits | c.bit()) } else { ALWAYS_ON };
+        self.enabled =
+            if on { LogCategory::ALL.iter().fold(0, |bits, c| bits | c.bit()) } else { ALWAYS_ON };
     }
 
     /// fmi2SetDebugLogging with categories: switches just those.

@@ -17,7 +17,9 @@ pub fn resource_path(uri: &str) -> Result<PathBuf, String> {
     } else {
         return Err(format!("fmuResourceLocation \"{uri}\": not a file: URI"));
     };
-    percent_decode(&rest).map(PathBuf::from).map_err(|e| format!("fmuResourceLocation \"{uri}\": {e}"))
+    percent_decode(&rest)
+        .map(PathBuf::from)
+        .map_err(|e| format!("fmuResourceLocation \"{uri}\": {e}"))
 }
 
 fn percent_decode(s: &str) -> Result<String, String> {
@@ -28,7 +30,10 @@ fn percent_decode(s: &str) -> Result<String, String> {
         if bytes[i] == b'%' {
             let hex = bytes.get(i + 1..i + 3).ok_or("truncated percent escape")?;
             let hex = std::str::from_utf8(hex).map_err(|_| "invalid percent escape")?;
-            out.push(u8::from_str_radix(hex, 16).map_err(|_| format!("invalid percent escape %{hex}"))?);
+            out.push(
+                u8::from_str_radix(hex, 16)
+                    .map_err(|_| format!("invalid percent escape %{hex}"))?,
+            );
             i += 3;
         } else {
             out.push(bytes[i]);
@@ -44,7 +49,10 @@ mod tests {
 
     #[test]
     fn accepts_both_forms_and_decodes() {
-        assert_eq!(resource_path("file:///tmp/a%20b/resources").unwrap(), PathBuf::from("/tmp/a b/resources"));
+        assert_eq!(
+            resource_path("file:///tmp/a%20b/resources").unwrap(),
+            PathBuf::from("/tmp/a b/resources")
+        );
         assert_eq!(resource_path("file:/tmp/x").unwrap(), PathBuf::from("/tmp/x"));
         assert_eq!(resource_path("file://localhost/tmp/x").unwrap(), PathBuf::from("/tmp/x"));
     }

@@ -127,9 +127,16 @@ impl Values {
     }
 
     /// The first Real output (by table order) that is not finite, with its value.
-    pub fn first_non_finite_output<'t>(&self, table: &'t [Variable]) -> Option<(&'t Variable, f64)> {
+    pub fn first_non_finite_output<'t>(
+        &self,
+        table: &'t [Variable],
+    ) -> Option<(&'t Variable, f64)> {
         table.iter().zip(&self.values).find_map(|(var, value)| match value {
-            Value::Real(v) if !v.is_finite() && var.causality != crate::Causality::Input && var.causality != crate::Causality::Parameter => {
+            Value::Real(v)
+                if !v.is_finite()
+                    && var.causality != crate::Causality::Input
+                    && var.causality != crate::Causality::Parameter =>
+            {
                 Some((var, *v))
             }
             _ => None,

@@ -87,7 +87,12 @@ pub struct Variable {
 }
 
 impl Variable {
-    const fn new(name: &'static str, causality: Causality, variability: Variability, start: Start) -> Self {
+    const fn new(
+        name: &'static str,
+        causality: Causality,
+        variability: Variability,
+        start: Start,
+    ) -> Self {
         Variable {
             name,
             description: "",
@@ -107,28 +112,44 @@ impl Variable {
 
     /// A fixed Real parameter with its default.
     pub const fn parameter(name: &'static str, start: f64) -> Self {
-        let mut v = Variable::new(name, Causality::Parameter, Variability::Fixed, Start::Real(Some(start)));
+        let mut v =
+            Variable::new(name, Causality::Parameter, Variability::Fixed, Start::Real(Some(start)));
         v.initial = Some(Initial::Exact);
         v
     }
 
     /// A fixed Integer parameter.
     pub const fn integer_parameter(name: &'static str, start: i32) -> Self {
-        let mut v = Variable::new(name, Causality::Parameter, Variability::Fixed, Start::Integer(Some(start)));
+        let mut v = Variable::new(
+            name,
+            Causality::Parameter,
+            Variability::Fixed,
+            Start::Integer(Some(start)),
+        );
         v.initial = Some(Initial::Exact);
         v
     }
 
     /// A fixed Boolean parameter.
     pub const fn boolean_parameter(name: &'static str, start: bool) -> Self {
-        let mut v = Variable::new(name, Causality::Parameter, Variability::Fixed, Start::Boolean(Some(start)));
+        let mut v = Variable::new(
+            name,
+            Causality::Parameter,
+            Variability::Fixed,
+            Start::Boolean(Some(start)),
+        );
         v.initial = Some(Initial::Exact);
         v
     }
 
     /// A fixed String parameter.
     pub const fn string_parameter(name: &'static str, start: &'static str) -> Self {
-        let mut v = Variable::new(name, Causality::Parameter, Variability::Fixed, Start::String(Some(start)));
+        let mut v = Variable::new(
+            name,
+            Causality::Parameter,
+            Variability::Fixed,
+            Start::String(Some(start)),
+        );
         v.initial = Some(Initial::Exact);
         v
     }
@@ -145,28 +166,36 @@ impl Variable {
 
     /// A continuous Real output, calculated by the FMU.
     pub const fn output(name: &'static str) -> Self {
-        let mut v = Variable::new(name, Causality::Output, Variability::Continuous, Start::Real(None));
+        let mut v =
+            Variable::new(name, Causality::Output, Variability::Continuous, Start::Real(None));
         v.initial = Some(Initial::Calculated);
         v
     }
 
     /// A discrete Integer output.
     pub const fn integer_output(name: &'static str) -> Self {
-        let mut v = Variable::new(name, Causality::Output, Variability::Discrete, Start::Integer(None));
+        let mut v =
+            Variable::new(name, Causality::Output, Variability::Discrete, Start::Integer(None));
         v.initial = Some(Initial::Calculated);
         v
     }
 
     /// A discrete Boolean output.
     pub const fn boolean_output(name: &'static str) -> Self {
-        let mut v = Variable::new(name, Causality::Output, Variability::Discrete, Start::Boolean(None));
+        let mut v =
+            Variable::new(name, Causality::Output, Variability::Discrete, Start::Boolean(None));
         v.initial = Some(Initial::Calculated);
         v
     }
 
     /// A calculated parameter (derived from the parameters at initialization).
     pub const fn calculated_parameter(name: &'static str) -> Self {
-        let mut v = Variable::new(name, Causality::CalculatedParameter, Variability::Fixed, Start::Real(None));
+        let mut v = Variable::new(
+            name,
+            Causality::CalculatedParameter,
+            Variability::Fixed,
+            Start::Real(None),
+        );
         v.initial = Some(Initial::Calculated);
         v
     }
@@ -244,14 +273,14 @@ impl Variable {
     pub fn settable_in(&self, phase: SetPhase) -> bool {
         match phase {
             // Before and during initialization: inputs, parameters and variables with a start.
-            SetPhase::Instantiated | SetPhase::Initialization => matches!(
-                self.causality,
-                Causality::Input | Causality::Parameter
-            ),
+            SetPhase::Instantiated | SetPhase::Initialization => {
+                matches!(self.causality, Causality::Input | Causality::Parameter)
+            }
             // After initialization: inputs and tunable parameters only.
             SetPhase::Stepping => {
                 self.causality == Causality::Input
-                    || (self.causality == Causality::Parameter && self.variability == Variability::Tunable)
+                    || (self.causality == Causality::Parameter
+                        && self.variability == Variability::Tunable)
             }
         }
     }
@@ -345,8 +374,13 @@ pub enum LogCategory {
 }
 
 impl LogCategory {
-    pub const ALL: [LogCategory; 5] =
-        [LogCategory::Events, LogCategory::Warning, LogCategory::Error, LogCategory::Fatal, LogCategory::Calls];
+    pub const ALL: [LogCategory; 5] = [
+        LogCategory::Events,
+        LogCategory::Warning,
+        LogCategory::Error,
+        LogCategory::Fatal,
+        LogCategory::Calls,
+    ];
 
     pub fn name(self) -> &'static str {
         match self {
@@ -438,7 +472,10 @@ pub fn validate_table(table: &[Variable]) -> Result<(), String> {
                 Some(u) => {
                     if let Some(d) = v.display_unit {
                         if !u.display.iter().any(|(n, _)| *n == d) {
-                            problems.push(format!("{}: display unit {d} not defined for {unit}", v.name));
+                            problems.push(format!(
+                                "{}: display unit {d} not defined for {unit}",
+                                v.name
+                            ));
                         }
                     }
                 }
@@ -460,7 +497,11 @@ pub fn validate_table(table: &[Variable]) -> Result<(), String> {
             Start::String(s) => s.is_some(),
         };
         if needs_start != has_start {
-            problems.push(format!("{}: start value {} for its causality", v.name, if has_start { "not allowed" } else { "required" }));
+            problems.push(format!(
+                "{}: start value {} for its causality",
+                v.name,
+                if has_start { "not allowed" } else { "required" }
+            ));
         }
         let bound_problem = match v.start {
             Start::Real(Some(s)) => v.check_real(s),

@@ -92,9 +92,15 @@ fn get_into_an_existing_state_overwrites_it() {
     // A pointer that is not ours in *FMUstate is refused, not written through.
     let mut junk = Box::new([7u64; 4]);
     let mut foreign = junk.as_mut_ptr() as fmi2FMUstate;
-    fmu.expect_error(fmu.get_state_into(&mut foreign), &["fmi2GetFMUstate", "neither NULL nor a state of this instance"]);
+    fmu.expect_error(
+        fmu.get_state_into(&mut foreign),
+        &["fmi2GetFMUstate", "neither NULL nor a state of this instance"],
+    );
     assert_eq!(*junk, [7; 4]);
-    fmu.expect_error(unsafe { fmi2GetFMUstate(fmu.c, null_mut()) }, &["fmi2GetFMUstate", "must not be NULL"]);
+    fmu.expect_error(
+        unsafe { fmi2GetFMUstate(fmu.c, null_mut()) },
+        &["fmi2GetFMUstate", "must not be NULL"],
+    );
 }
 
 #[test]
@@ -143,7 +149,10 @@ fn serialize_deserialize_round_trip_also_into_a_second_instance() {
 #[track_caller]
 fn refused_blob(fmu: &Fmu, blob: &[u8], needles: &[&str]) {
     let mut s = null_mut();
-    fmu.expect_error(fmu.deserialize_into(blob, &mut s), &[&["fmi2DeSerializeFMUstate"], needles].concat());
+    fmu.expect_error(
+        fmu.deserialize_into(blob, &mut s),
+        &[&["fmi2DeSerializeFMUstate"], needles].concat(),
+    );
     assert!(s.is_null(), "a state was created from a bad blob");
 }
 
@@ -183,9 +192,20 @@ fn corrupted_blobs_are_refused() {
     // Empty, also with a NULL pointer.
     refused_blob(&fmu, &[], &["truncated"]);
     let mut s = null_mut();
-    fmu.expect_error(unsafe { fmi2DeSerializeFMUstate(fmu.c, std::ptr::null(), 0, &mut s) }, &["truncated"]);
-    fmu.expect_error(unsafe { fmi2DeSerializeFMUstate(fmu.c, std::ptr::null(), 10, &mut s) }, &["serializedState must not be NULL"]);
-    fmu.expect_error(unsafe { fmi2DeSerializeFMUstate(fmu.c, blob.as_ptr() as *const fmi2Byte, blob.len(), null_mut()) }, &["FMUstate must not be NULL"]);
+    fmu.expect_error(
+        unsafe { fmi2DeSerializeFMUstate(fmu.c, std::ptr::null(), 0, &mut s) },
+        &["truncated"],
+    );
+    fmu.expect_error(
+        unsafe { fmi2DeSerializeFMUstate(fmu.c, std::ptr::null(), 10, &mut s) },
+        &["serializedState must not be NULL"],
+    );
+    fmu.expect_error(
+        unsafe {
+            fmi2DeSerializeFMUstate(fmu.c, blob.as_ptr() as *const fmi2Byte, blob.len(), null_mut())
+        },
+        &["FMUstate must not be NULL"],
+    );
     // Someone else's blob.
     refused_blob(&fmu, b"this is not an FMU state at all, but long enough", &["bad magic"]);
 
@@ -233,20 +253,39 @@ fn serialize_size_mismatch_and_bad_arguments() {
     assert!(size > 16);
     for wrong in [0, 1, size - 1, size + 1, 10 * size] {
         let mut buffer = vec![0xaau8; wrong.max(1)];
-        let s = unsafe { fmi2SerializeFMUstate(fmu.c, state, buffer.as_mut_ptr() as *mut fmi2Byte, wrong) };
-        fmu.expect_error(s, &["fmi2SerializeFMUstate", &format!("size = {wrong}"), &format!("needs {size} bytes")]);
+        let s = unsafe {
+            fmi2SerializeFMUstate(fmu.c, state, buffer.as_mut_ptr() as *mut fmi2Byte, wrong)
+        };
+        fmu.expect_error(
+            s,
+            &["fmi2SerializeFMUstate", &format!("size = {wrong}"), &format!("needs {size} bytes")],
+        );
         assert!(buffer.iter().all(|b| *b == 0xaa), "written although refused");
     }
-    fmu.expect_error(unsafe { fmi2SerializeFMUstate(fmu.c, state, null_mut(), size) }, &["serializedState must not be NULL"]);
-    fmu.expect_error(unsafe { fmi2SerializedFMUstateSize(fmu.c, state, null_mut()) }, &["size must not be NULL"]);
+    fmu.expect_error(
+        unsafe { fmi2SerializeFMUstate(fmu.c, state, null_mut(), size) },
+        &["serializedState must not be NULL"],
+    );
+    fmu.expect_error(
+        unsafe { fmi2SerializedFMUstateSize(fmu.c, state, null_mut()) },
+        &["size must not be NULL"],
+    );
     let mut buffer = vec![0u8; size];
     let not_a_state = buffer.as_mut_ptr() as fmi2FMUstate;
-    fmu.expect_error(unsafe { fmi2SerializedFMUstateSize(fmu.c, not_a_state, &mut size) }, &["not a live state of this instance"]);
     fmu.expect_error(
-        unsafe { fmi2SerializeFMUstate(fmu.c, not_a_state, buffer.as_mut_ptr() as *mut fmi2Byte, size) },
+        unsafe { fmi2SerializedFMUstateSize(fmu.c, not_a_state, &mut size) },
         &["not a live state of this instance"],
     );
-    fmu.expect_error(unsafe { fmi2SerializedFMUstateSize(fmu.c, null_mut(), &mut size) }, &["not a live state"]);
+    fmu.expect_error(
+        unsafe {
+            fmi2SerializeFMUstate(fmu.c, not_a_state, buffer.as_mut_ptr() as *mut fmi2Byte, size)
+        },
+        &["not a live state of this instance"],
+    );
+    fmu.expect_error(
+        unsafe { fmi2SerializedFMUstateSize(fmu.c, null_mut(), &mut size) },
+        &["not a live state"],
+    );
 }
 
 #[test]
@@ -257,7 +296,10 @@ fn set_state_refuses_pointers_that_are_not_live_states_of_this_instance() {
     let freed_value = freed;
     a.expect_ok(a.free_state(&mut freed));
     assert!(freed.is_null(), "fmi2FreeFMUstate sets the pointer to NULL");
-    a.expect_error(a.set_state(freed_value), &["fmi2SetFMUstate", "not a live state of this instance"]);
+    a.expect_error(
+        a.set_state(freed_value),
+        &["fmi2SetFMUstate", "not a live state of this instance"],
+    );
     a.expect_error(a.set_state(null_mut()), &["fmi2SetFMUstate", "not a live state"]);
     let mut of_b = b.get_state();
     a.expect_error(a.set_state(of_b), &["fmi2SetFMUstate", "not a live state"]);
@@ -288,7 +330,10 @@ fn free_state_of_null_is_ok() {
     fmu.expect_ok(fmu.free_state(&mut real));
     assert!(real.is_null());
     fmu.expect_ok(fmu.free_state(&mut real));
-    fmu.expect_error(unsafe { fmi2FreeFMUstate(fmu.c, null_mut()) }, &["fmi2FreeFMUstate", "must not be NULL"]);
+    fmu.expect_error(
+        unsafe { fmi2FreeFMUstate(fmu.c, null_mut()) },
+        &["fmi2FreeFMUstate", "must not be NULL"],
+    );
 }
 
 #[test]

@@ -37,7 +37,12 @@ fn initialization_mode_out_of_order() {
     illegal(&fmu, fmu.setup(0.0, None), "fmi2SetupExperiment", "InitializationMode");
     illegal(&fmu, fmu.terminate(), "fmi2Terminate", "InitializationMode");
     let mut s = fmi2OK;
-    illegal(&fmu, unsafe { fmi2GetStatus(fmu.c, FMI2_DO_STEP_STATUS, &mut s) }, "fmi2GetStatus", "InitializationMode");
+    illegal(
+        &fmu,
+        unsafe { fmi2GetStatus(fmu.c, FMI2_DO_STEP_STATUS, &mut s) },
+        "fmi2GetStatus",
+        "InitializationMode",
+    );
     fmu.expect_ok(fmu.exit_init());
     illegal(&fmu, fmu.exit_init(), "fmi2ExitInitializationMode", "StepComplete");
     illegal(&fmu, fmu.enter_init(), "fmi2EnterInitializationMode", "StepComplete");
@@ -60,17 +65,31 @@ fn getters_before_initialization_mode() {
     illegal(&fmu, s, "fmi2GetString", "Instantiated");
     assert!(p[0].is_null());
     let mut t = 0.0;
-    illegal(&fmu, unsafe { fmi2GetRealStatus(fmu.c, FMI2_LAST_SUCCESSFUL_TIME, &mut t) }, "fmi2GetRealStatus", "Instantiated");
+    illegal(
+        &fmu,
+        unsafe { fmi2GetRealStatus(fmu.c, FMI2_LAST_SUCCESSFUL_TIME, &mut t) },
+        "fmi2GetRealStatus",
+        "Instantiated",
+    );
 }
 
 #[test]
 fn setting_fixed_parameters_after_initialization() {
     let fmu = Fmu::new("fixed");
     fmu.init();
-    fmu.expect_error(fmu.set_real(&[Var::K], &[5.0]), &["fmi2SetReal", "k (Parameter, Fixed) cannot be set in state StepComplete"]);
+    fmu.expect_error(
+        fmu.set_real(&[Var::K], &[5.0]),
+        &["fmi2SetReal", "k (Parameter, Fixed) cannot be set in state StepComplete"],
+    );
     fmu.expect_error(fmu.set_real(&[Var::Y0], &[5.0]), &["fmi2SetReal", "y0"]);
-    fmu.expect_error(fmu.set_integer(&[Var::Substeps], &[5]), &["fmi2SetInteger", "substeps", "StepComplete"]);
-    fmu.expect_error(fmu.set_string(&[Var::Label], &["new"]), &["fmi2SetString", "label", "StepComplete"]);
+    fmu.expect_error(
+        fmu.set_integer(&[Var::Substeps], &[5]),
+        &["fmi2SetInteger", "substeps", "StepComplete"],
+    );
+    fmu.expect_error(
+        fmu.set_string(&[Var::Label], &["new"]),
+        &["fmi2SetString", "label", "StepComplete"],
+    );
     assert_eq!(fmu.real(Var::K), 4.0);
     assert_eq!(fmu.integer(Var::Substeps), 4);
     assert_eq!(fmu.string(Var::Label), "oscillator");
@@ -78,7 +97,10 @@ fn setting_fixed_parameters_after_initialization() {
     fmu.expect_ok(fmu.set_real(&[Var::D, Var::U], &[0.5, 1.0]));
     fmu.expect_ok(fmu.set_boolean(&[Var::Flip], &[true]));
     // All or nothing: a fixed parameter among settable ones sets none.
-    fmu.expect_error(fmu.set_real(&[Var::D, Var::U, Var::K], &[0.7, 2.0, 5.0]), &["k (Parameter, Fixed)"]);
+    fmu.expect_error(
+        fmu.set_real(&[Var::D, Var::U, Var::K], &[0.7, 2.0, 5.0]),
+        &["k (Parameter, Fixed)"],
+    );
     assert_eq!(fmu.reals([Var::D, Var::U, Var::K]), [0.5, 1.0, 4.0]);
 }
 
@@ -86,11 +108,23 @@ fn setting_fixed_parameters_after_initialization() {
 fn setting_outputs_and_calculated_parameters_never_works() {
     let fmu = Fmu::new("outputs");
     let check = |state: &str| {
-        fmu.expect_error(fmu.set_real(&[Var::Y], &[1.0]), &["fmi2SetReal", "y (Output, Continuous) cannot be set", state]);
+        fmu.expect_error(
+            fmu.set_real(&[Var::Y], &[1.0]),
+            &["fmi2SetReal", "y (Output, Continuous) cannot be set", state],
+        );
         fmu.expect_error(fmu.set_real(&[Var::Dy], &[1.0]), &["dy (Output", state]);
-        fmu.expect_error(fmu.set_real(&[Var::Omega], &[1.0]), &["omega (CalculatedParameter", state]);
-        fmu.expect_error(fmu.set_integer(&[Var::Steps], &[1]), &["fmi2SetInteger", "steps (Output", state]);
-        fmu.expect_error(fmu.set_boolean(&[Var::Positive], &[true]), &["fmi2SetBoolean", "positive (Output", state]);
+        fmu.expect_error(
+            fmu.set_real(&[Var::Omega], &[1.0]),
+            &["omega (CalculatedParameter", state],
+        );
+        fmu.expect_error(
+            fmu.set_integer(&[Var::Steps], &[1]),
+            &["fmi2SetInteger", "steps (Output", state],
+        );
+        fmu.expect_error(
+            fmu.set_boolean(&[Var::Positive], &[true]),
+            &["fmi2SetBoolean", "positive (Output", state],
+        );
     };
     check("Instantiated");
     fmu.expect_ok(fmu.enter_init());
@@ -140,9 +174,18 @@ fn do_step_argument_errors_keep_the_instance_working() {
     fmu.expect_error(fmu.do_step(0.0, 0.0), &["fmi2DoStep", "communicationStepSize = 0"]);
     fmu.expect_error(fmu.do_step(0.0, -0.1), &["fmi2DoStep", "communicationStepSize = -0.1"]);
     fmu.expect_error(fmu.do_step(0.0, f64::NAN), &["fmi2DoStep", "communicationStepSize = NaN"]);
-    fmu.expect_error(fmu.do_step(0.0, f64::INFINITY), &["fmi2DoStep", "communicationStepSize = inf"]);
-    fmu.expect_error(fmu.do_step(0.1, 0.25), &["fmi2DoStep", "currentCommunicationPoint = 0.1", "time 0"]);
-    fmu.expect_error(fmu.do_step(f64::NAN, 0.25), &["fmi2DoStep", "currentCommunicationPoint = NaN"]);
+    fmu.expect_error(
+        fmu.do_step(0.0, f64::INFINITY),
+        &["fmi2DoStep", "communicationStepSize = inf"],
+    );
+    fmu.expect_error(
+        fmu.do_step(0.1, 0.25),
+        &["fmi2DoStep", "currentCommunicationPoint = 0.1", "time 0"],
+    );
+    fmu.expect_error(
+        fmu.do_step(f64::NAN, 0.25),
+        &["fmi2DoStep", "currentCommunicationPoint = NaN"],
+    );
     fmu.expect_error(fmu.do_step(0.0, 1.5), &["fmi2DoStep", "stop time 1"]);
     // None of these advanced anything: the correct steps give the reference results.
     let mut got = fmu.run(0.0, 0.25, 2);
@@ -170,7 +213,10 @@ fn a_step_the_model_refuses_keeps_the_instance_working() {
     fmu.init();
     let reference = solo_run("refused-ref", 4.0, 0.2, 0.0, 4, 0.25);
     let mut got = fmu.run(0.0, 0.25, 2);
-    fmu.expect_error(fmu.do_step(0.5, 2.0 * common::MAX_STEP), &["fmi2DoStep", "h = 20: more than the 10 s"]);
+    fmu.expect_error(
+        fmu.do_step(0.5, 2.0 * common::MAX_STEP),
+        &["fmi2DoStep", "h = 20: more than the 10 s"],
+    );
     // Still in stepComplete (in Error, fmi2DoStep would be illegal), and nothing advanced.
     got.extend(fmu.run(0.5, 0.25, 2));
     assert_eq!(got, reference);
@@ -209,7 +255,12 @@ fn non_finite_output_is_an_error_state() {
     illegal(&fmu, fmu.set_real(&[Var::U], &[1.0]), "fmi2SetReal", "Error");
     illegal(&fmu, fmu.terminate(), "fmi2Terminate", "Error");
     let mut t = 0.0;
-    illegal(&fmu, unsafe { fmi2GetRealStatus(fmu.c, FMI2_LAST_SUCCESSFUL_TIME, &mut t) }, "fmi2GetRealStatus", "Error");
+    illegal(
+        &fmu,
+        unsafe { fmi2GetRealStatus(fmu.c, FMI2_LAST_SUCCESSFUL_TIME, &mut t) },
+        "fmi2GetRealStatus",
+        "Error",
+    );
     // ... and reset brings it back.
     fmu.expect_ok(fmu.reset());
     fmu.init();
@@ -221,7 +272,11 @@ fn non_finite_output_is_an_error_state() {
 
 /// Calls every function that takes a component, with arguments that would be valid for a live
 /// instance in StepComplete; returns (name, status).
-fn call_everything(c: fmi2Component, state: fmi2FMUstate, blob: &[u8]) -> Vec<(&'static str, fmi2Status)> {
+fn call_everything(
+    c: fmi2Component,
+    state: fmi2FMUstate,
+    blob: &[u8],
+) -> Vec<(&'static str, fmi2Status)> {
     let vr_real = [vr(Var::U)];
     let vr_int = [vr(Var::Steps)];
     let vr_bool = [vr(Var::Flip)];
@@ -253,20 +308,54 @@ fn call_everything(c: fmi2Component, state: fmi2FMUstate, blob: &[u8]) -> Vec<(&
             ("fmi2GetFMUstate", fmi2GetFMUstate(c, &mut new_state)),
             ("fmi2SetFMUstate", fmi2SetFMUstate(c, state)),
             ("fmi2SerializedFMUstateSize", fmi2SerializedFMUstateSize(c, state, &mut size)),
-            ("fmi2SerializeFMUstate", fmi2SerializeFMUstate(c, state, buffer.as_mut_ptr() as *mut fmi2Byte, buffer.len())),
-            ("fmi2DeSerializeFMUstate", fmi2DeSerializeFMUstate(c, blob.as_ptr() as *const fmi2Byte, blob.len(), &mut new_state)),
+            (
+                "fmi2SerializeFMUstate",
+                fmi2SerializeFMUstate(c, state, buffer.as_mut_ptr() as *mut fmi2Byte, buffer.len()),
+            ),
+            (
+                "fmi2DeSerializeFMUstate",
+                fmi2DeSerializeFMUstate(
+                    c,
+                    blob.as_ptr() as *const fmi2Byte,
+                    blob.len(),
+                    &mut new_state,
+                ),
+            ),
             ("fmi2FreeFMUstate", fmi2FreeFMUstate(c, &mut free_slot)),
             (
                 "fmi2GetDirectionalDerivative",
-                fmi2GetDirectionalDerivative(c, vr_real.as_ptr(), 1, vr_real.as_ptr(), 1, [1.0].as_ptr(), r.as_mut_ptr()),
+                fmi2GetDirectionalDerivative(
+                    c,
+                    vr_real.as_ptr(),
+                    1,
+                    vr_real.as_ptr(),
+                    1,
+                    [1.0].as_ptr(),
+                    r.as_mut_ptr(),
+                ),
             ),
-            ("fmi2SetRealInputDerivatives", fmi2SetRealInputDerivatives(c, vr_real.as_ptr(), 1, order.as_ptr(), [1.0].as_ptr())),
-            ("fmi2GetRealOutputDerivatives", fmi2GetRealOutputDerivatives(c, vr_real.as_ptr(), 1, order.as_ptr(), r.as_mut_ptr())),
+            (
+                "fmi2SetRealInputDerivatives",
+                fmi2SetRealInputDerivatives(c, vr_real.as_ptr(), 1, order.as_ptr(), [1.0].as_ptr()),
+            ),
+            (
+                "fmi2GetRealOutputDerivatives",
+                fmi2GetRealOutputDerivatives(
+                    c,
+                    vr_real.as_ptr(),
+                    1,
+                    order.as_ptr(),
+                    r.as_mut_ptr(),
+                ),
+            ),
             ("fmi2DoStep", fmi2DoStep(c, 0.0, 0.1, FMI2_TRUE)),
             ("fmi2CancelStep", fmi2CancelStep(c)),
             ("fmi2GetStatus", fmi2GetStatus(c, FMI2_DO_STEP_STATUS, &mut status)),
             ("fmi2GetRealStatus", fmi2GetRealStatus(c, FMI2_LAST_SUCCESSFUL_TIME, r.as_mut_ptr())),
-            ("fmi2GetIntegerStatus", fmi2GetIntegerStatus(c, FMI2_LAST_SUCCESSFUL_TIME, i.as_mut_ptr())),
+            (
+                "fmi2GetIntegerStatus",
+                fmi2GetIntegerStatus(c, FMI2_LAST_SUCCESSFUL_TIME, i.as_mut_ptr()),
+            ),
             ("fmi2GetBooleanStatus", fmi2GetBooleanStatus(c, FMI2_TERMINATED, b.as_mut_ptr())),
             ("fmi2GetStringStatus", fmi2GetStringStatus(c, FMI2_PENDING_STATUS, s.as_mut_ptr())),
             ("fmi2Terminate", fmi2Terminate(c)),
@@ -285,7 +374,10 @@ fn the_call_list_is_complete_and_valid_for_a_live_instance() {
     let results = call_everything(fmu.c, state, &blob);
     let names: Vec<_> = results.iter().map(|(n, _)| *n).collect();
     for f in actccs_fmi2::EXPORTED_FUNCTIONS {
-        let expected = !matches!(f, "fmi2GetTypesPlatform" | "fmi2GetVersion" | "fmi2Instantiate" | "fmi2FreeInstance");
+        let expected = !matches!(
+            f,
+            "fmi2GetTypesPlatform" | "fmi2GetVersion" | "fmi2Instantiate" | "fmi2FreeInstance"
+        );
         assert_eq!(names.contains(&f), expected, "{f}");
     }
     // On a live instance these calls are not refused wholesale: most of them succeed, which
@@ -323,7 +415,10 @@ fn panic_becomes_fatal_and_only_free_is_allowed_afterwards() {
     let blob = fmu.serialize(state);
     fmu.clear_logs();
     assert_eq!(fmu.do_step(0.0, 0.1), fmi2Fatal);
-    fmu.assert_logged(fmi2Fatal, &["fmi2DoStep", "internal error", "panic_mode = 1: deliberate panic"]);
+    fmu.assert_logged(
+        fmi2Fatal,
+        &["fmi2DoStep", "internal error", "panic_mode = 1: deliberate panic"],
+    );
     assert_eq!(fmu.logs().len(), 1, "{:#?}", fmu.logs());
     fmu.clear_logs();
     for (name, status) in call_everything(fmu.c, state, &blob) {
@@ -385,13 +480,24 @@ struct OtherModel;
 static OTHER_VARIABLES: &[Variable] = &[Variable::input("u", 0.0).unit("N")];
 
 impl Model for OtherModel {
-    const INFO: ModelInfo =
-        ModelInfo { identifier: "Other", description: "", version: "1", start_time: 0.0, stop_time: 1.0, step_size: 0.1 };
+    const INFO: ModelInfo = ModelInfo {
+        identifier: "Other",
+        description: "",
+        version: "1",
+        start_time: 0.0,
+        stop_time: 1.0,
+        step_size: 0.1,
+    };
     const VARIABLES: &'static [Variable] = OTHER_VARIABLES;
     fn initialize(&mut self, _: &mut Context<'_>, _: bool) -> Result<(), String> {
         Ok(())
     }
-    fn do_step(&mut self, _: &mut Context<'_>, _: f64, _: f64) -> Result<(), actccs_fmi2::StepError> {
+    fn do_step(
+        &mut self,
+        _: &mut Context<'_>,
+        _: f64,
+        _: f64,
+    ) -> Result<(), actccs_fmi2::StepError> {
         Ok(())
     }
     fn check_restored(&self) -> Result<(), String> {
@@ -405,7 +511,17 @@ fn instance_of_another_fmu_is_refused() {
     let rec = Box::<Recorder>::default();
     let cb = callbacks(&rec);
     let guid = std::ffi::CString::new(actccs_fmi2::guid_of::<OtherModel>()).unwrap();
-    let other = unsafe { api::instantiate::<OtherModel>(c"other".as_ptr(), FMI2_CO_SIMULATION, guid.as_ptr(), null(), &*cb, 0, 0) };
+    let other = unsafe {
+        api::instantiate::<OtherModel>(
+            c"other".as_ptr(),
+            FMI2_CO_SIMULATION,
+            guid.as_ptr(),
+            null(),
+            &*cb,
+            0,
+            0,
+        )
+    };
     assert!(!other.is_null());
     assert_eq!(api::setup_experiment::<OtherModel>(other, 0, 0.0, 0.0, 0, 0.0), fmi2OK);
     assert_eq!(api::enter_initialization_mode::<OtherModel>(other), fmi2OK);
@@ -419,6 +535,16 @@ fn instance_of_another_fmu_is_refused() {
     assert!(rec.snapshot().is_empty(), "{:#?}", rec.snapshot());
     unsafe { api::free_instance::<OtherModel>(other) };
     // And TestModel's GUID does not instantiate OtherModel.
-    let wrong = unsafe { api::instantiate::<OtherModel>(c"other".as_ptr(), FMI2_CO_SIMULATION, common::guid().as_ptr(), null(), &*cb, 0, 0) };
+    let wrong = unsafe {
+        api::instantiate::<OtherModel>(
+            c"other".as_ptr(),
+            FMI2_CO_SIMULATION,
+            common::guid().as_ptr(),
+            null(),
+            &*cb,
+            0,
+            0,
+        )
+    };
     assert!(wrong.is_null());
 }

@@ -100,7 +100,8 @@ fn eight_threads_give_exactly_the_serial_results() {
             })
         })
         .collect();
-    let parallel: Vec<_> = handles.into_iter().map(|h| h.join().expect("thread panicked")).collect();
+    let parallel: Vec<_> =
+        handles.into_iter().map(|h| h.join().expect("thread panicked")).collect();
     for i in 0..THREADS {
         assert_eq!(parallel[i], serial[i], "thread {i}");
     }

@@ -49,7 +49,9 @@ fn full_run(fmu: &Fmu) -> Vec<(u64, u64)> {
 fn lifecycle_and_reset_gives_identical_second_run() {
     let fmu = Fmu::new("lifecycle");
     let first = full_run(&fmu);
-    assert!(first.iter().all(|(y, dy)| f64::from_bits(*y).is_finite() && f64::from_bits(*dy).is_finite()));
+    assert!(first
+        .iter()
+        .all(|(y, dy)| f64::from_bits(*y).is_finite() && f64::from_bits(*dy).is_finite()));
     fmu.expect_ok(fmu.reset());
     // After reset the parameters are back at their start values.
     fmu.expect_ok(fmu.enter_init());
@@ -102,7 +104,12 @@ impl Drop for Attempt {
     }
 }
 
-fn attempt(name: Option<&str>, fmu_type: fmi2Type, guid: Option<&CStr>, resources: Option<&str>) -> Attempt {
+fn attempt(
+    name: Option<&str>,
+    fmu_type: fmi2Type,
+    guid: Option<&CStr>,
+    resources: Option<&str>,
+) -> Attempt {
     let rec = Box::<Recorder>::default();
     let cb = callbacks(&rec);
     let name = name.map(|n| CString::new(n).unwrap());
@@ -138,17 +145,29 @@ fn instantiate_refusals() {
     let good = guid();
     // NULL callback structure: refused silently (nobody to tell).
     let c = unsafe {
-        fmi2Instantiate(c"x".as_ptr(), FMI2_CO_SIMULATION, good.as_ptr(), null(), null(), FMI2_FALSE, FMI2_TRUE)
+        fmi2Instantiate(
+            c"x".as_ptr(),
+            FMI2_CO_SIMULATION,
+            good.as_ptr(),
+            null(),
+            null(),
+            FMI2_FALSE,
+            FMI2_TRUE,
+        )
     };
     assert!(c.is_null());
 
     assert_refused(&attempt(None, FMI2_CO_SIMULATION, Some(&good), None), &["instanceName"]);
     assert_refused(&attempt(Some(""), FMI2_CO_SIMULATION, Some(&good), None), &["instanceName"]);
-    assert_refused(&attempt(Some("me"), FMI2_CO_SIMULATION, Some(c"{00000000-0000-0000-0000-000000000000}"), None), &[
-        "fmuGUID",
-        "{00000000-0000-0000-0000-000000000000}",
-        good.to_str().unwrap(),
-    ]);
+    assert_refused(
+        &attempt(
+            Some("me"),
+            FMI2_CO_SIMULATION,
+            Some(c"{00000000-0000-0000-0000-000000000000}"),
+            None,
+        ),
+        &["fmuGUID", "{00000000-0000-0000-0000-000000000000}", good.to_str().unwrap()],
+    );
     assert_refused(&attempt(Some("me"), FMI2_CO_SIMULATION, None, None), &["fmuGUID", "NULL"]);
     let me = attempt(Some("me"), FMI2_MODEL_EXCHANGE, Some(&good), None);
     assert_refused(&me, &["fmuType = 0", "Co-Simulation"]);
@@ -225,13 +244,41 @@ fn null_logger_whole_lifecycle_including_errors_and_panic() {
     };
     let good = guid();
     let c = unsafe {
-        fmi2Instantiate(c"quiet".as_ptr(), FMI2_CO_SIMULATION, good.as_ptr(), c"ftp://x".as_ptr(), &cb, FMI2_FALSE, FMI2_TRUE)
+        fmi2Instantiate(
+            c"quiet".as_ptr(),
+            FMI2_CO_SIMULATION,
+            good.as_ptr(),
+            c"ftp://x".as_ptr(),
+            &cb,
+            FMI2_FALSE,
+            FMI2_TRUE,
+        )
     };
     assert!(!c.is_null());
     // Refusals without a logger still return NULL and do not crash.
-    let bad = unsafe { fmi2Instantiate(c"".as_ptr(), FMI2_CO_SIMULATION, good.as_ptr(), null(), &cb, FMI2_FALSE, FMI2_TRUE) };
+    let bad = unsafe {
+        fmi2Instantiate(
+            c"".as_ptr(),
+            FMI2_CO_SIMULATION,
+            good.as_ptr(),
+            null(),
+            &cb,
+            FMI2_FALSE,
+            FMI2_TRUE,
+        )
+    };
     assert!(bad.is_null());
-    let bad = unsafe { fmi2Instantiate(c"q".as_ptr(), FMI2_CO_SIMULATION, c"{}".as_ptr(), null(), &cb, FMI2_FALSE, FMI2_TRUE) };
+    let bad = unsafe {
+        fmi2Instantiate(
+            c"q".as_ptr(),
+            FMI2_CO_SIMULATION,
+            c"{}".as_ptr(),
+            null(),
+            &cb,
+            FMI2_FALSE,
+            FMI2_TRUE,
+        )
+    };
     assert!(bad.is_null());
 
     let k = [vr(Var::K)];
@@ -250,7 +297,10 @@ fn null_logger_whole_lifecycle_including_errors_and_panic() {
         assert_eq!(fmi2DoStep(c, 0.5, 1.0, FMI2_TRUE), fmi2Error);
         let mut s = null_mut();
         assert_eq!(fmi2GetFMUstate(c, &mut s), fmi2OK);
-        assert_eq!(fmi2DeSerializeFMUstate(c, [1u8, 2, 3].as_ptr() as *const fmi2Byte, 3, &mut s), fmi2Error);
+        assert_eq!(
+            fmi2DeSerializeFMUstate(c, [1u8, 2, 3].as_ptr() as *const fmi2Byte, 3, &mut s),
+            fmi2Error
+        );
         assert_eq!(fmi2Terminate(c), fmi2OK);
         assert_eq!(fmi2Terminate(c), fmi2Error);
         assert_eq!(fmi2Reset(c), fmi2OK);
@@ -297,14 +347,26 @@ fn status_queries() {
     let mut st = null();
     assert_eq!(unsafe { fmi2GetStringStatus(fmu.c, FMI2_PENDING_STATUS, &mut st) }, fmi2Discard);
     fmu.assert_logged(fmi2Error, &["fmi2GetStringStatus"]);
-    assert_eq!(unsafe { fmi2GetBooleanStatus(fmu.c, FMI2_LAST_SUCCESSFUL_TIME, &mut b) }, fmi2Discard);
+    assert_eq!(
+        unsafe { fmi2GetBooleanStatus(fmu.c, FMI2_LAST_SUCCESSFUL_TIME, &mut b) },
+        fmi2Discard
+    );
     fmu.assert_logged(fmi2Error, &["fmi2GetBooleanStatus"]);
     fmu.clear_logs();
 
     // NULL value pointers.
-    fmu.expect_error(unsafe { fmi2GetRealStatus(fmu.c, FMI2_LAST_SUCCESSFUL_TIME, null_mut()) }, &["fmi2GetRealStatus", "NULL"]);
-    fmu.expect_error(unsafe { fmi2GetBooleanStatus(fmu.c, FMI2_TERMINATED, null_mut()) }, &["fmi2GetBooleanStatus", "NULL"]);
-    fmu.expect_error(unsafe { fmi2GetStatus(fmu.c, FMI2_DO_STEP_STATUS, null_mut()) }, &["fmi2GetStatus", "NULL"]);
+    fmu.expect_error(
+        unsafe { fmi2GetRealStatus(fmu.c, FMI2_LAST_SUCCESSFUL_TIME, null_mut()) },
+        &["fmi2GetRealStatus", "NULL"],
+    );
+    fmu.expect_error(
+        unsafe { fmi2GetBooleanStatus(fmu.c, FMI2_TERMINATED, null_mut()) },
+        &["fmi2GetBooleanStatus", "NULL"],
+    );
+    fmu.expect_error(
+        unsafe { fmi2GetStatus(fmu.c, FMI2_DO_STEP_STATUS, null_mut()) },
+        &["fmi2GetStatus", "NULL"],
+    );
 
     // After fmi2Terminate the time is still known.
     fmu.expect_ok(fmu.terminate());
@@ -320,7 +382,15 @@ fn absent_capabilities_are_errors_with_a_message() {
     let order = [1];
     let mut out = [0.0];
     fmu.expect_error(
-        fmi2GetDirectionalDerivative(fmu.c, o.as_ptr(), 1, v.as_ptr(), 1, [1.0].as_ptr(), out.as_mut_ptr()),
+        fmi2GetDirectionalDerivative(
+            fmu.c,
+            o.as_ptr(),
+            1,
+            v.as_ptr(),
+            1,
+            [1.0].as_ptr(),
+            out.as_mut_ptr(),
+        ),
         &["fmi2GetDirectionalDerivative", "providesDirectionalDerivative"],
     );
     fmu.expect_error(

@@ -11,7 +11,10 @@ use common::*;
 #[test]
 fn bad_real_values_are_refused_naming_variable_and_value() {
     let fmu = Fmu::new("reals");
-    fmu.expect_error(fmu.set_real(&[Var::K], &[f64::NAN]), &["fmi2SetReal", "k = NaN: must be finite"]);
+    fmu.expect_error(
+        fmu.set_real(&[Var::K], &[f64::NAN]),
+        &["fmi2SetReal", "k = NaN: must be finite"],
+    );
     fmu.expect_error(fmu.set_real(&[Var::K], &[f64::INFINITY]), &["k = inf: must be finite"]);
     fmu.expect_error(fmu.set_real(&[Var::U], &[f64::NEG_INFINITY]), &["u = -inf: must be finite"]);
     fmu.expect_error(fmu.set_real(&[Var::K], &[0.0]), &["k = 0: must be > 0"]);
@@ -35,10 +38,16 @@ fn bad_real_values_are_refused_naming_variable_and_value() {
 #[test]
 fn bad_integer_values_are_refused() {
     let fmu = Fmu::new("ints");
-    fmu.expect_error(fmu.set_integer(&[Var::Substeps], &[0]), &["fmi2SetInteger", "substeps = 0: must be in [1, 100]"]);
+    fmu.expect_error(
+        fmu.set_integer(&[Var::Substeps], &[0]),
+        &["fmi2SetInteger", "substeps = 0: must be in [1, 100]"],
+    );
     fmu.expect_error(fmu.set_integer(&[Var::Substeps], &[101]), &["substeps = 101"]);
     fmu.expect_error(fmu.set_integer(&[Var::Substeps], &[i32::MIN]), &["substeps = -2147483648"]);
-    fmu.expect_error(fmu.set_integer(&[Var::PanicMode], &[2]), &["panic_mode = 2: must be in [0, 1]"]);
+    fmu.expect_error(
+        fmu.set_integer(&[Var::PanicMode], &[2]),
+        &["panic_mode = 2: must be in [0, 1]"],
+    );
     fmu.expect_ok(fmu.set_integer(&[Var::Substeps], &[100]));
     fmu.expect_ok(fmu.set_integer(&[Var::Substeps], &[1]));
     fmu.expect_ok(fmu.enter_init());
@@ -50,28 +59,46 @@ fn multi_value_calls_are_all_or_nothing() {
     let fmu = Fmu::new("atomic");
     fmu.expect_ok(fmu.enter_init());
     // The bad value last, first, in the middle: nothing applied.
-    fmu.expect_error(fmu.set_real(&[Var::K, Var::D, Var::Y0], &[9.0, 0.5, f64::NAN]), &["y0 = NaN"]);
+    fmu.expect_error(
+        fmu.set_real(&[Var::K, Var::D, Var::Y0], &[9.0, 0.5, f64::NAN]),
+        &["y0 = NaN"],
+    );
     fmu.expect_error(fmu.set_real(&[Var::K, Var::D, Var::Y0], &[-9.0, 0.5, 2.0]), &["k = -9"]);
     fmu.expect_error(fmu.set_real(&[Var::K, Var::D, Var::Y0], &[9.0, -0.5, 2.0]), &["d = -0.5"]);
     // A wrong-type or unknown reference among good ones.
     let vrs = [vr(Var::K), vr(Var::Substeps)];
-    fmu.expect_error(unsafe { fmi2SetReal(fmu.c, vrs.as_ptr(), 2, [9.0, 3.0].as_ptr()) }, &["substeps (Integer), not Real"]);
+    fmu.expect_error(
+        unsafe { fmi2SetReal(fmu.c, vrs.as_ptr(), 2, [9.0, 3.0].as_ptr()) },
+        &["substeps (Integer), not Real"],
+    );
     let vrs = [vr(Var::K), 9999];
-    fmu.expect_error(unsafe { fmi2SetReal(fmu.c, vrs.as_ptr(), 2, [9.0, 3.0].as_ptr()) }, &["value reference 9999 does not exist"]);
+    fmu.expect_error(
+        unsafe { fmi2SetReal(fmu.c, vrs.as_ptr(), 2, [9.0, 3.0].as_ptr()) },
+        &["value reference 9999 does not exist"],
+    );
     // An output among inputs.
     fmu.expect_error(fmu.set_real(&[Var::U, Var::Y], &[1.0, 1.0]), &["y (Output"]);
     assert_eq!(fmu.reals([Var::K, Var::D, Var::Y0, Var::U]), [4.0, 0.2, 1.0, 0.0]);
     // The initial outputs were not recomputed from a half-applied set either.
     assert_eq!(fmu.reals([Var::Y, Var::Omega]), [1.0, 2.0]);
 
-    fmu.expect_error(fmu.set_integer(&[Var::Substeps, Var::PanicMode], &[5, 7]), &["panic_mode = 7"]);
+    fmu.expect_error(
+        fmu.set_integer(&[Var::Substeps, Var::PanicMode], &[5, 7]),
+        &["panic_mode = 7"],
+    );
     assert_eq!(fmu.integer(Var::Substeps), 4);
     let vrs = [vr(Var::Flip), vr(Var::Positive)];
-    fmu.expect_error(unsafe { fmi2SetBoolean(fmu.c, vrs.as_ptr(), 2, [1, 1].as_ptr()) }, &["positive (Output"]);
+    fmu.expect_error(
+        unsafe { fmi2SetBoolean(fmu.c, vrs.as_ptr(), 2, [1, 1].as_ptr()) },
+        &["positive (Output"],
+    );
     assert_eq!(fmu.boolean(Var::Flip), FMI2_FALSE);
     let vrs = [vr(Var::Label), vr(Var::Label)];
     let strs = [c"first".as_ptr(), null()];
-    fmu.expect_error(unsafe { fmi2SetString(fmu.c, vrs.as_ptr(), 2, strs.as_ptr()) }, &["label: the string pointer is NULL"]);
+    fmu.expect_error(
+        unsafe { fmi2SetString(fmu.c, vrs.as_ptr(), 2, strs.as_ptr()) },
+        &["label: the string pointer is NULL"],
+    );
     assert_eq!(fmu.string(Var::Label), "oscillator");
 
     // A good multi-value call applies all of them.
@@ -92,19 +119,43 @@ fn wrong_type_and_unknown_value_references() {
     for (r, message) in cases {
         let vrs = [r];
         let mut x = 0.0;
-        fmu.expect_error(unsafe { fmi2GetReal(fmu.c, vrs.as_ptr(), 1, &mut x) }, &["fmi2GetReal", message]);
-        fmu.expect_error(unsafe { fmi2SetReal(fmu.c, vrs.as_ptr(), 1, &1.0) }, &["fmi2SetReal", message]);
+        fmu.expect_error(
+            unsafe { fmi2GetReal(fmu.c, vrs.as_ptr(), 1, &mut x) },
+            &["fmi2GetReal", message],
+        );
+        fmu.expect_error(
+            unsafe { fmi2SetReal(fmu.c, vrs.as_ptr(), 1, &1.0) },
+            &["fmi2SetReal", message],
+        );
     }
     let k = [vr(Var::K)];
     let mut i = 0;
-    fmu.expect_error(unsafe { fmi2GetInteger(fmu.c, k.as_ptr(), 1, &mut i) }, &["fmi2GetInteger", "k (Real), not Integer"]);
-    fmu.expect_error(unsafe { fmi2SetInteger(fmu.c, k.as_ptr(), 1, &1) }, &["fmi2SetInteger", "k (Real), not Integer"]);
+    fmu.expect_error(
+        unsafe { fmi2GetInteger(fmu.c, k.as_ptr(), 1, &mut i) },
+        &["fmi2GetInteger", "k (Real), not Integer"],
+    );
+    fmu.expect_error(
+        unsafe { fmi2SetInteger(fmu.c, k.as_ptr(), 1, &1) },
+        &["fmi2SetInteger", "k (Real), not Integer"],
+    );
     let mut b = 0;
-    fmu.expect_error(unsafe { fmi2GetBoolean(fmu.c, k.as_ptr(), 1, &mut b) }, &["fmi2GetBoolean", "not Boolean"]);
-    fmu.expect_error(unsafe { fmi2SetBoolean(fmu.c, k.as_ptr(), 1, &1) }, &["fmi2SetBoolean", "not Boolean"]);
+    fmu.expect_error(
+        unsafe { fmi2GetBoolean(fmu.c, k.as_ptr(), 1, &mut b) },
+        &["fmi2GetBoolean", "not Boolean"],
+    );
+    fmu.expect_error(
+        unsafe { fmi2SetBoolean(fmu.c, k.as_ptr(), 1, &1) },
+        &["fmi2SetBoolean", "not Boolean"],
+    );
     let mut s = null();
-    fmu.expect_error(unsafe { fmi2GetString(fmu.c, k.as_ptr(), 1, &mut s) }, &["fmi2GetString", "not String"]);
-    fmu.expect_error(unsafe { fmi2SetString(fmu.c, k.as_ptr(), 1, &c"x".as_ptr()) }, &["fmi2SetString", "not String"]);
+    fmu.expect_error(
+        unsafe { fmi2GetString(fmu.c, k.as_ptr(), 1, &mut s) },
+        &["fmi2GetString", "not String"],
+    );
+    fmu.expect_error(
+        unsafe { fmi2SetString(fmu.c, k.as_ptr(), 1, &c"x".as_ptr()) },
+        &["fmi2SetString", "not String"],
+    );
     // A getter with one bad reference among good ones fails as a whole.
     let vrs = [vr(Var::K), 999];
     let mut out = [0.0; 2];
@@ -120,7 +171,9 @@ fn null_arrays() {
     unsafe {
         // nvr > 0 with a NULL vr or value array: refused with a message.
         let label = [vr(Var::Label)];
-        let check = |name: &str, s: fmi2Status| fmu.expect_error(s, &[name, "must not be NULL when nvr > 0"]);
+        let check = |name: &str, s: fmi2Status| {
+            fmu.expect_error(s, &[name, "must not be NULL when nvr > 0"])
+        };
         check("fmi2GetReal", fmi2GetReal(fmu.c, null(), 1, x.as_mut_ptr()));
         check("fmi2GetReal", fmi2GetReal(fmu.c, k.as_ptr(), 1, null_mut()));
         check("fmi2GetInteger", fmi2GetInteger(fmu.c, null(), 1, null_mut()));
@@ -184,9 +237,15 @@ fn strings() {
     // NULL and invalid UTF-8 are refused, the old value stays.
     fmu.expect_ok(fmu.reset());
     let label = [vr(Var::Label)];
-    fmu.expect_error(unsafe { fmi2SetString(fmu.c, label.as_ptr(), 1, &null()) }, &["fmi2SetString", "label: the string pointer is NULL"]);
+    fmu.expect_error(
+        unsafe { fmi2SetString(fmu.c, label.as_ptr(), 1, &null()) },
+        &["fmi2SetString", "label: the string pointer is NULL"],
+    );
     let bad = [0xffu8, 0xfe, 0];
-    fmu.expect_error(unsafe { fmi2SetString(fmu.c, label.as_ptr(), 1, &(bad.as_ptr() as fmi2String)) }, &["label: the string is not valid UTF-8"]);
+    fmu.expect_error(
+        unsafe { fmi2SetString(fmu.c, label.as_ptr(), 1, &(bad.as_ptr() as fmi2String)) },
+        &["label: the string is not valid UTF-8"],
+    );
     fmu.expect_ok(fmu.set_string(&[Var::Label], &[""]));
     fmu.expect_ok(fmu.enter_init());
     assert_eq!(fmu.string(Var::Label), "");
@@ -197,7 +256,14 @@ fn strings() {
 
 fn set_logging(fmu: &Fmu, on: bool, categories: &[&CStr]) -> fmi2Status {
     let ptrs: Vec<fmi2String> = categories.iter().map(|c| c.as_ptr()).collect();
-    unsafe { fmi2SetDebugLogging(fmu.c, on as fmi2Boolean, ptrs.len(), if ptrs.is_empty() { null() } else { ptrs.as_ptr() }) }
+    unsafe {
+        fmi2SetDebugLogging(
+            fmu.c,
+            on as fmi2Boolean,
+            ptrs.len(),
+            if ptrs.is_empty() { null() } else { ptrs.as_ptr() },
+        )
+    }
 }
 
 fn calls_logged(fmu: &Fmu) -> Vec<String> {
@@ -248,7 +314,10 @@ fn log_calls_category() {
     fmu.expect_ok(set_logging(&fmu, true, &[c"logCalls"]));
     let logged = fmu.free();
     assert_eq!(logged.len(), 1, "{logged:#?}");
-    assert_eq!((logged[0].message.as_str(), logged[0].category.as_str()), ("fmi2FreeInstance at t = 0", "logCalls"));
+    assert_eq!(
+        (logged[0].message.as_str(), logged[0].category.as_str()),
+        ("fmi2FreeInstance at t = 0", "logCalls")
+    );
 }
 
 #[test]
@@ -280,15 +349,19 @@ fn all_categories_on_and_off() {
 #[test]
 fn every_declared_category_is_accepted_and_unknown_ones_refused() {
     let fmu = Fmu::new("cats");
-    let all = [c"logEvents", c"logStatusWarning", c"logStatusError", c"logStatusFatal", c"logCalls"];
+    let all =
+        [c"logEvents", c"logStatusWarning", c"logStatusError", c"logStatusFatal", c"logCalls"];
     fmu.expect_ok(set_logging(&fmu, true, &all));
     fmu.expect_ok(set_logging(&fmu, false, &[c"logEvents", c"logCalls"]));
     fmu.clear_logs();
-    fmu.expect_error(set_logging(&fmu, true, &[c"logEvents", c"logEverything"]), &[
-        "fmi2SetDebugLogging",
-        "unknown log category \"logEverything\"",
-        "logEvents, logStatusWarning, logStatusError, logStatusFatal, logCalls",
-    ]);
+    fmu.expect_error(
+        set_logging(&fmu, true, &[c"logEvents", c"logEverything"]),
+        &[
+            "fmi2SetDebugLogging",
+            "unknown log category \"logEverything\"",
+            "logEvents, logStatusWarning, logStatusError, logStatusFatal, logCalls",
+        ],
+    );
     // All or nothing: logEvents was not switched on by the refused call (the model logs an
     // event at initialization) ...
     fmu.init();
@@ -302,8 +375,14 @@ fn every_declared_category_is_accepted_and_unknown_ones_refused() {
     // ... and case matters.
     fmu.expect_error(set_logging(&fmu, true, &[c"logcalls"]), &["\"logcalls\""]);
     // NULL category array / NULL entry.
-    fmu.expect_error(unsafe { fmi2SetDebugLogging(fmu.c, FMI2_TRUE, 1, null()) }, &["categories must not be NULL"]);
-    fmu.expect_error(unsafe { fmi2SetDebugLogging(fmu.c, FMI2_TRUE, 1, [null()].as_ptr()) }, &["a category name is NULL"]);
+    fmu.expect_error(
+        unsafe { fmi2SetDebugLogging(fmu.c, FMI2_TRUE, 1, null()) },
+        &["categories must not be NULL"],
+    );
+    fmu.expect_error(
+        unsafe { fmi2SetDebugLogging(fmu.c, FMI2_TRUE, 1, [null()].as_ptr()) },
+        &["a category name is NULL"],
+    );
 }
 
 #[test]

@@ -10,13 +10,17 @@ use actccs_model::{Lookup, ModelError, ParamValue};
 /// The instance's values by variable name, for the physics crate's `from_lookup` constructors
 /// (which hold the one mapping from these names to their fields). A name `M` does not declare
 /// is an error naming the FMU.
-pub fn lookup<M: Model>(values: &Values) -> impl FnMut(&str) -> Result<ParamValue, ModelError> + '_ {
+pub fn lookup<M: Model>(
+    values: &Values,
+) -> impl FnMut(&str) -> Result<ParamValue, ModelError> + '_ {
     move |name| match values.by_name(M::VARIABLES, name) {
         Some(Value::Real(v)) => Ok(ParamValue::Real(*v)),
         Some(Value::Integer(v)) => Ok(ParamValue::Integer(*v)),
         Some(Value::Boolean(v)) => Ok(ParamValue::Boolean(*v)),
         Some(Value::String(v)) => Ok(ParamValue::String(v.clone())),
-        None => Err(ModelError::new(format!("the {} FMU has no variable {name}", M::INFO.identifier))),
+        None => {
+            Err(ModelError::new(format!("the {} FMU has no variable {name}", M::INFO.identifier)))
+        }
     }
 }
 
@@ -35,7 +39,12 @@ pub fn parameters_asked<M: Model>(read: impl FnOnce(&mut dyn Lookup)) -> Vec<Str
     read(&mut get);
     for name in &asked {
         let var = M::VARIABLES.iter().find(|v| v.name == name).expect("lookup found it");
-        assert_eq!(var.causality, Causality::Parameter, "{}: {name} is read as a parameter", M::INFO.identifier);
+        assert_eq!(
+            var.causality,
+            Causality::Parameter,
+            "{}: {name} is read as a parameter",
+            M::INFO.identifier
+        );
     }
     asked
 }

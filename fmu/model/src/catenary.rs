@@ -482,7 +482,9 @@ impl From<Line> for LineLayout {
             .sections
             .iter()
             .map(|s| match s.kind {
-                SectionKind::Spans { shape, count } => SectionLayout::Spans { params: shape.params, count },
+                SectionKind::Spans { shape, count } => {
+                    SectionLayout::Spans { params: shape.params, count }
+                }
                 SectionKind::Gap { length } => SectionLayout::Gap { length },
             })
             .collect();
@@ -662,7 +664,13 @@ pub struct ContactForces {
 /// (`Normal`). Only `z_wire`, `k_wire`, `c_wire` and `v_wire` of `wire` are used. [`contact`]
 /// and the pantograph's in-step contact coupling both evaluate the law here.
 #[inline]
-pub fn contact_forces(model: ContactModel, wire: &FreeWire, f_static: f64, z_head: f64, v_head: f64) -> ContactForces {
+pub fn contact_forces(
+    model: ContactModel,
+    wire: &FreeWire,
+    f_static: f64,
+    z_head: f64,
+    v_head: f64,
+) -> ContactForces {
     // E3.2.20 with E4: the preload plus the wire spring; its sign is that of the penetration.
     let f_s = f_static + wire.k_wire * (z_head - wire.z_wire);
     // The damper acts on the relative normal velocity, wire slope included (E4.2.6–E4.2.9).
@@ -813,7 +821,9 @@ mod tests {
 
     #[test]
     fn a_line_round_trips_through_its_layout_bit_for_bit() {
-        let l = line(r#"[{"spans": 3, "span_length": 0.1}, {"gap": 0.2}, {"spans": 2, "k_max": 2500}, {"gap": 0.7}]"#);
+        let l = line(
+            r#"[{"spans": 3, "span_length": 0.1}, {"gap": 0.2}, {"spans": 2, "k_max": 2500}, {"gap": 0.7}]"#,
+        );
         let json = serde_json::to_string(&l).unwrap();
         let back: Line = serde_json::from_str(&json).unwrap();
         assert_eq!(back, l, "every section end rebuilt by the same sums");

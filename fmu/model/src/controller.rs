@@ -135,21 +135,11 @@ impl ControllerParams {
     }
 
     pub fn force_gains(&self) -> Gains {
-        Gains {
-            k: self.k_f,
-            kr: self.kr_f,
-            tl: self.tl_f,
-            ti: self.ti_f,
-        }
+        Gains { k: self.k_f, kr: self.kr_f, tl: self.tl_f, ti: self.ti_f }
     }
 
     pub fn position_gains(&self) -> Gains {
-        Gains {
-            k: self.k_p,
-            kr: self.kr_p,
-            tl: self.tl_p,
-            ti: self.ti_p,
-        }
+        Gains { k: self.k_p, kr: self.kr_p, tl: self.tl_p, ti: self.ti_p }
     }
 
     /// Checks every parameter and the de-wirement windows.
@@ -190,21 +180,11 @@ impl ControllerParams {
                     self.x_rewire, self.x_dewire
                 )));
             }
-            let w = Window {
-                x_dewire: self.x_dewire,
-                x_rewire: self.x_rewire,
-            };
-            all.push((
-                format!("x_dewire/x_rewire ({}:{})", w.x_dewire, w.x_rewire),
-                w,
-            ));
+            let w = Window { x_dewire: self.x_dewire, x_rewire: self.x_rewire };
+            all.push((format!("x_dewire/x_rewire ({}:{})", w.x_dewire, w.x_rewire), w));
         }
         // Empty entries (a trailing ';', blanks) are skipped; numbering counts the others.
-        let entries = self
-            .schedule
-            .split(';')
-            .map(str::trim)
-            .filter(|e| !e.is_empty());
+        let entries = self.schedule.split(';').map(str::trim).filter(|e| !e.is_empty());
         for (i, entry) in entries.enumerate() {
             let label = format!("schedule entry {} ('{entry}')", i + 1);
             let w =
@@ -227,19 +207,14 @@ impl ControllerParams {
 }
 
 fn parse_window(entry: &str) -> Result<Window, String> {
-    let (a, b) = entry
-        .split_once(':')
-        .ok_or_else(|| "expected 'x_dewire:x_rewire'".to_string())?;
+    let (a, b) = entry.split_once(':').ok_or_else(|| "expected 'x_dewire:x_rewire'".to_string())?;
     let number = |s: &str, name: &str| -> Result<f64, String> {
         match s.trim().parse::<f64>() {
             Ok(v) if v.is_finite() => Ok(v),
             _ => Err(format!("{name} '{}' is not a finite number", s.trim())),
         }
     };
-    let w = Window {
-        x_dewire: number(a, "x_dewire")?,
-        x_rewire: number(b, "x_rewire")?,
-    };
+    let w = Window { x_dewire: number(a, "x_dewire")?, x_rewire: number(b, "x_rewire")? };
     if w.x_rewire <= w.x_dewire {
         return Err("x_rewire must be > x_dewire".to_string());
     }
@@ -396,7 +371,9 @@ impl Controller {
     pub fn check_restored(&self) -> Result<(), ModelError> {
         self.params.validate()?;
         if self.windows != self.params.windows()? {
-            return Err(ModelError::new("its de-wirement windows do not follow from x_dewire, x_rewire and schedule"));
+            return Err(ModelError::new(
+                "its de-wirement windows do not follow from x_dewire, x_rewire and schedule",
+            ));
         }
         Ok(())
     }
@@ -440,7 +417,12 @@ impl Controller {
     /// finite) does nothing; a `solver_step` that is not finite and > 0 means one step of `h`.
     /// A step beyond [`crate::integrator::MAX_SUBSTEPS`] RK4 steps is refused before anything
     /// changes.
-    pub fn step(&mut self, u: &ControllerInputs, h: f64, solver_step: f64) -> Result<(), ModelError> {
+    pub fn step(
+        &mut self,
+        u: &ControllerInputs,
+        h: f64,
+        solver_step: f64,
+    ) -> Result<(), ModelError> {
         // The mode, and with it Tl, may change below: refuse before anything changes if the
         // step is too long with the shorter Tl (more parts), then cut it with the new mode's.
         self.plan(h, solver_step, self.params.tl_f.min(self.params.tl_p))?;
@@ -466,11 +448,7 @@ impl Controller {
         ControllerOutputs {
             f_act,
             mode: self.mode as i32,
-            z_demand: if self.position_mode() {
-                self.z_demand
-            } else {
-                u.z_head
-            },
+            z_demand: if self.position_mode() { self.z_demand } else { u.z_head },
             error: e,
             saturated: excess != 0.0,
         }
@@ -582,11 +560,8 @@ impl Controller {
         if !(h.is_finite() && h > 0.0) {
             return Ok(None);
         }
-        let solver_step = if solver_step.is_finite() && solver_step > 0.0 {
-            solver_step
-        } else {
-            h
-        };
+        let solver_step =
+            if solver_step.is_finite() && solver_step > 0.0 { solver_step } else { h };
         // RK4 on the lead is stable for Δt/Tl < 2.78 and accurate well below: cut each solver
         // step into equal parts of at most Tl/2 (1 part with the defaults). An integer number of
         // parts keeps every multiple of the solver step bit-identical.
@@ -663,11 +638,7 @@ impl Controller {
         let g = &sub.gains;
         let (_, excess, u1) = self.law(g, e, lead, integral);
         let frozen = self.anti_windup && excess != 0.0 && u1 * excess > 0.0;
-        let integral_rate = if g.ti > 0.0 && !frozen {
-            u1 / g.ti
-        } else {
-            0.0
-        };
+        let integral_rate = if g.ti > 0.0 && !frozen { u1 / g.ti } else { 0.0 };
         [(e - lead) / g.tl, integral_rate, 1.0]
     }
 }
@@ -688,10 +659,7 @@ pub fn transfer_function(g: &Gains) -> (Vec<f64>, Vec<f64>) {
 }
 
 fn strip_leading_zeros(mut c: Vec<f64>) -> Vec<f64> {
-    let first = c
-        .iter()
-        .position(|&a| a != 0.0)
-        .unwrap_or(c.len().saturating_sub(1));
+    let first = c.iter().position(|&a| a != 0.0).unwrap_or(c.len().saturating_sub(1));
     c.drain(..first);
     c
 }
@@ -715,11 +683,7 @@ mod tests {
     }
 
     fn force_input(f_contact: f64) -> ControllerInputs {
-        ControllerInputs {
-            f_contact,
-            wire_present: true,
-            ..ControllerInputs::default()
-        }
+        ControllerInputs { f_contact, wire_present: true, ..ControllerInputs::default() }
     }
 
     /// Unit error step from rest (e = 0 at start, so ℓ(0) = ι(0) = 0). Inverse Laplace of
@@ -728,11 +692,8 @@ mod tests {
     fn analytic(g: &Gains, t: f64) -> f64 {
         let decay = (-t / g.tl).exp();
         let pa = g.k * (1.0 + (g.kr - 1.0) * decay);
-        let i = if g.ti > 0.0 {
-            g.k / g.ti * (t + (g.kr - 1.0) * g.tl * (1.0 - decay))
-        } else {
-            0.0
-        };
+        let i =
+            if g.ti > 0.0 { g.k / g.ti * (t + (g.kr - 1.0) * g.tl * (1.0 - decay)) } else { 0.0 };
         pa + i
     }
 
@@ -740,39 +701,16 @@ mod tests {
     fn step_responses_match_the_transfer_functions() {
         let f_ref = ControllerParams::default().f_ref;
         for g in [
-            Gains {
-                k: 6.5,
-                kr: 1.0,
-                tl: 0.029,
-                ti: 0.0,
-            }, // P
-            Gains {
-                k: 6.5,
-                kr: 12.0,
-                tl: 0.029,
-                ti: 0.0,
-            }, // PA
-            Gains {
-                k: 6.5,
-                kr: 12.0,
-                tl: 0.029,
-                ti: 0.73,
-            }, // PA-I
-            Gains {
-                k: 59.6,
-                kr: 12.0,
-                tl: 0.0126,
-                ti: -1.0,
-            }, // the thesis's PA
+            Gains { k: 6.5, kr: 1.0, tl: 0.029, ti: 0.0 },     // P
+            Gains { k: 6.5, kr: 12.0, tl: 0.029, ti: 0.0 },    // PA
+            Gains { k: 6.5, kr: 12.0, tl: 0.029, ti: 0.73 },   // PA-I
+            Gains { k: 59.6, kr: 12.0, tl: 0.0126, ti: -1.0 }, // the thesis's PA
         ] {
             let mut c = open_loop(g);
             c.start(&force_input(f_ref));
             assert_eq!(c.outputs(&force_input(f_ref)).f_act, 0.0);
             let u = force_input(f_ref - 1.0); // e = +1 N from t = 0
-            assert!(
-                (c.outputs(&u).f_act - analytic(&g, 0.0)).abs() < 1e-12,
-                "t = 0: K·Kr"
-            );
+            assert!((c.outputs(&u).f_act - analytic(&g, 0.0)).abs() < 1e-12, "t = 0: K·Kr");
             let mut worst: f64 = 0.0;
             for n in 1..=2000 {
                 c.step(&u, 1e-3, 1e-4).unwrap();
@@ -785,25 +723,12 @@ mod tests {
 
     #[test]
     fn transfer_function_coefficients() {
-        let g = Gains {
-            k: 2.0,
-            kr: 3.0,
-            tl: 0.5,
-            ti: 4.0,
-        };
+        let g = Gains { k: 2.0, kr: 3.0, tl: 0.5, ti: 4.0 };
         // 2·(1.5s + 1)(4s + 1) / ((0.5s + 1)·4s) = (12s² + 11s + 2) / (2s² + 4s)
-        assert_eq!(
-            transfer_function(&g),
-            (vec![12.0, 11.0, 2.0], vec![2.0, 4.0, 0.0])
-        );
+        assert_eq!(transfer_function(&g), (vec![12.0, 11.0, 2.0], vec![2.0, 4.0, 0.0]));
         let pa = Gains { ti: 0.0, ..g };
         assert_eq!(transfer_function(&pa), (vec![3.0, 2.0], vec![0.5, 1.0]));
-        let p = Gains {
-            kr: 1.0,
-            tl: 0.0,
-            ti: -1.0,
-            ..g
-        };
+        let p = Gains { kr: 1.0, tl: 0.0, ti: -1.0, ..g };
         assert_eq!(transfer_function(&p), (vec![2.0], vec![1.0]));
     }
 
@@ -823,11 +748,8 @@ mod tests {
 
     #[test]
     fn measurement_filter_is_first_order() {
-        let mut c = Controller::new(ControllerParams {
-            ti_f: 0.0,
-            ..ControllerParams::default()
-        })
-        .unwrap();
+        let mut c =
+            Controller::new(ControllerParams { ti_f: 0.0, ..ControllerParams::default() }).unwrap();
         c.start(&force_input(110.0));
         let u = force_input(100.0);
         for _ in 0..10 {
@@ -840,23 +762,14 @@ mod tests {
 
     #[test]
     fn disabled_is_off_with_no_force() {
-        let mut c = Controller::new(ControllerParams {
-            enable: false,
-            ..ControllerParams::default()
-        })
-        .unwrap();
-        let u = ControllerInputs {
-            dewire_request: true,
-            x: 100.0,
-            ..force_input(0.0)
-        };
+        let mut c =
+            Controller::new(ControllerParams { enable: false, ..ControllerParams::default() })
+                .unwrap();
+        let u = ControllerInputs { dewire_request: true, x: 100.0, ..force_input(0.0) };
         c.start(&u);
         c.step(&u, 1e-3, 1e-4).unwrap();
         let o = c.outputs(&u);
-        assert_eq!(
-            (o.f_act, o.mode, o.error, o.saturated),
-            (0.0, 0, 0.0, false)
-        );
+        assert_eq!((o.f_act, o.mode, o.error, o.saturated), (0.0, 0, 0.0, false));
         assert_eq!(c.mode(), Mode::Off);
     }
 
@@ -892,16 +805,10 @@ mod tests {
     #[test]
     fn saturation_clamps_and_anti_windup_freezes_the_integrator() {
         let (c, frozen, sat_time) = windup_run(true);
-        assert_eq!(
-            frozen, 0.0,
-            "ι stays at its start value −K·e(0) = 0 while saturated"
-        );
+        assert_eq!(frozen, 0.0, "ι stays at its start value −K·e(0) = 0 while saturated");
         // After the reversal only the lead's kick saturates (now downwards), while
         // |u1| = K·|−10 − 1320·e^(−t/Tl)| > 500 N, i.e. for t < Tl·ln(1320/66.92) = 0.0865 s.
-        assert!(
-            (sat_time - 0.0865f64).abs() < 1.5e-3,
-            "saturated {sat_time} s after the reversal"
-        );
+        assert!((sat_time - 0.0865f64).abs() < 1.5e-3, "saturated {sat_time} s after the reversal");
         assert!(!c.outputs(&force_input(120.0)).saturated);
         // Without anti-windup ι integrates u1/Ti: (K·e/Ti)·[t + (Kr − 1)·Tl·(1 − e^(−t/Tl))].
         let (_, wound, sat_time) = windup_run(false);
@@ -910,10 +817,7 @@ mod tests {
         assert!((wound / want - 1.0).abs() < 1e-6, "{wound} vs {want}");
         assert!(wound > 1000.0, "windup of {wound} N");
         // ι then unwinds at u1/Ti ≈ −89 N/s: saturated (at +500 N) for the whole 3 s.
-        assert!(
-            sat_time > 2.9,
-            "the wound-up integrator holds saturation for {sat_time} s"
-        );
+        assert!(sat_time > 2.9, "the wound-up integrator holds saturation for {sat_time} s");
     }
 
     #[test]
@@ -944,10 +848,7 @@ mod tests {
     }
 
     fn scheduled(schedule: &str) -> ControllerParams {
-        ControllerParams {
-            schedule: schedule.to_string(),
-            ..ControllerParams::default()
-        }
+        ControllerParams { schedule: schedule.to_string(), ..ControllerParams::default() }
     }
 
     /// Drives the controller along x = 14·t with a head that follows the demand perfectly
@@ -978,7 +879,11 @@ mod tests {
             let before = self.c.outputs(&self.u).f_act;
             self.c.update_mode(&self.u);
             let after = self.c.outputs(&self.u).f_act;
-            let plan = self.c.plan(1e-3, 1e-4, self.c.gains().tl).unwrap().expect("a 1 ms step integrates");
+            let plan = self
+                .c
+                .plan(1e-3, 1e-4, self.c.gains().tl)
+                .unwrap()
+                .expect("a 1 ms step integrates");
             self.c.integrate(&self.u, plan);
             self.t += 1e-3;
             self.u.x = 14.0 * self.t;
@@ -1007,24 +912,12 @@ mod tests {
         let modes: Vec<i32> = log.iter().map(|m| m.0).collect();
         assert_eq!(modes, [1, 2, 3, 1]);
         // Switches within one step (14 mm) of the scheduled positions.
-        assert!(
-            log[1].1 >= 10.0 && log[1].1 < 10.0 + 0.015,
-            "lowering at {}",
-            log[1].1
-        );
-        assert!(
-            log[2].1 >= 30.0 && log[2].1 < 30.0 + 0.015,
-            "raising at {}",
-            log[2].1
-        );
+        assert!(log[1].1 >= 10.0 && log[1].1 < 10.0 + 0.015, "lowering at {}", log[1].1);
+        assert!(log[2].1 >= 30.0 && log[2].1 < 30.0 + 0.015, "raising at {}", log[2].1);
         // Lowered to −D_de exactly; raised at v_a from −0.35 to z_touch − G_ia = −0.15:
         // 0.4 s = 5.6 m after x_rewire.
         assert!((z_min + 0.35).abs() < 1e-15);
-        assert!(
-            (log[3].1 - 35.6).abs() < 0.03,
-            "force mode again at {}",
-            log[3].1
-        );
+        assert!((log[3].1 - 35.6).abs() < 0.03, "force mode again at {}", log[3].1);
         assert_eq!(s.c.next_window, 1);
     }
 
@@ -1087,11 +980,7 @@ mod tests {
         for _ in 0..450 {
             s.step();
         }
-        assert_eq!(
-            s.c.mode(),
-            Mode::Force,
-            "0.2 m at 0.5 m/s: back in contact mode"
-        );
+        assert_eq!(s.c.mode(), Mode::Force, "0.2 m at 0.5 m/s: back in contact mode");
     }
 
     #[test]
@@ -1108,10 +997,7 @@ mod tests {
             s.step();
         }
         assert_eq!(s.c.mode(), Mode::Raising);
-        assert!(
-            (s.c.outputs(&s.u).z_demand + 0.05).abs() < 1e-15,
-            "held G_ia below the wire"
-        );
+        assert!((s.c.outputs(&s.u).z_demand + 0.05).abs() < 1e-15, "held G_ia below the wire");
         s.u.wire_present = true;
         s.u.z_touch = -0.1;
         s.step();
@@ -1129,10 +1015,7 @@ mod tests {
         let w = Controller::new(p).unwrap().windows().to_vec();
         let pairs: Vec<(f64, f64)> = w.iter().map(|w| (w.x_dewire, w.x_rewire)).collect();
         assert_eq!(pairs, [(10.0, 20.0), (100.0, 130.0), (300.0, 330.0)]);
-        assert!(Controller::new(ControllerParams::default())
-            .unwrap()
-            .windows()
-            .is_empty());
+        assert!(Controller::new(ControllerParams::default()).unwrap().windows().is_empty());
 
         let err = |p: ControllerParams| Controller::new(p).unwrap_err().message;
         assert_eq!(
@@ -1157,33 +1040,19 @@ mod tests {
              (windows must increase along the line without overlapping)"
         );
         assert_eq!(
-            err(ControllerParams {
-                x_dewire: 50.0,
-                x_rewire: 40.0,
-                ..ControllerParams::default()
-            }),
+            err(ControllerParams { x_dewire: 50.0, x_rewire: 40.0, ..ControllerParams::default() }),
             "x_rewire = 40: must be > x_dewire = 50"
         );
-        assert!(err(ControllerParams {
-            x_dewire: 15.0,
-            x_rewire: 25.0,
-            ..scheduled("10:20")
-        })
-        .starts_with(
-            "x_dewire/x_rewire (15:25): x_dewire must be > the x_rewire of schedule entry 1"
-        ));
+        assert!(err(ControllerParams { x_dewire: 15.0, x_rewire: 25.0, ..scheduled("10:20") })
+            .starts_with(
+                "x_dewire/x_rewire (15:25): x_dewire must be > the x_rewire of schedule entry 1"
+            ));
         assert_eq!(
-            err(ControllerParams {
-                tl_f: 0.0,
-                ..ControllerParams::default()
-            }),
+            err(ControllerParams { tl_f: 0.0, ..ControllerParams::default() }),
             "tl_f = 0: must be finite and > 0"
         );
         assert_eq!(
-            err(ControllerParams {
-                tau_meas: -0.1,
-                ..ControllerParams::default()
-            }),
+            err(ControllerParams { tau_meas: -0.1, ..ControllerParams::default() }),
             "tau_meas = -0.1: must be finite and >= 0"
         );
     }
@@ -1207,12 +1076,7 @@ mod tests {
 
     #[test]
     fn tiny_lead_time_constants_stay_stable() {
-        let g = Gains {
-            k: 1.0,
-            kr: 4.0,
-            tl: 1e-5,
-            ti: 0.0,
-        };
+        let g = Gains { k: 1.0, kr: 4.0, tl: 1e-5, ti: 0.0 };
         let mut c = open_loop(g);
         c.start(&force_input(110.0));
         let u = force_input(109.0);

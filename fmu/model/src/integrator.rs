@@ -56,7 +56,11 @@ pub fn check_work(count: f64, parts: u64, h: f64, solver_step: f64) -> Result<()
 }
 
 /// One RK4 step of `dy/dt = f(y)` (the systems here are autonomous over a step: inputs are held).
-pub fn rk4_step<const N: usize>(y: &mut [f64; N], dt: f64, mut f: impl FnMut(&[f64; N]) -> [f64; N]) {
+pub fn rk4_step<const N: usize>(
+    y: &mut [f64; N],
+    dt: f64,
+    mut f: impl FnMut(&[f64; N]) -> [f64; N],
+) {
     let k1 = f(y);
     let k2 = f(&add_scaled(y, &k1, dt / 2.0));
     let k3 = f(&add_scaled(y, &k2, dt / 2.0));
@@ -125,19 +129,40 @@ mod tests {
 
     #[test]
     fn a_step_beyond_the_work_bound_is_refused_before_it_starts() {
-        assert_eq!(substeps(100.0, 1e-4).unwrap().count, MAX_SUBSTEPS, "the bound itself is allowed");
-        for (h, solver_step) in [(100.0 + 1e-4, 1e-4), (1e-3, 5e-324), (1e300, 1e-4), (f64::MAX, 1e-300)] {
+        assert_eq!(
+            substeps(100.0, 1e-4).unwrap().count,
+            MAX_SUBSTEPS,
+            "the bound itself is allowed"
+        );
+        for (h, solver_step) in
+            [(100.0 + 1e-4, 1e-4), (1e-3, 5e-324), (1e300, 1e-4), (f64::MAX, 1e-300)]
+        {
             let e = substeps(h, solver_step).unwrap_err().message;
-            assert!(e.contains(&format!("h = {h:?} s")) && e.contains(&format!("solver_step = {solver_step:?} s")), "{e}");
+            assert!(
+                e.contains(&format!("h = {h:?} s"))
+                    && e.contains(&format!("solver_step = {solver_step:?} s")),
+                "{e}"
+            );
             let mut y = [1.0];
             assert!(integrate(&mut y, h, solver_step, |_| [1.0]).is_err());
             assert_eq!(y, [1.0], "nothing integrated");
         }
         assert!(check_work(1000.0, 1000, 0.1, 1e-4).is_ok());
-        assert!(check_work(1001.0, 1000, 0.1, 1e-4).unwrap_err().message.contains("of 1000 RK4 steps each"));
+        assert!(check_work(1001.0, 1000, 0.1, 1e-4)
+            .unwrap_err()
+            .message
+            .contains("of 1000 RK4 steps each"));
         let e = substeps(1e-3, 5e-324).unwrap_err().message;
-        assert!(e.starts_with("communication step h = 0.001 s with solver_step = 5e-324 s needs inf solver steps"), "{e}");
+        assert!(
+            e.starts_with(
+                "communication step h = 0.001 s with solver_step = 5e-324 s needs inf solver steps"
+            ),
+            "{e}"
+        );
         let e = substeps(1000.0, 1e-4).unwrap_err().message;
-        assert!(e.contains("h = 1000.0 s with solver_step = 0.0001 s needs 10000000.0 solver steps"), "{e}");
+        assert!(
+            e.contains("h = 1000.0 s with solver_step = 0.0001 s needs 10000000.0 solver steps"),
+            "{e}"
+        );
     }
 }

@@ -74,12 +74,17 @@ impl<F: FnMut(&str) -> Result<ParamValue, ModelError>> Lookup for F {
 }
 
 fn mismatch(name: &str, expected: &str, got: &ParamValue) -> ModelError {
-    ModelError::new(format!("{name}: expected a {expected} parameter, found {} {got:?}", got.type_name()))
+    ModelError::new(format!(
+        "{name}: expected a {expected} parameter, found {} {got:?}",
+        got.type_name()
+    ))
 }
 
 /// A [`Lookup`] over a list of (name, value) pairs — for tests and for callers that hold the
 /// values themselves. Unknown names are an error.
-pub fn from_pairs<'a>(pairs: &'a [(&'a str, ParamValue)]) -> impl FnMut(&str) -> Result<ParamValue, ModelError> + 'a {
+pub fn from_pairs<'a>(
+    pairs: &'a [(&'a str, ParamValue)],
+) -> impl FnMut(&str) -> Result<ParamValue, ModelError> + 'a {
     move |name| {
         pairs
             .iter()
@@ -106,19 +111,25 @@ mod tests {
     #[test]
     fn pantograph_parameters_by_name() {
         let names = [
-            "m3", "k3", "b3", "m4", "k4", "b4", "L_pb", "d_kp", "d_bp", "d_ap", "H_pt", "L_prl", "L_prv", "H_cw",
-            "H_lst", "k_stop", "b_stop",
+            "m3", "k3", "b3", "m4", "k4", "b4", "L_pb", "d_kp", "d_bp", "d_ap", "H_pt", "L_prl",
+            "L_prv", "H_cw", "H_lst", "k_stop", "b_stop",
         ];
         let p = PantographParams::from_lookup(&mut from_pairs(&numbered(&names))).unwrap();
         let fields = [
-            p.m3, p.k3, p.b3, p.m4, p.k4, p.b4, p.l_pb, p.d_kp, p.d_bp, p.d_ap, p.h_pt, p.l_prl, p.l_prv, p.h_cw,
-            p.h_lst, p.k_stop, p.b_stop,
+            p.m3, p.k3, p.b3, p.m4, p.k4, p.b4, p.l_pb, p.d_kp, p.d_bp, p.d_ap, p.h_pt, p.l_prl,
+            p.l_prv, p.h_cw, p.h_lst, p.k_stop, p.b_stop,
         ];
         assert_eq!(fields.to_vec(), (1..=17).map(f64::from).collect::<Vec<_>>());
         let mut pairs = numbered(&["z3_0", "v3_0", "z4_0", "v4_0"]);
         pairs.push(("init_static", ParamValue::Boolean(false)));
         let start = PantographStart::from_lookup(&mut from_pairs(&pairs)).unwrap();
-        assert_eq!(start, PantographStart { init_static: false, given: PantographState { z3: 1.0, v3: 2.0, z4: 3.0, v4: 4.0 } });
+        assert_eq!(
+            start,
+            PantographStart {
+                init_static: false,
+                given: PantographState { z3: 1.0, v3: 2.0, z4: 3.0, v4: 4.0 }
+            }
+        );
         // A missing name and a wrong type are errors naming the variable.
         let e = PantographParams::from_lookup(&mut from_pairs(&numbered(&names[1..]))).unwrap_err();
         assert_eq!(e.message, "no parameter named m3");
@@ -129,7 +140,16 @@ mod tests {
 
     #[test]
     fn catenary_parameters_by_name() {
-        let mut pairs = numbered(&["span_length", "tension", "rho", "k_min", "k_max", "hardware_length", "c_w", "H_cw"]);
+        let mut pairs = numbered(&[
+            "span_length",
+            "tension",
+            "rho",
+            "k_min",
+            "k_max",
+            "hardware_length",
+            "c_w",
+            "H_cw",
+        ]);
         let s = SpanParams::from_lookup(&mut from_pairs(&pairs)).unwrap();
         assert_eq!(
             [s.span_length, s.tension, s.rho, s.k_min, s.k_max, s.hardware_length],
@@ -164,19 +184,54 @@ mod tests {
     #[test]
     fn trolleybus_and_road_parameters_by_name() {
         let names = [
-            "m1f", "k1f", "b1f", "m1r", "k1r", "b1r", "m2", "k2f", "b2f", "k2r", "b2r", "Lf", "Lr", "Lcc",
-            "d_head_front", "x0",
+            "m1f",
+            "k1f",
+            "b1f",
+            "m1r",
+            "k1r",
+            "b1r",
+            "m2",
+            "k2f",
+            "b2f",
+            "k2r",
+            "b2r",
+            "Lf",
+            "Lr",
+            "Lcc",
+            "d_head_front",
+            "x0",
         ];
         let mut pairs = numbered(&names);
         pairs.push(("suspension", ParamValue::Boolean(false)));
         let p = TrolleybusParams::from_lookup(&mut from_pairs(&pairs)).unwrap();
         let fields = [
-            p.m1f, p.k1f, p.b1f, p.m1r, p.k1r, p.b1r, p.m2, p.k2f, p.b2f, p.k2r, p.b2r, p.lf, p.lr, p.lcc,
-            p.d_head_front, p.x0,
+            p.m1f,
+            p.k1f,
+            p.b1f,
+            p.m1r,
+            p.k1r,
+            p.b1r,
+            p.m2,
+            p.k2f,
+            p.b2f,
+            p.k2r,
+            p.b2r,
+            p.lf,
+            p.lr,
+            p.lcc,
+            p.d_head_front,
+            p.x0,
         ];
         assert_eq!(fields.to_vec(), (1..=16).map(f64::from).collect::<Vec<_>>());
         assert!(!p.suspension);
-        let mut pairs = numbered(&["step_height", "step_x", "bump_height", "bump_length", "bump_spacing", "bump_x"]);
+        let mut pairs = numbered(&[
+            "step_height",
+            "step_x",
+            "bump_height",
+            "bump_length",
+            "bump_spacing",
+            "bump_x",
+        ]);
         pairs.extend([
             ("road", ParamValue::Integer(3)),
             ("road_class", ParamValue::Integer(4)),
@@ -198,22 +253,53 @@ mod tests {
             }
         );
         pairs[8].1 = ParamValue::Integer(-1);
-        assert_eq!(RoadParams::from_lookup(&mut from_pairs(&pairs)).unwrap_err().message, "seed = -1: must be >= 0");
+        assert_eq!(
+            RoadParams::from_lookup(&mut from_pairs(&pairs)).unwrap_err().message,
+            "seed = -1: must be >= 0"
+        );
     }
 
     #[test]
     fn controller_parameters_by_name() {
         let names = [
-            "F_ref", "K_f", "Kr_f", "Tl_f", "Ti_f", "K_p", "Kr_p", "Tl_p", "Ti_p", "tau_meas", "F_act_max", "x_dewire",
-            "x_rewire", "D_de", "v_a", "G_ia",
+            "F_ref",
+            "K_f",
+            "Kr_f",
+            "Tl_f",
+            "Ti_f",
+            "K_p",
+            "Kr_p",
+            "Tl_p",
+            "Ti_p",
+            "tau_meas",
+            "F_act_max",
+            "x_dewire",
+            "x_rewire",
+            "D_de",
+            "v_a",
+            "G_ia",
         ];
         let mut pairs = numbered(&names);
         pairs.push(("enable", ParamValue::Boolean(false)));
         pairs.push(("schedule", ParamValue::String("10:20".into())));
         let p = ControllerParams::from_lookup(&mut from_pairs(&pairs)).unwrap();
         let fields = [
-            p.f_ref, p.k_f, p.kr_f, p.tl_f, p.ti_f, p.k_p, p.kr_p, p.tl_p, p.ti_p, p.tau_meas, p.f_act_max, p.x_dewire,
-            p.x_rewire, p.d_de, p.v_a, p.g_ia,
+            p.f_ref,
+            p.k_f,
+            p.kr_f,
+            p.tl_f,
+            p.ti_f,
+            p.k_p,
+            p.kr_p,
+            p.tl_p,
+            p.ti_p,
+            p.tau_meas,
+            p.f_act_max,
+            p.x_dewire,
+            p.x_rewire,
+            p.d_de,
+            p.v_a,
+            p.g_ia,
         ];
         assert_eq!(fields.to_vec(), (1..=16).map(f64::from).collect::<Vec<_>>());
         assert!(!p.enable);

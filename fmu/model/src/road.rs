@@ -104,7 +104,8 @@ impl RoadParams {
             bump_spacing: get.real("bump_spacing")?,
             bump_x: get.real("bump_x")?,
             road_class: get.integer("road_class")?,
-            seed: u64::try_from(seed).map_err(|_| ModelError::new(format!("seed = {seed}: must be >= 0")))?,
+            seed: u64::try_from(seed)
+                .map_err(|_| ModelError::new(format!("seed = {seed}: must be >= 0")))?,
         })
     }
 
@@ -247,10 +248,7 @@ impl Road {
         } else {
             Vec::new()
         };
-        Ok(Road {
-            params: p.clone(),
-            waves,
-        })
+        Ok(Road { params: p.clone(), waves })
     }
 
     pub fn params(&self) -> &RoadParams {
@@ -346,10 +344,7 @@ impl Road {
             dr2 += ak * (s * c2 + c * s2);
         }
         // d/dx of a·cos(kx + φ) is −a·k·sin(kx + φ).
-        [
-            [(f0, -df0), (f1, -df1), (f2, -df2)],
-            [(r0, -dr0), (r1, -dr1), (r2, -dr2)],
-        ]
+        [[(f0, -df0), (f1, -df1), (f2, -df2)], [(r0, -dr0), (r1, -dr1), (r2, -dr2)]]
     }
 
     /// Trapezoid train (E11): within a period starting at bump_x + i·spacing, with s the
@@ -391,16 +386,8 @@ fn random_waves(class: i32, seed: u64) -> Vec<Wave> {
     (0..RANDOM_WAVES)
         .map(|i| {
             let ni = n(i);
-            let lower = if i == 0 {
-                N_MIN
-            } else {
-                (n(i - 1) * ni).sqrt()
-            };
-            let upper = if i == RANDOM_WAVES - 1 {
-                N_MAX
-            } else {
-                (ni * n(i + 1)).sqrt()
-            };
+            let lower = if i == 0 { N_MIN } else { (n(i - 1) * ni).sqrt() };
+            let upper = if i == RANDOM_WAVES - 1 { N_MAX } else { (ni * n(i + 1)).sqrt() };
             Wave {
                 amplitude: (2.0 * iso8608_psd(class, ni) * (upper - lower)).sqrt(),
                 wavenumber: 2.0 * std::f64::consts::PI * ni,
@@ -415,11 +402,7 @@ mod tests {
     use super::*;
 
     fn road(kind: RoadKind) -> Road {
-        Road::new(&RoadParams {
-            kind,
-            ..RoadParams::default()
-        })
-        .unwrap()
+        Road::new(&RoadParams { kind, ..RoadParams::default() }).unwrap()
     }
 
     #[test]
@@ -442,10 +425,7 @@ mod tests {
         }
         // Unit draws: (out >> 11)·2⁻⁵³.
         let mut r = SplitMix64::new(1);
-        assert_eq!(
-            r.next_unit(),
-            (0x910A_2DEC_8902_5CC1u64 >> 11) as f64 / 2f64.powi(53)
-        );
+        assert_eq!(r.next_unit(), (0x910A_2DEC_8902_5CC1u64 >> 11) as f64 / 2f64.powi(53));
     }
 
     #[test]
@@ -498,38 +478,19 @@ mod tests {
         let bad = |p: RoadParams| Road::new(&p).unwrap_err().message;
         let d = RoadParams::default();
         assert_eq!(
-            bad(RoadParams {
-                bump_spacing: 3.0,
-                ..d.clone()
-            }),
+            bad(RoadParams { bump_spacing: 3.0, ..d.clone() }),
             "bump_spacing = 3: must be finite and > bump_length = 3"
         );
         assert_eq!(
-            bad(RoadParams {
-                road_class: 9,
-                ..d.clone()
-            }),
+            bad(RoadParams { road_class: 9, ..d.clone() }),
             "road_class = 9: must be 1 (ISO 8608 class A) … 8 (class H)"
         );
-        assert!(bad(RoadParams {
-            road_class: 0,
-            ..d.clone()
-        })
-        .starts_with("road_class = 0"));
+        assert!(bad(RoadParams { road_class: 0, ..d.clone() }).starts_with("road_class = 0"));
         assert_eq!(
-            bad(RoadParams {
-                bump_length: 0.0,
-                ..d.clone()
-            }),
+            bad(RoadParams { bump_length: 0.0, ..d.clone() }),
             "bump_length = 0: must be finite and > 0"
         );
-        assert_eq!(
-            bad(RoadParams {
-                step_x: f64::NAN,
-                ..d
-            }),
-            "step_x = NaN: must be finite"
-        );
+        assert_eq!(bad(RoadParams { step_x: f64::NAN, ..d }), "step_x = NaN: must be finite");
         assert_eq!(
             RoadKind::from_i32(4).unwrap_err().message,
             "road = 4: must be 0 (smooth), 1 (step), 2 (bumps) or 3 (random)"
@@ -590,21 +551,13 @@ mod tests {
             let r = random(1, class);
             // The discrete spectrum itself: Σ A²/2 within 0.1 % of the integral (it is 1.0002×).
             let discrete: f64 = r.waves().iter().map(|w| w.amplitude.powi(2) / 2.0).sum();
-            assert!(
-                (discrete / variance - 1.0).abs() < 1e-3,
-                "{discrete} vs {variance}"
-            );
+            assert!((discrete / variance - 1.0).abs() < 1e-3, "{discrete} vs {variance}");
             // A 20 km sample of the profile (the longest wavelength is 91 m).
             let (dx, count) = (0.0731, 273_598);
-            let mean_square = (0..count)
-                .map(|i| r.height(i as f64 * dx).powi(2))
-                .sum::<f64>()
-                / count as f64;
+            let mean_square =
+                (0..count).map(|i| r.height(i as f64 * dx).powi(2)).sum::<f64>() / count as f64;
             let ratio = mean_square.sqrt() / variance.sqrt();
-            assert!(
-                (ratio - 1.0).abs() < 0.2,
-                "class {class}: RMS ratio {ratio}"
-            );
+            assert!((ratio - 1.0).abs() < 0.2, "class {class}: RMS ratio {ratio}");
         }
         assert!((16e-6 * 0.01 * (1.0 / N_MIN - 1.0 / N_MAX) - 1.448_891_744e-5).abs() < 1e-13);
     }
@@ -612,11 +565,7 @@ mod tests {
     #[test]
     fn six_point_evaluation_matches_the_direct_one() {
         for kind in [RoadKind::Step, RoadKind::Bumps, RoadKind::Random] {
-            let r = Road::new(&RoadParams {
-                kind,
-                ..RoadParams::default()
-            })
-            .unwrap();
+            let r = Road::new(&RoadParams { kind, ..RoadParams::default() }).unwrap();
             let (d, lag) = (1e-3, 6.0);
             let shift = r.shift(d, lag);
             for i in 0..400 {
@@ -642,10 +591,7 @@ mod tests {
             let x = -20.0 + i as f64 * 1.93;
             let d = 1e-6;
             let fd = (r.height(x + d) - r.height(x - d)) / (2.0 * d);
-            assert!(
-                (fd - r.slope(x)).abs() < 1e-7 * (1.0 + r.slope(x).abs()),
-                "at {x}"
-            );
+            assert!((fd - r.slope(x)).abs() < 1e-7 * (1.0 + r.slope(x).abs()), "at {x}");
         }
     }
 }

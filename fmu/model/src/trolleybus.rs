@@ -123,19 +123,14 @@ impl TrolleybusParams {
         ] {
             require_positive(name, value)?;
         }
-        for (name, value) in [
-            ("b1f", self.b1f),
-            ("b1r", self.b1r),
-            ("b2f", self.b2f),
-            ("b2r", self.b2r),
-        ] {
+        for (name, value) in
+            [("b1f", self.b1f), ("b1r", self.b1r), ("b2f", self.b2f), ("b2r", self.b2r)]
+        {
             require_non_negative(name, value)?;
         }
-        for (name, value) in [
-            ("lcc", self.lcc),
-            ("d_head_front", self.d_head_front),
-            ("x0", self.x0),
-        ] {
+        for (name, value) in
+            [("lcc", self.lcc), ("d_head_front", self.d_head_front), ("x0", self.x0)]
+        {
             require_finite(name, value)?;
         }
         Ok(())
@@ -176,16 +171,11 @@ pub struct TrolleybusState {
 impl TrolleybusState {
     /// §5.2: at rest in static equilibrium, the head at x0.
     pub fn initial(p: &TrolleybusParams) -> TrolleybusState {
-        TrolleybusState {
-            x: p.x0,
-            ..TrolleybusState::default()
-        }
+        TrolleybusState { x: p.x0, ..TrolleybusState::default() }
     }
 
     fn to_array(self) -> [f64; 9] {
-        [
-            self.x, self.z1f, self.v1f, self.z1r, self.v1r, self.z2, self.v2, self.beta2, self.w2,
-        ]
+        [self.x, self.z1f, self.v1f, self.z1r, self.v1r, self.z2, self.v2, self.beta2, self.w2]
     }
 
     fn set_dynamics(&mut self, y: &[f64; 9]) {
@@ -235,12 +225,7 @@ fn road_input(p: &TrolleybusParams, road: &Road, x: f64, v: f64) -> RoadInput {
     let front = x + p.d_head_front;
     let (z0f, slope_f) = road.height_and_slope(front);
     let (z0r, slope_r) = road.height_and_slope(front - p.wheelbase());
-    RoadInput {
-        z0f,
-        dz0f: v * slope_f,
-        z0r,
-        dz0r: v * slope_r,
-    }
+    RoadInput { z0f, dz0f: v * slope_f, z0r, dz0r: v * slope_r }
 }
 
 /// Rates of the state vector (layout in the module doc) for a given road input.
@@ -278,13 +263,7 @@ pub fn derivatives(
         d[0] = v;
         return d;
     }
-    rates(
-        p,
-        &s.to_array(),
-        v,
-        f_pantograph,
-        &road_input(p, road, s.x, v),
-    )
+    rates(p, &s.to_array(), v, f_pantograph, &road_input(p, road, s.x, v))
 }
 
 /// Advances `s` over `h` with v and F_pantograph held, in RK4 steps of `solver_step`
@@ -307,11 +286,7 @@ pub fn step(
     if !(h.is_finite() && h > 0.0) {
         return Ok(());
     }
-    let solver_step = if solver_step.is_finite() && solver_step > 0.0 {
-        solver_step
-    } else {
-        h
-    };
+    let solver_step = if solver_step.is_finite() && solver_step > 0.0 { solver_step } else { h };
     let steps = substeps(h, solver_step)?;
     let dt = steps.size;
     // An RK4 step evaluates its stages at x, x + d (twice: dx/dt = v is constant over a step)
@@ -432,11 +407,8 @@ mod tests {
     #[test]
     fn settles_on_a_step_without_drift() {
         let p = TrolleybusParams::default();
-        let road = Road::new(&RoadParams {
-            kind: RoadKind::Step,
-            ..RoadParams::default()
-        })
-        .unwrap();
+        let road =
+            Road::new(&RoadParams { kind: RoadKind::Step, ..RoadParams::default() }).unwrap();
         for v in [14.0, 20.0] {
             let mut s = TrolleybusState::initial(&p);
             // The front tyre meets the step at x = 10 − 9.4 = 0.6 m, the rear at 6.6 m.
@@ -493,11 +465,7 @@ mod tests {
             assert!((got / want - 1.0).abs() < 1e-7, "{name}: {got} vs {want}");
         }
         let o = outputs(&p, &road, &s, 20.0, f);
-        assert!(
-            (o.z_base / 2.488_248_259_259e-3 - 1.0).abs() < 1e-7,
-            "{}",
-            o.z_base
-        );
+        assert!((o.z_base / 2.488_248_259_259e-3 - 1.0).abs() < 1e-7, "{}", o.z_base);
         // And the hand-computed state is an equilibrium: every rate but dx/dt vanishes.
         let eq = TrolleybusState {
             z1f: want[0].1,
@@ -515,27 +483,16 @@ mod tests {
 
     #[test]
     fn without_suspension_only_x_moves() {
-        let p = TrolleybusParams {
-            suspension: false,
-            x0: 3.25,
-            ..TrolleybusParams::default()
-        };
-        let road = Road::new(&RoadParams {
-            kind: RoadKind::Step,
-            ..RoadParams::default()
-        })
-        .unwrap();
+        let p = TrolleybusParams { suspension: false, x0: 3.25, ..TrolleybusParams::default() };
+        let road =
+            Road::new(&RoadParams { kind: RoadKind::Step, ..RoadParams::default() }).unwrap();
         let mut s = TrolleybusState::initial(&p);
         let (v, h) = (20.0, 1e-3);
         for n in 1..=10_000 {
             step(&p, &road, &mut ShiftCache::default(), &mut s, v, 500.0, h, 1e-4).unwrap();
             // x0 + v·t exactly, to the rounding of x itself.
             let want = 3.25 + v * (n as f64 * h);
-            assert!(
-                (s.x - want).abs() <= 2.0 * f64::EPSILON * want,
-                "{n}: {} vs {want}",
-                s.x
-            );
+            assert!((s.x - want).abs() <= 2.0 * f64::EPSILON * want, "{n}: {} vs {want}", s.x);
         }
         assert_eq!(s.to_array()[1..], [0.0; 8]);
         let o = outputs(&p, &road, &s, v, 500.0);
@@ -553,11 +510,8 @@ mod tests {
     #[test]
     fn x_is_exact_with_suspension_and_any_multiple_step_is_bit_identical() {
         let p = TrolleybusParams::default();
-        let road = Road::new(&RoadParams {
-            kind: RoadKind::Random,
-            ..RoadParams::default()
-        })
-        .unwrap();
+        let road =
+            Road::new(&RoadParams { kind: RoadKind::Random, ..RoadParams::default() }).unwrap();
         let (mut a, mut b) = (TrolleybusState::initial(&p), TrolleybusState::initial(&p));
         // b's cache is reused across its steps, and across a speed change and back; a's is new
         // every step: the shift is a pure function of (d, lag).
@@ -580,16 +534,10 @@ mod tests {
     #[test]
     fn road_inputs_are_at_the_axles_with_rates_v_times_slope() {
         let p = TrolleybusParams::default();
-        let road = Road::new(&RoadParams {
-            kind: RoadKind::Bumps,
-            ..RoadParams::default()
-        })
-        .unwrap();
+        let road =
+            Road::new(&RoadParams { kind: RoadKind::Bumps, ..RoadParams::default() }).unwrap();
         // Head at 1.1 m: front tyre at 10.5 m (middle of the first up-ramp), rear at 4.5 m.
-        let s = TrolleybusState {
-            x: 1.1,
-            ..TrolleybusState::default()
-        };
+        let s = TrolleybusState { x: 1.1, ..TrolleybusState::default() };
         let o = outputs(&p, &road, &s, 10.0, 0.0);
         assert!((o.z0f - 0.025).abs() < 1e-12 && o.z0r == 0.0);
         // The front tyre alone is driven: ż0f = v·0.05 = 0.5 m/s through b1f.
@@ -606,24 +554,15 @@ mod tests {
         let bad = |p: TrolleybusParams| p.validate().unwrap_err().message;
         let d = TrolleybusParams::default();
         assert_eq!(
-            bad(TrolleybusParams {
-                m2: 0.0,
-                ..d.clone()
-            }),
+            bad(TrolleybusParams { m2: 0.0, ..d.clone() }),
             "m2 = 0: must be finite and > 0"
         );
         assert_eq!(
-            bad(TrolleybusParams {
-                b2r: -1.0,
-                ..d.clone()
-            }),
+            bad(TrolleybusParams { b2r: -1.0, ..d.clone() }),
             "b2r = -1: must be finite and >= 0"
         );
         assert_eq!(
-            bad(TrolleybusParams {
-                x0: f64::INFINITY,
-                ..d.clone()
-            }),
+            bad(TrolleybusParams { x0: f64::INFINITY, ..d.clone() }),
             "x0 = inf: must be finite"
         );
         assert!(d.validate().is_ok());

@@ -4,7 +4,9 @@
 use actccs_fmi2::{declare_variables, Context, Model, ModelInfo, StepError, Variable};
 use actccs_fmu_glue::lookup;
 use actccs_model::road::{Road, RoadParams, ShiftCache};
-use actccs_model::trolleybus::{outputs, step, TrolleybusOutputs, TrolleybusParams, TrolleybusState};
+use actccs_model::trolleybus::{
+    outputs, step, TrolleybusOutputs, TrolleybusParams, TrolleybusState,
+};
 use serde::{Deserialize, Serialize};
 
 declare_variables! {
@@ -137,8 +139,17 @@ impl Model for TrolleybusFmu {
         let setup = self.setup.as_ref().ok_or("stepping before initialization")?;
         let speed = ctx.values.real(Var::V);
         let force = ctx.values.real(Var::FPantograph);
-        step(&setup.params, &setup.road, &mut self.shifts, &mut self.state, speed, force, h, setup.solver_step)
-            .map_err(|e| StepError::Refused(e.to_string()))?;
+        step(
+            &setup.params,
+            &setup.road,
+            &mut self.shifts,
+            &mut self.state,
+            speed,
+            force,
+            h,
+            setup.solver_step,
+        )
+        .map_err(|e| StepError::Refused(e.to_string()))?;
         setup.publish(ctx, &self.state);
         Ok(())
     }

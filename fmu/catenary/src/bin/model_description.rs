@@ -1,1 +1,3 @@
-fn main() -> std::process::ExitCode { actccs_model_description::main_for::<catenary::CatenaryFmu>() }
+fn main() -> std::process::ExitCode {
+    actccs_model_description::main_for::<catenary::CatenaryFmu>()
+}

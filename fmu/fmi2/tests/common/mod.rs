@@ -82,7 +82,10 @@ impl Model for TestModel {
 
     fn check_restored(&self) -> Result<(), String> {
         if !(self.x.is_finite() && self.v.is_finite() && self.steps >= 0) {
-            return Err(format!("x = {}, v = {}, steps = {}: must be finite, steps >= 0", self.x, self.v, self.steps));
+            return Err(format!(
+                "x = {}, v = {}, steps = {}: must be finite, steps >= 0",
+                self.x, self.v, self.steps
+            ));
         }
         Ok(())
     }
@@ -99,7 +102,9 @@ impl Model for TestModel {
         }
         // Like the ACTCCS models' sub-step bound: refused before anything changes.
         if h > MAX_STEP {
-            return Err(StepError::Refused(format!("h = {h}: more than the {MAX_STEP} s this model steps at once")));
+            return Err(StepError::Refused(format!(
+                "h = {h}: more than the {MAX_STEP} s this model steps at once"
+            )));
         }
         let values = &mut *ctx.values;
         let n = values.integer(Var::Substeps);
@@ -209,11 +214,22 @@ extern "C" fn record_log(
     recorder.records.lock().unwrap_or_else(|e| e.into_inner()).push(record);
 }
 
-#[cfg(not(any(target_arch = "x86_64", all(target_arch = "aarch64", not(target_vendor = "apple")))))]
+#[cfg(not(any(
+    target_arch = "x86_64",
+    all(target_arch = "aarch64", not(target_vendor = "apple"))
+)))]
 compile_error!("the non-variadic logger trick of these tests is only ABI-compatible on x86_64 and non-Apple AArch64");
 
-type FixedLogger = extern "C" fn(*mut c_void, *const c_char, c_int, *const c_char, *const c_char, *const c_char);
-type VariadicLogger = unsafe extern "C" fn(fmi2ComponentEnvironment, fmi2String, fmi2Status, fmi2String, fmi2String, ...);
+type FixedLogger =
+    extern "C" fn(*mut c_void, *const c_char, c_int, *const c_char, *const c_char, *const c_char);
+type VariadicLogger = unsafe extern "C" fn(
+    fmi2ComponentEnvironment,
+    fmi2String,
+    fmi2Status,
+    fmi2String,
+    fmi2String,
+    ...
+);
 
 pub fn recording_logger() -> fmi2CallbackLogger {
     // SAFETY: see `record_log`: same size (function pointers), ABI-compatible for the calls the
@@ -333,7 +349,14 @@ impl Fmu {
     // --- lifecycle ----------------------------------------------------------------------------
 
     pub fn setup(&self, start: f64, stop: Option<f64>) -> fmi2Status {
-        fmi2SetupExperiment(self.c, FMI2_FALSE, 0.0, start, stop.is_some() as fmi2Boolean, stop.unwrap_or(0.0))
+        fmi2SetupExperiment(
+            self.c,
+            FMI2_FALSE,
+            0.0,
+            start,
+            stop.is_some() as fmi2Boolean,
+            stop.unwrap_or(0.0),
+        )
     }
     pub fn enter_init(&self) -> fmi2Status {
         fmi2EnterInitializationMode(self.c)
@@ -480,14 +503,23 @@ impl Fmu {
     #[track_caller]
     pub fn serialize(&self, state: fmi2FMUstate) -> Vec<u8> {
         let mut size = usize::MAX;
-        assert_eq!(unsafe { fmi2SerializedFMUstateSize(self.c, state, &mut size) }, fmi2OK, "{:#?}", self.logs());
+        assert_eq!(
+            unsafe { fmi2SerializedFMUstateSize(self.c, state, &mut size) },
+            fmi2OK,
+            "{:#?}",
+            self.logs()
+        );
         let mut bytes = vec![0u8; size];
-        let s = unsafe { fmi2SerializeFMUstate(self.c, state, bytes.as_mut_ptr() as *mut fmi2Byte, size) };
+        let s = unsafe {
+            fmi2SerializeFMUstate(self.c, state, bytes.as_mut_ptr() as *mut fmi2Byte, size)
+        };
         assert_eq!(s, fmi2OK, "{:#?}", self.logs());
         bytes
     }
     pub fn deserialize_into(&self, bytes: &[u8], state: &mut fmi2FMUstate) -> fmi2Status {
-        unsafe { fmi2DeSerializeFMUstate(self.c, bytes.as_ptr() as *const fmi2Byte, bytes.len(), state) }
+        unsafe {
+            fmi2DeSerializeFMUstate(self.c, bytes.as_ptr() as *const fmi2Byte, bytes.len(), state)
+        }
     }
 }
 
