@@ -31,11 +31,6 @@ fn main() {
 }
 
 fn run() -> Result<(), String> {
-    // The importer's printf-style FMI logger callback (src/import/logger.c): stable Rust cannot
-    // define a variadic function.
-    println!("cargo:rerun-if-changed=src/import/logger.c");
-    cc::Build::new().file("src/import/logger.c").compile("actccs_fmi2_logger");
-
     let root = PathBuf::from(env::var("CARGO_MANIFEST_DIR").map_err(|e| e.to_string())?);
     let target_dir = match env::var_os("CARGO_TARGET_DIR") {
         Some(dir) => root.join(dir),

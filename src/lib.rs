@@ -1,13 +1,11 @@
 //! The ACTCCS co-simulation master: imports FMI 2.0 Co-Simulation FMUs, connects them as a
 //! scenario says, steps them (Gauss–Seidel or Jacobi), and writes results, statistics and plots.
 
-pub mod algorithm;
+// The general FMI 2.0 co-simulation library, re-exported under the names the studies use.
+pub use actccs_cosim::{algorithm, check, error, fmu_cache, import, spec, system};
+
 pub mod bench;
-pub mod check;
 pub mod design;
-pub mod error;
-pub mod fmu_cache;
-pub mod import;
 pub mod monolithic;
 pub mod observer;
 pub mod report;
@@ -16,5 +14,4 @@ pub mod scenario;
 pub mod ssp;
 pub mod studies;
 pub mod sweep;
-pub mod system;
 pub mod validate;

@@ -252,7 +252,7 @@ fn read_plant(loaded: &Loaded) -> Result<Plant, RunError> {
     {
         return Err(refuse(format!("connection {from} -> {to} is not one of the standard system")));
     }
-    let mut system = System::build(loaded, &[])?;
+    let mut system = System::build(&loaded.system_spec(), &[])?;
     let mut index = [None; 4];
     for (k, (name, identifier, required)) in INSTANCES.iter().enumerate() {
         index[k] = system.instance_index(name);

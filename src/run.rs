@@ -215,7 +215,7 @@ pub fn run(loaded: &Loaded, opts: &RunOptions) -> Result<RunOutcome, RunError> {
         _ => {}
     }
     report::remove_run_figures(&opts.out_dir)?;
-    let setup = System::build_with(loaded, &observed, opts.fmus.as_deref())
+    let setup = System::build_with(&loaded.system_spec(), &observed, opts.fmus.as_deref())
         .and_then(|mut system| {
             let order = system.gauss_seidel_order();
             algorithm::initialize(&mut system, &order, scenario.init_iterations)?;

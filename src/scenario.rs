@@ -5,27 +5,11 @@ use std::collections::BTreeMap;
 use std::fmt;
 use std::path::{Path, PathBuf};
 
+use actccs_cosim::error::RunError;
+use actccs_cosim::spec::{self, StartValue, SystemSpec};
 use serde::{Deserialize, Serialize};
 
-/// The co-simulation algorithm.
-#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, clap::ValueEnum)]
-#[serde(rename_all = "kebab-case")]
-pub enum Algorithm {
-    /// Sequential: each FMU steps with the outputs its predecessors produced this step.
-    #[default]
-    GaussSeidel,
-    /// Parallel: every FMU steps with the outputs of the previous communication point.
-    Jacobi,
-}
-
-impl fmt::Display for Algorithm {
-    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
-        f.write_str(match self {
-            Algorithm::GaussSeidel => "gauss-seidel",
-            Algorithm::Jacobi => "jacobi",
-        })
-    }
-}
+pub use actccs_cosim::algorithm::Algorithm;
 
 fn default_stop_time() -> f64 {
     30.0
@@ -361,6 +345,97 @@ impl Scenario {
     /// Every how many steps a CSV row is written.
     pub fn output_every(&self) -> u64 {
         self.output_interval.map_or(1, |dt| (dt / self.step).round().max(1.0) as u64)
+    }
+}
+
+/// Where our FMUs are: $ACTCCS_FMU_DIR, else `target/fmu` beside the running binary's folder
+/// (target/release/actccs → target/fmu), else this source tree's target/fmu.
+pub fn fmu_dir() -> PathBuf {
+    if let Some(dir) = std::env::var_os("ACTCCS_FMU_DIR") {
+        return PathBuf::from(dir);
+    }
+    if let Some(dir) = std::env::current_exe().ok().and_then(|exe| {
+        exe.ancestors()
+            .skip(1)
+            .take(3)
+            .map(|d| d.join("fmu"))
+            .find(|d| d.join("Catenary.fmu").is_file())
+    }) {
+        return dir;
+    }
+    Path::new(env!("CARGO_MANIFEST_DIR")).join("target").join("fmu")
+}
+
+/// The .fmu file an instance spec names: a path (relative to the scenario's folder), or one of
+/// our FMUs by model identifier.
+pub fn resolve_fmu(spec: &str, base_dir: &Path) -> PathBuf {
+    if spec.ends_with(".fmu") || spec.contains('/') {
+        let p = Path::new(spec);
+        if p.is_absolute() {
+            p.to_path_buf()
+        } else {
+            base_dir.join(p)
+        }
+    } else {
+        fmu_dir().join(format!("{spec}.fmu"))
+    }
+}
+
+/// A scenario value as a start value; TOML structure (e.g. the catenary's `line` as an array
+/// of tables) is passed on as JSON text, for String parameters.
+fn start_value(value: &toml::Value) -> StartValue {
+    match value {
+        toml::Value::Float(f) => StartValue::Real(*f),
+        toml::Value::Integer(i) => StartValue::Integer(*i),
+        toml::Value::Boolean(b) => StartValue::Boolean(*b),
+        toml::Value::String(s) => StartValue::String(s.clone()),
+        other => {
+            StartValue::String(serde_json::to_string(other).unwrap_or_else(|_| other.to_string()))
+        }
+    }
+}
+
+impl Loaded {
+    /// The system this scenario describes, for the general co-simulation library: FMU files
+    /// resolved, the standard connections of model.md §2 expanded.
+    pub fn system_spec(&self) -> SystemSpec {
+        let s = &self.scenario;
+        let instances = s
+            .instances
+            .iter()
+            .map(|(name, i)| spec::InstanceSpec {
+                name: name.clone(),
+                fmu: resolve_fmu(&i.fmu, &self.base_dir),
+                not_found_hint: if i.fmu.ends_with(".fmu") {
+                    String::new()
+                } else {
+                    " (build ours with `cargo build --release`)".to_string()
+                },
+                start_values: i
+                    .parameters
+                    .iter()
+                    .map(|(k, v)| (k.clone(), start_value(v)))
+                    .collect(),
+            })
+            .collect();
+        SystemSpec {
+            file: self.file.clone(),
+            start_time: s.start_time,
+            stop_time: s.stop_time,
+            instances,
+            connections: s.all_connections(),
+        }
+    }
+}
+
+/// A scenario error as the run error the library reports, with its position in the file.
+impl From<ScenarioError> for RunError {
+    fn from(e: ScenarioError) -> RunError {
+        let file = match (e.line, e.column) {
+            (Some(l), Some(c)) => format!("{}:{l}:{c}", e.file),
+            _ => e.file,
+        };
+        RunError::Scenario { file, message: e.message }
     }
 }
 

@@ -14,8 +14,8 @@ use quick_xml::Writer;
 
 use crate::error::RunError;
 use crate::import::{Fmu, ImportError};
+use crate::scenario::resolve_fmu;
 use crate::scenario::{Algorithm, InstanceSpec, Loaded, Scenario};
-use crate::system::resolve_fmu;
 
 const SSD: &str = "http://ssp-standard.org/SSP1/SystemStructureDescription";
 const SSC: &str = "http://ssp-standard.org/SSP1/SystemStructureCommon";

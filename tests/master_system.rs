@@ -30,7 +30,7 @@ fn order_names(system: &System) -> Vec<String> {
 
 #[test]
 fn gauss_seidel_order_of_the_standard_system() {
-    let system = System::build(&load("active_v20.toml", &[]), &[]).unwrap();
+    let system = System::build(&load("active_v20.toml", &[]).system_spec(), &[]).unwrap();
     // Instances are built in name order; the order of stepping is derived from the graph.
     let built: Vec<&str> = system.instances.iter().map(|i| i.name.as_str()).collect();
     assert_eq!(built, ["catenary", "controller", "pantograph", "trolleybus"]);
@@ -52,22 +52,23 @@ fn gauss_seidel_order_of_the_standard_system() {
     assert!(conn("catenary.F_applied", "pantograph.F_applied").feedthrough);
 
     // Without the controller, and without vehicle dynamics: the same order of the rest.
-    let system = System::build(&load("passive_v20.toml", &[]), &[]).unwrap();
+    let system = System::build(&load("passive_v20.toml", &[]).system_spec(), &[]).unwrap();
     assert_eq!(order_names(&system), ["trolleybus", "pantograph", "catenary"]);
-    let system = System::build(&load("vehicle_bumps_v14.toml", &[]), &[]).unwrap();
+    let system = System::build(&load("vehicle_bumps_v14.toml", &[]).system_spec(), &[]).unwrap();
     assert_eq!(order_names(&system), ["trolleybus", "pantograph", "catenary"]);
 }
 
 #[test]
 fn observed_variables_are_on_the_bus() {
     let observed = vec!["pantograph.a_head".to_string(), "catenary.risk".to_string()];
-    let system = System::build(&load("passive_v20.toml", &[]), &observed).unwrap();
+    let system = System::build(&load("passive_v20.toml", &[]).system_spec(), &observed).unwrap();
     for name in ["pantograph.a_head", "catenary.risk", "trolleybus.x", "catenary.F_applied"] {
         assert!(system.signals.contains_key(name), "{name} not on the bus");
     }
     // Not connected (no controller) and not observed: not on the bus.
     assert!(!system.signals.contains_key("catenary.F_contact"));
-    let bad = System::build(&load("passive_v20.toml", &[]), &["catenary.nope".to_string()]);
+    let bad =
+        System::build(&load("passive_v20.toml", &[]).system_spec(), &["catenary.nope".to_string()]);
     assert!(
         matches!(bad, Err(RunError::Scenario { ref message, .. }) if message.contains("'nope'")),
         "{:?}",

@@ -122,7 +122,7 @@ fn the_counter_sees_allocations_in_the_master_and_inside_an_fmu_library() {
     // fmi2GetFMUstate into an existing state: the importer allocates nothing (no new state to
     // record), the FMU clones its values into the snapshot — allocations inside the .so only.
     let loaded = load("active_v20.toml", &["stop_time=0.01"]);
-    let mut system = System::build(&loaded, &[]).unwrap();
+    let mut system = System::build(&loaded.system_spec(), &[]).unwrap();
     let order = system.gauss_seidel_order();
     algorithm::initialize(&mut system, &order, loaded.scenario.init_iterations).unwrap();
     let slave = &mut system.instances[0].slave;
@@ -141,7 +141,7 @@ fn step_allocations(
     warm_up: u64,
     steps: u64,
 ) -> u64 {
-    let mut system = System::build(loaded, observed).unwrap();
+    let mut system = System::build(&loaded.system_spec(), observed).unwrap();
     let order = system.gauss_seidel_order();
     algorithm::initialize(&mut system, &order, loaded.scenario.init_iterations).unwrap();
     let (_, h, n) = loaded.scenario.time_grid();

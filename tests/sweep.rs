@@ -288,7 +288,7 @@ fn an_unknown_instance_fails_before_running() {
 
 #[test]
 fn each_thread_unpacks_an_fmu_once_and_the_cache_removes_its_folders() {
-    let path = actccs::system::fmu_dir().join("Catenary.fmu");
+    let path = actccs::scenario::fmu_dir().join("Catenary.fmu");
     assert!(path.is_file(), "{} is missing: run `cargo build --release` first", path.display());
     let cache = FmuCache::new();
     let a = cache.open(&path).unwrap();

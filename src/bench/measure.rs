@@ -147,7 +147,7 @@ impl MasterPhases {
 pub fn time_master(loaded: &Loaded, algorithm: Algorithm) -> Result<MasterPhases, String> {
     let s = &loaded.scenario;
     let t0 = Instant::now();
-    let mut system = System::build(loaded, &[]).map_err(|e| e.to_string())?;
+    let mut system = System::build(&loaded.system_spec(), &[]).map_err(|e| e.to_string())?;
     let order = system.gauss_seidel_order();
     let t1 = Instant::now();
     let c1 = process_cpu();

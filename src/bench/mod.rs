@@ -204,7 +204,7 @@ fn internal_step(loaded: &Loaded) -> f64 {
     {
         return v;
     }
-    let path = crate::system::resolve_fmu(&spec.fmu, &loaded.base_dir);
+    let path = crate::scenario::resolve_fmu(&spec.fmu, &loaded.base_dir);
     crate::import::Fmu::open(&path)
         .ok()
         .and_then(|f| {

@@ -228,7 +228,7 @@ impl Sweep {
                             known.join(", ")
                         )));
                     };
-                    let path = crate::system::resolve_fmu(&spec.fmu, &loaded.base_dir);
+                    let path = crate::scenario::resolve_fmu(&spec.fmu, &loaded.base_dir);
                     let fmu = crate::import::Fmu::open(&path)
                         .map_err(|e| SweepError(format!("axis '{}': {e}", axis.key)))?;
                     if fmu.description().variable(parameter).is_none() {

@@ -1,9 +1,32 @@
 //! Initialization and stepping of a [`System`]: Gauss–Seidel or Jacobi at a fixed
 //! communication step, time kept as integer nanoseconds so communication points never drift.
 
+use std::fmt;
+
+use serde::{Deserialize, Serialize};
+
 use crate::error::RunError;
-use crate::scenario::Algorithm;
 use crate::system::System;
+
+/// The co-simulation algorithm.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, clap::ValueEnum)]
+#[serde(rename_all = "kebab-case")]
+pub enum Algorithm {
+    /// Sequential: each FMU steps with the outputs its predecessors produced this step.
+    #[default]
+    GaussSeidel,
+    /// Parallel: every FMU steps with the outputs of the previous communication point.
+    Jacobi,
+}
+
+impl fmt::Display for Algorithm {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(match self {
+            Algorithm::GaussSeidel => "gauss-seidel",
+            Algorithm::Jacobi => "jacobi",
+        })
+    }
+}
 
 /// Initialization mode for every instance, then pass outputs to inputs until nothing changes
 /// (at most `max_passes`), so that, e.g., the pantograph's static initialization sees the wire

@@ -60,13 +60,3 @@ impl RunError {
         RunError::Io { path: path.into(), message: e.to_string() }
     }
 }
-
-impl From<crate::scenario::ScenarioError> for RunError {
-    fn from(e: crate::scenario::ScenarioError) -> RunError {
-        let file = match (e.line, e.column) {
-            (Some(l), Some(c)) => format!("{}:{l}:{c}", e.file),
-            _ => e.file,
-        };
-        RunError::Scenario { file, message: e.message }
-    }
-}

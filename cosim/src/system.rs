@@ -4,7 +4,7 @@
 //! or allocation per step.
 
 use std::collections::HashMap;
-use std::path::{Path, PathBuf};
+use std::path::PathBuf;
 use std::sync::Arc;
 
 use actccs_fmi2::{Causality, VarType};
@@ -12,7 +12,7 @@ use actccs_fmi2::{Causality, VarType};
 use crate::error::RunError;
 use crate::fmu_cache::FmuCache;
 use crate::import::{Fmu, ModelDescription, ScalarVariable, Slave};
-use crate::scenario::{Loaded, Scenario};
+use crate::spec::{InstanceSpec, StartValue, SystemSpec};
 
 /// Where a value lives on the bus.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
@@ -163,38 +163,6 @@ pub struct System {
     pub bus: Bus,
 }
 
-/// Where our FMUs are: $ACTCCS_FMU_DIR, else `target/fmu` beside the running binary's folder
-/// (target/release/actccs → target/fmu), else this source tree's target/fmu.
-pub fn fmu_dir() -> PathBuf {
-    if let Some(dir) = std::env::var_os("ACTCCS_FMU_DIR") {
-        return PathBuf::from(dir);
-    }
-    if let Some(dir) = std::env::current_exe().ok().and_then(|exe| {
-        exe.ancestors()
-            .skip(1)
-            .take(3)
-            .map(|d| d.join("fmu"))
-            .find(|d| d.join("Catenary.fmu").is_file())
-    }) {
-        return dir;
-    }
-    Path::new(env!("CARGO_MANIFEST_DIR")).join("target").join("fmu")
-}
-
-/// The .fmu file an instance spec names.
-pub fn resolve_fmu(spec: &str, base_dir: &Path) -> PathBuf {
-    if spec.ends_with(".fmu") || spec.contains('/') {
-        let p = Path::new(spec);
-        if p.is_absolute() {
-            p.to_path_buf()
-        } else {
-            base_dir.join(p)
-        }
-    } else {
-        fmu_dir().join(format!("{spec}.fmu"))
-    }
-}
-
 fn find_variable<'a>(
     desc: &'a ModelDescription,
     instance: &str,
@@ -210,12 +178,12 @@ fn find_variable<'a>(
     })
 }
 
-/// Converts a scenario value to the type of `var` and sets it.
+/// Converts a start value to the type of `var` and sets it.
 fn set_start(
     slave: &mut Slave,
     instance: &str,
     var: &ScalarVariable,
-    value: &toml::Value,
+    value: &StartValue,
     file: &str,
 ) -> Result<(), RunError> {
     let mismatch = || RunError::Scenario {
@@ -227,78 +195,51 @@ fn set_start(
         ),
     };
     let vr = [var.value_reference];
-    let result = match var.var_type {
-        VarType::Real => {
-            let x = match value {
-                toml::Value::Float(f) => *f,
-                toml::Value::Integer(i) => *i as f64,
-                _ => return Err(mismatch()),
-            };
-            slave.set_real(&vr, &[x])
+    let result = match (var.var_type, value) {
+        (VarType::Real, StartValue::Real(x)) => slave.set_real(&vr, &[*x]),
+        (VarType::Real, StartValue::Integer(i)) => slave.set_real(&vr, &[*i as f64]),
+        (VarType::Integer, StartValue::Integer(i)) => {
+            slave.set_integer(&vr, &[i32::try_from(*i).map_err(|_| mismatch())?])
         }
-        VarType::Integer => {
-            let i = match value {
-                toml::Value::Integer(i) => i32::try_from(*i).map_err(|_| mismatch())?,
-                _ => return Err(mismatch()),
-            };
-            slave.set_integer(&vr, &[i])
-        }
-        VarType::Boolean => match value {
-            toml::Value::Boolean(b) => slave.set_boolean(&vr, &[*b]),
-            _ => return Err(mismatch()),
-        },
-        VarType::String => {
-            // A String parameter may be written as TOML structure (e.g. the catenary's `line`
-            // as an array of tables): it is passed on as JSON.
-            let text = match value {
-                toml::Value::String(s) => s.clone(),
-                other => serde_json::to_string(other).map_err(|_| mismatch())?,
-            };
-            slave.set_string(&vr, &[text.as_str()])
-        }
+        (VarType::Boolean, StartValue::Boolean(b)) => slave.set_boolean(&vr, &[*b]),
+        (VarType::String, StartValue::String(text)) => slave.set_string(&vr, &[text.as_str()]),
+        _ => return Err(mismatch()),
     };
     result.map_err(|e| RunError::Fmi { time: None, error: e })
 }
 
 impl System {
-    /// Opens the FMUs, instantiates, sets the scenario's parameters (FMI state Instantiated),
-    /// and resolves the connections and observed variables onto the bus.
-    pub fn build(loaded: &Loaded, observed: &[String]) -> Result<System, RunError> {
-        System::build_with(loaded, observed, None)
+    /// Opens the FMUs, instantiates, sets the start values (FMI state Instantiated), and
+    /// resolves the connections and observed variables onto the bus.
+    pub fn build(spec: &SystemSpec, observed: &[String]) -> Result<System, RunError> {
+        System::build_with(spec, observed, None)
     }
 
     /// [`System::build`], taking the unpacked FMUs from `cache` when given (a sweep's).
     pub fn build_with(
-        loaded: &Loaded,
+        spec: &SystemSpec,
         observed: &[String],
         cache: Option<&FmuCache>,
     ) -> Result<System, RunError> {
-        let scenario: &Scenario = &loaded.scenario;
-        let file = loaded.file.as_str();
+        let file = spec.file.as_str();
         let mut opened: HashMap<PathBuf, Arc<Fmu>> = HashMap::new();
         let mut instances = Vec::new();
-        for (name, spec) in &scenario.instances {
-            let path = resolve_fmu(&spec.fmu, &loaded.base_dir);
-            let fmu = match opened.get(&path) {
+        for InstanceSpec { name, fmu: path, not_found_hint, start_values } in &spec.instances {
+            let fmu = match opened.get(path) {
                 Some(f) => f.clone(),
                 None => {
                     if !path.is_file() {
                         return Err(RunError::Scenario {
                             file: file.to_string(),
                             message: format!(
-                                "instance '{name}': FMU {} not found{}",
+                                "instance '{name}': FMU {} not found{not_found_hint}",
                                 path.display(),
-                                if spec.fmu.ends_with(".fmu") {
-                                    ""
-                                } else {
-                                    " (build ours with `cargo build --release`)"
-                                }
                             ),
                         });
                     }
                     let f = match cache {
-                        Some(cache) => cache.open(&path),
-                        None => Fmu::open(&path).map(Arc::new),
+                        Some(cache) => cache.open(path),
+                        None => Fmu::open(path).map(Arc::new),
                     }
                     .map_err(RunError::Import)?;
                     opened.insert(path.clone(), f.clone());
@@ -308,9 +249,9 @@ impl System {
             let mut slave =
                 fmu.instantiate(name, false).map_err(|e| RunError::Fmi { time: None, error: e })?;
             slave
-                .setup_experiment(scenario.start_time, Some(scenario.stop_time))
+                .setup_experiment(spec.start_time, Some(spec.stop_time))
                 .map_err(|e| RunError::Fmi { time: None, error: e })?;
-            for (param, value) in &spec.parameters {
+            for (param, value) in start_values {
                 let var = find_variable(fmu.description(), name, param, file)?;
                 if !matches!(var.causality, Causality::Parameter | Causality::Input) {
                     return Err(RunError::Scenario {
@@ -369,8 +310,7 @@ impl System {
 
         let mut connections = Vec::new();
         let mut connected_inputs: Vec<(usize, String)> = Vec::new();
-        let pairs = scenario.all_connections();
-        for (from, to) in &pairs {
+        for (from, to) in &spec.connections {
             let (fi, fv) = index_of(&instances, from)?;
             let (ti, tv) = index_of(&instances, to)?;
             let fvar =
