@@ -56,7 +56,11 @@ fn run() -> Result<(), String> {
         .arg("--release")
         .arg("--target-dir")
         .arg(&build_dir)
-        .env_remove("CARGO_TARGET_DIR");
+        .env_remove("CARGO_TARGET_DIR")
+        // Under `cargo clippy` the outer build runs rustc through clippy-driver; the shipped
+        // FMUs are built with plain rustc either way (clippy lints them as workspace members).
+        .env_remove("RUSTC_WORKSPACE_WRAPPER")
+        .env_remove("CLIPPY_ARGS");
     // The shipped binaries carry no debug info (the workspace's release profile keeps line
     // tables for profiling the master): it made each .so 6.4 MB instead of about 1 MB, and
     // every run unpacks all four, which was half the cost of a sweep cell. The symbol table

@@ -51,7 +51,8 @@ pub fn passive_vs_active(
     let mut table = String::new();
     let _ = writeln!(table, "| statistic (t >= 5 s) | {} | {} |", outcomes[0].0, outcomes[1].0);
     let _ = writeln!(table, "| --- | ---: | ---: |");
-    let rows: [(&str, fn(&crate::observer::statistics::Summary) -> Option<f64>); 10] = [
+    type Statistic = fn(&crate::observer::statistics::Summary) -> Option<f64>;
+    let rows: [(&str, Statistic); 10] = [
         ("F_contact mean [N]", |s| s.F_contact_mean),
         ("F_contact std [N]", |s| s.F_contact_std),
         ("F_contact rms [N]", |s| s.F_contact_rms),

@@ -6,6 +6,10 @@
 set -euo pipefail
 cd "$(dirname "$0")/.."
 
+echo "== format and lint gates (cargo fmt --check, cargo clippy -D warnings)"
+cargo fmt --all -- --check
+cargo clippy --workspace --all-targets --release -- -D warnings
+
 echo "== building and packaging the FMUs (cargo build --release)"
 cargo build --release
 

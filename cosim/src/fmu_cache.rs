@@ -13,10 +13,13 @@ use std::sync::{Arc, Mutex};
 
 use crate::import::{Fmu, ImportError};
 
+/// The unpacked FMUs by (worker thread, archive path).
+type Opened = HashMap<(Option<usize>, PathBuf), Arc<Fmu>>;
+
 /// FMUs by (worker thread, archive path); dropped (folders removed) with the cache.
 #[derive(Debug, Default)]
 pub struct FmuCache {
-    opened: Mutex<HashMap<(Option<usize>, PathBuf), Arc<Fmu>>>,
+    opened: Mutex<Opened>,
 }
 
 impl FmuCache {
@@ -45,7 +48,7 @@ impl FmuCache {
         self.len() == 0
     }
 
-    fn lock(&self) -> std::sync::MutexGuard<'_, HashMap<(Option<usize>, PathBuf), Arc<Fmu>>> {
+    fn lock(&self) -> std::sync::MutexGuard<'_, Opened> {
         // A panic while the map was locked cannot leave it half-changed (one insert).
         self.opened.lock().unwrap_or_else(|poisoned| poisoned.into_inner())
     }

@@ -332,7 +332,7 @@ impl Decays {
 
     fn at(&self, sigma: f64) -> f64 {
         match sigma {
-            s if s == 0.0 => 1.0,
+            0.0 => 1.0,
             s if s == self.half.0 => self.half.1,
             s if s == self.full.0 => self.full.1,
             s => (-s / self.tau).exp(),
