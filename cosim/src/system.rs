@@ -390,8 +390,9 @@ impl System {
 
     /// The Gauss–Seidel order: Kahn's topological sort of the connection graph; where a cycle
     /// blocks it, the instance whose outgoing connections carry the least direct feedthrough
-    /// goes first (its outputs are states, valid before its inputs are updated). For the actccs app's
-    /// trolleybus system (docs/model.md §2) this gives trolleybus → pantograph → catenary → controller.
+    /// goes first (its outputs are states, valid before its inputs are updated). For the actccs
+    /// app's trolleybus system (docs/model.md §2) this gives trolleybus → pantograph → catenary
+    /// → controller.
     pub fn gauss_seidel_order(&self) -> Vec<usize> {
         let n = self.instances.len();
         let mut done = vec![false; n];
