@@ -38,7 +38,14 @@ fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
 
 /// Runs `body` on the instance behind `c` if `call` is allowed in its state; turns a panic into
 /// fmi2Fatal (and the instance into the Fatal state).
-fn with_instance<M: Model>(
+///
+/// # Safety
+/// `c` must be NULL or a pointer that an fmi2Instantiate (of this or any other FMU) returned and
+/// that no fmi2FreeInstance has freed yet, and no other call may use the same instance at the
+/// same time (FMI 2.0 §2.1.5: an instance is used by one thread at a time). A foreign or freed
+/// instance whose first word happens not to be our magic number is refused; anything else (a
+/// dangling pointer into unmapped memory) is undefined behaviour, as for any C function.
+unsafe fn with_instance<M: Model>(
     c: fmi2Component,
     function: &'static str,
     call: Call,
@@ -63,9 +70,9 @@ fn with_instance<M: Model>(
     }));
     outcome.unwrap_or_else(|payload| {
         let message = panic_message(payload.as_ref());
-        // SAFETY: as above; the panic left the instance memory-safe (Rust unwinding), only its
-        // contents may be inconsistent, which the Fatal state makes unusable.
         let _ = catch_unwind(AssertUnwindSafe(|| {
+            // SAFETY: as above; the panic left the instance memory-safe (Rust unwinding), only
+            // its contents may be inconsistent, which the Fatal state makes unusable.
             if let Some(instance) = unsafe { Instance::<M>::from_ptr(c) } {
                 instance.state = LifeState::Fatal;
                 instance.logger.fatal(&format!("{function}: internal error: {message}"));
@@ -97,7 +104,8 @@ unsafe fn slice<'a, T>(ptr: *const T, n: usize) -> Option<&'a [T]> {
     } else if ptr.is_null() {
         None
     } else {
-        Some(std::slice::from_raw_parts(ptr, n))
+        // SAFETY: not NULL, and the caller guarantees `n` readable elements.
+        Some(unsafe { std::slice::from_raw_parts(ptr, n) })
     }
 }
 
@@ -109,14 +117,16 @@ unsafe fn slice_mut<'a, T>(ptr: *mut T, n: usize) -> Option<&'a mut [T]> {
     } else if ptr.is_null() {
         None
     } else {
-        Some(std::slice::from_raw_parts_mut(ptr, n))
+        // SAFETY: not NULL, and the caller guarantees `n` writable elements.
+        Some(unsafe { std::slice::from_raw_parts_mut(ptr, n) })
     }
 }
 
 /// # Safety
 /// `ptr` must be NULL or a NUL-terminated string.
 unsafe fn string_arg<'a>(ptr: fmi2String) -> Option<&'a CStr> {
-    (!ptr.is_null()).then(|| CStr::from_ptr(ptr))
+    // SAFETY: not NULL, and the caller guarantees a NUL-terminated string.
+    (!ptr.is_null()).then(|| unsafe { CStr::from_ptr(ptr) })
 }
 
 // ----------------------------------------------------------------------------------------------
@@ -137,12 +147,14 @@ pub unsafe fn instantiate<M: Model>(
 ) -> fmi2Component {
     let outcome = catch_unwind(AssertUnwindSafe(|| {
         // Without the callback structure there is no way to tell anyone why: refuse silently.
-        let Some(functions) = functions.as_ref() else {
+        // SAFETY: `functions` is NULL or points to the importer's callback structure (contract).
+        let Some(functions) = (unsafe { functions.as_ref() }) else {
             return std::ptr::null_mut();
         };
         let callback = functions.logger;
         let environment = functions.component_environment;
-        let name = string_arg(instance_name).map(CStr::to_owned).unwrap_or_default();
+        // SAFETY: the string arguments are NULL or NUL-terminated (contract), also below.
+        let name = unsafe { string_arg(instance_name) }.map(CStr::to_owned).unwrap_or_default();
         let early_error = |message: &str| {
             log_to(
                 callback,
@@ -164,7 +176,8 @@ pub unsafe fn instantiate<M: Model>(
             ));
         }
         let expected = guid_of::<M>();
-        match string_arg(fmu_guid) {
+        // SAFETY: as for instanceName.
+        match unsafe { string_arg(fmu_guid) } {
             None => return early_error("fmuGUID must not be NULL"),
             Some(g) if g.to_bytes() != expected.as_bytes() => {
                 return early_error(&format!(
@@ -177,19 +190,21 @@ pub unsafe fn instantiate<M: Model>(
         let logger = Logger::new(callback, environment, name, logging_on != FMI2_FALSE);
         // The physics needs no resource files, so a location we cannot read is worth a warning,
         // not a refusal.
-        let resource_dir =
-            match string_arg(resource_location).map(|s| s.to_string_lossy().into_owned()) {
-                None => None,
-                Some(uri) => match resource_path(&uri) {
-                    Ok(path) => Some(path),
-                    Err(message) => {
-                        logger.warning(&format!(
-                            "fmi2Instantiate: {message}; continuing without resources"
-                        ));
-                        None
-                    }
-                },
-            };
+        // SAFETY: as for instanceName.
+        let resource_dir = match unsafe { string_arg(resource_location) }
+            .map(|s| s.to_string_lossy().into_owned())
+        {
+            None => None,
+            Some(uri) => match resource_path(&uri) {
+                Ok(path) => Some(path),
+                Err(message) => {
+                    logger.warning(&format!(
+                        "fmi2Instantiate: {message}; continuing without resources"
+                    ));
+                    None
+                }
+            },
+        };
         let instance = Box::new(Instance::<M>::new(logger, resource_dir));
         instance.logger.event(&format!("fmi2Instantiate: {} instance created", M::INFO.identifier));
         Box::into_raw(instance) as fmi2Component
@@ -200,15 +215,18 @@ pub unsafe fn instantiate<M: Model>(
 /// fmi2FreeInstance
 ///
 /// # Safety
-/// `c` must be NULL or from our fmi2Instantiate and not freed yet.
+/// `c` as for [`with_instance`]; it is invalid afterwards.
 pub unsafe fn free_instance<M: Model>(c: fmi2Component) {
     let _ = catch_unwind(AssertUnwindSafe(|| {
-        if let Some(instance) = Instance::<M>::from_ptr(c) {
+        // SAFETY: `c` is NULL, foreign or a live instance (contract); from_ptr tells them apart.
+        if let Some(instance) = unsafe { Instance::<M>::from_ptr(c) } {
             if instance.logger.is_enabled(LogCategory::Calls) {
                 instance.logger.call(&format!("fmi2FreeInstance at t = {}", instance.time));
             }
             instance.retire();
-            drop(Box::from_raw(instance as *mut Instance<M>));
+            // SAFETY: a live instance is a Box our fmi2Instantiate leaked, freed only here (the
+            // magic is cleared first, so a second fmi2FreeInstance of it is refused).
+            drop(unsafe { Box::from_raw(instance as *mut Instance<M>) });
         }
     }));
 }
@@ -216,7 +234,8 @@ pub unsafe fn free_instance<M: Model>(c: fmi2Component) {
 /// fmi2SetDebugLogging
 ///
 /// # Safety
-/// `categories` must be NULL or point to `n` strings.
+/// `c` as for [`with_instance`]; `categories` must be NULL or point to `n` NUL-terminated
+/// strings.
 pub unsafe fn set_debug_logging<M: Model>(
     c: fmi2Component,
     logging_on: fmi2Boolean,
@@ -224,48 +243,54 @@ pub unsafe fn set_debug_logging<M: Model>(
     categories: *const fmi2String,
 ) -> fmi2Status {
     const F: &str = "fmi2SetDebugLogging";
-    with_instance::<M>(c, F, Call::SetDebugLogging, |instance| {
-        let on = logging_on != FMI2_FALSE;
-        let Some(names) = slice(categories, n) else {
-            return refuse(instance, F, "categories must not be NULL when nCategories > 0");
-        };
-        if names.is_empty() {
-            instance.logger.set_all(on);
-            return fmi2OK;
-        }
-        let mut parsed = Vec::with_capacity(names.len());
-        for &name in names {
-            let Some(name) = string_arg(name) else {
-                return refuse(instance, F, "a category name is NULL");
+    // SAFETY: `c` and the pointer arguments are valid as this function's contract requires.
+    unsafe {
+        with_instance::<M>(c, F, Call::SetDebugLogging, |instance| {
+            let on = logging_on != FMI2_FALSE;
+            let Some(names) = slice(categories, n) else {
+                return refuse(instance, F, "categories must not be NULL when nCategories > 0");
             };
-            let name = name.to_string_lossy();
-            match LogCategory::from_name(&name) {
-                Some(category) => parsed.push(category),
-                None => {
-                    let known: Vec<_> = LogCategory::ALL.iter().map(|c| c.name()).collect();
-                    return refuse(
-                        instance,
-                        F,
-                        &format!(
-                            "unknown log category \"{name}\" (declared: {})",
-                            known.join(", ")
-                        ),
-                    );
+            if names.is_empty() {
+                instance.logger.set_all(on);
+                return fmi2OK;
+            }
+            let mut parsed = Vec::with_capacity(names.len());
+            for &name in names {
+                let Some(name) = string_arg(name) else {
+                    return refuse(instance, F, "a category name is NULL");
+                };
+                let name = name.to_string_lossy();
+                match LogCategory::from_name(&name) {
+                    Some(category) => parsed.push(category),
+                    None => {
+                        let known: Vec<_> = LogCategory::ALL.iter().map(|c| c.name()).collect();
+                        return refuse(
+                            instance,
+                            F,
+                            &format!(
+                                "unknown log category \"{name}\" (declared: {})",
+                                known.join(", ")
+                            ),
+                        );
+                    }
                 }
             }
-        }
-        for category in parsed {
-            instance.logger.set(category, on);
-        }
-        fmi2OK
-    })
+            for category in parsed {
+                instance.logger.set(category, on);
+            }
+            fmi2OK
+        })
+    }
 }
 
 // ----------------------------------------------------------------------------------------------
 // Initialization, termination, reset
 
 /// fmi2SetupExperiment
-pub fn setup_experiment<M: Model>(
+///
+/// # Safety
+/// `c` as for [`with_instance`].
+pub unsafe fn setup_experiment<M: Model>(
     c: fmi2Component,
     _tolerance_defined: fmi2Boolean,
     _tolerance: fmi2Real,
@@ -274,72 +299,99 @@ pub fn setup_experiment<M: Model>(
     stop_time: fmi2Real,
 ) -> fmi2Status {
     const F: &str = "fmi2SetupExperiment";
-    with_instance::<M>(c, F, Call::SetupExperiment, |instance| {
-        if !start_time.is_finite() {
-            return refuse(instance, F, &format!("startTime = {start_time}: must be finite"));
-        }
-        let stop = if stop_time_defined != FMI2_FALSE {
-            if !(stop_time.is_finite() && stop_time >= start_time) {
-                return refuse(
-                    instance,
-                    F,
-                    &format!(
+    // SAFETY: `c` and the pointer arguments are valid as this function's contract requires.
+    unsafe {
+        with_instance::<M>(c, F, Call::SetupExperiment, |instance| {
+            if !start_time.is_finite() {
+                return refuse(instance, F, &format!("startTime = {start_time}: must be finite"));
+            }
+            let stop = if stop_time_defined != FMI2_FALSE {
+                if !(stop_time.is_finite() && stop_time >= start_time) {
+                    return refuse(
+                        instance,
+                        F,
+                        &format!(
                         "stopTime = {stop_time}: must be finite and >= startTime = {start_time}"
                     ),
-                );
-            }
-            Some(stop_time)
-        } else {
-            None
-        };
-        instance.time = start_time;
-        instance.stop_time = stop;
-        fmi2OK
-    })
+                    );
+                }
+                Some(stop_time)
+            } else {
+                None
+            };
+            instance.time = start_time;
+            instance.stop_time = stop;
+            fmi2OK
+        })
+    }
 }
 
 /// fmi2EnterInitializationMode
-pub fn enter_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status {
-    with_instance::<M>(
-        c,
-        "fmi2EnterInitializationMode",
-        Call::EnterInitializationMode,
-        |instance| {
-            instance.state = LifeState::InitializationMode;
-            instance.init_dirty = true;
-            fmi2OK
-        },
-    )
+///
+/// # Safety
+/// `c` as for [`with_instance`].
+pub unsafe fn enter_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status {
+    // SAFETY: `c` and the pointer arguments are valid as this function's contract requires.
+    unsafe {
+        with_instance::<M>(
+            c,
+            "fmi2EnterInitializationMode",
+            Call::EnterInitializationMode,
+            |instance| {
+                instance.state = LifeState::InitializationMode;
+                instance.init_dirty = true;
+                fmi2OK
+            },
+        )
+    }
 }
 
 /// fmi2ExitInitializationMode
-pub fn exit_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status {
+///
+/// # Safety
+/// `c` as for [`with_instance`].
+pub unsafe fn exit_initialization_mode<M: Model>(c: fmi2Component) -> fmi2Status {
     const F: &str = "fmi2ExitInitializationMode";
-    with_instance::<M>(c, F, Call::ExitInitializationMode, |instance| {
-        match instance.initialize(true) {
-            Ok(()) => {
-                instance.state = LifeState::StepComplete;
-                fmi2OK
+    // SAFETY: `c` and the pointer arguments are valid as this function's contract requires.
+    unsafe {
+        with_instance::<M>(c, F, Call::ExitInitializationMode, |instance| {
+            match instance.initialize(true) {
+                Ok(()) => {
+                    instance.state = LifeState::StepComplete;
+                    fmi2OK
+                }
+                Err(message) => fail(instance, F, &message),
             }
-            Err(message) => fail(instance, F, &message),
-        }
-    })
+        })
+    }
 }
 
 /// fmi2Terminate
-pub fn terminate<M: Model>(c: fmi2Component) -> fmi2Status {
-    with_instance::<M>(c, "fmi2Terminate", Call::Terminate, |instance| {
-        instance.state = LifeState::Terminated;
-        fmi2OK
-    })
+///
+/// # Safety
+/// `c` as for [`with_instance`].
+pub unsafe fn terminate<M: Model>(c: fmi2Component) -> fmi2Status {
+    // SAFETY: `c` and the pointer arguments are valid as this function's contract requires.
+    unsafe {
+        with_instance::<M>(c, "fmi2Terminate", Call::Terminate, |instance| {
+            instance.state = LifeState::Terminated;
+            fmi2OK
+        })
+    }
 }
 
 /// fmi2Reset
-pub fn reset<M: Model>(c: fmi2Component) -> fmi2Status {
-    with_instance::<M>(c, "fmi2Reset", Call::Reset, |instance| {
-        instance.reset();
-        fmi2OK
-    })
+///
+/// # Safety
+/// `c` as for [`with_instance`].
+pub unsafe fn reset<M: Model>(c: fmi2Component) -> fmi2Status {
+    // SAFETY: `c` and the pointer arguments are valid as this function's contract requires.
+    unsafe {
+        with_instance::<M>(c, "fmi2Reset", Call::Reset, |instance| {
+            instance.reset();
+            fmi2OK
+        })
+    }
 }
 
 // ----------------------------------------------------------------------------------------------
@@ -370,7 +422,7 @@ fn lookup<M: Model>(
 /// Reads values: `read` turns the stored value into the C value.
 ///
 /// # Safety
-/// `vr` and `value` must be NULL or point to `nvr` elements.
+/// `c` as for [`with_instance`]; `vr` and `value` must be NULL or point to `nvr` elements.
 unsafe fn get_values<M: Model, T>(
     c: fmi2Component,
     function: &'static str,
@@ -380,36 +432,39 @@ unsafe fn get_values<M: Model, T>(
     value: *mut T,
     read: impl Fn(&Value) -> T,
 ) -> fmi2Status {
-    with_instance::<M>(c, function, Call::GetValues, |instance| {
-        let (Some(vrs), Some(out)) = (slice(vr, nvr), slice_mut(value, nvr)) else {
-            return refuse(instance, function, "vr and value must not be NULL when nvr > 0");
-        };
-        if instance.state == LifeState::InitializationMode && instance.init_dirty {
-            if let Err(message) = instance.initialize(false) {
-                return refuse(
-                    instance,
-                    function,
-                    &format!("cannot compute the initial values: {message}"),
-                );
-            }
-        }
-        for (r, slot) in vrs.iter().zip(out.iter_mut()) {
-            match lookup::<M>(*r, var_type) {
-                Ok((index, _)) => {
-                    *slot = read(instance.values.get(index).expect("index checked by lookup"))
+    // SAFETY: `c` and the pointer arguments are valid as this function's contract requires.
+    unsafe {
+        with_instance::<M>(c, function, Call::GetValues, |instance| {
+            let (Some(vrs), Some(out)) = (slice(vr, nvr), slice_mut(value, nvr)) else {
+                return refuse(instance, function, "vr and value must not be NULL when nvr > 0");
+            };
+            if instance.state == LifeState::InitializationMode && instance.init_dirty {
+                if let Err(message) = instance.initialize(false) {
+                    return refuse(
+                        instance,
+                        function,
+                        &format!("cannot compute the initial values: {message}"),
+                    );
                 }
-                Err(message) => return refuse(instance, function, &message),
             }
-        }
-        fmi2OK
-    })
+            for (r, slot) in vrs.iter().zip(out.iter_mut()) {
+                match lookup::<M>(*r, var_type) {
+                    Ok((index, _)) => {
+                        *slot = read(instance.values.get(index).expect("index checked by lookup"))
+                    }
+                    Err(message) => return refuse(instance, function, &message),
+                }
+            }
+            fmi2OK
+        })
+    }
 }
 
 /// Writes values after checking all of them (all or nothing): existence, type, whether the
 /// variable may be set now, and the value itself (`check`).
 ///
 /// # Safety
-/// `vr` and `value` must be NULL or point to `nvr` elements.
+/// `c` as for [`with_instance`]; `vr` and `value` must be NULL or point to `nvr` elements.
 unsafe fn set_values<M: Model, T: Copy>(
     c: fmi2Component,
     function: &'static str,
@@ -419,51 +474,54 @@ unsafe fn set_values<M: Model, T: Copy>(
     value: *const T,
     convert: impl Fn(&Variable, T) -> Result<Value, String>,
 ) -> fmi2Status {
-    with_instance::<M>(c, function, Call::SetValues, |instance| {
-        let (Some(vrs), Some(values)) = (slice(vr, nvr), slice(value, nvr)) else {
-            return refuse(instance, function, "vr and value must not be NULL when nvr > 0");
-        };
-        let phase = match instance.state {
-            LifeState::Instantiated => SetPhase::Instantiated,
-            LifeState::InitializationMode => SetPhase::Initialization,
-            _ => SetPhase::Stepping,
-        };
-        // All or nothing without a buffer (this runs several times per communication step and
-        // must not allocate): check every value first, then convert and write them again —
-        // `convert` is a pure function of the variable and the value, so the second pass cannot
-        // fail. A Value::String is built twice; Strings are set only before stepping.
-        for (r, v) in vrs.iter().zip(values) {
-            let var = match lookup::<M>(*r, var_type) {
-                Ok((_, var)) => var,
-                Err(message) => return refuse(instance, function, &message),
+    // SAFETY: `c` and the pointer arguments are valid as this function's contract requires.
+    unsafe {
+        with_instance::<M>(c, function, Call::SetValues, |instance| {
+            let (Some(vrs), Some(values)) = (slice(vr, nvr), slice(value, nvr)) else {
+                return refuse(instance, function, "vr and value must not be NULL when nvr > 0");
             };
-            if !var.settable_in(phase) {
-                return refuse(
-                    instance,
-                    function,
-                    &format!(
-                        "{} ({:?}, {:?}) cannot be set in state {}",
-                        var.name,
-                        var.causality,
-                        var.variability,
-                        instance.state.name()
-                    ),
-                );
+            let phase = match instance.state {
+                LifeState::Instantiated => SetPhase::Instantiated,
+                LifeState::InitializationMode => SetPhase::Initialization,
+                _ => SetPhase::Stepping,
+            };
+            // All or nothing without a buffer (this runs several times per communication step and
+            // must not allocate): check every value first, then convert and write them again —
+            // `convert` is a pure function of the variable and the value, so the second pass cannot
+            // fail. A Value::String is built twice; Strings are set only before stepping.
+            for (r, v) in vrs.iter().zip(values) {
+                let var = match lookup::<M>(*r, var_type) {
+                    Ok((_, var)) => var,
+                    Err(message) => return refuse(instance, function, &message),
+                };
+                if !var.settable_in(phase) {
+                    return refuse(
+                        instance,
+                        function,
+                        &format!(
+                            "{} ({:?}, {:?}) cannot be set in state {}",
+                            var.name,
+                            var.causality,
+                            var.variability,
+                            instance.state.name()
+                        ),
+                    );
+                }
+                if let Err(message) = convert(var, *v) {
+                    return refuse(instance, function, &message);
+                }
             }
-            if let Err(message) = convert(var, *v) {
-                return refuse(instance, function, &message);
+            for (r, v) in vrs.iter().zip(values) {
+                let (index, var) = lookup::<M>(*r, var_type).expect("checked above");
+                let new = convert(var, *v).expect("checked above");
+                *instance.values.get_mut(index).expect("index checked by lookup") = new;
             }
-        }
-        for (r, v) in vrs.iter().zip(values) {
-            let (index, var) = lookup::<M>(*r, var_type).expect("checked above");
-            let new = convert(var, *v).expect("checked above");
-            *instance.values.get_mut(index).expect("index checked by lookup") = new;
-        }
-        if phase != SetPhase::Stepping {
-            instance.init_dirty = true;
-        }
-        fmi2OK
-    })
+            if phase != SetPhase::Stepping {
+                instance.init_dirty = true;
+            }
+            fmi2OK
+        })
+    }
 }
 
 /// fmi2GetReal
@@ -476,10 +534,13 @@ pub unsafe fn get_real<M: Model>(
     nvr: usize,
     value: *mut fmi2Real,
 ) -> fmi2Status {
-    get_values::<M, fmi2Real>(c, "fmi2GetReal", VarType::Real, vr, nvr, value, |v| match v {
-        Value::Real(x) => *x,
-        _ => f64::NAN,
-    })
+    // SAFETY: `c`, `vr` and `value` are valid as this function's contract requires.
+    unsafe {
+        get_values::<M, fmi2Real>(c, "fmi2GetReal", VarType::Real, vr, nvr, value, |v| match v {
+            Value::Real(x) => *x,
+            _ => f64::NAN,
+        })
+    }
 }
 
 /// fmi2GetInteger
@@ -492,11 +553,15 @@ pub unsafe fn get_integer<M: Model>(
     nvr: usize,
     value: *mut fmi2Integer,
 ) -> fmi2Status {
-    get_values::<M, fmi2Integer>(c, "fmi2GetInteger", VarType::Integer, vr, nvr, value, |v| match v
-    {
-        Value::Integer(x) => *x,
-        _ => 0,
-    })
+    // SAFETY: `c`, `vr` and `value` are valid as this function's contract requires.
+    unsafe {
+        get_values::<M, fmi2Integer>(c, "fmi2GetInteger", VarType::Integer, vr, nvr, value, |v| {
+            match v {
+                Value::Integer(x) => *x,
+                _ => 0,
+            }
+        })
+    }
 }
 
 /// fmi2GetBoolean
@@ -509,11 +574,15 @@ pub unsafe fn get_boolean<M: Model>(
     nvr: usize,
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
-    get_values::<M, fmi2Boolean>(c, "fmi2GetBoolean", VarType::Boolean, vr, nvr, value, |v| match v
-    {
-        Value::Boolean(true) => FMI2_TRUE,
-        _ => FMI2_FALSE,
-    })
+    // SAFETY: `c`, `vr` and `value` are valid as this function's contract requires.
+    unsafe {
+        get_values::<M, fmi2Boolean>(c, "fmi2GetBoolean", VarType::Boolean, vr, nvr, value, |v| {
+            match v {
+                Value::Boolean(true) => FMI2_TRUE,
+                _ => FMI2_FALSE,
+            }
+        })
+    }
 }
 
 /// fmi2GetString: the strings stay valid until the next fmi2GetString on this instance.
@@ -528,40 +597,43 @@ pub unsafe fn get_string<M: Model>(
 ) -> fmi2Status {
     const F: &str = "fmi2GetString";
     // Collect into the instance's buffers first, then hand out pointers into them.
-    let status = with_instance::<M>(c, F, Call::GetValues, |instance| {
-        let (Some(vrs), Some(_)) = (slice(vr, nvr), slice_mut(value, nvr)) else {
-            return refuse(instance, F, "vr and value must not be NULL when nvr > 0");
-        };
-        if instance.state == LifeState::InitializationMode && instance.init_dirty {
-            if let Err(message) = instance.initialize(false) {
-                return refuse(
-                    instance,
-                    F,
-                    &format!("cannot compute the initial values: {message}"),
-                );
-            }
-        }
-        let mut buffers = Vec::with_capacity(nvr);
-        for r in vrs {
-            match lookup::<M>(*r, VarType::String) {
-                Ok((index, _)) => {
-                    let text = match instance.values.get(index) {
-                        Some(Value::String(s)) => s.as_str(),
-                        _ => "",
-                    };
-                    buffers.push(CString::new(text.replace('\0', "")).unwrap_or_default());
+    // SAFETY: `c` and the pointer arguments are valid as this function's contract requires.
+    let status = unsafe {
+        with_instance::<M>(c, F, Call::GetValues, |instance| {
+            let (Some(vrs), Some(_)) = (slice(vr, nvr), slice_mut(value, nvr)) else {
+                return refuse(instance, F, "vr and value must not be NULL when nvr > 0");
+            };
+            if instance.state == LifeState::InitializationMode && instance.init_dirty {
+                if let Err(message) = instance.initialize(false) {
+                    return refuse(
+                        instance,
+                        F,
+                        &format!("cannot compute the initial values: {message}"),
+                    );
                 }
-                Err(message) => return refuse(instance, F, &message),
             }
-        }
-        instance.string_buffers = buffers;
-        if let Some(out) = slice_mut(value, nvr) {
-            for (slot, s) in out.iter_mut().zip(&instance.string_buffers) {
-                *slot = s.as_ptr();
+            let mut buffers = Vec::with_capacity(nvr);
+            for r in vrs {
+                match lookup::<M>(*r, VarType::String) {
+                    Ok((index, _)) => {
+                        let text = match instance.values.get(index) {
+                            Some(Value::String(s)) => s.as_str(),
+                            _ => "",
+                        };
+                        buffers.push(CString::new(text.replace('\0', "")).unwrap_or_default());
+                    }
+                    Err(message) => return refuse(instance, F, &message),
+                }
             }
-        }
-        fmi2OK
-    });
+            instance.string_buffers = buffers;
+            if let Some(out) = slice_mut(value, nvr) {
+                for (slot, s) in out.iter_mut().zip(&instance.string_buffers) {
+                    *slot = s.as_ptr();
+                }
+            }
+            fmi2OK
+        })
+    };
     status
 }
 
@@ -575,12 +647,15 @@ pub unsafe fn set_real<M: Model>(
     nvr: usize,
     value: *const fmi2Real,
 ) -> fmi2Status {
-    set_values::<M, fmi2Real>(c, "fmi2SetReal", VarType::Real, vr, nvr, value, |var, v| {
-        match var.check_real(v) {
-            None => Ok(Value::Real(v)),
-            Some(message) => Err(message),
-        }
-    })
+    // SAFETY: `c`, `vr` and `value` are valid as this function's contract requires.
+    unsafe {
+        set_values::<M, fmi2Real>(c, "fmi2SetReal", VarType::Real, vr, nvr, value, |var, v| {
+            match var.check_real(v) {
+                None => Ok(Value::Real(v)),
+                Some(message) => Err(message),
+            }
+        })
+    }
 }
 
 /// fmi2SetInteger
@@ -593,12 +668,21 @@ pub unsafe fn set_integer<M: Model>(
     nvr: usize,
     value: *const fmi2Integer,
 ) -> fmi2Status {
-    set_values::<M, fmi2Integer>(c, "fmi2SetInteger", VarType::Integer, vr, nvr, value, |var, v| {
-        match var.check_integer(v) {
-            None => Ok(Value::Integer(v)),
-            Some(message) => Err(message),
-        }
-    })
+    // SAFETY: `c`, `vr` and `value` are valid as this function's contract requires.
+    unsafe {
+        set_values::<M, fmi2Integer>(
+            c,
+            "fmi2SetInteger",
+            VarType::Integer,
+            vr,
+            nvr,
+            value,
+            |var, v| match var.check_integer(v) {
+                None => Ok(Value::Integer(v)),
+                Some(message) => Err(message),
+            },
+        )
+    }
 }
 
 /// fmi2SetBoolean: any non-zero value is true (C convention).
@@ -611,9 +695,18 @@ pub unsafe fn set_boolean<M: Model>(
     nvr: usize,
     value: *const fmi2Boolean,
 ) -> fmi2Status {
-    set_values::<M, fmi2Boolean>(c, "fmi2SetBoolean", VarType::Boolean, vr, nvr, value, |_, v| {
-        Ok(Value::Boolean(v != FMI2_FALSE))
-    })
+    // SAFETY: `c`, `vr` and `value` are valid as this function's contract requires.
+    unsafe {
+        set_values::<M, fmi2Boolean>(
+            c,
+            "fmi2SetBoolean",
+            VarType::Boolean,
+            vr,
+            nvr,
+            value,
+            |_, v| Ok(Value::Boolean(v != FMI2_FALSE)),
+        )
+    }
 }
 
 /// fmi2SetString: the strings are copied; NULL and invalid UTF-8 are refused.
@@ -626,12 +719,24 @@ pub unsafe fn set_string<M: Model>(
     nvr: usize,
     value: *const fmi2String,
 ) -> fmi2Status {
-    set_values::<M, fmi2String>(c, "fmi2SetString", VarType::String, vr, nvr, value, |var, v| {
-        let s = string_arg(v).ok_or_else(|| format!("{}: the string pointer is NULL", var.name))?;
-        s.to_str()
-            .map(|s| Value::String(s.to_string()))
-            .map_err(|_| format!("{}: the string is not valid UTF-8", var.name))
-    })
+    // SAFETY: `c`, `vr` and `value` are valid as this function's contract requires.
+    unsafe {
+        set_values::<M, fmi2String>(
+            c,
+            "fmi2SetString",
+            VarType::String,
+            vr,
+            nvr,
+            value,
+            |var, v| {
+                let s = string_arg(v)
+                    .ok_or_else(|| format!("{}: the string pointer is NULL", var.name))?;
+                s.to_str()
+                    .map(|s| Value::String(s.to_string()))
+                    .map_err(|_| format!("{}: the string is not valid UTF-8", var.name))
+            },
+        )
+    }
 }
 
 // ----------------------------------------------------------------------------------------------
@@ -640,109 +745,126 @@ pub unsafe fn set_string<M: Model>(
 /// Looks `state` up among this instance's live FMU states.
 fn own_snapshot<M: Model>(instance: &Instance<M>, state: fmi2FMUstate) -> Option<&Snapshot<M>> {
     let ptr = state as *mut Snapshot<M>;
-    // SAFETY: only pointers we created with Box::into_raw and have not freed are in the list.
-    instance.snapshots.contains(&ptr).then(|| unsafe { &*ptr })
+    instance.snapshots.contains(&ptr).then(|| {
+        // SAFETY: only pointers we created with Box::into_raw and have not freed are in the list.
+        unsafe { &*ptr }
+    })
 }
 
 /// fmi2GetFMUstate: a new state, or the given one of ours overwritten.
 ///
 /// # Safety
-/// `state` must be NULL or point to an fmi2FMUstate.
+/// `c` as for [`with_instance`]; `state` must be NULL or point to an fmi2FMUstate.
 pub unsafe fn get_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
     const F: &str = "fmi2GetFMUstate";
-    with_instance::<M>(c, F, Call::FmuState, |instance| {
-        let Some(slot) = state.as_mut() else {
-            return refuse(instance, F, "FMUstate must not be NULL");
-        };
-        let snapshot = Snapshot::of(instance);
-        let existing = *slot as *mut Snapshot<M>;
-        if !existing.is_null() {
-            if !instance.snapshots.contains(&existing) {
-                return refuse(
-                    instance,
-                    F,
-                    "*FMUstate is neither NULL nor a state of this instance",
-                );
+    // SAFETY: `c` and the pointer arguments are valid as this function's contract requires.
+    unsafe {
+        with_instance::<M>(c, F, Call::FmuState, |instance| {
+            let Some(slot) = state.as_mut() else {
+                return refuse(instance, F, "FMUstate must not be NULL");
+            };
+            let snapshot = Snapshot::of(instance);
+            let existing = *slot as *mut Snapshot<M>;
+            if !existing.is_null() {
+                if !instance.snapshots.contains(&existing) {
+                    return refuse(
+                        instance,
+                        F,
+                        "*FMUstate is neither NULL nor a state of this instance",
+                    );
+                }
+                *existing = snapshot;
+            } else {
+                let ptr = Box::into_raw(Box::new(snapshot));
+                instance.snapshots.push(ptr);
+                *slot = ptr as fmi2FMUstate;
             }
-            *existing = snapshot;
-        } else {
-            let ptr = Box::into_raw(Box::new(snapshot));
-            instance.snapshots.push(ptr);
-            *slot = ptr as fmi2FMUstate;
-        }
-        fmi2OK
-    })
+            fmi2OK
+        })
+    }
 }
 
 /// fmi2SetFMUstate
-pub fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
+///
+/// # Safety
+/// `c` as for [`with_instance`].
+pub unsafe fn set_fmu_state<M: Model>(c: fmi2Component, state: fmi2FMUstate) -> fmi2Status {
     const F: &str = "fmi2SetFMUstate";
-    with_instance::<M>(c, F, Call::FmuState, |instance| {
-        let Some(snapshot) = own_snapshot(instance, state).cloned() else {
-            return refuse(instance, F, "FMUstate is not a live state of this instance");
-        };
-        snapshot.restore(instance);
-        fmi2OK
-    })
+    // SAFETY: `c` and the pointer arguments are valid as this function's contract requires.
+    unsafe {
+        with_instance::<M>(c, F, Call::FmuState, |instance| {
+            let Some(snapshot) = own_snapshot(instance, state).cloned() else {
+                return refuse(instance, F, "FMUstate is not a live state of this instance");
+            };
+            snapshot.restore(instance);
+            fmi2OK
+        })
+    }
 }
 
 /// fmi2FreeFMUstate: `*state` becomes NULL; freeing NULL is allowed.
 ///
 /// # Safety
-/// `state` must be NULL or point to an fmi2FMUstate.
+/// `c` as for [`with_instance`]; `state` must be NULL or point to an fmi2FMUstate.
 pub unsafe fn free_fmu_state<M: Model>(c: fmi2Component, state: *mut fmi2FMUstate) -> fmi2Status {
     const F: &str = "fmi2FreeFMUstate";
-    with_instance::<M>(c, F, Call::FmuState, |instance| {
-        let Some(slot) = state.as_mut() else {
-            return refuse(instance, F, "FMUstate must not be NULL");
-        };
-        if slot.is_null() {
-            return fmi2OK;
-        }
-        let ptr = *slot as *mut Snapshot<M>;
-        match instance.snapshots.iter().position(|p| *p == ptr) {
-            Some(i) => {
-                instance.snapshots.swap_remove(i);
-                drop(Box::from_raw(ptr));
-                *slot = std::ptr::null_mut();
-                fmi2OK
+    // SAFETY: `c` and the pointer arguments are valid as this function's contract requires.
+    unsafe {
+        with_instance::<M>(c, F, Call::FmuState, |instance| {
+            let Some(slot) = state.as_mut() else {
+                return refuse(instance, F, "FMUstate must not be NULL");
+            };
+            if slot.is_null() {
+                return fmi2OK;
             }
-            None => refuse(instance, F, "FMUstate is not a live state of this instance"),
-        }
-    })
+            let ptr = *slot as *mut Snapshot<M>;
+            match instance.snapshots.iter().position(|p| *p == ptr) {
+                Some(i) => {
+                    instance.snapshots.swap_remove(i);
+                    drop(Box::from_raw(ptr));
+                    *slot = std::ptr::null_mut();
+                    fmi2OK
+                }
+                None => refuse(instance, F, "FMUstate is not a live state of this instance"),
+            }
+        })
+    }
 }
 
 /// fmi2SerializedFMUstateSize
 ///
 /// # Safety
-/// `size` must be NULL or writable.
+/// `c` as for [`with_instance`]; `size` must be NULL or writable.
 pub unsafe fn serialized_fmu_state_size<M: Model>(
     c: fmi2Component,
     state: fmi2FMUstate,
     size: *mut usize,
 ) -> fmi2Status {
     const F: &str = "fmi2SerializedFMUstateSize";
-    with_instance::<M>(c, F, Call::FmuState, |instance| {
-        let Some(size) = size.as_mut() else {
-            return refuse(instance, F, "size must not be NULL");
-        };
-        let Some(snapshot) = own_snapshot(instance, state) else {
-            return refuse(instance, F, "FMUstate is not a live state of this instance");
-        };
-        match snapshot.to_bytes() {
-            Ok(bytes) => {
-                *size = bytes.len();
-                fmi2OK
+    // SAFETY: `c` and the pointer arguments are valid as this function's contract requires.
+    unsafe {
+        with_instance::<M>(c, F, Call::FmuState, |instance| {
+            let Some(size) = size.as_mut() else {
+                return refuse(instance, F, "size must not be NULL");
+            };
+            let Some(snapshot) = own_snapshot(instance, state) else {
+                return refuse(instance, F, "FMUstate is not a live state of this instance");
+            };
+            match snapshot.to_bytes() {
+                Ok(bytes) => {
+                    *size = bytes.len();
+                    fmi2OK
+                }
+                Err(message) => refuse(instance, F, &message),
             }
-            Err(message) => refuse(instance, F, &message),
-        }
-    })
+        })
+    }
 }
 
 /// fmi2SerializeFMUstate
 ///
 /// # Safety
-/// `bytes` must be NULL or point to `size` writable bytes.
+/// `c` as for [`with_instance`]; `bytes` must be NULL or point to `size` writable bytes.
 pub unsafe fn serialize_fmu_state<M: Model>(
     c: fmi2Component,
     state: fmi2FMUstate,
@@ -750,36 +872,40 @@ pub unsafe fn serialize_fmu_state<M: Model>(
     size: usize,
 ) -> fmi2Status {
     const F: &str = "fmi2SerializeFMUstate";
-    with_instance::<M>(c, F, Call::FmuState, |instance| {
-        let Some(snapshot) = own_snapshot(instance, state) else {
-            return refuse(instance, F, "FMUstate is not a live state of this instance");
-        };
-        let data = match snapshot.to_bytes() {
-            Ok(data) => data,
-            Err(message) => return refuse(instance, F, &message),
-        };
-        if data.len() != size {
-            return refuse(
-                instance,
-                F,
-                &format!(
-                    "size = {size}, but the state needs {} bytes (fmi2SerializedFMUstateSize)",
-                    data.len()
-                ),
-            );
-        }
-        let Some(out) = slice_mut(bytes as *mut u8, size) else {
-            return refuse(instance, F, "serializedState must not be NULL");
-        };
-        out.copy_from_slice(&data);
-        fmi2OK
-    })
+    // SAFETY: `c` and the pointer arguments are valid as this function's contract requires.
+    unsafe {
+        with_instance::<M>(c, F, Call::FmuState, |instance| {
+            let Some(snapshot) = own_snapshot(instance, state) else {
+                return refuse(instance, F, "FMUstate is not a live state of this instance");
+            };
+            let data = match snapshot.to_bytes() {
+                Ok(data) => data,
+                Err(message) => return refuse(instance, F, &message),
+            };
+            if data.len() != size {
+                return refuse(
+                    instance,
+                    F,
+                    &format!(
+                        "size = {size}, but the state needs {} bytes (fmi2SerializedFMUstateSize)",
+                        data.len()
+                    ),
+                );
+            }
+            let Some(out) = slice_mut(bytes as *mut u8, size) else {
+                return refuse(instance, F, "serializedState must not be NULL");
+            };
+            out.copy_from_slice(&data);
+            fmi2OK
+        })
+    }
 }
 
 /// fmi2DeSerializeFMUstate: a new state of this instance, or the given one overwritten.
 ///
 /// # Safety
-/// `bytes` must be NULL or point to `size` readable bytes; `state` NULL or writable.
+/// `c` as for [`with_instance`]; `bytes` must be NULL or point to `size` readable bytes;
+/// `state` NULL or writable.
 pub unsafe fn deserialize_fmu_state<M: Model>(
     c: fmi2Component,
     bytes: *const fmi2Byte,
@@ -787,63 +913,88 @@ pub unsafe fn deserialize_fmu_state<M: Model>(
     state: *mut fmi2FMUstate,
 ) -> fmi2Status {
     const F: &str = "fmi2DeSerializeFMUstate";
-    with_instance::<M>(c, F, Call::FmuState, |instance| {
-        let Some(slot) = state.as_mut() else {
-            return refuse(instance, F, "FMUstate must not be NULL");
-        };
-        let Some(data) = slice(bytes as *const u8, size) else {
-            return refuse(instance, F, "serializedState must not be NULL");
-        };
-        let snapshot = match Snapshot::<M>::from_bytes(data) {
-            Ok(s) => s,
-            Err(message) => return refuse(instance, F, &message),
-        };
-        let existing = *slot as *mut Snapshot<M>;
-        if !existing.is_null() && instance.snapshots.contains(&existing) {
-            *existing = snapshot;
-        } else {
-            let ptr = Box::into_raw(Box::new(snapshot));
-            instance.snapshots.push(ptr);
-            *slot = ptr as fmi2FMUstate;
-        }
-        fmi2OK
-    })
+    // SAFETY: `c` and the pointer arguments are valid as this function's contract requires.
+    unsafe {
+        with_instance::<M>(c, F, Call::FmuState, |instance| {
+            let Some(slot) = state.as_mut() else {
+                return refuse(instance, F, "FMUstate must not be NULL");
+            };
+            let Some(data) = slice(bytes as *const u8, size) else {
+                return refuse(instance, F, "serializedState must not be NULL");
+            };
+            let snapshot = match Snapshot::<M>::from_bytes(data) {
+                Ok(s) => s,
+                Err(message) => return refuse(instance, F, &message),
+            };
+            let existing = *slot as *mut Snapshot<M>;
+            if !existing.is_null() && instance.snapshots.contains(&existing) {
+                *existing = snapshot;
+            } else {
+                let ptr = Box::into_raw(Box::new(snapshot));
+                instance.snapshots.push(ptr);
+                *slot = ptr as fmi2FMUstate;
+            }
+            fmi2OK
+        })
+    }
 }
 
 // ----------------------------------------------------------------------------------------------
 // Capabilities this FMU declares as absent
 
 /// fmi2GetDirectionalDerivative (providesDirectionalDerivative = false)
-pub fn get_directional_derivative<M: Model>(c: fmi2Component) -> fmi2Status {
+///
+/// # Safety
+/// `c` as for [`with_instance`].
+pub unsafe fn get_directional_derivative<M: Model>(c: fmi2Component) -> fmi2Status {
     const F: &str = "fmi2GetDirectionalDerivative";
-    with_instance::<M>(c, F, Call::GetDirectionalDerivative, |instance| {
-        refuse(instance, F, "not provided (providesDirectionalDerivative = false)")
-    })
+    // SAFETY: `c` and the pointer arguments are valid as this function's contract requires.
+    unsafe {
+        with_instance::<M>(c, F, Call::GetDirectionalDerivative, |instance| {
+            refuse(instance, F, "not provided (providesDirectionalDerivative = false)")
+        })
+    }
 }
 
 /// fmi2SetRealInputDerivatives (canInterpolateInputs = false)
-pub fn set_real_input_derivatives<M: Model>(c: fmi2Component) -> fmi2Status {
+///
+/// # Safety
+/// `c` as for [`with_instance`].
+pub unsafe fn set_real_input_derivatives<M: Model>(c: fmi2Component) -> fmi2Status {
     const F: &str = "fmi2SetRealInputDerivatives";
-    with_instance::<M>(c, F, Call::SetRealInputDerivatives, |instance| {
-        refuse(
-            instance,
-            F,
-            "not supported (canInterpolateInputs = false): inputs are held over a step",
-        )
-    })
+    // SAFETY: `c` and the pointer arguments are valid as this function's contract requires.
+    unsafe {
+        with_instance::<M>(c, F, Call::SetRealInputDerivatives, |instance| {
+            refuse(
+                instance,
+                F,
+                "not supported (canInterpolateInputs = false): inputs are held over a step",
+            )
+        })
+    }
 }
 
 /// fmi2GetRealOutputDerivatives (maxOutputDerivativeOrder = 0)
-pub fn get_real_output_derivatives<M: Model>(c: fmi2Component) -> fmi2Status {
+///
+/// # Safety
+/// `c` as for [`with_instance`].
+pub unsafe fn get_real_output_derivatives<M: Model>(c: fmi2Component) -> fmi2Status {
     const F: &str = "fmi2GetRealOutputDerivatives";
-    with_instance::<M>(c, F, Call::GetRealOutputDerivatives, |instance| {
-        refuse(instance, F, "not supported (maxOutputDerivativeOrder = 0)")
-    })
+    // SAFETY: `c` and the pointer arguments are valid as this function's contract requires.
+    unsafe {
+        with_instance::<M>(c, F, Call::GetRealOutputDerivatives, |instance| {
+            refuse(instance, F, "not supported (maxOutputDerivativeOrder = 0)")
+        })
+    }
 }
 
 /// fmi2CancelStep: there is never an asynchronous step to cancel.
-pub fn cancel_step<M: Model>(c: fmi2Component) -> fmi2Status {
-    with_instance::<M>(c, "fmi2CancelStep", Call::CancelStep, |_| fmi2Error)
+///
+/// # Safety
+/// `c` as for [`with_instance`].
+pub unsafe fn cancel_step<M: Model>(c: fmi2Component) -> fmi2Status {
+    // SAFETY: `c` and the pointer arguments are valid as this function's contract requires.
+    unsafe { with_instance::<M>(c, "fmi2CancelStep", Call::CancelStep, |_| fmi2Error) }
 }
 
 // ----------------------------------------------------------------------------------------------
@@ -856,153 +1007,182 @@ fn time_tolerance(t: f64) -> f64 {
 }
 
 /// fmi2DoStep
-pub fn do_step<M: Model>(
+///
+/// # Safety
+/// `c` as for [`with_instance`].
+pub unsafe fn do_step<M: Model>(
     c: fmi2Component,
     current: fmi2Real,
     h: fmi2Real,
     _no_set_prior: fmi2Boolean,
 ) -> fmi2Status {
     const F: &str = "fmi2DoStep";
-    with_instance::<M>(c, F, Call::DoStep, |instance| {
-        if !(h.is_finite() && h > 0.0) {
-            return refuse(
-                instance,
-                F,
-                &format!("communicationStepSize = {h}: must be finite and > 0"),
-            );
-        }
-        if !current.is_finite() || (current - instance.time).abs() > time_tolerance(instance.time) {
-            return refuse(
-                instance,
-                F,
-                &format!(
-                    "currentCommunicationPoint = {current} does not match the FMU's time {}",
-                    instance.time
-                ),
-            );
-        }
-        if let Some(stop) = instance.stop_time {
-            if current + h > stop + time_tolerance(stop) {
+    // SAFETY: `c` and the pointer arguments are valid as this function's contract requires.
+    unsafe {
+        with_instance::<M>(c, F, Call::DoStep, |instance| {
+            if !(h.is_finite() && h > 0.0) {
                 return refuse(
                     instance,
                     F,
-                    &format!("a step from {current} by {h} passes the stop time {stop}"),
+                    &format!("communicationStepSize = {h}: must be finite and > 0"),
                 );
             }
-        }
-        match instance.step(current, h) {
-            Ok(()) => {
-                instance.time = current + h;
-                fmi2OK
+            if !current.is_finite()
+                || (current - instance.time).abs() > time_tolerance(instance.time)
+            {
+                return refuse(
+                    instance,
+                    F,
+                    &format!(
+                        "currentCommunicationPoint = {current} does not match the FMU's time {}",
+                        instance.time
+                    ),
+                );
             }
-            Err(StepError::Refused(message)) => refuse(instance, F, &message),
-            Err(StepError::Failed(message)) => fail(instance, F, &message),
-        }
-    })
+            if let Some(stop) = instance.stop_time {
+                if current + h > stop + time_tolerance(stop) {
+                    return refuse(
+                        instance,
+                        F,
+                        &format!("a step from {current} by {h} passes the stop time {stop}"),
+                    );
+                }
+            }
+            match instance.step(current, h) {
+                Ok(()) => {
+                    instance.time = current + h;
+                    fmi2OK
+                }
+                Err(StepError::Refused(message)) => refuse(instance, F, &message),
+                Err(StepError::Failed(message)) => fail(instance, F, &message),
+            }
+        })
+    }
 }
 
 /// fmi2GetStatus: only fmi2DoStepStatus has a meaning here (never pending).
 ///
 /// # Safety
-/// `value` must be NULL or writable.
+/// `c` as for [`with_instance`]; `value` must be NULL or writable.
 pub unsafe fn get_status<M: Model>(
     c: fmi2Component,
     kind: fmi2StatusKind,
     value: *mut fmi2Status,
 ) -> fmi2Status {
     const F: &str = "fmi2GetStatus";
-    with_instance::<M>(c, F, Call::GetStatus, |instance| {
-        let Some(value) = value.as_mut() else {
-            return refuse(instance, F, "value must not be NULL");
-        };
-        if kind == FMI2_DO_STEP_STATUS {
-            *value = if instance.state == LifeState::StepFailed { fmi2Discard } else { fmi2OK };
-            fmi2OK
-        } else {
-            instance.logger.error(&format!("{F}: status kind {kind} is not a fmi2Status kind"));
-            fmi2Discard
-        }
-    })
+    // SAFETY: `c` and the pointer arguments are valid as this function's contract requires.
+    unsafe {
+        with_instance::<M>(c, F, Call::GetStatus, |instance| {
+            let Some(value) = value.as_mut() else {
+                return refuse(instance, F, "value must not be NULL");
+            };
+            if kind == FMI2_DO_STEP_STATUS {
+                *value = if instance.state == LifeState::StepFailed { fmi2Discard } else { fmi2OK };
+                fmi2OK
+            } else {
+                instance.logger.error(&format!("{F}: status kind {kind} is not a fmi2Status kind"));
+                fmi2Discard
+            }
+        })
+    }
 }
 
 /// fmi2GetRealStatus: fmi2LastSuccessfulTime is the current time.
 ///
 /// # Safety
-/// `value` must be NULL or writable.
+/// `c` as for [`with_instance`]; `value` must be NULL or writable.
 pub unsafe fn get_real_status<M: Model>(
     c: fmi2Component,
     kind: fmi2StatusKind,
     value: *mut fmi2Real,
 ) -> fmi2Status {
     const F: &str = "fmi2GetRealStatus";
-    with_instance::<M>(c, F, Call::GetStatus, |instance| {
-        let Some(value) = value.as_mut() else {
-            return refuse(instance, F, "value must not be NULL");
-        };
-        if kind == FMI2_LAST_SUCCESSFUL_TIME {
-            *value = instance.time;
-            fmi2OK
-        } else {
-            instance.logger.error(&format!("{F}: status kind {kind} is not a Real status kind"));
-            fmi2Discard
-        }
-    })
+    // SAFETY: `c` and the pointer arguments are valid as this function's contract requires.
+    unsafe {
+        with_instance::<M>(c, F, Call::GetStatus, |instance| {
+            let Some(value) = value.as_mut() else {
+                return refuse(instance, F, "value must not be NULL");
+            };
+            if kind == FMI2_LAST_SUCCESSFUL_TIME {
+                *value = instance.time;
+                fmi2OK
+            } else {
+                instance
+                    .logger
+                    .error(&format!("{F}: status kind {kind} is not a Real status kind"));
+                fmi2Discard
+            }
+        })
+    }
 }
 
 /// fmi2GetIntegerStatus: no Integer status kind exists in FMI 2.0.
 ///
 /// # Safety
-/// `value` must be NULL or writable.
+/// `c` as for [`with_instance`]; `value` must be NULL or writable.
 pub unsafe fn get_integer_status<M: Model>(
     c: fmi2Component,
     kind: fmi2StatusKind,
     _value: *mut fmi2Integer,
 ) -> fmi2Status {
     const F: &str = "fmi2GetIntegerStatus";
-    with_instance::<M>(c, F, Call::GetStatus, |instance| {
-        instance
-            .logger
-            .error(&format!("{F}: status kind {kind}: FMI 2.0 defines no Integer status"));
-        fmi2Discard
-    })
+    // SAFETY: `c` and the pointer arguments are valid as this function's contract requires.
+    unsafe {
+        with_instance::<M>(c, F, Call::GetStatus, |instance| {
+            instance
+                .logger
+                .error(&format!("{F}: status kind {kind}: FMI 2.0 defines no Integer status"));
+            fmi2Discard
+        })
+    }
 }
 
 /// fmi2GetBooleanStatus: fmi2Terminated is always false (the FMU never ends a run itself).
 ///
 /// # Safety
-/// `value` must be NULL or writable.
+/// `c` as for [`with_instance`]; `value` must be NULL or writable.
 pub unsafe fn get_boolean_status<M: Model>(
     c: fmi2Component,
     kind: fmi2StatusKind,
     value: *mut fmi2Boolean,
 ) -> fmi2Status {
     const F: &str = "fmi2GetBooleanStatus";
-    with_instance::<M>(c, F, Call::GetStatus, |instance| {
-        let Some(value) = value.as_mut() else {
-            return refuse(instance, F, "value must not be NULL");
-        };
-        if kind == FMI2_TERMINATED {
-            *value = FMI2_FALSE;
-            fmi2OK
-        } else {
-            instance.logger.error(&format!("{F}: status kind {kind} is not a Boolean status kind"));
-            fmi2Discard
-        }
-    })
+    // SAFETY: `c` and the pointer arguments are valid as this function's contract requires.
+    unsafe {
+        with_instance::<M>(c, F, Call::GetStatus, |instance| {
+            let Some(value) = value.as_mut() else {
+                return refuse(instance, F, "value must not be NULL");
+            };
+            if kind == FMI2_TERMINATED {
+                *value = FMI2_FALSE;
+                fmi2OK
+            } else {
+                instance
+                    .logger
+                    .error(&format!("{F}: status kind {kind} is not a Boolean status kind"));
+                fmi2Discard
+            }
+        })
+    }
 }
 
 /// fmi2GetStringStatus: fmi2PendingStatus has no meaning without asynchronous steps.
 ///
 /// # Safety
-/// `value` must be NULL or writable.
+/// `c` as for [`with_instance`]; `value` must be NULL or writable.
 pub unsafe fn get_string_status<M: Model>(
     c: fmi2Component,
     kind: fmi2StatusKind,
     _value: *mut fmi2String,
 ) -> fmi2Status {
     const F: &str = "fmi2GetStringStatus";
-    with_instance::<M>(c, F, Call::GetStatus, |instance| {
-        instance.logger.error(&format!("{F}: status kind {kind}: no asynchronous step is pending"));
-        fmi2Discard
-    })
+    // SAFETY: `c` and the pointer arguments are valid as this function's contract requires.
+    unsafe {
+        with_instance::<M>(c, F, Call::GetStatus, |instance| {
+            instance
+                .logger
+                .error(&format!("{F}: status kind {kind}: no asynchronous step is pending"));
+            fmi2Discard
+        })
+    }
 }

@@ -3,6 +3,10 @@
 
 /// Exports the FMI 2.0 Co-Simulation C API for `$model` (a type implementing [`crate::Model`]).
 /// Use it once, in the cdylib crate of the FMU.
+///
+/// Every symbol is an `unsafe extern "C" fn`: its pointer arguments must be what FMI 2.0 says
+/// (an instance from fmi2Instantiate not yet freed, arrays of the length passed, NUL-terminated
+/// strings); the functions of [`crate::api`] document the same contract.
 #[macro_export]
 macro_rules! export_fmu {
     ($model:ty) => {
@@ -16,11 +20,11 @@ macro_rules! export_fmu {
             type M = $model;
 
             #[no_mangle]
-            pub extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
+            pub unsafe extern "C" fn fmi2GetTypesPlatform() -> *const c_char {
                 api::types_platform()
             }
             #[no_mangle]
-            pub extern "C" fn fmi2GetVersion() -> *const c_char {
+            pub unsafe extern "C" fn fmi2GetVersion() -> *const c_char {
                 api::version()
             }
             #[no_mangle]
@@ -30,7 +34,9 @@ macro_rules! export_fmu {
                 n: usize,
                 categories: *const fmi2String,
             ) -> fmi2Status {
-                api::set_debug_logging::<M>(c, on, n, categories)
+                // SAFETY: the importer's arguments, unchanged: FMI 2.0 obliges it to what
+                // `api` requires of them.
+                unsafe { api::set_debug_logging::<M>(c, on, n, categories) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2Instantiate(
@@ -42,16 +48,22 @@ macro_rules! export_fmu {
                 visible: fmi2Boolean,
                 logging_on: fmi2Boolean,
             ) -> fmi2Component {
-                api::instantiate::<M>(
-                    name, fmu_type, guid, resources, functions, visible, logging_on,
-                )
+                // SAFETY: the importer's arguments, unchanged: FMI 2.0 obliges it to what
+                // `api` requires of them.
+                unsafe {
+                    api::instantiate::<M>(
+                        name, fmu_type, guid, resources, functions, visible, logging_on,
+                    )
+                }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2FreeInstance(c: fmi2Component) {
-                api::free_instance::<M>(c)
+                // SAFETY: the importer's arguments, unchanged: FMI 2.0 obliges it to what
+                // `api` requires of them.
+                unsafe { api::free_instance::<M>(c) }
             }
             #[no_mangle]
-            pub extern "C" fn fmi2SetupExperiment(
+            pub unsafe extern "C" fn fmi2SetupExperiment(
                 c: fmi2Component,
                 tolerance_defined: fmi2Boolean,
                 tolerance: fmi2Real,
@@ -59,30 +71,42 @@ macro_rules! export_fmu {
                 stop_defined: fmi2Boolean,
                 stop: fmi2Real,
             ) -> fmi2Status {
-                api::setup_experiment::<M>(
-                    c,
-                    tolerance_defined,
-                    tolerance,
-                    start,
-                    stop_defined,
-                    stop,
-                )
+                // SAFETY: the importer's arguments, unchanged: FMI 2.0 obliges it to what
+                // `api` requires of them.
+                unsafe {
+                    api::setup_experiment::<M>(
+                        c,
+                        tolerance_defined,
+                        tolerance,
+                        start,
+                        stop_defined,
+                        stop,
+                    )
+                }
             }
             #[no_mangle]
-            pub extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
-                api::enter_initialization_mode::<M>(c)
+            pub unsafe extern "C" fn fmi2EnterInitializationMode(c: fmi2Component) -> fmi2Status {
+                // SAFETY: the importer's arguments, unchanged: FMI 2.0 obliges it to what
+                // `api` requires of them.
+                unsafe { api::enter_initialization_mode::<M>(c) }
             }
             #[no_mangle]
-            pub extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
-                api::exit_initialization_mode::<M>(c)
+            pub unsafe extern "C" fn fmi2ExitInitializationMode(c: fmi2Component) -> fmi2Status {
+                // SAFETY: the importer's arguments, unchanged: FMI 2.0 obliges it to what
+                // `api` requires of them.
+                unsafe { api::exit_initialization_mode::<M>(c) }
             }
             #[no_mangle]
-            pub extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
-                api::terminate::<M>(c)
+            pub unsafe extern "C" fn fmi2Terminate(c: fmi2Component) -> fmi2Status {
+                // SAFETY: the importer's arguments, unchanged: FMI 2.0 obliges it to what
+                // `api` requires of them.
+                unsafe { api::terminate::<M>(c) }
             }
             #[no_mangle]
-            pub extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
-                api::reset::<M>(c)
+            pub unsafe extern "C" fn fmi2Reset(c: fmi2Component) -> fmi2Status {
+                // SAFETY: the importer's arguments, unchanged: FMI 2.0 obliges it to what
+                // `api` requires of them.
+                unsafe { api::reset::<M>(c) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetReal(
@@ -91,7 +115,9 @@ macro_rules! export_fmu {
                 n: usize,
                 v: *mut fmi2Real,
             ) -> fmi2Status {
-                api::get_real::<M>(c, vr, n, v)
+                // SAFETY: the importer's arguments, unchanged: FMI 2.0 obliges it to what
+                // `api` requires of them.
+                unsafe { api::get_real::<M>(c, vr, n, v) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetInteger(
@@ -100,7 +126,9 @@ macro_rules! export_fmu {
                 n: usize,
                 v: *mut fmi2Integer,
             ) -> fmi2Status {
-                api::get_integer::<M>(c, vr, n, v)
+                // SAFETY: the importer's arguments, unchanged: FMI 2.0 obliges it to what
+                // `api` requires of them.
+                unsafe { api::get_integer::<M>(c, vr, n, v) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetBoolean(
@@ -109,7 +137,9 @@ macro_rules! export_fmu {
                 n: usize,
                 v: *mut fmi2Boolean,
             ) -> fmi2Status {
-                api::get_boolean::<M>(c, vr, n, v)
+                // SAFETY: the importer's arguments, unchanged: FMI 2.0 obliges it to what
+                // `api` requires of them.
+                unsafe { api::get_boolean::<M>(c, vr, n, v) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetString(
@@ -118,7 +148,9 @@ macro_rules! export_fmu {
                 n: usize,
                 v: *mut fmi2String,
             ) -> fmi2Status {
-                api::get_string::<M>(c, vr, n, v)
+                // SAFETY: the importer's arguments, unchanged: FMI 2.0 obliges it to what
+                // `api` requires of them.
+                unsafe { api::get_string::<M>(c, vr, n, v) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetReal(
@@ -127,7 +159,9 @@ macro_rules! export_fmu {
                 n: usize,
                 v: *const fmi2Real,
             ) -> fmi2Status {
-                api::set_real::<M>(c, vr, n, v)
+                // SAFETY: the importer's arguments, unchanged: FMI 2.0 obliges it to what
+                // `api` requires of them.
+                unsafe { api::set_real::<M>(c, vr, n, v) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetInteger(
@@ -136,7 +170,9 @@ macro_rules! export_fmu {
                 n: usize,
                 v: *const fmi2Integer,
             ) -> fmi2Status {
-                api::set_integer::<M>(c, vr, n, v)
+                // SAFETY: the importer's arguments, unchanged: FMI 2.0 obliges it to what
+                // `api` requires of them.
+                unsafe { api::set_integer::<M>(c, vr, n, v) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetBoolean(
@@ -145,7 +181,9 @@ macro_rules! export_fmu {
                 n: usize,
                 v: *const fmi2Boolean,
             ) -> fmi2Status {
-                api::set_boolean::<M>(c, vr, n, v)
+                // SAFETY: the importer's arguments, unchanged: FMI 2.0 obliges it to what
+                // `api` requires of them.
+                unsafe { api::set_boolean::<M>(c, vr, n, v) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SetString(
@@ -154,25 +192,36 @@ macro_rules! export_fmu {
                 n: usize,
                 v: *const fmi2String,
             ) -> fmi2Status {
-                api::set_string::<M>(c, vr, n, v)
+                // SAFETY: the importer's arguments, unchanged: FMI 2.0 obliges it to what
+                // `api` requires of them.
+                unsafe { api::set_string::<M>(c, vr, n, v) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetFMUstate(
                 c: fmi2Component,
                 s: *mut fmi2FMUstate,
             ) -> fmi2Status {
-                api::get_fmu_state::<M>(c, s)
+                // SAFETY: the importer's arguments, unchanged: FMI 2.0 obliges it to what
+                // `api` requires of them.
+                unsafe { api::get_fmu_state::<M>(c, s) }
             }
             #[no_mangle]
-            pub extern "C" fn fmi2SetFMUstate(c: fmi2Component, s: fmi2FMUstate) -> fmi2Status {
-                api::set_fmu_state::<M>(c, s)
+            pub unsafe extern "C" fn fmi2SetFMUstate(
+                c: fmi2Component,
+                s: fmi2FMUstate,
+            ) -> fmi2Status {
+                // SAFETY: the importer's arguments, unchanged: FMI 2.0 obliges it to what
+                // `api` requires of them.
+                unsafe { api::set_fmu_state::<M>(c, s) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2FreeFMUstate(
                 c: fmi2Component,
                 s: *mut fmi2FMUstate,
             ) -> fmi2Status {
-                api::free_fmu_state::<M>(c, s)
+                // SAFETY: the importer's arguments, unchanged: FMI 2.0 obliges it to what
+                // `api` requires of them.
+                unsafe { api::free_fmu_state::<M>(c, s) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SerializedFMUstateSize(
@@ -180,7 +229,9 @@ macro_rules! export_fmu {
                 s: fmi2FMUstate,
                 size: *mut usize,
             ) -> fmi2Status {
-                api::serialized_fmu_state_size::<M>(c, s, size)
+                // SAFETY: the importer's arguments, unchanged: FMI 2.0 obliges it to what
+                // `api` requires of them.
+                unsafe { api::serialized_fmu_state_size::<M>(c, s, size) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2SerializeFMUstate(
@@ -189,7 +240,9 @@ macro_rules! export_fmu {
                 bytes: *mut fmi2Byte,
                 size: usize,
             ) -> fmi2Status {
-                api::serialize_fmu_state::<M>(c, s, bytes, size)
+                // SAFETY: the importer's arguments, unchanged: FMI 2.0 obliges it to what
+                // `api` requires of them.
+                unsafe { api::serialize_fmu_state::<M>(c, s, bytes, size) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2DeSerializeFMUstate(
@@ -198,10 +251,12 @@ macro_rules! export_fmu {
                 size: usize,
                 s: *mut fmi2FMUstate,
             ) -> fmi2Status {
-                api::deserialize_fmu_state::<M>(c, bytes, size, s)
+                // SAFETY: the importer's arguments, unchanged: FMI 2.0 obliges it to what
+                // `api` requires of them.
+                unsafe { api::deserialize_fmu_state::<M>(c, bytes, size, s) }
             }
             #[no_mangle]
-            pub extern "C" fn fmi2GetDirectionalDerivative(
+            pub unsafe extern "C" fn fmi2GetDirectionalDerivative(
                 c: fmi2Component,
                 _unknown: *const fmi2ValueReference,
                 _n_unknown: usize,
@@ -210,40 +265,50 @@ macro_rules! export_fmu {
                 _dv_known: *const fmi2Real,
                 _dv_unknown: *mut fmi2Real,
             ) -> fmi2Status {
-                api::get_directional_derivative::<M>(c)
+                // SAFETY: the importer's arguments, unchanged: FMI 2.0 obliges it to what
+                // `api` requires of them.
+                unsafe { api::get_directional_derivative::<M>(c) }
             }
             #[no_mangle]
-            pub extern "C" fn fmi2SetRealInputDerivatives(
+            pub unsafe extern "C" fn fmi2SetRealInputDerivatives(
                 c: fmi2Component,
                 _vr: *const fmi2ValueReference,
                 _n: usize,
                 _order: *const fmi2Integer,
                 _value: *const fmi2Real,
             ) -> fmi2Status {
-                api::set_real_input_derivatives::<M>(c)
+                // SAFETY: the importer's arguments, unchanged: FMI 2.0 obliges it to what
+                // `api` requires of them.
+                unsafe { api::set_real_input_derivatives::<M>(c) }
             }
             #[no_mangle]
-            pub extern "C" fn fmi2GetRealOutputDerivatives(
+            pub unsafe extern "C" fn fmi2GetRealOutputDerivatives(
                 c: fmi2Component,
                 _vr: *const fmi2ValueReference,
                 _n: usize,
                 _order: *const fmi2Integer,
                 _value: *mut fmi2Real,
             ) -> fmi2Status {
-                api::get_real_output_derivatives::<M>(c)
+                // SAFETY: the importer's arguments, unchanged: FMI 2.0 obliges it to what
+                // `api` requires of them.
+                unsafe { api::get_real_output_derivatives::<M>(c) }
             }
             #[no_mangle]
-            pub extern "C" fn fmi2DoStep(
+            pub unsafe extern "C" fn fmi2DoStep(
                 c: fmi2Component,
                 t: fmi2Real,
                 h: fmi2Real,
                 no_set_prior: fmi2Boolean,
             ) -> fmi2Status {
-                api::do_step::<M>(c, t, h, no_set_prior)
+                // SAFETY: the importer's arguments, unchanged: FMI 2.0 obliges it to what
+                // `api` requires of them.
+                unsafe { api::do_step::<M>(c, t, h, no_set_prior) }
             }
             #[no_mangle]
-            pub extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
-                api::cancel_step::<M>(c)
+            pub unsafe extern "C" fn fmi2CancelStep(c: fmi2Component) -> fmi2Status {
+                // SAFETY: the importer's arguments, unchanged: FMI 2.0 obliges it to what
+                // `api` requires of them.
+                unsafe { api::cancel_step::<M>(c) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetStatus(
@@ -251,7 +316,9 @@ macro_rules! export_fmu {
                 kind: fmi2StatusKind,
                 v: *mut fmi2Status,
             ) -> fmi2Status {
-                api::get_status::<M>(c, kind, v)
+                // SAFETY: the importer's arguments, unchanged: FMI 2.0 obliges it to what
+                // `api` requires of them.
+                unsafe { api::get_status::<M>(c, kind, v) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetRealStatus(
@@ -259,7 +326,9 @@ macro_rules! export_fmu {
                 kind: fmi2StatusKind,
                 v: *mut fmi2Real,
             ) -> fmi2Status {
-                api::get_real_status::<M>(c, kind, v)
+                // SAFETY: the importer's arguments, unchanged: FMI 2.0 obliges it to what
+                // `api` requires of them.
+                unsafe { api::get_real_status::<M>(c, kind, v) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetIntegerStatus(
@@ -267,7 +336,9 @@ macro_rules! export_fmu {
                 kind: fmi2StatusKind,
                 v: *mut fmi2Integer,
             ) -> fmi2Status {
-                api::get_integer_status::<M>(c, kind, v)
+                // SAFETY: the importer's arguments, unchanged: FMI 2.0 obliges it to what
+                // `api` requires of them.
+                unsafe { api::get_integer_status::<M>(c, kind, v) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetBooleanStatus(
@@ -275,7 +346,9 @@ macro_rules! export_fmu {
                 kind: fmi2StatusKind,
                 v: *mut fmi2Boolean,
             ) -> fmi2Status {
-                api::get_boolean_status::<M>(c, kind, v)
+                // SAFETY: the importer's arguments, unchanged: FMI 2.0 obliges it to what
+                // `api` requires of them.
+                unsafe { api::get_boolean_status::<M>(c, kind, v) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi2GetStringStatus(
@@ -283,7 +356,9 @@ macro_rules! export_fmu {
                 kind: fmi2StatusKind,
                 v: *mut fmi2String,
             ) -> fmi2Status {
-                api::get_string_status::<M>(c, kind, v)
+                // SAFETY: the importer's arguments, unchanged: FMI 2.0 obliges it to what
+                // `api` requires of them.
+                unsafe { api::get_string_status::<M>(c, kind, v) }
             }
         }
     };

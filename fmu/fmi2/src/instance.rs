@@ -86,11 +86,13 @@ impl<M: Model> Instance<M> {
         // Read only the first word (the magic, by repr(C)) before making a reference: a foreign
         // object may be smaller than an Instance and is certainly not one. Unaligned read, as a
         // foreign pointer need not be 8-aligned.
-        let magic = std::ptr::read_unaligned(c as *const u64);
+        // SAFETY: `c` points to a live object of some FMU (contract), at least one word long.
+        let magic = unsafe { std::ptr::read_unaligned(c as *const u64) };
         if magic != magic_of::<M>() {
             return None;
         }
-        Some(&mut *(c as *mut Instance<M>))
+        // SAFETY: the magic says this is a live Instance<M> (retire() clears it before the free).
+        Some(unsafe { &mut *(c as *mut Instance<M>) })
     }
 
     pub(crate) fn retire(&mut self) {

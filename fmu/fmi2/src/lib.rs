@@ -6,6 +6,9 @@
 //! with the declared categories, FMU states and their serialization, and a `catch_unwind` at
 //! every entry point so that no panic crosses into the importer. It knows no physics.
 
+/// The generic FMI functions behind [`export_fmu!`]; not an API of its own (hidden from the docs):
+/// every function is `unsafe` with the contract of the C function it implements.
+#[doc(hidden)]
 pub mod api;
 pub mod export;
 pub mod ffi;
@@ -24,6 +27,7 @@ pub use instance::guid_of;
 pub use model::{Context, Model, StepError};
 pub use values::{Value, Values};
 pub use variables::{
-    validate_table, Causality, Initial, LogCategory, ModelInfo, SetPhase, Start, UnitDef, VarId,
-    VarType, Variability, Variable, UNITS,
+    type_code, validate_table, BooleanVar, Causality, Handle, Initial, IntegerVar, LogCategory,
+    ModelInfo, RealVar, SetPhase, Start, StringVar, UnitDef, VarId, VarType, Variability, Variable,
+    UNITS,
 };

@@ -2,7 +2,9 @@
 
 use serde::{Deserialize, Serialize};
 
-use crate::variables::{Start, VarId, VarType, Variable};
+use crate::variables::{
+    BooleanVar, IntegerVar, RealVar, Start, StringVar, VarId, VarType, Variable,
+};
 
 /// One variable's value.
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
@@ -66,63 +68,63 @@ impl Values {
         table.iter().position(|v| v.name == name).and_then(|i| self.values.get(i))
     }
 
-    /// The Real value of a declared Real variable.
-    ///
-    /// The FMU's own glue asks only for variables it declared with that type (the tests of each
-    /// FMU exercise every one), so a mismatch is a programming error: it panics, and the export
-    /// layer turns that panic into fmi2Fatal.
+    /// The value of a Real variable. The handle's type says it is one, and the values always
+    /// have the table's types (built from it; a decoded state is checked with
+    /// [`Values::matches_table`]), so the other arm cannot happen: it would be a bug in this
+    /// crate, which the export layer reports as fmi2Fatal.
     #[inline]
-    pub fn real(&self, var: impl VarId) -> f64 {
+    pub fn real(&self, var: RealVar) -> f64 {
         match self.values[var.index()] {
             Value::Real(v) => v,
-            ref other => panic!("variable {} is not Real: {other:?}", var.index()),
+            ref other => unreachable!("Real variable {} holds {other:?}", var.index()),
         }
     }
 
     #[inline]
-    pub fn integer(&self, var: impl VarId) -> i32 {
+    pub fn integer(&self, var: IntegerVar) -> i32 {
         match self.values[var.index()] {
             Value::Integer(v) => v,
-            ref other => panic!("variable {} is not Integer: {other:?}", var.index()),
+            ref other => unreachable!("Integer variable {} holds {other:?}", var.index()),
         }
     }
 
     #[inline]
-    pub fn boolean(&self, var: impl VarId) -> bool {
+    pub fn boolean(&self, var: BooleanVar) -> bool {
         match self.values[var.index()] {
             Value::Boolean(v) => v,
-            ref other => panic!("variable {} is not Boolean: {other:?}", var.index()),
+            ref other => unreachable!("Boolean variable {} holds {other:?}", var.index()),
         }
     }
 
-    pub fn string(&self, var: impl VarId) -> &str {
+    pub fn string(&self, var: StringVar) -> &str {
         match &self.values[var.index()] {
             Value::String(v) => v,
-            other => panic!("variable {} is not String: {other:?}", var.index()),
+            other => unreachable!("String variable {} holds {other:?}", var.index()),
         }
     }
 
     #[inline]
-    pub fn set_real(&mut self, var: impl VarId, value: f64) {
+    pub fn set_real(&mut self, var: RealVar, value: f64) {
         self.values[var.index()] = Value::Real(value);
     }
 
     #[inline]
-    pub fn set_integer(&mut self, var: impl VarId, value: i32) {
+    pub fn set_integer(&mut self, var: IntegerVar, value: i32) {
         self.values[var.index()] = Value::Integer(value);
     }
 
     #[inline]
-    pub fn set_boolean(&mut self, var: impl VarId, value: bool) {
+    pub fn set_boolean(&mut self, var: BooleanVar, value: bool) {
         self.values[var.index()] = Value::Boolean(value);
     }
 
-    pub fn set_string(&mut self, var: impl VarId, value: &str) {
-        if let Value::String(s) = &mut self.values[var.index()] {
-            s.clear();
-            s.push_str(value);
-        } else {
-            panic!("variable {} is not String", var.index());
+    pub fn set_string(&mut self, var: StringVar, value: &str) {
+        match &mut self.values[var.index()] {
+            Value::String(s) => {
+                s.clear();
+                s.push_str(value);
+            }
+            other => unreachable!("String variable {} holds {other:?}", var.index()),
         }
     }
 

@@ -260,6 +260,41 @@ impl Variable {
         self
     }
 
+    /// The FMI type as a [`type_code`], for the handle type of [`declare_variables!`].
+    pub const fn type_code(self) -> u8 {
+        match self.start {
+            Start::Real(_) => type_code::REAL,
+            Start::Integer(_) => type_code::INTEGER,
+            Start::Boolean(_) => type_code::BOOLEAN,
+            Start::String(_) => type_code::STRING,
+        }
+    }
+
+    /// Whether the start value (if any) is acceptable to [`Variable::check_real`] /
+    /// [`Variable::check_integer`]; a `const fn`, for the compile-time check of
+    /// [`declare_variables!`].
+    pub const fn start_is_valid(self) -> bool {
+        let value = match self.start {
+            Start::Real(Some(x)) => x,
+            Start::Integer(Some(i)) => i as f64,
+            _ => return true,
+        };
+        if !value.is_finite() {
+            return false;
+        }
+        if let Some(min) = self.min {
+            if value < min || (self.exclusive_min && value <= min) {
+                return false;
+            }
+        }
+        if let Some(max) = self.max {
+            if value > max {
+                return false;
+            }
+        }
+        true
+    }
+
     pub fn var_type(&self) -> VarType {
         match self.start {
             Start::Real(_) => VarType::Real,
@@ -424,37 +459,131 @@ pub struct ModelInfo {
     pub step_size: f64,
 }
 
-/// Declares an FMU's variables once: an enum whose discriminants are the value references, and
-/// the table the export layer and the XML writer read.
+/// Declares an FMU's variables once: a typed handle per variable (`Var::X`, a [`RealVar`],
+/// [`IntegerVar`], [`BooleanVar`] or [`StringVar`] after its declaration, whose value reference is
+/// its position in the table) and the table the export layer and the XML writer read.
+/// `Var::X` of a Real variable handed to `Values::integer` is a type error, and a start value
+/// outside its declared bounds fails the build.
 ///
-/// ```ignore
+/// ```
+/// use actccs_fmi2::{declare_variables, Values, Variable};
 /// declare_variables! {
 ///     pub enum Var in VARIABLES {
 ///         X = Variable::input("x", 0.0).unit("m").describe("position"),
+///         N = Variable::integer_parameter("n", 3).min(1.0),
+///     }
+/// }
+/// let mut values = Values::from_table(VARIABLES);
+/// values.set_real(Var::X, 2.5);
+/// assert_eq!((values.real(Var::X), values.integer(Var::N)), (2.5, 3));
+/// assert_eq!(Var::N.value_reference(), 1);
+/// ```
+///
+/// A getter or setter of the wrong type does not compile:
+///
+/// ```compile_fail
+/// use actccs_fmi2::{declare_variables, Values, Variable};
+/// declare_variables! {
+///     pub enum Var in VARIABLES {
+///         X = Variable::input("x", 0.0).unit("m"),
+///         N = Variable::integer_parameter("n", 3).min(1.0),
+///     }
+/// }
+/// let mut values = Values::from_table(VARIABLES);
+/// values.set_real(Var::N, 2.5); // N is an Integer
+/// ```
+///
+/// Nor does a start value outside its declared bounds:
+///
+/// ```compile_fail
+/// use actccs_fmi2::{declare_variables, Variable};
+/// declare_variables! {
+///     pub enum Var in VARIABLES {
+///         M = Variable::parameter("m", 0.0).unit("kg").positive(),
 ///     }
 /// }
 /// ```
 #[macro_export]
 macro_rules! declare_variables {
     ($vis:vis enum $name:ident in $table:ident { $($(#[$meta:meta])* $var:ident = $decl:expr),* $(,)? }) => {
-        #[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
-        #[repr(u32)]
-        $vis enum $name { $($(#[$meta])* $var),* }
+        /// This FMU's variables as typed handles: `Var::X` carries its value reference and its
+        /// FMI type, so a getter or setter of another type does not compile.
+        #[derive(Debug, Clone, Copy, PartialEq, Eq)]
+        $vis struct $name;
 
-        impl $crate::VarId for $name {
-            #[inline]
-            fn index(self) -> usize {
-                self as usize
-            }
+        /// The value references: each variable's index in the table.
+        #[allow(non_camel_case_types, dead_code, clippy::upper_case_acronyms)]
+        #[repr(u32)]
+        enum __ValueReference { $($var),* }
+
+        #[allow(non_upper_case_globals)]
+        impl $name {
+            $(
+                $(#[$meta])*
+                pub const $var: $crate::Handle<{ $crate::Variable::type_code($decl) }> =
+                    $crate::Handle::new(__ValueReference::$var as u32);
+            )*
         }
+
+        // At compile time: every start value is finite and within its declared bounds (its type
+        // is the declared type by construction: the constructor's argument type).
+        const _: () = {
+            $(
+                assert!(
+                    $crate::Variable::start_is_valid($decl),
+                    concat!("the start value of ", stringify!($var), " is outside its declared bounds")
+                );
+            )*
+        };
 
         $vis static $table: &[$crate::Variable] = &[$($decl),*];
     };
 }
 
-/// A typed handle to a variable of one FMU (its value reference).
-pub trait VarId: Copy {
+/// The FMI type codes a [`Handle`] carries (const generics take integers, not enums, on stable).
+pub mod type_code {
+    pub const REAL: u8 = 0;
+    pub const INTEGER: u8 = 1;
+    pub const BOOLEAN: u8 = 2;
+    pub const STRING: u8 = 3;
+}
+
+/// A typed handle to a variable of one FMU: its value reference, and its FMI type as `T` (one of
+/// [`type_code`]). Made only by [`declare_variables!`], from the table entry it stands for.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub struct Handle<const T: u8>(u32);
+
+/// A handle to a Real variable.
+pub type RealVar = Handle<{ type_code::REAL }>;
+/// A handle to an Integer variable.
+pub type IntegerVar = Handle<{ type_code::INTEGER }>;
+/// A handle to a Boolean variable.
+pub type BooleanVar = Handle<{ type_code::BOOLEAN }>;
+/// A handle to a String variable.
+pub type StringVar = Handle<{ type_code::STRING }>;
+
+impl<const T: u8> Handle<T> {
+    #[doc(hidden)]
+    pub const fn new(value_reference: u32) -> Self {
+        Handle(value_reference)
+    }
+
+    /// The value reference (the index in the table).
+    pub const fn value_reference(self) -> u32 {
+        self.0
+    }
+}
+
+/// Any handle, whatever its type: the value reference as a table index.
+pub trait VarId: Copy + std::fmt::Debug {
     fn index(self) -> usize;
+}
+
+impl<const T: u8> VarId for Handle<T> {
+    #[inline]
+    fn index(self) -> usize {
+        self.0 as usize
+    }
 }
 
 /// Checks a table for the mistakes the type system cannot catch: duplicate names, units not in

@@ -39,6 +39,7 @@ fn initialization_mode_out_of_order() {
     let mut s = fmi2OK;
     illegal(
         &fmu,
+        // SAFETY: `c` is NULL, a live instance or a live allocation of at least 8 bytes (the layer reads only its first word before trusting it); other pointers are NULL or locals holding the count passed.
         unsafe { fmi2GetStatus(fmu.c, FMI2_DO_STEP_STATUS, &mut s) },
         "fmi2GetStatus",
         "InitializationMode",
@@ -67,6 +68,7 @@ fn getters_before_initialization_mode() {
     let mut t = 0.0;
     illegal(
         &fmu,
+        // SAFETY: `c` is NULL, a live instance or a live allocation of at least 8 bytes (the layer reads only its first word before trusting it); other pointers are NULL or locals holding the count passed.
         unsafe { fmi2GetRealStatus(fmu.c, FMI2_LAST_SUCCESSFUL_TIME, &mut t) },
         "fmi2GetRealStatus",
         "Instantiated",
@@ -257,6 +259,7 @@ fn non_finite_output_is_an_error_state() {
     let mut t = 0.0;
     illegal(
         &fmu,
+        // SAFETY: `c` is NULL, a live instance or a live allocation of at least 8 bytes (the layer reads only its first word before trusting it); other pointers are NULL or locals holding the count passed.
         unsafe { fmi2GetRealStatus(fmu.c, FMI2_LAST_SUCCESSFUL_TIME, &mut t) },
         "fmi2GetRealStatus",
         "Error",
@@ -291,6 +294,7 @@ fn call_everything(
     let mut status = fmi2OK;
     let mut free_slot: fmi2FMUstate = null_mut();
     let order = [1];
+    // SAFETY: `c` is NULL, a live instance or a live allocation of at least 8 bytes (the layer reads only its first word before trusting it); other pointers are NULL or locals holding the count passed.
     unsafe {
         vec![
             ("fmi2SetDebugLogging", fmi2SetDebugLogging(c, FMI2_TRUE, 0, null())),
@@ -447,6 +451,7 @@ fn null_component_is_an_error_without_crash() {
     for (name, status) in call_everything(null_mut(), null_mut(), &[1, 2, 3]) {
         assert_eq!(status, fmi2Error, "{name}");
     }
+    // SAFETY: `c` is NULL, a live instance or a live allocation of at least 8 bytes (the layer reads only its first word before trusting it); other pointers are NULL or locals holding the count passed.
     unsafe { fmi2FreeInstance(null_mut()) };
 }
 
@@ -459,14 +464,17 @@ fn foreign_pointer_is_an_error_without_crash() {
     for (name, status) in call_everything(c, null_mut(), &[1, 2, 3]) {
         assert_eq!(status, fmi2Error, "{name}");
     }
+    // SAFETY: `c` is NULL, a live instance or a live allocation of at least 8 bytes (the layer reads only its first word before trusting it); other pointers are NULL or locals holding the count passed.
     unsafe { fmi2FreeInstance(c) };
     assert_eq!(*junk, [0x0123_4567_89ab_cdef, 42], "the foreign memory was touched");
     // A zeroed allocation and a byte-misaligned pointer into one.
     let mut zero = vec![0u8; 64];
+    // SAFETY: 3 is within the 64-byte allocation.
     for c in [zero.as_mut_ptr(), unsafe { zero.as_mut_ptr().add(3) }] {
         for (name, status) in call_everything(c as fmi2Component, null_mut(), &[]) {
             assert_eq!(status, fmi2Error, "{name}");
         }
+        // SAFETY: `c` is NULL, a live instance or a live allocation of at least 8 bytes (the layer reads only its first word before trusting it); other pointers are NULL or locals holding the count passed.
         unsafe { fmi2FreeInstance(c as fmi2Component) };
     }
     assert!(zero.iter().all(|b| *b == 0));
@@ -511,6 +519,7 @@ fn instance_of_another_fmu_is_refused() {
     let rec = Box::<Recorder>::default();
     let cb = callbacks(&rec);
     let guid = std::ffi::CString::new(actccs_fmi2::guid_of::<OtherModel>()).unwrap();
+    // SAFETY: `c` is NULL, a live instance or a live allocation of at least 8 bytes (the layer reads only its first word before trusting it); other pointers are NULL or locals holding the count passed.
     let other = unsafe {
         api::instantiate::<OtherModel>(
             c"other".as_ptr(),
@@ -523,18 +532,25 @@ fn instance_of_another_fmu_is_refused() {
         )
     };
     assert!(!other.is_null());
-    assert_eq!(api::setup_experiment::<OtherModel>(other, 0, 0.0, 0.0, 0, 0.0), fmi2OK);
-    assert_eq!(api::enter_initialization_mode::<OtherModel>(other), fmi2OK);
-    assert_eq!(api::exit_initialization_mode::<OtherModel>(other), fmi2OK);
+    // SAFETY: `other` is a live OtherModel instance (until its free_instance below).
+    unsafe {
+        assert_eq!(api::setup_experiment::<OtherModel>(other, 0, 0.0, 0.0, 0, 0.0), fmi2OK);
+        assert_eq!(api::enter_initialization_mode::<OtherModel>(other), fmi2OK);
+        assert_eq!(api::exit_initialization_mode::<OtherModel>(other), fmi2OK);
+    }
     for (name, status) in call_everything(other, null_mut(), &[]) {
         assert_eq!(status, fmi2Error, "{name}");
     }
     // TestModel's free leaves it alone: it still steps as an OtherModel.
+    // SAFETY: `c` is NULL, a live instance or a live allocation of at least 8 bytes (the layer reads only its first word before trusting it); other pointers are NULL or locals holding the count passed.
     unsafe { fmi2FreeInstance(other) };
-    assert_eq!(api::do_step::<OtherModel>(other, 0.0, 0.1, 1), fmi2OK);
+    // SAFETY: `other` is still a live OtherModel instance (TestModel's free refused it).
+    assert_eq!(unsafe { api::do_step::<OtherModel>(other, 0.0, 0.1, 1) }, fmi2OK);
     assert!(rec.snapshot().is_empty(), "{:#?}", rec.snapshot());
+    // SAFETY: `c` is NULL, a live instance or a live allocation of at least 8 bytes (the layer reads only its first word before trusting it); other pointers are NULL or locals holding the count passed.
     unsafe { api::free_instance::<OtherModel>(other) };
     // And TestModel's GUID does not instantiate OtherModel.
+    // SAFETY: `c` is NULL, a live instance or a live allocation of at least 8 bytes (the layer reads only its first word before trusting it); other pointers are NULL or locals holding the count passed.
     let wrong = unsafe {
         api::instantiate::<OtherModel>(
             c"other".as_ptr(),

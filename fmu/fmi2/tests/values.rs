@@ -68,11 +68,13 @@ fn multi_value_calls_are_all_or_nothing() {
     // A wrong-type or unknown reference among good ones.
     let vrs = [vr(Var::K), vr(Var::Substeps)];
     fmu.expect_error(
+        // SAFETY: `fmu.c` is a live instance; the arrays are locals holding at least the count passed, the strings NULL or NUL-terminated and alive.
         unsafe { fmi2SetReal(fmu.c, vrs.as_ptr(), 2, [9.0, 3.0].as_ptr()) },
         &["substeps (Integer), not Real"],
     );
     let vrs = [vr(Var::K), 9999];
     fmu.expect_error(
+        // SAFETY: `fmu.c` is a live instance; the arrays are locals holding at least the count passed, the strings NULL or NUL-terminated and alive.
         unsafe { fmi2SetReal(fmu.c, vrs.as_ptr(), 2, [9.0, 3.0].as_ptr()) },
         &["value reference 9999 does not exist"],
     );
@@ -89,6 +91,7 @@ fn multi_value_calls_are_all_or_nothing() {
     assert_eq!(fmu.integer(Var::Substeps), 4);
     let vrs = [vr(Var::Flip), vr(Var::Positive)];
     fmu.expect_error(
+        // SAFETY: `fmu.c` is a live instance; the arrays are locals holding at least the count passed, the strings NULL or NUL-terminated and alive.
         unsafe { fmi2SetBoolean(fmu.c, vrs.as_ptr(), 2, [1, 1].as_ptr()) },
         &["positive (Output"],
     );
@@ -96,6 +99,7 @@ fn multi_value_calls_are_all_or_nothing() {
     let vrs = [vr(Var::Label), vr(Var::Label)];
     let strs = [c"first".as_ptr(), null()];
     fmu.expect_error(
+        // SAFETY: `fmu.c` is a live instance; the arrays are locals holding at least the count passed, the strings NULL or NUL-terminated and alive.
         unsafe { fmi2SetString(fmu.c, vrs.as_ptr(), 2, strs.as_ptr()) },
         &["label: the string pointer is NULL"],
     );
@@ -120,10 +124,12 @@ fn wrong_type_and_unknown_value_references() {
         let vrs = [r];
         let mut x = 0.0;
         fmu.expect_error(
+            // SAFETY: `fmu.c` is a live instance; the arrays are locals holding at least the count passed, the strings NULL or NUL-terminated and alive.
             unsafe { fmi2GetReal(fmu.c, vrs.as_ptr(), 1, &mut x) },
             &["fmi2GetReal", message],
         );
         fmu.expect_error(
+            // SAFETY: `fmu.c` is a live instance; the arrays are locals holding at least the count passed, the strings NULL or NUL-terminated and alive.
             unsafe { fmi2SetReal(fmu.c, vrs.as_ptr(), 1, &1.0) },
             &["fmi2SetReal", message],
         );
@@ -131,34 +137,41 @@ fn wrong_type_and_unknown_value_references() {
     let k = [vr(Var::K)];
     let mut i = 0;
     fmu.expect_error(
+        // SAFETY: `fmu.c` is a live instance; the arrays are locals holding at least the count passed, the strings NULL or NUL-terminated and alive.
         unsafe { fmi2GetInteger(fmu.c, k.as_ptr(), 1, &mut i) },
         &["fmi2GetInteger", "k (Real), not Integer"],
     );
     fmu.expect_error(
+        // SAFETY: `fmu.c` is a live instance; the arrays are locals holding at least the count passed, the strings NULL or NUL-terminated and alive.
         unsafe { fmi2SetInteger(fmu.c, k.as_ptr(), 1, &1) },
         &["fmi2SetInteger", "k (Real), not Integer"],
     );
     let mut b = 0;
     fmu.expect_error(
+        // SAFETY: `fmu.c` is a live instance; the arrays are locals holding at least the count passed, the strings NULL or NUL-terminated and alive.
         unsafe { fmi2GetBoolean(fmu.c, k.as_ptr(), 1, &mut b) },
         &["fmi2GetBoolean", "not Boolean"],
     );
     fmu.expect_error(
+        // SAFETY: `fmu.c` is a live instance; the arrays are locals holding at least the count passed, the strings NULL or NUL-terminated and alive.
         unsafe { fmi2SetBoolean(fmu.c, k.as_ptr(), 1, &1) },
         &["fmi2SetBoolean", "not Boolean"],
     );
     let mut s = null();
     fmu.expect_error(
+        // SAFETY: `fmu.c` is a live instance; the arrays are locals holding at least the count passed, the strings NULL or NUL-terminated and alive.
         unsafe { fmi2GetString(fmu.c, k.as_ptr(), 1, &mut s) },
         &["fmi2GetString", "not String"],
     );
     fmu.expect_error(
+        // SAFETY: `fmu.c` is a live instance; the arrays are locals holding at least the count passed, the strings NULL or NUL-terminated and alive.
         unsafe { fmi2SetString(fmu.c, k.as_ptr(), 1, &c"x".as_ptr()) },
         &["fmi2SetString", "not String"],
     );
     // A getter with one bad reference among good ones fails as a whole.
     let vrs = [vr(Var::K), 999];
     let mut out = [0.0; 2];
+    // SAFETY: `fmu.c` is a live instance; the arrays are locals holding at least the count passed, the strings NULL or NUL-terminated and alive.
     fmu.expect_error(unsafe { fmi2GetReal(fmu.c, vrs.as_ptr(), 2, out.as_mut_ptr()) }, &["999"]);
 }
 
@@ -168,6 +181,7 @@ fn null_arrays() {
     fmu.expect_ok(fmu.enter_init());
     let k = [vr(Var::K)];
     let mut x = [0.0];
+    // SAFETY: `fmu.c` is a live instance; the arrays are locals holding at least the count passed, the strings NULL or NUL-terminated and alive.
     unsafe {
         // nvr > 0 with a NULL vr or value array: refused with a message.
         let label = [vr(Var::Label)];
@@ -205,6 +219,7 @@ fn null_arrays() {
 fn booleans_are_c_booleans() {
     let fmu = Fmu::new("bools");
     let flip = [vr(Var::Flip)];
+    // SAFETY: `fmu.c` is a live instance; the arrays are locals holding at least the count passed, the strings NULL or NUL-terminated and alive.
     fmu.expect_ok(unsafe { fmi2SetBoolean(fmu.c, flip.as_ptr(), 1, &-5) });
     fmu.expect_ok(fmu.enter_init());
     assert_eq!(fmu.boolean(Var::Flip), FMI2_TRUE);
@@ -230,6 +245,7 @@ fn strings() {
     fmu.expect_ok(fmu.exit_init());
     fmu.run(0.0, 0.1, 3);
     for p in first {
+        // SAFETY: `fmu.c` is a live instance; the arrays are locals holding at least the count passed, the strings NULL or NUL-terminated and alive.
         assert_eq!(unsafe { CStr::from_ptr(p) }.to_str(), Ok("grüße"));
     }
     assert_eq!(fmu.string(Var::Label), "second");
@@ -238,11 +254,13 @@ fn strings() {
     fmu.expect_ok(fmu.reset());
     let label = [vr(Var::Label)];
     fmu.expect_error(
+        // SAFETY: `fmu.c` is a live instance; the arrays are locals holding at least the count passed, the strings NULL or NUL-terminated and alive.
         unsafe { fmi2SetString(fmu.c, label.as_ptr(), 1, &null()) },
         &["fmi2SetString", "label: the string pointer is NULL"],
     );
     let bad = [0xffu8, 0xfe, 0];
     fmu.expect_error(
+        // SAFETY: `fmu.c` is a live instance; the arrays are locals holding at least the count passed, the strings NULL or NUL-terminated and alive.
         unsafe { fmi2SetString(fmu.c, label.as_ptr(), 1, &(bad.as_ptr() as fmi2String)) },
         &["label: the string is not valid UTF-8"],
     );
@@ -256,6 +274,7 @@ fn strings() {
 
 fn set_logging(fmu: &Fmu, on: bool, categories: &[&CStr]) -> fmi2Status {
     let ptrs: Vec<fmi2String> = categories.iter().map(|c| c.as_ptr()).collect();
+    // SAFETY: `fmu.c` is a live instance; the arrays are locals holding at least the count passed, the strings NULL or NUL-terminated and alive.
     unsafe {
         fmi2SetDebugLogging(
             fmu.c,
@@ -376,10 +395,12 @@ fn every_declared_category_is_accepted_and_unknown_ones_refused() {
     fmu.expect_error(set_logging(&fmu, true, &[c"logcalls"]), &["\"logcalls\""]);
     // NULL category array / NULL entry.
     fmu.expect_error(
+        // SAFETY: `fmu.c` is a live instance; the arrays are locals holding at least the count passed, the strings NULL or NUL-terminated and alive.
         unsafe { fmi2SetDebugLogging(fmu.c, FMI2_TRUE, 1, null()) },
         &["categories must not be NULL"],
     );
     fmu.expect_error(
+        // SAFETY: `fmu.c` is a live instance; the arrays are locals holding at least the count passed, the strings NULL or NUL-terminated and alive.
         unsafe { fmi2SetDebugLogging(fmu.c, FMI2_TRUE, 1, [null()].as_ptr()) },
         &["a category name is NULL"],
     );

@@ -38,8 +38,8 @@ declare_variables! {
     }
 }
 
-pub fn vr(v: Var) -> fmi2ValueReference {
-    v as fmi2ValueReference
+pub fn vr(v: impl actccs_fmi2::VarId) -> fmi2ValueReference {
+    v.index() as fmi2ValueReference
 }
 
 #[derive(Debug, Default, Clone, Serialize, Deserialize)]
@@ -274,6 +274,7 @@ impl Fmu {
         let callbacks = callbacks(&rec);
         let cname = CString::new(name).unwrap();
         let res = resources.map(|r| CString::new(r).unwrap());
+        // SAFETY: `self.c` is this Fmu's live instance; the other pointers are NULL or locals holding the count passed.
         let c = unsafe {
             fmi2Instantiate(
                 cname.as_ptr(),
@@ -349,29 +350,37 @@ impl Fmu {
     // --- lifecycle ----------------------------------------------------------------------------
 
     pub fn setup(&self, start: f64, stop: Option<f64>) -> fmi2Status {
-        fmi2SetupExperiment(
-            self.c,
-            FMI2_FALSE,
-            0.0,
-            start,
-            stop.is_some() as fmi2Boolean,
-            stop.unwrap_or(0.0),
-        )
+        // SAFETY: `self.c` is this Fmu's live instance.
+        unsafe {
+            fmi2SetupExperiment(
+                self.c,
+                FMI2_FALSE,
+                0.0,
+                start,
+                stop.is_some() as fmi2Boolean,
+                stop.unwrap_or(0.0),
+            )
+        }
     }
     pub fn enter_init(&self) -> fmi2Status {
-        fmi2EnterInitializationMode(self.c)
+        // SAFETY: `self.c` is this Fmu's live instance.
+        unsafe { fmi2EnterInitializationMode(self.c) }
     }
     pub fn exit_init(&self) -> fmi2Status {
-        fmi2ExitInitializationMode(self.c)
+        // SAFETY: `self.c` is this Fmu's live instance.
+        unsafe { fmi2ExitInitializationMode(self.c) }
     }
     pub fn terminate(&self) -> fmi2Status {
-        fmi2Terminate(self.c)
+        // SAFETY: `self.c` is this Fmu's live instance.
+        unsafe { fmi2Terminate(self.c) }
     }
     pub fn reset(&self) -> fmi2Status {
-        fmi2Reset(self.c)
+        // SAFETY: `self.c` is this Fmu's live instance.
+        unsafe { fmi2Reset(self.c) }
     }
     pub fn do_step(&self, t: f64, h: f64) -> fmi2Status {
-        fmi2DoStep(self.c, t, h, FMI2_TRUE)
+        // SAFETY: `self.c` is this Fmu's live instance.
+        unsafe { fmi2DoStep(self.c, t, h, FMI2_TRUE) }
     }
 
     /// setupExperiment(0, no stop), enter and exit initialization, all fmi2OK.
@@ -397,94 +406,108 @@ impl Fmu {
 
     pub fn time(&self) -> f64 {
         let mut t = f64::NAN;
+        // SAFETY: `self.c` is this Fmu's live instance; the other pointers are NULL or locals holding the count passed.
         assert_eq!(unsafe { fmi2GetRealStatus(self.c, FMI2_LAST_SUCCESSFUL_TIME, &mut t) }, fmi2OK);
         t
     }
 
     // --- values -------------------------------------------------------------------------------
 
-    pub fn set_real(&self, vars: &[Var], values: &[f64]) -> fmi2Status {
+    pub fn set_real(&self, vars: &[impl actccs_fmi2::VarId], values: &[f64]) -> fmi2Status {
         assert_eq!(vars.len(), values.len());
         let vrs: Vec<_> = vars.iter().map(|v| vr(*v)).collect();
+        // SAFETY: `self.c` is this Fmu's live instance; the other pointers are NULL or locals holding the count passed.
         unsafe { fmi2SetReal(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr()) }
     }
-    pub fn set_integer(&self, vars: &[Var], values: &[i32]) -> fmi2Status {
+    pub fn set_integer(&self, vars: &[impl actccs_fmi2::VarId], values: &[i32]) -> fmi2Status {
         assert_eq!(vars.len(), values.len());
         let vrs: Vec<_> = vars.iter().map(|v| vr(*v)).collect();
+        // SAFETY: `self.c` is this Fmu's live instance; the other pointers are NULL or locals holding the count passed.
         unsafe { fmi2SetInteger(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr()) }
     }
-    pub fn set_boolean(&self, vars: &[Var], values: &[bool]) -> fmi2Status {
+    pub fn set_boolean(&self, vars: &[impl actccs_fmi2::VarId], values: &[bool]) -> fmi2Status {
         assert_eq!(vars.len(), values.len());
         let vrs: Vec<_> = vars.iter().map(|v| vr(*v)).collect();
         let values: Vec<fmi2Boolean> = values.iter().map(|b| *b as fmi2Boolean).collect();
+        // SAFETY: `self.c` is this Fmu's live instance; the other pointers are NULL or locals holding the count passed.
         unsafe { fmi2SetBoolean(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr()) }
     }
-    pub fn set_string(&self, vars: &[Var], values: &[&str]) -> fmi2Status {
+    pub fn set_string(&self, vars: &[impl actccs_fmi2::VarId], values: &[&str]) -> fmi2Status {
         assert_eq!(vars.len(), values.len());
         let vrs: Vec<_> = vars.iter().map(|v| vr(*v)).collect();
         let owned: Vec<CString> = values.iter().map(|s| CString::new(*s).unwrap()).collect();
         let ptrs: Vec<fmi2String> = owned.iter().map(|s| s.as_ptr()).collect();
+        // SAFETY: `self.c` is this Fmu's live instance; the other pointers are NULL or locals holding the count passed.
         unsafe { fmi2SetString(self.c, vrs.as_ptr(), vrs.len(), ptrs.as_ptr()) }
     }
 
-    pub fn get_real(&self, vars: &[Var]) -> (fmi2Status, Vec<f64>) {
+    pub fn get_real(&self, vars: &[impl actccs_fmi2::VarId]) -> (fmi2Status, Vec<f64>) {
         let vrs: Vec<_> = vars.iter().map(|v| vr(*v)).collect();
         let mut out = vec![f64::from_bits(0x7ff8_dead_beef_0000); vrs.len()];
+        // SAFETY: `self.c` is this Fmu's live instance; the other pointers are NULL or locals holding the count passed.
         let s = unsafe { fmi2GetReal(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) };
         (s, out)
     }
-    pub fn get_integer(&self, vars: &[Var]) -> (fmi2Status, Vec<i32>) {
+    pub fn get_integer(&self, vars: &[impl actccs_fmi2::VarId]) -> (fmi2Status, Vec<i32>) {
         let vrs: Vec<_> = vars.iter().map(|v| vr(*v)).collect();
         let mut out = vec![i32::MIN; vrs.len()];
+        // SAFETY: `self.c` is this Fmu's live instance; the other pointers are NULL or locals holding the count passed.
         let s = unsafe { fmi2GetInteger(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) };
         (s, out)
     }
-    pub fn get_boolean(&self, vars: &[Var]) -> (fmi2Status, Vec<fmi2Boolean>) {
+    pub fn get_boolean(&self, vars: &[impl actccs_fmi2::VarId]) -> (fmi2Status, Vec<fmi2Boolean>) {
         let vrs: Vec<_> = vars.iter().map(|v| vr(*v)).collect();
         let mut out = vec![-7; vrs.len()];
+        // SAFETY: `self.c` is this Fmu's live instance; the other pointers are NULL or locals holding the count passed.
         let s = unsafe { fmi2GetBoolean(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) };
         (s, out)
     }
     /// The raw pointers fmi2GetString handed out.
-    pub fn get_string_ptrs(&self, vars: &[Var]) -> (fmi2Status, Vec<fmi2String>) {
+    pub fn get_string_ptrs(
+        &self,
+        vars: &[impl actccs_fmi2::VarId],
+    ) -> (fmi2Status, Vec<fmi2String>) {
         let vrs: Vec<_> = vars.iter().map(|v| vr(*v)).collect();
         let mut out = vec![null(); vrs.len()];
+        // SAFETY: `self.c` is this Fmu's live instance; the other pointers are NULL or locals holding the count passed.
         let s = unsafe { fmi2GetString(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) };
         (s, out)
     }
 
     #[track_caller]
-    pub fn reals<const N: usize>(&self, vars: [Var; N]) -> [f64; N] {
+    pub fn reals<const N: usize>(&self, vars: [impl actccs_fmi2::VarId; N]) -> [f64; N] {
         let (s, v) = self.get_real(&vars);
         assert_eq!(s, fmi2OK, "fmi2GetReal {vars:?}: {:#?}", self.logs());
         v.try_into().unwrap()
     }
     #[track_caller]
-    pub fn real(&self, var: Var) -> f64 {
+    pub fn real(&self, var: impl actccs_fmi2::VarId) -> f64 {
         self.reals([var])[0]
     }
     #[track_caller]
-    pub fn integer(&self, var: Var) -> i32 {
+    pub fn integer(&self, var: impl actccs_fmi2::VarId) -> i32 {
         let (s, v) = self.get_integer(&[var]);
         assert_eq!(s, fmi2OK, "fmi2GetInteger {var:?}: {:#?}", self.logs());
         v[0]
     }
     #[track_caller]
-    pub fn boolean(&self, var: Var) -> fmi2Boolean {
+    pub fn boolean(&self, var: impl actccs_fmi2::VarId) -> fmi2Boolean {
         let (s, v) = self.get_boolean(&[var]);
         assert_eq!(s, fmi2OK, "fmi2GetBoolean {var:?}: {:#?}", self.logs());
         v[0]
     }
     #[track_caller]
-    pub fn string(&self, var: Var) -> String {
+    pub fn string(&self, var: impl actccs_fmi2::VarId) -> String {
         let (s, v) = self.get_string_ptrs(&[var]);
         assert_eq!(s, fmi2OK, "fmi2GetString {var:?}: {:#?}", self.logs());
+        // SAFETY: `self.c` is this Fmu's live instance; the other pointers are NULL or locals holding the count passed.
         unsafe { CStr::from_ptr(v[0]) }.to_str().unwrap().to_string()
     }
 
     // --- FMU state ----------------------------------------------------------------------------
 
     pub fn get_state_into(&self, state: &mut fmi2FMUstate) -> fmi2Status {
+        // SAFETY: `self.c` is this Fmu's live instance; the other pointers are NULL or locals holding the count passed.
         unsafe { fmi2GetFMUstate(self.c, state) }
     }
     #[track_caller]
@@ -495,21 +518,25 @@ impl Fmu {
         s
     }
     pub fn set_state(&self, state: fmi2FMUstate) -> fmi2Status {
-        fmi2SetFMUstate(self.c, state)
+        // SAFETY: `self.c` is this Fmu's live instance; `state` is checked by the FMU.
+        unsafe { fmi2SetFMUstate(self.c, state) }
     }
     pub fn free_state(&self, state: &mut fmi2FMUstate) -> fmi2Status {
+        // SAFETY: `self.c` is this Fmu's live instance; the other pointers are NULL or locals holding the count passed.
         unsafe { fmi2FreeFMUstate(self.c, state) }
     }
     #[track_caller]
     pub fn serialize(&self, state: fmi2FMUstate) -> Vec<u8> {
         let mut size = usize::MAX;
         assert_eq!(
+            // SAFETY: `self.c` is this Fmu's live instance; the other pointers are NULL or locals holding the count passed.
             unsafe { fmi2SerializedFMUstateSize(self.c, state, &mut size) },
             fmi2OK,
             "{:#?}",
             self.logs()
         );
         let mut bytes = vec![0u8; size];
+        // SAFETY: `self.c` is this Fmu's live instance; the other pointers are NULL or locals holding the count passed.
         let s = unsafe {
             fmi2SerializeFMUstate(self.c, state, bytes.as_mut_ptr() as *mut fmi2Byte, size)
         };
@@ -517,6 +544,7 @@ impl Fmu {
         bytes
     }
     pub fn deserialize_into(&self, bytes: &[u8], state: &mut fmi2FMUstate) -> fmi2Status {
+        // SAFETY: `self.c` is this Fmu's live instance; the other pointers are NULL or locals holding the count passed.
         unsafe {
             fmi2DeSerializeFMUstate(self.c, bytes.as_ptr() as *const fmi2Byte, bytes.len(), state)
         }
@@ -526,6 +554,7 @@ impl Fmu {
 impl Fmu {
     /// fmi2FreeInstance now (instead of on drop); returns what was logged until then.
     pub fn free(mut self) -> Vec<Record> {
+        // SAFETY: `self.c` is this Fmu's live instance; the other pointers are NULL or locals holding the count passed.
         unsafe { fmi2FreeInstance(self.c) };
         self.c = null_mut();
         self.rec.take()
@@ -534,6 +563,7 @@ impl Fmu {
 
 impl Drop for Fmu {
     fn drop(&mut self) {
+        // SAFETY: `self.c` is this Fmu's live instance; the other pointers are NULL or locals holding the count passed.
         unsafe { fmi2FreeInstance(self.c) };
     }
 }
