@@ -40,8 +40,8 @@ static ALLOCATIONS: AtomicU64 = AtomicU64::new(0);
 
 #[inline]
 fn note() {
-    // SAFETY: pthread_self has no preconditions and does not allocate.
     if COUNTING.load(Ordering::Relaxed)
+        // SAFETY: pthread_self has no preconditions and does not allocate.
         && THREAD.load(Ordering::Relaxed) == unsafe { pthread_self() }
     {
         ALLOCATIONS.fetch_add(1, Ordering::Relaxed);
@@ -51,47 +51,55 @@ fn note() {
 #[no_mangle]
 pub unsafe extern "C" fn malloc(size: usize) -> *mut c_void {
     note();
-    __libc_malloc(size)
+    // SAFETY: forwarded unchanged to glibc's own allocator, which has the same contract.
+    unsafe { __libc_malloc(size) }
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn calloc(n: usize, size: usize) -> *mut c_void {
     note();
-    __libc_calloc(n, size)
+    // SAFETY: forwarded unchanged to glibc's own allocator, which has the same contract.
+    unsafe { __libc_calloc(n, size) }
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn realloc(p: *mut c_void, size: usize) -> *mut c_void {
     note();
-    __libc_realloc(p, size)
+    // SAFETY: forwarded unchanged to glibc's own allocator, which has the same contract.
+    unsafe { __libc_realloc(p, size) }
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn free(p: *mut c_void) {
-    __libc_free(p)
+    // SAFETY: forwarded unchanged to glibc's own allocator, which has the same contract.
+    unsafe { __libc_free(p) }
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn posix_memalign(out: *mut *mut c_void, align: usize, size: usize) -> i32 {
     note();
-    let p = __libc_memalign(align, size);
+    // SAFETY: forwarded unchanged to glibc's own allocator, which has the same contract.
+    let p = unsafe { __libc_memalign(align, size) };
     if p.is_null() {
         return 12; // ENOMEM
     }
-    *out = p;
+    // SAFETY: posix_memalign's contract: `out` is writable.
+    unsafe { *out = p };
     0
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn aligned_alloc(align: usize, size: usize) -> *mut c_void {
     note();
-    __libc_memalign(align, size)
+    // SAFETY: forwarded unchanged to glibc's own allocator, which has the same contract.
+    unsafe { __libc_memalign(align, size) }
 }
 
 #[no_mangle]
 pub unsafe extern "C" fn memalign(align: usize, size: usize) -> *mut c_void {
     note();
-    __libc_memalign(align, size)
+    // SAFETY: forwarded unchanged to glibc's own allocator, which has the same contract.
+    unsafe { __libc_memalign(align, size) }
 }
 
 /// One measurement at a time (the counter is global; cargo runs tests on several threads).

@@ -7,39 +7,11 @@
 use std::io::Write;
 
 use actccs_fmi2::{
-    guid_of, validate_table, Causality, Initial, LogCategory, Model, Start, Variability, Variable,
-    UNITS,
+    guid_of, validate_table, Causality, FmiName, Initial, LogCategory, Model, Start, Variability,
+    Variable, UNITS,
 };
 use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
 use quick_xml::Writer;
-
-fn causality(c: Causality) -> &'static str {
-    match c {
-        Causality::Parameter => "parameter",
-        Causality::CalculatedParameter => "calculatedParameter",
-        Causality::Input => "input",
-        Causality::Output => "output",
-        Causality::Local => "local",
-    }
-}
-
-fn variability(v: Variability) -> &'static str {
-    match v {
-        Variability::Constant => "constant",
-        Variability::Fixed => "fixed",
-        Variability::Tunable => "tunable",
-        Variability::Discrete => "discrete",
-        Variability::Continuous => "continuous",
-    }
-}
-
-fn initial(i: Initial) -> &'static str {
-    match i {
-        Initial::Exact => "exact",
-        Initial::Approx => "approx",
-        Initial::Calculated => "calculated",
-    }
-}
 
 /// Shortest text that reads back as the same f64 (Rust's Display is round-trip exact).
 fn real(x: f64) -> String {
@@ -73,10 +45,10 @@ fn variable(w: &mut Xml, vr: usize, v: &Variable) -> std::io::Result<()> {
     if !v.description.is_empty() {
         attrs.push(("description", v.description.to_string()));
     }
-    attrs.push(("causality", causality(v.causality).to_string()));
-    attrs.push(("variability", variability(v.variability).to_string()));
+    attrs.push(("causality", v.causality.name().to_string()));
+    attrs.push(("variability", v.variability.name().to_string()));
     if let Some(i) = v.initial {
-        attrs.push(("initial", initial(i).to_string()));
+        attrs.push(("initial", i.name().to_string()));
     }
     open(w, "ScalarVariable", &attrs)?;
     let mut type_attrs = Vec::new();

@@ -53,8 +53,8 @@ pub fn process_cpu() -> f64 {
         }
         const CLOCK_PROCESS_CPUTIME_ID: i32 = 2;
         let mut ts = Timespec { tv_sec: 0, tv_nsec: 0 };
-        // SAFETY: a valid clock id and a writable timespec (the C layout on 64-bit Linux).
         if cfg!(target_pointer_width = "64")
+            // SAFETY: a valid clock id and a writable timespec (the C layout on 64-bit Linux).
             && unsafe { clock_gettime(CLOCK_PROCESS_CPUTIME_ID, &mut ts) } == 0
         {
             return ts.tv_sec as f64 + ts.tv_nsec as f64 * 1e-9;

@@ -574,7 +574,7 @@ impl<'a> Target<'a> {
     fn invoke_state_function(&self, inst: &RawInstance<'_>, f: Function) -> RawStatus {
         let mut state: fmi2FMUstate = std::ptr::null_mut();
         let mut made: Vec<fmi2FMUstate> = Vec::new();
-        // SAFETY (all calls below): only NULL or states this instance just returned are passed.
+        // SAFETY: (all calls below) only NULL or states this instance just returned are passed.
         let status = unsafe {
             trace("fmi2GetFMUstate");
             let got = inst.get_fmu_state(&mut state);

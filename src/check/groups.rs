@@ -427,6 +427,8 @@ fn fmu_state(t: &Target<'_>, sink: &mut Sink<'_>) {
         let tk = time;
         let mut s: fmi2FMUstate = std::ptr::null_mut();
         trace("fmi2GetFMUstate");
+        // SAFETY: only NULL or FMU states this instance returned and has not freed are passed; the
+        // byte slices are live.
         let st = unsafe { inst.get_fmu_state(&mut s) };
         if !succeeded(st) || s.is_null() {
             return Err(format!("fmi2GetFMUstate returned {} (state {:?})", status_name(st), s));
@@ -434,6 +436,8 @@ fn fmu_state(t: &Target<'_>, sink: &mut Sink<'_>) {
         states.push(s);
         let a = t.steps(inst, &mut time, n)?;
         trace("fmi2SetFMUstate");
+        // SAFETY: only NULL or FMU states this instance returned and has not freed are passed; the
+        // byte slices are live.
         let st = unsafe { inst.set_fmu_state(s) };
         if !succeeded(st) {
             return Err(format!("fmi2SetFMUstate returned {}", status_name(st)));
@@ -453,6 +457,8 @@ fn fmu_state(t: &Target<'_>, sink: &mut Sink<'_>) {
         }
         begin(ids[1]);
         trace("fmi2SerializeFMUstate");
+        // SAFETY: only NULL or FMU states this instance returned and has not freed are passed; the
+        // byte slices are live.
         let (st, bytes) = unsafe { inst.serialize_fmu_state(s) };
         if !succeeded(st) {
             sink.put(Finding::fail(ids[1], format!("serializing returned {}", status_name(st))));
@@ -461,12 +467,16 @@ fn fmu_state(t: &Target<'_>, sink: &mut Sink<'_>) {
         }
         let mut s2: fmi2FMUstate = std::ptr::null_mut();
         trace("fmi2DeSerializeFMUstate");
+        // SAFETY: only NULL or FMU states this instance returned and has not freed are passed; the
+        // byte slices are live.
         let st = unsafe { inst.deserialize_fmu_state(&bytes, &mut s2) };
         if !s2.is_null() && s2 != s {
             states.push(s2);
         }
         let c = if succeeded(st) && !s2.is_null() {
             trace("fmi2SetFMUstate");
+            // SAFETY: only NULL or FMU states this instance returned and has not freed are passed;
+            // the byte slices are live.
             let st = unsafe { inst.set_fmu_state(s2) };
             if !succeeded(st) {
                 return Err(format!(
@@ -501,6 +511,8 @@ fn fmu_state(t: &Target<'_>, sink: &mut Sink<'_>) {
             let mut e = t.instance_in(State::StepComplete)?;
             let mut s3: fmi2FMUstate = std::ptr::null_mut();
             trace("fmi2DeSerializeFMUstate");
+            // SAFETY: only NULL or FMU states this instance returned and has not freed are passed;
+            // the byte slices are live.
             let st = unsafe { e.instance.deserialize_fmu_state(&bytes, &mut s3) };
             if !succeeded(st) || s3.is_null() {
                 return Err(format!(
@@ -509,6 +521,8 @@ fn fmu_state(t: &Target<'_>, sink: &mut Sink<'_>) {
                 ));
             }
             trace("fmi2SetFMUstate");
+            // SAFETY: only NULL or FMU states this instance returned and has not freed are passed;
+            // the byte slices are live.
             let st = unsafe { e.instance.set_fmu_state(s3) };
             let result = if succeeded(st) {
                 let mut time = tk;
@@ -518,6 +532,8 @@ fn fmu_state(t: &Target<'_>, sink: &mut Sink<'_>) {
                 Err(format!("fmi2SetFMUstate in another instance returned {}", status_name(st)))
             };
             trace("fmi2FreeFMUstate");
+            // SAFETY: only NULL or FMU states this instance returned and has not freed are passed;
+            // the byte slices are live.
             unsafe { e.instance.free_fmu_state(&mut s3) };
             result
         })();
@@ -537,6 +553,8 @@ fn fmu_state(t: &Target<'_>, sink: &mut Sink<'_>) {
         for &cut in &cuts {
             let mut s4: fmi2FMUstate = std::ptr::null_mut();
             trace("fmi2DeSerializeFMUstate");
+            // SAFETY: only NULL or FMU states this instance returned and has not freed are passed;
+            // the byte slices are live.
             let st = unsafe { inst.deserialize_fmu_state(&bytes[..cut], &mut s4) };
             if succeeded(st) {
                 accepted.push(cut.to_string());
@@ -567,10 +585,14 @@ fn fmu_state(t: &Target<'_>, sink: &mut Sink<'_>) {
             blob[p] ^= 0x5a;
             let mut s5: fmi2FMUstate = std::ptr::null_mut();
             trace("fmi2DeSerializeFMUstate");
+            // SAFETY: only NULL or FMU states this instance returned and has not freed are passed;
+            // the byte slices are live.
             let st = unsafe { inst.deserialize_fmu_state(&blob, &mut s5) };
             if succeeded(st) && !s5.is_null() {
                 accepted += 1;
                 trace("fmi2SetFMUstate");
+                // SAFETY: only NULL or FMU states this instance returned and has not freed are
+                // passed; the byte slices are live.
                 unsafe { inst.set_fmu_state(s5) };
             }
             if !s5.is_null() && !states.contains(&s5) {
@@ -590,6 +612,8 @@ fn fmu_state(t: &Target<'_>, sink: &mut Sink<'_>) {
     })();
     for mut s in states {
         trace("fmi2FreeFMUstate");
+        // SAFETY: only NULL or FMU states this instance returned and has not freed are passed; the
+        // byte slices are live.
         unsafe { d.instance.free_fmu_state(&mut s) };
     }
     if let Err(e) = result {

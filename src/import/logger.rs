@@ -134,12 +134,14 @@ pub unsafe extern "C" fn actccs_fmi2_log_message(
         // instance exists. LogSink is Sync, so a shared reference from any thread is fine.
         let sink = unsafe { &*(env as *const LogSink) };
         let record = LogRecord {
-            // SAFETY (the three calls): null or NUL-terminated and valid for the call (this
-            // function's contract: the FMU's strings passed through by logger.c, or the
-            // buffer logger.c formatted into, which lives until this function returns).
+            // SAFETY: null or NUL-terminated and valid for the call (this function's contract:
+            // the FMU's strings passed through by logger.c, or the buffer logger.c formatted
+            // into, which lives until this function returns); the same for the next two.
             instance: unsafe { c_string(instance) },
             status: Status::from_raw(status),
+            // SAFETY: as for `instance`.
             category: unsafe { c_string(category) },
+            // SAFETY: as for `instance`.
             message: unsafe { c_string(message) },
         };
         sink.push(record);

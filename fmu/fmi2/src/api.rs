@@ -90,6 +90,20 @@ fn fail<M: Model>(instance: &mut Instance<M>, function: &str, message: &str) -> 
     fmi2Error
 }
 
+/// The step cannot be taken as asked but nothing changed (FMI 2.0 §4.2.3 fmi2Discard): the
+/// instance is in stepFailed with fmi2LastSuccessfulTime at the step's start, and the importer
+/// may retry a shorter step from there (fmi2DoStep is accepted in stepFailed, since the FMU is
+/// still exactly at that communication point) or restore an FMU state first.
+fn discard<M: Model>(instance: &mut Instance<M>, function: &str, message: &str) -> fmi2Status {
+    instance.logger.discard(&format!(
+        "{function}: {message}; nothing changed, the FMU is still at t = {} (a shorter step may \
+         succeed)",
+        instance.time
+    ));
+    instance.state = LifeState::StepFailed;
+    fmi2Discard
+}
+
 /// The arguments are wrong: log and refuse, the instance stays as it was.
 fn refuse<M: Model>(instance: &Instance<M>, function: &str, message: &str) -> fmi2Status {
     instance.logger.error(&format!("{function}: {message}"));
@@ -247,28 +261,33 @@ pub unsafe fn set_debug_logging<M: Model>(
     unsafe {
         with_instance::<M>(c, F, Call::SetDebugLogging, |instance| {
             let on = logging_on != FMI2_FALSE;
-            let Some(names) = slice(categories, n) else {
+            if n > 0 && categories.is_null() {
                 return refuse(instance, F, "categories must not be NULL when nCategories > 0");
-            };
-            if names.is_empty() {
+            }
+            if n == 0 {
                 instance.logger.set_all(on);
                 return fmi2OK;
             }
-            let mut parsed = Vec::with_capacity(names.len());
-            for &name in names {
-                let Some(name) = string_arg(name) else {
+            // All names checked before any is applied, element by element and into the list of
+            // distinct categories (at most five), so a wrong nCategories costs nothing before the
+            // first bad name.
+            let mut parsed = Vec::<LogCategory>::new();
+            for i in 0..n {
+                let Some(name) = string_arg(categories.add(i).read_unaligned()) else {
                     return refuse(instance, F, "a category name is NULL");
                 };
                 let name = name.to_string_lossy();
                 match LogCategory::from_name(&name) {
-                    Some(category) => parsed.push(category),
+                    Some(category) if !parsed.contains(&category) => parsed.push(category),
+                    Some(_) => {}
                     None => {
                         let known: Vec<_> = LogCategory::ALL.iter().map(|c| c.name()).collect();
                         return refuse(
                             instance,
                             F,
                             &format!(
-                                "unknown log category \"{name}\" (declared: {})",
+                                "unknown log category \"{}\" (declared: {})",
+                                crate::logger::abbreviate(&name),
                                 known.join(", ")
                             ),
                         );
@@ -419,7 +438,55 @@ fn lookup<M: Model>(
     }
 }
 
-/// Reads values: `read` turns the stored value into the C value.
+/// The value references of a get or set call, read one at a time from the importer's array.
+///
+/// Never made into a slice: `nvr` is the importer's word for the length, and a wrong one (2^36)
+/// must cost nothing before the first bad reference is found (issue 11), so the elements are
+/// read up to that one and no memory is reserved in proportion to `nvr`.
+struct References {
+    vr: *const fmi2ValueReference,
+    nvr: usize,
+}
+
+impl References {
+    /// # Safety
+    /// `vr` must be NULL or point to `nvr` readable value references.
+    unsafe fn new(vr: *const fmi2ValueReference, nvr: usize) -> Option<References> {
+        (nvr == 0 || !vr.is_null()).then_some(References { vr, nvr })
+    }
+
+    fn get(&self, i: usize) -> fmi2ValueReference {
+        debug_assert!(i < self.nvr);
+        // SAFETY: `i < nvr` and `new`'s contract: `vr` points to `nvr` elements.
+        unsafe { self.vr.add(i).read_unaligned() }
+    }
+
+    /// Checks every reference (existence and type) before the call does anything else; the
+    /// first wrong one is the message.
+    fn check<M: Model>(&self, expected: VarType) -> Result<(), String> {
+        (0..self.nvr).try_for_each(|i| lookup::<M>(self.get(i), expected).map(|_| ()))
+    }
+}
+
+/// Computes the initial values first when the importer reads in initialization mode after a set.
+fn refresh_initial_values<M: Model>(
+    instance: &mut Instance<M>,
+    function: &str,
+) -> Option<fmi2Status> {
+    if instance.state == LifeState::InitializationMode && instance.init_dirty {
+        if let Err(message) = instance.initialize(false) {
+            return Some(refuse(
+                instance,
+                function,
+                &format!("cannot compute the initial values: {message}"),
+            ));
+        }
+    }
+    None
+}
+
+/// Reads values: `read` turns the stored value into the C value. Nothing is written to `value`
+/// unless every reference is right.
 ///
 /// # Safety
 /// `c` as for [`with_instance`]; `vr` and `value` must be NULL or point to `nvr` elements.
@@ -432,28 +499,23 @@ unsafe fn get_values<M: Model, T>(
     value: *mut T,
     read: impl Fn(&Value) -> T,
 ) -> fmi2Status {
-    // SAFETY: `c` and the pointer arguments are valid as this function's contract requires.
+    // SAFETY: `c`, `vr` and `value` are valid as this function's contract requires.
     unsafe {
         with_instance::<M>(c, function, Call::GetValues, |instance| {
-            let (Some(vrs), Some(out)) = (slice(vr, nvr), slice_mut(value, nvr)) else {
+            let Some(refs) = References::new(vr, nvr).filter(|_| nvr == 0 || !value.is_null())
+            else {
                 return refuse(instance, function, "vr and value must not be NULL when nvr > 0");
             };
-            if instance.state == LifeState::InitializationMode && instance.init_dirty {
-                if let Err(message) = instance.initialize(false) {
-                    return refuse(
-                        instance,
-                        function,
-                        &format!("cannot compute the initial values: {message}"),
-                    );
-                }
+            if let Err(message) = refs.check::<M>(var_type) {
+                return refuse(instance, function, &message);
             }
-            for (r, slot) in vrs.iter().zip(out.iter_mut()) {
-                match lookup::<M>(*r, var_type) {
-                    Ok((index, _)) => {
-                        *slot = read(instance.values.get(index).expect("index checked by lookup"))
-                    }
-                    Err(message) => return refuse(instance, function, &message),
-                }
+            if let Some(status) = refresh_initial_values(instance, function) {
+                return status;
+            }
+            for i in 0..nvr {
+                let index = refs.get(i) as usize;
+                let stored = instance.values.get(index).expect("index checked above");
+                value.add(i).write_unaligned(read(stored));
             }
             fmi2OK
         })
@@ -461,7 +523,7 @@ unsafe fn get_values<M: Model, T>(
 }
 
 /// Writes values after checking all of them (all or nothing): existence, type, whether the
-/// variable may be set now, and the value itself (`check`).
+/// variable may be set now, and the value itself (`convert`).
 ///
 /// # Safety
 /// `c` as for [`with_instance`]; `vr` and `value` must be NULL or point to `nvr` elements.
@@ -474,47 +536,50 @@ unsafe fn set_values<M: Model, T: Copy>(
     value: *const T,
     convert: impl Fn(&Variable, T) -> Result<Value, String>,
 ) -> fmi2Status {
-    // SAFETY: `c` and the pointer arguments are valid as this function's contract requires.
+    // SAFETY: `c`, `vr` and `value` are valid as this function's contract requires.
     unsafe {
         with_instance::<M>(c, function, Call::SetValues, |instance| {
-            let (Some(vrs), Some(values)) = (slice(vr, nvr), slice(value, nvr)) else {
+            let Some(refs) = References::new(vr, nvr).filter(|_| nvr == 0 || !value.is_null())
+            else {
                 return refuse(instance, function, "vr and value must not be NULL when nvr > 0");
             };
+            if let Err(message) = refs.check::<M>(var_type) {
+                return refuse(instance, function, &message);
+            }
             let phase = match instance.state {
                 LifeState::Instantiated => SetPhase::Instantiated,
                 LifeState::InitializationMode => SetPhase::Initialization,
                 _ => SetPhase::Stepping,
             };
-            // All or nothing without a buffer (this runs several times per communication step and
-            // must not allocate): check every value first, then convert and write them again —
-            // `convert` is a pure function of the variable and the value, so the second pass cannot
-            // fail. A Value::String is built twice; Strings are set only before stepping.
-            for (r, v) in vrs.iter().zip(values) {
-                let var = match lookup::<M>(*r, var_type) {
-                    Ok((_, var)) => var,
-                    Err(message) => return refuse(instance, function, &message),
-                };
+            // All or nothing without a buffer (this runs several times per communication step
+            // and must not allocate): check every value first, then convert and write them
+            // again — `convert` is a pure function of the variable and the value, so the second
+            // pass cannot fail. A Value::String is built twice; Strings are set only before
+            // stepping.
+            for i in 0..nvr {
+                let var = &M::VARIABLES[refs.get(i) as usize];
                 if !var.settable_in(phase) {
                     return refuse(
                         instance,
                         function,
                         &format!(
-                            "{} ({:?}, {:?}) cannot be set in state {}",
+                            "{} ({}, {}) cannot be set in state {}",
                             var.name,
-                            var.causality,
-                            var.variability,
+                            var.causality.name(),
+                            var.variability.name(),
                             instance.state.name()
                         ),
                     );
                 }
-                if let Err(message) = convert(var, *v) {
+                if let Err(message) = convert(var, value.add(i).read_unaligned()) {
                     return refuse(instance, function, &message);
                 }
             }
-            for (r, v) in vrs.iter().zip(values) {
-                let (index, var) = lookup::<M>(*r, var_type).expect("checked above");
-                let new = convert(var, *v).expect("checked above");
-                *instance.values.get_mut(index).expect("index checked by lookup") = new;
+            for i in 0..nvr {
+                let index = refs.get(i) as usize;
+                let new = convert(&M::VARIABLES[index], value.add(i).read_unaligned())
+                    .expect("checked above");
+                *instance.values.get_mut(index).expect("index checked above") = new;
             }
             if phase != SetPhase::Stepping {
                 instance.init_dirty = true;
@@ -587,6 +652,10 @@ pub unsafe fn get_boolean<M: Model>(
 
 /// fmi2GetString: the strings stay valid until the next fmi2GetString on this instance.
 ///
+/// The C strings live in one buffer per variable (not per element of `vr`), so what this
+/// reserves is bounded by the table, whatever `nvr` says; a buffer is rebuilt only when its
+/// variable's value changed, so one named twice in a call hands out the same valid pointer.
+///
 /// # Safety
 /// See [`get_values`].
 pub unsafe fn get_string<M: Model>(
@@ -596,45 +665,38 @@ pub unsafe fn get_string<M: Model>(
     value: *mut fmi2String,
 ) -> fmi2Status {
     const F: &str = "fmi2GetString";
-    // Collect into the instance's buffers first, then hand out pointers into them.
-    // SAFETY: `c` and the pointer arguments are valid as this function's contract requires.
-    let status = unsafe {
+    // SAFETY: `c`, `vr` and `value` are valid as this function's contract requires.
+    unsafe {
         with_instance::<M>(c, F, Call::GetValues, |instance| {
-            let (Some(vrs), Some(_)) = (slice(vr, nvr), slice_mut(value, nvr)) else {
+            let Some(refs) = References::new(vr, nvr).filter(|_| nvr == 0 || !value.is_null())
+            else {
                 return refuse(instance, F, "vr and value must not be NULL when nvr > 0");
             };
-            if instance.state == LifeState::InitializationMode && instance.init_dirty {
-                if let Err(message) = instance.initialize(false) {
-                    return refuse(
-                        instance,
-                        F,
-                        &format!("cannot compute the initial values: {message}"),
-                    );
-                }
+            if let Err(message) = refs.check::<M>(VarType::String) {
+                return refuse(instance, F, &message);
             }
-            let mut buffers = Vec::with_capacity(nvr);
-            for r in vrs {
-                match lookup::<M>(*r, VarType::String) {
-                    Ok((index, _)) => {
-                        let text = match instance.values.get(index) {
-                            Some(Value::String(s)) => s.as_str(),
-                            _ => "",
-                        };
-                        buffers.push(CString::new(text.replace('\0', "")).unwrap_or_default());
-                    }
-                    Err(message) => return refuse(instance, F, &message),
-                }
+            if let Some(status) = refresh_initial_values(instance, F) {
+                return status;
             }
-            instance.string_buffers = buffers;
-            if let Some(out) = slice_mut(value, nvr) {
-                for (slot, s) in out.iter_mut().zip(&instance.string_buffers) {
-                    *slot = s.as_ptr();
+            if instance.string_buffers.len() != M::VARIABLES.len() {
+                instance.string_buffers = vec![CString::default(); M::VARIABLES.len()];
+            }
+            for i in 0..nvr {
+                let index = refs.get(i) as usize;
+                let text = match instance.values.get(index) {
+                    Some(Value::String(s)) => s.as_str(),
+                    _ => "",
+                };
+                // Interior NULs cannot be passed in C; they are dropped.
+                let buffer = &mut instance.string_buffers[index];
+                if !buffer.as_bytes().iter().copied().eq(text.bytes().filter(|b| *b != 0)) {
+                    *buffer = CString::new(text.replace('\0', "")).unwrap_or_default();
                 }
+                value.add(i).write_unaligned(buffer.as_ptr());
             }
             fmi2OK
         })
-    };
-    status
+    }
 }
 
 /// fmi2SetReal: NaN, infinities and values outside the declared bounds are refused.
@@ -1000,10 +1062,17 @@ pub unsafe fn cancel_step<M: Model>(c: fmi2Component) -> fmi2Status {
 // ----------------------------------------------------------------------------------------------
 // Stepping
 
-/// The tolerance for "the communication point matches the FMU's time": the importer and the
-/// FMU add the same step sizes, so only rounding may differ.
-fn time_tolerance(t: f64) -> f64 {
-    1e-9 * t.abs().max(1.0)
+/// The tolerance for "the communication point matches the FMU's time": half a tick of the
+/// integer-nanosecond grid our master (and libcosim) count time on, plus the spacing of f64
+/// near `t` (an importer that adds steps in floating point lands within rounding of the grid).
+/// Absolute, so it does not grow with time: at t = 1e7 s it is 4.2 ns, and a step 5 ms off is
+/// refused, where a relative 1e-9 accepted 10 ms.
+pub(crate) fn time_tolerance(t: f64) -> f64 {
+    const HALF_TICK: f64 = 0.5e-9;
+    let ulp = f64::from_bits(t.abs().to_bits() + 1) - t.abs();
+    // The FMU's time is the importer's previous point plus h, rounded once; the importer's
+    // next point is within half a spacing of the grid: 1.5 spacings at most, 2 to be safe.
+    HALF_TICK + 2.0 * ulp
 }
 
 /// fmi2DoStep
@@ -1048,14 +1117,17 @@ pub unsafe fn do_step<M: Model>(
                     );
                 }
             }
-            match instance.step(current, h) {
+            let status = match instance.step(current, h) {
                 Ok(()) => {
                     instance.time = current + h;
+                    instance.state = LifeState::StepComplete;
                     fmi2OK
                 }
-                Err(StepError::Refused(message)) => refuse(instance, F, &message),
+                Err(StepError::Refused(message)) => discard(instance, F, &message),
                 Err(StepError::Failed(message)) => fail(instance, F, &message),
-            }
+            };
+            instance.last_step_status = status;
+            status
         })
     }
 }
@@ -1077,7 +1149,8 @@ pub unsafe fn get_status<M: Model>(
                 return refuse(instance, F, "value must not be NULL");
             };
             if kind == FMI2_DO_STEP_STATUS {
-                *value = if instance.state == LifeState::StepFailed { fmi2Discard } else { fmi2OK };
+                // The status of the last fmi2DoStep (never pending: steps are synchronous).
+                *value = instance.last_step_status;
                 fmi2OK
             } else {
                 instance.logger.error(&format!("{F}: status kind {kind} is not a fmi2Status kind"));

@@ -3,6 +3,7 @@
 use std::ffi::CString;
 use std::path::PathBuf;
 
+use crate::ffi::fmi2Status;
 use crate::fmu_state::Snapshot;
 use crate::guid::{fnv1a, guid};
 use crate::lifecycle::LifeState;
@@ -25,6 +26,8 @@ pub struct Instance<M: Model> {
     /// The current communication point.
     pub(crate) time: f64,
     pub(crate) stop_time: Option<f64>,
+    /// What the last fmi2DoStep returned, for fmi2GetStatus(fmi2DoStepStatus).
+    pub(crate) last_step_status: fmi2Status,
     /// A value was set in initialization mode since the model last computed its outputs.
     pub(crate) init_dirty: bool,
     /// What fmi2GetString handed out; valid until the next fmi2GetString call (FMI 2.0 §2.1.7).
@@ -57,6 +60,7 @@ impl<M: Model> Instance<M> {
             model: M::default(),
             time: 0.0,
             stop_time: None,
+            last_step_status: fmi2Status::fmi2OK,
             init_dirty: true,
             string_buffers: Vec::new(),
             snapshots: Vec::new(),
@@ -144,6 +148,7 @@ impl<M: Model> Instance<M> {
         self.model = M::default();
         self.time = 0.0;
         self.stop_time = None;
+        self.last_step_status = fmi2Status::fmi2OK;
         self.init_dirty = true;
     }
 }

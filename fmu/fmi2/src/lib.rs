@@ -18,6 +18,7 @@ pub mod instance;
 pub mod lifecycle;
 pub mod logger;
 pub mod model;
+pub mod names;
 pub mod uri;
 pub mod values;
 pub mod variables;
@@ -25,6 +26,7 @@ pub mod variables;
 pub use export::EXPORTED_FUNCTIONS;
 pub use instance::guid_of;
 pub use model::{Context, Model, StepError};
+pub use names::FmiName;
 pub use values::{Value, Values};
 pub use variables::{
     type_code, validate_table, BooleanVar, Causality, Handle, Initial, IntegerVar, LogCategory,

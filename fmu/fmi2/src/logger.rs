@@ -66,6 +66,11 @@ impl Logger {
         self.log(fmi2Status::fmi2Warning, LogCategory::Warning, message);
     }
 
+    /// An fmi2Discard (category logStatusError, which FMI 2.0 names for Error and Discard).
+    pub fn discard(&self, message: &str) {
+        self.log(fmi2Status::fmi2Discard, LogCategory::Error, message);
+    }
+
     pub fn error(&self, message: &str) {
         self.log(fmi2Status::fmi2Error, LogCategory::Error, message);
     }
@@ -81,7 +86,39 @@ impl Logger {
     }
 }
 
-/// Calls `callback` (if any) with the message passed through "%s".
+/// The longest message passed to the importer's logger, in bytes. A message quoting a value
+/// (a malformed String parameter of 24 MB, say) keeps its start and its end, where the reason
+/// is, and says how long it was.
+pub const MAX_MESSAGE: usize = 2048;
+
+/// `message` if it is at most [`MAX_MESSAGE`] bytes; otherwise its first and last part around a
+/// note of the length, within the bound.
+pub fn abbreviate(message: &str) -> std::borrow::Cow<'_, str> {
+    if message.len() <= MAX_MESSAGE {
+        return message.into();
+    }
+    const HEAD: usize = 1536;
+    const TAIL: usize = 384;
+    let mut head = HEAD;
+    while !message.is_char_boundary(head) {
+        head -= 1;
+    }
+    let mut tail = message.len() - TAIL;
+    while !message.is_char_boundary(tail) {
+        tail += 1;
+    }
+    format!(
+        "{} [... {} of {} bytes left out ...] {}",
+        &message[..head],
+        tail - head,
+        message.len(),
+        &message[tail..]
+    )
+    .into()
+}
+
+/// Calls `callback` (if any) with the message passed through "%s", abbreviated to at most
+/// about [`MAX_MESSAGE`] bytes.
 ///
 /// Crate-private: it calls an arbitrary C function pointer with an arbitrary environment, which
 /// is only sound for the pair the importer handed to fmi2Instantiate (a public safe fn would let
@@ -96,7 +133,7 @@ pub(crate) fn log_to(
 ) {
     let Some(callback) = callback else { return };
     // Interior NULs would cut the message short in C; show them instead.
-    let text = CString::new(message.replace('\0', "\\0")).unwrap_or_default();
+    let text = CString::new(abbreviate(message).replace('\0', "\\0")).unwrap_or_default();
     let category = CString::new(category.name()).unwrap_or_default();
     // SAFETY: the importer gave us this callback for this purpose; every pointer passed is a
     // valid NUL-terminated string that outlives the call, and "%s" consumes exactly one.
@@ -109,5 +146,23 @@ pub(crate) fn log_to(
             c"%s".as_ptr() as *const c_char,
             text.as_ptr(),
         );
+    }
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn long_messages_keep_both_ends_and_say_how_long_they_were() {
+        let short = "k = -1: must be > 0";
+        assert_eq!(abbreviate(short), short);
+        let value = "é".repeat(12 << 20); // 24 MiB of two-byte characters
+        let message = format!("line = \"{value}\": not a JSON list");
+        let cut = abbreviate(&message);
+        assert!(cut.len() <= MAX_MESSAGE + 64, "{} bytes", cut.len());
+        assert!(cut.starts_with("line = \"éé"));
+        assert!(cut.ends_with("éé\": not a JSON list"));
+        assert!(cut.contains(&format!("of {} bytes left out", message.len())), "{cut:.80}");
     }
 }

@@ -31,14 +31,15 @@ pub trait Model: Default + Clone + Serialize + DeserializeOwned + 'static {
     fn check_restored(&self) -> Result<(), String>;
 }
 
-/// Why fmi2DoStep did not complete; both return fmi2Error with the message logged.
+/// Why fmi2DoStep did not complete, with the message logged.
 #[derive(Debug, Clone, PartialEq)]
 pub enum StepError {
     /// The step cannot be taken as asked (e.g. it would need more solver steps than allowed)
-    /// and nothing changed: the instance stays in stepComplete, the importer may try another
-    /// step, as after a refused argument.
+    /// and nothing changed: fmi2Discard, fmi2LastSuccessfulTime is the step's start, and the
+    /// importer may retry with a shorter step.
     Refused(String),
-    /// The model failed part-way: the instance moves to the Error state (FMI 2.0 §4.2.4).
+    /// The model failed part-way: fmi2Error, the instance moves to the Error state (FMI 2.0
+    /// §4.2.4).
     Failed(String),
 }
 

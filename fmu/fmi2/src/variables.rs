@@ -51,17 +51,6 @@ pub enum VarType {
     String,
 }
 
-impl VarType {
-    pub fn name(self) -> &'static str {
-        match self {
-            VarType::Real => "Real",
-            VarType::Integer => "Integer",
-            VarType::Boolean => "Boolean",
-            VarType::String => "String",
-        }
-    }
-}
-
 /// One variable of an FMU, declared once.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Variable {

@@ -98,7 +98,8 @@ fn get_into_an_existing_state_overwrites_it() {
     );
     assert_eq!(*junk, [7; 4]);
     fmu.expect_error(
-        // SAFETY: `fmu.c` is a live instance; the other pointers are NULL, locals holding the size passed, or deliberately not FMU states (the FMU looks those up before using them).
+        // SAFETY: `fmu.c` is a live instance; the other pointers are NULL, locals holding the size
+        // passed, or deliberately not FMU states (the FMU looks those up before using them).
         unsafe { fmi2GetFMUstate(fmu.c, null_mut()) },
         &["fmi2GetFMUstate", "must not be NULL"],
     );
@@ -194,17 +195,20 @@ fn corrupted_blobs_are_refused() {
     refused_blob(&fmu, &[], &["truncated"]);
     let mut s = null_mut();
     fmu.expect_error(
-        // SAFETY: `fmu.c` is a live instance; the other pointers are NULL, locals holding the size passed, or deliberately not FMU states (the FMU looks those up before using them).
+        // SAFETY: `fmu.c` is a live instance; the other pointers are NULL, locals holding the size
+        // passed, or deliberately not FMU states (the FMU looks those up before using them).
         unsafe { fmi2DeSerializeFMUstate(fmu.c, std::ptr::null(), 0, &mut s) },
         &["truncated"],
     );
     fmu.expect_error(
-        // SAFETY: `fmu.c` is a live instance; the other pointers are NULL, locals holding the size passed, or deliberately not FMU states (the FMU looks those up before using them).
+        // SAFETY: `fmu.c` is a live instance; the other pointers are NULL, locals holding the size
+        // passed, or deliberately not FMU states (the FMU looks those up before using them).
         unsafe { fmi2DeSerializeFMUstate(fmu.c, std::ptr::null(), 10, &mut s) },
         &["serializedState must not be NULL"],
     );
     fmu.expect_error(
-        // SAFETY: `fmu.c` is a live instance; the other pointers are NULL, locals holding the size passed, or deliberately not FMU states (the FMU looks those up before using them).
+        // SAFETY: `fmu.c` is a live instance; the other pointers are NULL, locals holding the size
+        // passed, or deliberately not FMU states (the FMU looks those up before using them).
         unsafe {
             fmi2DeSerializeFMUstate(fmu.c, blob.as_ptr() as *const fmi2Byte, blob.len(), null_mut())
         },
@@ -253,12 +257,14 @@ fn serialize_size_mismatch_and_bad_arguments() {
     let fmu = stepped("size", 5);
     let state = fmu.get_state();
     let mut size = 0usize;
-    // SAFETY: `fmu.c` is a live instance; the other pointers are NULL, locals holding the size passed, or deliberately not FMU states (the FMU looks those up before using them).
+    // SAFETY: `fmu.c` is a live instance; the other pointers are NULL, locals holding the size
+    // passed, or deliberately not FMU states (the FMU looks those up before using them).
     fmu.expect_ok(unsafe { fmi2SerializedFMUstateSize(fmu.c, state, &mut size) });
     assert!(size > 16);
     for wrong in [0, 1, size - 1, size + 1, 10 * size] {
         let mut buffer = vec![0xaau8; wrong.max(1)];
-        // SAFETY: `fmu.c` is a live instance; the other pointers are NULL, locals holding the size passed, or deliberately not FMU states (the FMU looks those up before using them).
+        // SAFETY: `fmu.c` is a live instance; the other pointers are NULL, locals holding the size
+        // passed, or deliberately not FMU states (the FMU looks those up before using them).
         let s = unsafe {
             fmi2SerializeFMUstate(fmu.c, state, buffer.as_mut_ptr() as *mut fmi2Byte, wrong)
         };
@@ -269,31 +275,36 @@ fn serialize_size_mismatch_and_bad_arguments() {
         assert!(buffer.iter().all(|b| *b == 0xaa), "written although refused");
     }
     fmu.expect_error(
-        // SAFETY: `fmu.c` is a live instance; the other pointers are NULL, locals holding the size passed, or deliberately not FMU states (the FMU looks those up before using them).
+        // SAFETY: `fmu.c` is a live instance; the other pointers are NULL, locals holding the size
+        // passed, or deliberately not FMU states (the FMU looks those up before using them).
         unsafe { fmi2SerializeFMUstate(fmu.c, state, null_mut(), size) },
         &["serializedState must not be NULL"],
     );
     fmu.expect_error(
-        // SAFETY: `fmu.c` is a live instance; the other pointers are NULL, locals holding the size passed, or deliberately not FMU states (the FMU looks those up before using them).
+        // SAFETY: `fmu.c` is a live instance; the other pointers are NULL, locals holding the size
+        // passed, or deliberately not FMU states (the FMU looks those up before using them).
         unsafe { fmi2SerializedFMUstateSize(fmu.c, state, null_mut()) },
         &["size must not be NULL"],
     );
     let mut buffer = vec![0u8; size];
     let not_a_state = buffer.as_mut_ptr() as fmi2FMUstate;
     fmu.expect_error(
-        // SAFETY: `fmu.c` is a live instance; the other pointers are NULL, locals holding the size passed, or deliberately not FMU states (the FMU looks those up before using them).
+        // SAFETY: `fmu.c` is a live instance; the other pointers are NULL, locals holding the size
+        // passed, or deliberately not FMU states (the FMU looks those up before using them).
         unsafe { fmi2SerializedFMUstateSize(fmu.c, not_a_state, &mut size) },
         &["not a live state of this instance"],
     );
     fmu.expect_error(
-        // SAFETY: `fmu.c` is a live instance; the other pointers are NULL, locals holding the size passed, or deliberately not FMU states (the FMU looks those up before using them).
+        // SAFETY: `fmu.c` is a live instance; the other pointers are NULL, locals holding the size
+        // passed, or deliberately not FMU states (the FMU looks those up before using them).
         unsafe {
             fmi2SerializeFMUstate(fmu.c, not_a_state, buffer.as_mut_ptr() as *mut fmi2Byte, size)
         },
         &["not a live state of this instance"],
     );
     fmu.expect_error(
-        // SAFETY: `fmu.c` is a live instance; the other pointers are NULL, locals holding the size passed, or deliberately not FMU states (the FMU looks those up before using them).
+        // SAFETY: `fmu.c` is a live instance; the other pointers are NULL, locals holding the size
+        // passed, or deliberately not FMU states (the FMU looks those up before using them).
         unsafe { fmi2SerializedFMUstateSize(fmu.c, null_mut(), &mut size) },
         &["not a live state"],
     );
@@ -342,7 +353,8 @@ fn free_state_of_null_is_ok() {
     assert!(real.is_null());
     fmu.expect_ok(fmu.free_state(&mut real));
     fmu.expect_error(
-        // SAFETY: `fmu.c` is a live instance; the other pointers are NULL, locals holding the size passed, or deliberately not FMU states (the FMU looks those up before using them).
+        // SAFETY: `fmu.c` is a live instance; the other pointers are NULL, locals holding the size
+        // passed, or deliberately not FMU states (the FMU looks those up before using them).
         unsafe { fmi2FreeFMUstate(fmu.c, null_mut()) },
         &["fmi2FreeFMUstate", "must not be NULL"],
     );

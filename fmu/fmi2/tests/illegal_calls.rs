@@ -39,7 +39,9 @@ fn initialization_mode_out_of_order() {
     let mut s = fmi2OK;
     illegal(
         &fmu,
-        // SAFETY: `c` is NULL, a live instance or a live allocation of at least 8 bytes (the layer reads only its first word before trusting it); other pointers are NULL or locals holding the count passed.
+        // SAFETY: `c` is NULL, a live instance or a live allocation of at least 8 bytes (the layer
+        // reads only its first word before trusting it); other pointers are NULL or locals holding
+        // the count passed.
         unsafe { fmi2GetStatus(fmu.c, FMI2_DO_STEP_STATUS, &mut s) },
         "fmi2GetStatus",
         "InitializationMode",
@@ -68,7 +70,9 @@ fn getters_before_initialization_mode() {
     let mut t = 0.0;
     illegal(
         &fmu,
-        // SAFETY: `c` is NULL, a live instance or a live allocation of at least 8 bytes (the layer reads only its first word before trusting it); other pointers are NULL or locals holding the count passed.
+        // SAFETY: `c` is NULL, a live instance or a live allocation of at least 8 bytes (the layer
+        // reads only its first word before trusting it); other pointers are NULL or locals holding
+        // the count passed.
         unsafe { fmi2GetRealStatus(fmu.c, FMI2_LAST_SUCCESSFUL_TIME, &mut t) },
         "fmi2GetRealStatus",
         "Instantiated",
@@ -81,7 +85,7 @@ fn setting_fixed_parameters_after_initialization() {
     fmu.init();
     fmu.expect_error(
         fmu.set_real(&[Var::K], &[5.0]),
-        &["fmi2SetReal", "k (Parameter, Fixed) cannot be set in state StepComplete"],
+        &["fmi2SetReal", "k (parameter, fixed) cannot be set in state StepComplete"],
     );
     fmu.expect_error(fmu.set_real(&[Var::Y0], &[5.0]), &["fmi2SetReal", "y0"]);
     fmu.expect_error(
@@ -101,7 +105,7 @@ fn setting_fixed_parameters_after_initialization() {
     // All or nothing: a fixed parameter among settable ones sets none.
     fmu.expect_error(
         fmu.set_real(&[Var::D, Var::U, Var::K], &[0.7, 2.0, 5.0]),
-        &["k (Parameter, Fixed)"],
+        &["k (parameter, fixed)"],
     );
     assert_eq!(fmu.reals([Var::D, Var::U, Var::K]), [0.5, 1.0, 4.0]);
 }
@@ -112,20 +116,20 @@ fn setting_outputs_and_calculated_parameters_never_works() {
     let check = |state: &str| {
         fmu.expect_error(
             fmu.set_real(&[Var::Y], &[1.0]),
-            &["fmi2SetReal", "y (Output, Continuous) cannot be set", state],
+            &["fmi2SetReal", "y (output, continuous) cannot be set", state],
         );
-        fmu.expect_error(fmu.set_real(&[Var::Dy], &[1.0]), &["dy (Output", state]);
+        fmu.expect_error(fmu.set_real(&[Var::Dy], &[1.0]), &["dy (output", state]);
         fmu.expect_error(
             fmu.set_real(&[Var::Omega], &[1.0]),
-            &["omega (CalculatedParameter", state],
+            &["omega (calculatedParameter", state],
         );
         fmu.expect_error(
             fmu.set_integer(&[Var::Steps], &[1]),
-            &["fmi2SetInteger", "steps (Output", state],
+            &["fmi2SetInteger", "steps (output", state],
         );
         fmu.expect_error(
             fmu.set_boolean(&[Var::Positive], &[true]),
-            &["fmi2SetBoolean", "positive (Output", state],
+            &["fmi2SetBoolean", "positive (output", state],
         );
     };
     check("Instantiated");
@@ -215,13 +219,28 @@ fn a_step_the_model_refuses_keeps_the_instance_working() {
     fmu.init();
     let reference = solo_run("refused-ref", 4.0, 0.2, 0.0, 4, 0.25);
     let mut got = fmu.run(0.0, 0.25, 2);
-    fmu.expect_error(
-        fmu.do_step(0.5, 2.0 * common::MAX_STEP),
-        &["fmi2DoStep", "h = 20: more than the 10 s"],
-    );
-    // Still in stepComplete (in Error, fmi2DoStep would be illegal), and nothing advanced.
+    let before = fmu.reals([Var::Y, Var::Dy]);
+    assert_eq!(fmu.do_step(0.5, 2.0 * common::MAX_STEP), fmi2Discard, "{:#?}", fmu.logs());
+    fmu.assert_logged(fmi2Discard, &["fmi2DoStep", "h = 20: more than the 10 s", "t = 0.5"]);
+    fmu.clear_logs();
+    // FMI 2.0 §4.2.3: the importer asks why and from where to go on.
+    let mut status = fmi2OK;
+    let mut last = f64::NAN;
+    let mut terminated = -1;
+    // SAFETY: `fmu.c` is a live instance; the outputs are writable locals.
+    unsafe {
+        assert_eq!(fmi2GetStatus(fmu.c, FMI2_DO_STEP_STATUS, &mut status), fmi2OK);
+        assert_eq!(fmi2GetRealStatus(fmu.c, FMI2_LAST_SUCCESSFUL_TIME, &mut last), fmi2OK);
+        assert_eq!(fmi2GetBooleanStatus(fmu.c, FMI2_TERMINATED, &mut terminated), fmi2OK);
+    }
+    assert_eq!((status, last, terminated), (fmi2Discard, 0.5, FMI2_FALSE));
+    // Nothing changed, and a shorter step from the same point succeeds.
+    assert_eq!(fmu.reals([Var::Y, Var::Dy]), before);
     got.extend(fmu.run(0.5, 0.25, 2));
     assert_eq!(got, reference);
+    // SAFETY: as above.
+    assert_eq!(unsafe { fmi2GetStatus(fmu.c, FMI2_DO_STEP_STATUS, &mut status) }, fmi2OK);
+    assert_eq!(status, fmi2OK);
 }
 
 #[test]
@@ -259,7 +278,9 @@ fn non_finite_output_is_an_error_state() {
     let mut t = 0.0;
     illegal(
         &fmu,
-        // SAFETY: `c` is NULL, a live instance or a live allocation of at least 8 bytes (the layer reads only its first word before trusting it); other pointers are NULL or locals holding the count passed.
+        // SAFETY: `c` is NULL, a live instance or a live allocation of at least 8 bytes (the layer
+        // reads only its first word before trusting it); other pointers are NULL or locals holding
+        // the count passed.
         unsafe { fmi2GetRealStatus(fmu.c, FMI2_LAST_SUCCESSFUL_TIME, &mut t) },
         "fmi2GetRealStatus",
         "Error",
@@ -294,7 +315,9 @@ fn call_everything(
     let mut status = fmi2OK;
     let mut free_slot: fmi2FMUstate = null_mut();
     let order = [1];
-    // SAFETY: `c` is NULL, a live instance or a live allocation of at least 8 bytes (the layer reads only its first word before trusting it); other pointers are NULL or locals holding the count passed.
+    // SAFETY: `c` is NULL, a live instance or a live allocation of at least 8 bytes (the layer
+    // reads only its first word before trusting it); other pointers are NULL or locals holding the
+    // count passed.
     unsafe {
         vec![
             ("fmi2SetDebugLogging", fmi2SetDebugLogging(c, FMI2_TRUE, 0, null())),
@@ -451,7 +474,9 @@ fn null_component_is_an_error_without_crash() {
     for (name, status) in call_everything(null_mut(), null_mut(), &[1, 2, 3]) {
         assert_eq!(status, fmi2Error, "{name}");
     }
-    // SAFETY: `c` is NULL, a live instance or a live allocation of at least 8 bytes (the layer reads only its first word before trusting it); other pointers are NULL or locals holding the count passed.
+    // SAFETY: `c` is NULL, a live instance or a live allocation of at least 8 bytes (the layer
+    // reads only its first word before trusting it); other pointers are NULL or locals holding the
+    // count passed.
     unsafe { fmi2FreeInstance(null_mut()) };
 }
 
@@ -464,7 +489,9 @@ fn foreign_pointer_is_an_error_without_crash() {
     for (name, status) in call_everything(c, null_mut(), &[1, 2, 3]) {
         assert_eq!(status, fmi2Error, "{name}");
     }
-    // SAFETY: `c` is NULL, a live instance or a live allocation of at least 8 bytes (the layer reads only its first word before trusting it); other pointers are NULL or locals holding the count passed.
+    // SAFETY: `c` is NULL, a live instance or a live allocation of at least 8 bytes (the layer
+    // reads only its first word before trusting it); other pointers are NULL or locals holding the
+    // count passed.
     unsafe { fmi2FreeInstance(c) };
     assert_eq!(*junk, [0x0123_4567_89ab_cdef, 42], "the foreign memory was touched");
     // A zeroed allocation and a byte-misaligned pointer into one.
@@ -474,7 +501,9 @@ fn foreign_pointer_is_an_error_without_crash() {
         for (name, status) in call_everything(c as fmi2Component, null_mut(), &[]) {
             assert_eq!(status, fmi2Error, "{name}");
         }
-        // SAFETY: `c` is NULL, a live instance or a live allocation of at least 8 bytes (the layer reads only its first word before trusting it); other pointers are NULL or locals holding the count passed.
+        // SAFETY: `c` is NULL, a live instance or a live allocation of at least 8 bytes (the layer
+        // reads only its first word before trusting it); other pointers are NULL or locals holding
+        // the count passed.
         unsafe { fmi2FreeInstance(c as fmi2Component) };
     }
     assert!(zero.iter().all(|b| *b == 0));
@@ -519,7 +548,9 @@ fn instance_of_another_fmu_is_refused() {
     let rec = Box::<Recorder>::default();
     let cb = callbacks(&rec);
     let guid = std::ffi::CString::new(actccs_fmi2::guid_of::<OtherModel>()).unwrap();
-    // SAFETY: `c` is NULL, a live instance or a live allocation of at least 8 bytes (the layer reads only its first word before trusting it); other pointers are NULL or locals holding the count passed.
+    // SAFETY: `c` is NULL, a live instance or a live allocation of at least 8 bytes (the layer
+    // reads only its first word before trusting it); other pointers are NULL or locals holding the
+    // count passed.
     let other = unsafe {
         api::instantiate::<OtherModel>(
             c"other".as_ptr(),
@@ -542,15 +573,21 @@ fn instance_of_another_fmu_is_refused() {
         assert_eq!(status, fmi2Error, "{name}");
     }
     // TestModel's free leaves it alone: it still steps as an OtherModel.
-    // SAFETY: `c` is NULL, a live instance or a live allocation of at least 8 bytes (the layer reads only its first word before trusting it); other pointers are NULL or locals holding the count passed.
+    // SAFETY: `c` is NULL, a live instance or a live allocation of at least 8 bytes (the layer
+    // reads only its first word before trusting it); other pointers are NULL or locals holding the
+    // count passed.
     unsafe { fmi2FreeInstance(other) };
     // SAFETY: `other` is still a live OtherModel instance (TestModel's free refused it).
     assert_eq!(unsafe { api::do_step::<OtherModel>(other, 0.0, 0.1, 1) }, fmi2OK);
     assert!(rec.snapshot().is_empty(), "{:#?}", rec.snapshot());
-    // SAFETY: `c` is NULL, a live instance or a live allocation of at least 8 bytes (the layer reads only its first word before trusting it); other pointers are NULL or locals holding the count passed.
+    // SAFETY: `c` is NULL, a live instance or a live allocation of at least 8 bytes (the layer
+    // reads only its first word before trusting it); other pointers are NULL or locals holding the
+    // count passed.
     unsafe { api::free_instance::<OtherModel>(other) };
     // And TestModel's GUID does not instantiate OtherModel.
-    // SAFETY: `c` is NULL, a live instance or a live allocation of at least 8 bytes (the layer reads only its first word before trusting it); other pointers are NULL or locals holding the count passed.
+    // SAFETY: `c` is NULL, a live instance or a live allocation of at least 8 bytes (the layer
+    // reads only its first word before trusting it); other pointers are NULL or locals holding the
+    // count passed.
     let wrong = unsafe {
         api::instantiate::<OtherModel>(
             c"other".as_ptr(),
@@ -563,4 +600,28 @@ fn instance_of_another_fmu_is_refused() {
         )
     };
     assert!(wrong.is_null());
+}
+
+/// Issue 11: the communication-point check is absolute (half a nanosecond tick of the master's
+/// time grid plus f64 rounding), so far from t = 0 a step from the wrong point is still refused:
+/// at t = 1e7 s a relative 1e-9 accepted 10 ms.
+#[test]
+fn a_wrong_communication_point_is_refused_also_late_in_a_long_run() {
+    let t0 = 1e7;
+    let fmu = Fmu::new("late");
+    fmu.expect_ok(fmu.setup(t0, None));
+    fmu.expect_ok(fmu.enter_init());
+    fmu.expect_ok(fmu.exit_init());
+    for off in [5e-3, -5e-3, 1e-6, 1e-8] {
+        fmu.expect_error(
+            fmu.do_step(t0 + off, 1e-3),
+            &["currentCommunicationPoint", "time 10000000"],
+        );
+    }
+    // On the grid (and one f64 spacing off it: rounding of an importer's sum) it steps.
+    let h = 1e-3;
+    fmu.expect_ok(fmu.do_step(t0, h));
+    let t1 = t0 + h;
+    fmu.expect_ok(fmu.do_step(f64::from_bits(t1.to_bits() + 1), h));
+    assert!((fmu.time() - (t1 + h)).abs() < 1e-8, "{}", fmu.time());
 }

@@ -11,9 +11,11 @@ use common::*;
 
 #[test]
 fn version_and_types_platform() {
-    // SAFETY: the strings are NUL-terminated literals or CStrings that outlive the call, the callback structure and arrays are live locals, and `c` is NULL or a live instance.
+    // SAFETY: the strings are NUL-terminated literals or CStrings that outlive the call, the
+    // callback structure and arrays are live locals, and `c` is NULL or a live instance.
     assert_eq!(unsafe { CStr::from_ptr(fmi2GetVersion()) }.to_str(), Ok("2.0"));
-    // SAFETY: the strings are NUL-terminated literals or CStrings that outlive the call, the callback structure and arrays are live locals, and `c` is NULL or a live instance.
+    // SAFETY: the strings are NUL-terminated literals or CStrings that outlive the call, the
+    // callback structure and arrays are live locals, and `c` is NULL or a live instance.
     assert_eq!(unsafe { CStr::from_ptr(fmi2GetTypesPlatform()) }.to_str(), Ok("default"));
 }
 
@@ -102,7 +104,8 @@ struct Attempt {
 
 impl Drop for Attempt {
     fn drop(&mut self) {
-        // SAFETY: the strings are NUL-terminated literals or CStrings that outlive the call, the callback structure and arrays are live locals, and `c` is NULL or a live instance.
+        // SAFETY: the strings are NUL-terminated literals or CStrings that outlive the call, the
+        // callback structure and arrays are live locals, and `c` is NULL or a live instance.
         unsafe { fmi2FreeInstance(self.c) };
     }
 }
@@ -117,7 +120,8 @@ fn attempt(
     let cb = callbacks(&rec);
     let name = name.map(|n| CString::new(n).unwrap());
     let resources = resources.map(|r| CString::new(r).unwrap());
-    // SAFETY: the strings are NUL-terminated literals or CStrings that outlive the call, the callback structure and arrays are live locals, and `c` is NULL or a live instance.
+    // SAFETY: the strings are NUL-terminated literals or CStrings that outlive the call, the
+    // callback structure and arrays are live locals, and `c` is NULL or a live instance.
     let c = unsafe {
         fmi2Instantiate(
             name.as_ref().map_or(null(), |n| n.as_ptr()),
@@ -148,7 +152,8 @@ fn assert_refused(a: &Attempt, needles: &[&str]) {
 fn instantiate_refusals() {
     let good = guid();
     // NULL callback structure: refused silently (nobody to tell).
-    // SAFETY: the strings are NUL-terminated literals or CStrings that outlive the call, the callback structure and arrays are live locals, and `c` is NULL or a live instance.
+    // SAFETY: the strings are NUL-terminated literals or CStrings that outlive the call, the
+    // callback structure and arrays are live locals, and `c` is NULL or a live instance.
     let c = unsafe {
         fmi2Instantiate(
             c"x".as_ptr(),
@@ -252,7 +257,8 @@ fn null_logger_whole_lifecycle_including_errors_and_panic() {
         component_environment: null_mut(),
     };
     let good = guid();
-    // SAFETY: the strings are NUL-terminated literals or CStrings that outlive the call, the callback structure and arrays are live locals, and `c` is NULL or a live instance.
+    // SAFETY: the strings are NUL-terminated literals or CStrings that outlive the call, the
+    // callback structure and arrays are live locals, and `c` is NULL or a live instance.
     let c = unsafe {
         fmi2Instantiate(
             c"quiet".as_ptr(),
@@ -266,7 +272,8 @@ fn null_logger_whole_lifecycle_including_errors_and_panic() {
     };
     assert!(!c.is_null());
     // Refusals without a logger still return NULL and do not crash.
-    // SAFETY: the strings are NUL-terminated literals or CStrings that outlive the call, the callback structure and arrays are live locals, and `c` is NULL or a live instance.
+    // SAFETY: the strings are NUL-terminated literals or CStrings that outlive the call, the
+    // callback structure and arrays are live locals, and `c` is NULL or a live instance.
     let bad = unsafe {
         fmi2Instantiate(
             c"".as_ptr(),
@@ -279,7 +286,8 @@ fn null_logger_whole_lifecycle_including_errors_and_panic() {
         )
     };
     assert!(bad.is_null());
-    // SAFETY: the strings are NUL-terminated literals or CStrings that outlive the call, the callback structure and arrays are live locals, and `c` is NULL or a live instance.
+    // SAFETY: the strings are NUL-terminated literals or CStrings that outlive the call, the
+    // callback structure and arrays are live locals, and `c` is NULL or a live instance.
     let bad = unsafe {
         fmi2Instantiate(
             c"q".as_ptr(),
@@ -294,7 +302,8 @@ fn null_logger_whole_lifecycle_including_errors_and_panic() {
     assert!(bad.is_null());
 
     let k = [vr(Var::K)];
-    // SAFETY: the strings are NUL-terminated literals or CStrings that outlive the call, the callback structure and arrays are live locals, and `c` is NULL or a live instance.
+    // SAFETY: the strings are NUL-terminated literals or CStrings that outlive the call, the
+    // callback structure and arrays are live locals, and `c` is NULL or a live instance.
     unsafe {
         let cats = [c"logCalls".as_ptr(), c"logEvents".as_ptr()];
         assert_eq!(fmi2SetDebugLogging(c, FMI2_TRUE, 2, cats.as_ptr()), fmi2OK);
@@ -339,35 +348,42 @@ fn status_queries() {
     assert_eq!(fmu.time(), 0.0);
     fmu.run(0.0, 0.25, 3);
     let mut t = f64::NAN;
-    // SAFETY: the strings are NUL-terminated literals or CStrings that outlive the call, the callback structure and arrays are live locals, and `c` is NULL or a live instance.
+    // SAFETY: the strings are NUL-terminated literals or CStrings that outlive the call, the
+    // callback structure and arrays are live locals, and `c` is NULL or a live instance.
     assert_eq!(unsafe { fmi2GetRealStatus(fmu.c, FMI2_LAST_SUCCESSFUL_TIME, &mut t) }, fmi2OK);
     assert_eq!(t, 0.75);
 
     let mut b = -1;
-    // SAFETY: the strings are NUL-terminated literals or CStrings that outlive the call, the callback structure and arrays are live locals, and `c` is NULL or a live instance.
+    // SAFETY: the strings are NUL-terminated literals or CStrings that outlive the call, the
+    // callback structure and arrays are live locals, and `c` is NULL or a live instance.
     assert_eq!(unsafe { fmi2GetBooleanStatus(fmu.c, FMI2_TERMINATED, &mut b) }, fmi2OK);
     assert_eq!(b, FMI2_FALSE);
 
     let mut s = fmi2Fatal;
-    // SAFETY: the strings are NUL-terminated literals or CStrings that outlive the call, the callback structure and arrays are live locals, and `c` is NULL or a live instance.
+    // SAFETY: the strings are NUL-terminated literals or CStrings that outlive the call, the
+    // callback structure and arrays are live locals, and `c` is NULL or a live instance.
     assert_eq!(unsafe { fmi2GetStatus(fmu.c, FMI2_DO_STEP_STATUS, &mut s) }, fmi2OK);
     assert_eq!(s, fmi2OK);
     fmu.expect_ok(fmi2OK);
 
     // Kinds that do not apply: fmi2Discard with a message naming the function.
-    // SAFETY: the strings are NUL-terminated literals or CStrings that outlive the call, the callback structure and arrays are live locals, and `c` is NULL or a live instance.
+    // SAFETY: the strings are NUL-terminated literals or CStrings that outlive the call, the
+    // callback structure and arrays are live locals, and `c` is NULL or a live instance.
     assert_eq!(unsafe { fmi2GetRealStatus(fmu.c, FMI2_TERMINATED, &mut t) }, fmi2Discard);
     fmu.assert_logged(fmi2Error, &["fmi2GetRealStatus", "status kind 3"]);
     let mut i = 0;
-    // SAFETY: the strings are NUL-terminated literals or CStrings that outlive the call, the callback structure and arrays are live locals, and `c` is NULL or a live instance.
+    // SAFETY: the strings are NUL-terminated literals or CStrings that outlive the call, the
+    // callback structure and arrays are live locals, and `c` is NULL or a live instance.
     assert_eq!(unsafe { fmi2GetIntegerStatus(fmu.c, FMI2_PENDING_STATUS, &mut i) }, fmi2Discard);
     fmu.assert_logged(fmi2Error, &["fmi2GetIntegerStatus"]);
     let mut st = null();
-    // SAFETY: the strings are NUL-terminated literals or CStrings that outlive the call, the callback structure and arrays are live locals, and `c` is NULL or a live instance.
+    // SAFETY: the strings are NUL-terminated literals or CStrings that outlive the call, the
+    // callback structure and arrays are live locals, and `c` is NULL or a live instance.
     assert_eq!(unsafe { fmi2GetStringStatus(fmu.c, FMI2_PENDING_STATUS, &mut st) }, fmi2Discard);
     fmu.assert_logged(fmi2Error, &["fmi2GetStringStatus"]);
     assert_eq!(
-        // SAFETY: the strings are NUL-terminated literals or CStrings that outlive the call, the callback structure and arrays are live locals, and `c` is NULL or a live instance.
+        // SAFETY: the strings are NUL-terminated literals or CStrings that outlive the call, the
+        // callback structure and arrays are live locals, and `c` is NULL or a live instance.
         unsafe { fmi2GetBooleanStatus(fmu.c, FMI2_LAST_SUCCESSFUL_TIME, &mut b) },
         fmi2Discard
     );
@@ -376,17 +392,20 @@ fn status_queries() {
 
     // NULL value pointers.
     fmu.expect_error(
-        // SAFETY: the strings are NUL-terminated literals or CStrings that outlive the call, the callback structure and arrays are live locals, and `c` is NULL or a live instance.
+        // SAFETY: the strings are NUL-terminated literals or CStrings that outlive the call, the
+        // callback structure and arrays are live locals, and `c` is NULL or a live instance.
         unsafe { fmi2GetRealStatus(fmu.c, FMI2_LAST_SUCCESSFUL_TIME, null_mut()) },
         &["fmi2GetRealStatus", "NULL"],
     );
     fmu.expect_error(
-        // SAFETY: the strings are NUL-terminated literals or CStrings that outlive the call, the callback structure and arrays are live locals, and `c` is NULL or a live instance.
+        // SAFETY: the strings are NUL-terminated literals or CStrings that outlive the call, the
+        // callback structure and arrays are live locals, and `c` is NULL or a live instance.
         unsafe { fmi2GetBooleanStatus(fmu.c, FMI2_TERMINATED, null_mut()) },
         &["fmi2GetBooleanStatus", "NULL"],
     );
     fmu.expect_error(
-        // SAFETY: the strings are NUL-terminated literals or CStrings that outlive the call, the callback structure and arrays are live locals, and `c` is NULL or a live instance.
+        // SAFETY: the strings are NUL-terminated literals or CStrings that outlive the call, the
+        // callback structure and arrays are live locals, and `c` is NULL or a live instance.
         unsafe { fmi2GetStatus(fmu.c, FMI2_DO_STEP_STATUS, null_mut()) },
         &["fmi2GetStatus", "NULL"],
     );
@@ -407,7 +426,8 @@ fn absent_capabilities_are_errors_with_a_message() {
     // SAFETY (this and the next three calls): `fmu.c` is a live instance; the arrays are locals of
     // the length passed (the FMU does not read them anyway).
     fmu.expect_error(
-        // SAFETY: the strings are NUL-terminated literals or CStrings that outlive the call, the callback structure and arrays are live locals, and `c` is NULL or a live instance.
+        // SAFETY: the strings are NUL-terminated literals or CStrings that outlive the call, the
+        // callback structure and arrays are live locals, and `c` is NULL or a live instance.
         unsafe {
             fmi2GetDirectionalDerivative(
                 fmu.c,

@@ -68,18 +68,20 @@ fn multi_value_calls_are_all_or_nothing() {
     // A wrong-type or unknown reference among good ones.
     let vrs = [vr(Var::K), vr(Var::Substeps)];
     fmu.expect_error(
-        // SAFETY: `fmu.c` is a live instance; the arrays are locals holding at least the count passed, the strings NULL or NUL-terminated and alive.
+        // SAFETY: `fmu.c` is a live instance; the arrays are locals holding at least the count
+        // passed, the strings NULL or NUL-terminated and alive.
         unsafe { fmi2SetReal(fmu.c, vrs.as_ptr(), 2, [9.0, 3.0].as_ptr()) },
         &["substeps (Integer), not Real"],
     );
     let vrs = [vr(Var::K), 9999];
     fmu.expect_error(
-        // SAFETY: `fmu.c` is a live instance; the arrays are locals holding at least the count passed, the strings NULL or NUL-terminated and alive.
+        // SAFETY: `fmu.c` is a live instance; the arrays are locals holding at least the count
+        // passed, the strings NULL or NUL-terminated and alive.
         unsafe { fmi2SetReal(fmu.c, vrs.as_ptr(), 2, [9.0, 3.0].as_ptr()) },
         &["value reference 9999 does not exist"],
     );
     // An output among inputs.
-    fmu.expect_error(fmu.set_real(&[Var::U, Var::Y], &[1.0, 1.0]), &["y (Output"]);
+    fmu.expect_error(fmu.set_real(&[Var::U, Var::Y], &[1.0, 1.0]), &["y (output"]);
     assert_eq!(fmu.reals([Var::K, Var::D, Var::Y0, Var::U]), [4.0, 0.2, 1.0, 0.0]);
     // The initial outputs were not recomputed from a half-applied set either.
     assert_eq!(fmu.reals([Var::Y, Var::Omega]), [1.0, 2.0]);
@@ -91,15 +93,17 @@ fn multi_value_calls_are_all_or_nothing() {
     assert_eq!(fmu.integer(Var::Substeps), 4);
     let vrs = [vr(Var::Flip), vr(Var::Positive)];
     fmu.expect_error(
-        // SAFETY: `fmu.c` is a live instance; the arrays are locals holding at least the count passed, the strings NULL or NUL-terminated and alive.
+        // SAFETY: `fmu.c` is a live instance; the arrays are locals holding at least the count
+        // passed, the strings NULL or NUL-terminated and alive.
         unsafe { fmi2SetBoolean(fmu.c, vrs.as_ptr(), 2, [1, 1].as_ptr()) },
-        &["positive (Output"],
+        &["positive (output"],
     );
     assert_eq!(fmu.boolean(Var::Flip), FMI2_FALSE);
     let vrs = [vr(Var::Label), vr(Var::Label)];
     let strs = [c"first".as_ptr(), null()];
     fmu.expect_error(
-        // SAFETY: `fmu.c` is a live instance; the arrays are locals holding at least the count passed, the strings NULL or NUL-terminated and alive.
+        // SAFETY: `fmu.c` is a live instance; the arrays are locals holding at least the count
+        // passed, the strings NULL or NUL-terminated and alive.
         unsafe { fmi2SetString(fmu.c, vrs.as_ptr(), 2, strs.as_ptr()) },
         &["label: the string pointer is NULL"],
     );
@@ -124,12 +128,14 @@ fn wrong_type_and_unknown_value_references() {
         let vrs = [r];
         let mut x = 0.0;
         fmu.expect_error(
-            // SAFETY: `fmu.c` is a live instance; the arrays are locals holding at least the count passed, the strings NULL or NUL-terminated and alive.
+            // SAFETY: `fmu.c` is a live instance; the arrays are locals holding at least the count
+            // passed, the strings NULL or NUL-terminated and alive.
             unsafe { fmi2GetReal(fmu.c, vrs.as_ptr(), 1, &mut x) },
             &["fmi2GetReal", message],
         );
         fmu.expect_error(
-            // SAFETY: `fmu.c` is a live instance; the arrays are locals holding at least the count passed, the strings NULL or NUL-terminated and alive.
+            // SAFETY: `fmu.c` is a live instance; the arrays are locals holding at least the count
+            // passed, the strings NULL or NUL-terminated and alive.
             unsafe { fmi2SetReal(fmu.c, vrs.as_ptr(), 1, &1.0) },
             &["fmi2SetReal", message],
         );
@@ -137,41 +143,48 @@ fn wrong_type_and_unknown_value_references() {
     let k = [vr(Var::K)];
     let mut i = 0;
     fmu.expect_error(
-        // SAFETY: `fmu.c` is a live instance; the arrays are locals holding at least the count passed, the strings NULL or NUL-terminated and alive.
+        // SAFETY: `fmu.c` is a live instance; the arrays are locals holding at least the count
+        // passed, the strings NULL or NUL-terminated and alive.
         unsafe { fmi2GetInteger(fmu.c, k.as_ptr(), 1, &mut i) },
         &["fmi2GetInteger", "k (Real), not Integer"],
     );
     fmu.expect_error(
-        // SAFETY: `fmu.c` is a live instance; the arrays are locals holding at least the count passed, the strings NULL or NUL-terminated and alive.
+        // SAFETY: `fmu.c` is a live instance; the arrays are locals holding at least the count
+        // passed, the strings NULL or NUL-terminated and alive.
         unsafe { fmi2SetInteger(fmu.c, k.as_ptr(), 1, &1) },
         &["fmi2SetInteger", "k (Real), not Integer"],
     );
     let mut b = 0;
     fmu.expect_error(
-        // SAFETY: `fmu.c` is a live instance; the arrays are locals holding at least the count passed, the strings NULL or NUL-terminated and alive.
+        // SAFETY: `fmu.c` is a live instance; the arrays are locals holding at least the count
+        // passed, the strings NULL or NUL-terminated and alive.
         unsafe { fmi2GetBoolean(fmu.c, k.as_ptr(), 1, &mut b) },
         &["fmi2GetBoolean", "not Boolean"],
     );
     fmu.expect_error(
-        // SAFETY: `fmu.c` is a live instance; the arrays are locals holding at least the count passed, the strings NULL or NUL-terminated and alive.
+        // SAFETY: `fmu.c` is a live instance; the arrays are locals holding at least the count
+        // passed, the strings NULL or NUL-terminated and alive.
         unsafe { fmi2SetBoolean(fmu.c, k.as_ptr(), 1, &1) },
         &["fmi2SetBoolean", "not Boolean"],
     );
     let mut s = null();
     fmu.expect_error(
-        // SAFETY: `fmu.c` is a live instance; the arrays are locals holding at least the count passed, the strings NULL or NUL-terminated and alive.
+        // SAFETY: `fmu.c` is a live instance; the arrays are locals holding at least the count
+        // passed, the strings NULL or NUL-terminated and alive.
         unsafe { fmi2GetString(fmu.c, k.as_ptr(), 1, &mut s) },
         &["fmi2GetString", "not String"],
     );
     fmu.expect_error(
-        // SAFETY: `fmu.c` is a live instance; the arrays are locals holding at least the count passed, the strings NULL or NUL-terminated and alive.
+        // SAFETY: `fmu.c` is a live instance; the arrays are locals holding at least the count
+        // passed, the strings NULL or NUL-terminated and alive.
         unsafe { fmi2SetString(fmu.c, k.as_ptr(), 1, &c"x".as_ptr()) },
         &["fmi2SetString", "not String"],
     );
     // A getter with one bad reference among good ones fails as a whole.
     let vrs = [vr(Var::K), 999];
     let mut out = [0.0; 2];
-    // SAFETY: `fmu.c` is a live instance; the arrays are locals holding at least the count passed, the strings NULL or NUL-terminated and alive.
+    // SAFETY: `fmu.c` is a live instance; the arrays are locals holding at least the count passed,
+    // the strings NULL or NUL-terminated and alive.
     fmu.expect_error(unsafe { fmi2GetReal(fmu.c, vrs.as_ptr(), 2, out.as_mut_ptr()) }, &["999"]);
 }
 
@@ -181,7 +194,8 @@ fn null_arrays() {
     fmu.expect_ok(fmu.enter_init());
     let k = [vr(Var::K)];
     let mut x = [0.0];
-    // SAFETY: `fmu.c` is a live instance; the arrays are locals holding at least the count passed, the strings NULL or NUL-terminated and alive.
+    // SAFETY: `fmu.c` is a live instance; the arrays are locals holding at least the count passed,
+    // the strings NULL or NUL-terminated and alive.
     unsafe {
         // nvr > 0 with a NULL vr or value array: refused with a message.
         let label = [vr(Var::Label)];
@@ -219,7 +233,8 @@ fn null_arrays() {
 fn booleans_are_c_booleans() {
     let fmu = Fmu::new("bools");
     let flip = [vr(Var::Flip)];
-    // SAFETY: `fmu.c` is a live instance; the arrays are locals holding at least the count passed, the strings NULL or NUL-terminated and alive.
+    // SAFETY: `fmu.c` is a live instance; the arrays are locals holding at least the count passed,
+    // the strings NULL or NUL-terminated and alive.
     fmu.expect_ok(unsafe { fmi2SetBoolean(fmu.c, flip.as_ptr(), 1, &-5) });
     fmu.expect_ok(fmu.enter_init());
     assert_eq!(fmu.boolean(Var::Flip), FMI2_TRUE);
@@ -235,7 +250,9 @@ fn strings() {
     fmu.expect_ok(fmu.enter_init());
     let (s, first) = fmu.get_string_ptrs(&[Var::Label, Var::Label]);
     fmu.expect_ok(s);
-    assert_ne!(first[0], first[1]);
+    // One buffer per variable (what is reserved is bounded by the table, not by nvr): a
+    // variable named twice gets the same pointer.
+    assert_eq!(first[0], first[1]);
     // Valid until the next fmi2GetString, whatever happens in between.
     fmu.expect_ok(fmu.set_string(&[Var::Label], &["second"]));
     fmu.expect_ok(fmu.set_real(&[Var::K], &[3.0]));
@@ -245,7 +262,8 @@ fn strings() {
     fmu.expect_ok(fmu.exit_init());
     fmu.run(0.0, 0.1, 3);
     for p in first {
-        // SAFETY: `fmu.c` is a live instance; the arrays are locals holding at least the count passed, the strings NULL or NUL-terminated and alive.
+        // SAFETY: `fmu.c` is a live instance; the arrays are locals holding at least the count
+        // passed, the strings NULL or NUL-terminated and alive.
         assert_eq!(unsafe { CStr::from_ptr(p) }.to_str(), Ok("grüße"));
     }
     assert_eq!(fmu.string(Var::Label), "second");
@@ -254,13 +272,15 @@ fn strings() {
     fmu.expect_ok(fmu.reset());
     let label = [vr(Var::Label)];
     fmu.expect_error(
-        // SAFETY: `fmu.c` is a live instance; the arrays are locals holding at least the count passed, the strings NULL or NUL-terminated and alive.
+        // SAFETY: `fmu.c` is a live instance; the arrays are locals holding at least the count
+        // passed, the strings NULL or NUL-terminated and alive.
         unsafe { fmi2SetString(fmu.c, label.as_ptr(), 1, &null()) },
         &["fmi2SetString", "label: the string pointer is NULL"],
     );
     let bad = [0xffu8, 0xfe, 0];
     fmu.expect_error(
-        // SAFETY: `fmu.c` is a live instance; the arrays are locals holding at least the count passed, the strings NULL or NUL-terminated and alive.
+        // SAFETY: `fmu.c` is a live instance; the arrays are locals holding at least the count
+        // passed, the strings NULL or NUL-terminated and alive.
         unsafe { fmi2SetString(fmu.c, label.as_ptr(), 1, &(bad.as_ptr() as fmi2String)) },
         &["label: the string is not valid UTF-8"],
     );
@@ -274,7 +294,8 @@ fn strings() {
 
 fn set_logging(fmu: &Fmu, on: bool, categories: &[&CStr]) -> fmi2Status {
     let ptrs: Vec<fmi2String> = categories.iter().map(|c| c.as_ptr()).collect();
-    // SAFETY: `fmu.c` is a live instance; the arrays are locals holding at least the count passed, the strings NULL or NUL-terminated and alive.
+    // SAFETY: `fmu.c` is a live instance; the arrays are locals holding at least the count passed,
+    // the strings NULL or NUL-terminated and alive.
     unsafe {
         fmi2SetDebugLogging(
             fmu.c,
@@ -395,12 +416,14 @@ fn every_declared_category_is_accepted_and_unknown_ones_refused() {
     fmu.expect_error(set_logging(&fmu, true, &[c"logcalls"]), &["\"logcalls\""]);
     // NULL category array / NULL entry.
     fmu.expect_error(
-        // SAFETY: `fmu.c` is a live instance; the arrays are locals holding at least the count passed, the strings NULL or NUL-terminated and alive.
+        // SAFETY: `fmu.c` is a live instance; the arrays are locals holding at least the count
+        // passed, the strings NULL or NUL-terminated and alive.
         unsafe { fmi2SetDebugLogging(fmu.c, FMI2_TRUE, 1, null()) },
         &["categories must not be NULL"],
     );
     fmu.expect_error(
-        // SAFETY: `fmu.c` is a live instance; the arrays are locals holding at least the count passed, the strings NULL or NUL-terminated and alive.
+        // SAFETY: `fmu.c` is a live instance; the arrays are locals holding at least the count
+        // passed, the strings NULL or NUL-terminated and alive.
         unsafe { fmi2SetDebugLogging(fmu.c, FMI2_TRUE, 1, [null()].as_ptr()) },
         &["a category name is NULL"],
     );
@@ -415,4 +438,71 @@ fn explicitly_silenced_error_category() {
     assert!(fmu.logs().is_empty());
     fmu.expect_ok(set_logging(&fmu, true, &[c"logStatusError"]));
     fmu.expect_error(fmu.do_step(0.0, 0.1), &["fmi2DoStep"]);
+}
+
+/// Issue 11: a length the importer got wrong must not make the FMU reserve memory in proportion
+/// to it (fmi2GetString with nvr = 2^36 used to abort the host on a 1.6 TB allocation). The
+/// arrays here are short: the FMU reads the references one at a time, refuses at the first bad
+/// one (the second element) and never reads or writes further.
+#[test]
+fn a_huge_nvr_is_refused_at_the_first_bad_reference_without_allocating() {
+    const NVR: usize = 1 << 36;
+    let fmu = Fmu::new("huge");
+    fmu.init();
+    let bad = 9999;
+    let reals = [vr(Var::K), bad];
+    let integers = [vr(Var::Substeps), bad];
+    let booleans = [vr(Var::Flip), bad];
+    let strings = [vr(Var::Label), bad];
+    let mut r = [0.0; 2];
+    let mut i = [0; 2];
+    let mut b = [0; 2];
+    let mut s = [null(); 2];
+    let label = c"x".as_ptr();
+    let (rp, ip, bp, sp) = (r.as_mut_ptr(), i.as_mut_ptr(), b.as_mut_ptr(), s.as_mut_ptr());
+    let u = [vr(Var::U), bad];
+    let call = |name: &str| {
+        // SAFETY: `fmu.c` is a live instance. The arrays hold 2 elements, not NVR: that is the
+        // importer's mistake under test, and the FMU reads only up to the bad second reference
+        // (and writes nothing) before refusing.
+        unsafe {
+            match name {
+                "fmi2GetReal" => fmi2GetReal(fmu.c, reals.as_ptr(), NVR, rp),
+                "fmi2GetInteger" => fmi2GetInteger(fmu.c, integers.as_ptr(), NVR, ip),
+                "fmi2GetBoolean" => fmi2GetBoolean(fmu.c, booleans.as_ptr(), NVR, bp),
+                "fmi2GetString" => fmi2GetString(fmu.c, strings.as_ptr(), NVR, sp),
+                "fmi2SetReal" => fmi2SetReal(fmu.c, u.as_ptr(), NVR, [1.0; 2].as_ptr()),
+                "fmi2SetInteger" => fmi2SetInteger(fmu.c, integers.as_ptr(), NVR, [1; 2].as_ptr()),
+                "fmi2SetBoolean" => fmi2SetBoolean(fmu.c, booleans.as_ptr(), NVR, [1; 2].as_ptr()),
+                "fmi2SetString" => fmi2SetString(fmu.c, strings.as_ptr(), NVR, [label; 2].as_ptr()),
+                _ => unreachable!("{name}"),
+            }
+        }
+    };
+    let calls = [
+        "fmi2GetReal",
+        "fmi2GetInteger",
+        "fmi2GetBoolean",
+        "fmi2GetString",
+        "fmi2SetReal",
+        "fmi2SetInteger",
+        "fmi2SetBoolean",
+        "fmi2SetString",
+    ];
+    for name in calls {
+        let status = call(name);
+        assert_eq!(status, fmi2Error, "{name}: {:#?}", fmu.logs());
+        fmu.assert_logged(fmi2Error, &[name, "value reference 9999 does not exist"]);
+        fmu.clear_logs();
+    }
+    // Nothing was written to the outputs, nothing set.
+    assert_eq!((r, i, b), ([0.0; 2], [0; 2], [0; 2]));
+    assert!(s.iter().all(|p| p.is_null()));
+    assert_eq!((fmu.real(Var::U), fmu.boolean(Var::Flip)), (0.0, FMI2_FALSE));
+    // The same for fmi2SetDebugLogging's category list.
+    let cats = [c"logEvents".as_ptr(), c"nope".as_ptr()];
+    // SAFETY: as above: two names, the second unknown.
+    let status = unsafe { fmi2SetDebugLogging(fmu.c, FMI2_TRUE, NVR, cats.as_ptr()) };
+    fmu.expect_error(status, &["unknown log category \"nope\""]);
+    fmu.run(0.0, 0.1, 2);
 }

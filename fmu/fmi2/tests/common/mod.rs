@@ -274,7 +274,8 @@ impl Fmu {
         let callbacks = callbacks(&rec);
         let cname = CString::new(name).unwrap();
         let res = resources.map(|r| CString::new(r).unwrap());
-        // SAFETY: `self.c` is this Fmu's live instance; the other pointers are NULL or locals holding the count passed.
+        // SAFETY: `self.c` is this Fmu's live instance; the other pointers are NULL or locals
+        // holding the count passed.
         let c = unsafe {
             fmi2Instantiate(
                 cname.as_ptr(),
@@ -406,7 +407,8 @@ impl Fmu {
 
     pub fn time(&self) -> f64 {
         let mut t = f64::NAN;
-        // SAFETY: `self.c` is this Fmu's live instance; the other pointers are NULL or locals holding the count passed.
+        // SAFETY: `self.c` is this Fmu's live instance; the other pointers are NULL or locals
+        // holding the count passed.
         assert_eq!(unsafe { fmi2GetRealStatus(self.c, FMI2_LAST_SUCCESSFUL_TIME, &mut t) }, fmi2OK);
         t
     }
@@ -416,20 +418,23 @@ impl Fmu {
     pub fn set_real(&self, vars: &[impl actccs_fmi2::VarId], values: &[f64]) -> fmi2Status {
         assert_eq!(vars.len(), values.len());
         let vrs: Vec<_> = vars.iter().map(|v| vr(*v)).collect();
-        // SAFETY: `self.c` is this Fmu's live instance; the other pointers are NULL or locals holding the count passed.
+        // SAFETY: `self.c` is this Fmu's live instance; the other pointers are NULL or locals
+        // holding the count passed.
         unsafe { fmi2SetReal(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr()) }
     }
     pub fn set_integer(&self, vars: &[impl actccs_fmi2::VarId], values: &[i32]) -> fmi2Status {
         assert_eq!(vars.len(), values.len());
         let vrs: Vec<_> = vars.iter().map(|v| vr(*v)).collect();
-        // SAFETY: `self.c` is this Fmu's live instance; the other pointers are NULL or locals holding the count passed.
+        // SAFETY: `self.c` is this Fmu's live instance; the other pointers are NULL or locals
+        // holding the count passed.
         unsafe { fmi2SetInteger(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr()) }
     }
     pub fn set_boolean(&self, vars: &[impl actccs_fmi2::VarId], values: &[bool]) -> fmi2Status {
         assert_eq!(vars.len(), values.len());
         let vrs: Vec<_> = vars.iter().map(|v| vr(*v)).collect();
         let values: Vec<fmi2Boolean> = values.iter().map(|b| *b as fmi2Boolean).collect();
-        // SAFETY: `self.c` is this Fmu's live instance; the other pointers are NULL or locals holding the count passed.
+        // SAFETY: `self.c` is this Fmu's live instance; the other pointers are NULL or locals
+        // holding the count passed.
         unsafe { fmi2SetBoolean(self.c, vrs.as_ptr(), vrs.len(), values.as_ptr()) }
     }
     pub fn set_string(&self, vars: &[impl actccs_fmi2::VarId], values: &[&str]) -> fmi2Status {
@@ -437,28 +442,32 @@ impl Fmu {
         let vrs: Vec<_> = vars.iter().map(|v| vr(*v)).collect();
         let owned: Vec<CString> = values.iter().map(|s| CString::new(*s).unwrap()).collect();
         let ptrs: Vec<fmi2String> = owned.iter().map(|s| s.as_ptr()).collect();
-        // SAFETY: `self.c` is this Fmu's live instance; the other pointers are NULL or locals holding the count passed.
+        // SAFETY: `self.c` is this Fmu's live instance; the other pointers are NULL or locals
+        // holding the count passed.
         unsafe { fmi2SetString(self.c, vrs.as_ptr(), vrs.len(), ptrs.as_ptr()) }
     }
 
     pub fn get_real(&self, vars: &[impl actccs_fmi2::VarId]) -> (fmi2Status, Vec<f64>) {
         let vrs: Vec<_> = vars.iter().map(|v| vr(*v)).collect();
         let mut out = vec![f64::from_bits(0x7ff8_dead_beef_0000); vrs.len()];
-        // SAFETY: `self.c` is this Fmu's live instance; the other pointers are NULL or locals holding the count passed.
+        // SAFETY: `self.c` is this Fmu's live instance; the other pointers are NULL or locals
+        // holding the count passed.
         let s = unsafe { fmi2GetReal(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) };
         (s, out)
     }
     pub fn get_integer(&self, vars: &[impl actccs_fmi2::VarId]) -> (fmi2Status, Vec<i32>) {
         let vrs: Vec<_> = vars.iter().map(|v| vr(*v)).collect();
         let mut out = vec![i32::MIN; vrs.len()];
-        // SAFETY: `self.c` is this Fmu's live instance; the other pointers are NULL or locals holding the count passed.
+        // SAFETY: `self.c` is this Fmu's live instance; the other pointers are NULL or locals
+        // holding the count passed.
         let s = unsafe { fmi2GetInteger(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) };
         (s, out)
     }
     pub fn get_boolean(&self, vars: &[impl actccs_fmi2::VarId]) -> (fmi2Status, Vec<fmi2Boolean>) {
         let vrs: Vec<_> = vars.iter().map(|v| vr(*v)).collect();
         let mut out = vec![-7; vrs.len()];
-        // SAFETY: `self.c` is this Fmu's live instance; the other pointers are NULL or locals holding the count passed.
+        // SAFETY: `self.c` is this Fmu's live instance; the other pointers are NULL or locals
+        // holding the count passed.
         let s = unsafe { fmi2GetBoolean(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) };
         (s, out)
     }
@@ -469,7 +478,8 @@ impl Fmu {
     ) -> (fmi2Status, Vec<fmi2String>) {
         let vrs: Vec<_> = vars.iter().map(|v| vr(*v)).collect();
         let mut out = vec![null(); vrs.len()];
-        // SAFETY: `self.c` is this Fmu's live instance; the other pointers are NULL or locals holding the count passed.
+        // SAFETY: `self.c` is this Fmu's live instance; the other pointers are NULL or locals
+        // holding the count passed.
         let s = unsafe { fmi2GetString(self.c, vrs.as_ptr(), vrs.len(), out.as_mut_ptr()) };
         (s, out)
     }
@@ -500,14 +510,16 @@ impl Fmu {
     pub fn string(&self, var: impl actccs_fmi2::VarId) -> String {
         let (s, v) = self.get_string_ptrs(&[var]);
         assert_eq!(s, fmi2OK, "fmi2GetString {var:?}: {:#?}", self.logs());
-        // SAFETY: `self.c` is this Fmu's live instance; the other pointers are NULL or locals holding the count passed.
+        // SAFETY: `self.c` is this Fmu's live instance; the other pointers are NULL or locals
+        // holding the count passed.
         unsafe { CStr::from_ptr(v[0]) }.to_str().unwrap().to_string()
     }
 
     // --- FMU state ----------------------------------------------------------------------------
 
     pub fn get_state_into(&self, state: &mut fmi2FMUstate) -> fmi2Status {
-        // SAFETY: `self.c` is this Fmu's live instance; the other pointers are NULL or locals holding the count passed.
+        // SAFETY: `self.c` is this Fmu's live instance; the other pointers are NULL or locals
+        // holding the count passed.
         unsafe { fmi2GetFMUstate(self.c, state) }
     }
     #[track_caller]
@@ -522,21 +534,24 @@ impl Fmu {
         unsafe { fmi2SetFMUstate(self.c, state) }
     }
     pub fn free_state(&self, state: &mut fmi2FMUstate) -> fmi2Status {
-        // SAFETY: `self.c` is this Fmu's live instance; the other pointers are NULL or locals holding the count passed.
+        // SAFETY: `self.c` is this Fmu's live instance; the other pointers are NULL or locals
+        // holding the count passed.
         unsafe { fmi2FreeFMUstate(self.c, state) }
     }
     #[track_caller]
     pub fn serialize(&self, state: fmi2FMUstate) -> Vec<u8> {
         let mut size = usize::MAX;
         assert_eq!(
-            // SAFETY: `self.c` is this Fmu's live instance; the other pointers are NULL or locals holding the count passed.
+            // SAFETY: `self.c` is this Fmu's live instance; the other pointers are NULL or locals
+            // holding the count passed.
             unsafe { fmi2SerializedFMUstateSize(self.c, state, &mut size) },
             fmi2OK,
             "{:#?}",
             self.logs()
         );
         let mut bytes = vec![0u8; size];
-        // SAFETY: `self.c` is this Fmu's live instance; the other pointers are NULL or locals holding the count passed.
+        // SAFETY: `self.c` is this Fmu's live instance; the other pointers are NULL or locals
+        // holding the count passed.
         let s = unsafe {
             fmi2SerializeFMUstate(self.c, state, bytes.as_mut_ptr() as *mut fmi2Byte, size)
         };
@@ -544,7 +559,8 @@ impl Fmu {
         bytes
     }
     pub fn deserialize_into(&self, bytes: &[u8], state: &mut fmi2FMUstate) -> fmi2Status {
-        // SAFETY: `self.c` is this Fmu's live instance; the other pointers are NULL or locals holding the count passed.
+        // SAFETY: `self.c` is this Fmu's live instance; the other pointers are NULL or locals
+        // holding the count passed.
         unsafe {
             fmi2DeSerializeFMUstate(self.c, bytes.as_ptr() as *const fmi2Byte, bytes.len(), state)
         }
@@ -554,7 +570,8 @@ impl Fmu {
 impl Fmu {
     /// fmi2FreeInstance now (instead of on drop); returns what was logged until then.
     pub fn free(mut self) -> Vec<Record> {
-        // SAFETY: `self.c` is this Fmu's live instance; the other pointers are NULL or locals holding the count passed.
+        // SAFETY: `self.c` is this Fmu's live instance; the other pointers are NULL or locals
+        // holding the count passed.
         unsafe { fmi2FreeInstance(self.c) };
         self.c = null_mut();
         self.rec.take()
@@ -563,7 +580,8 @@ impl Fmu {
 
 impl Drop for Fmu {
     fn drop(&mut self) {
-        // SAFETY: `self.c` is this Fmu's live instance; the other pointers are NULL or locals holding the count passed.
+        // SAFETY: `self.c` is this Fmu's live instance; the other pointers are NULL or locals
+        // holding the count passed.
         unsafe { fmi2FreeInstance(self.c) };
     }
 }
