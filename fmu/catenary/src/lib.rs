@@ -6,7 +6,7 @@
 //! contact law with the inputs held over the step (model.md §2: outputs that depend on inputs
 //! are computed inside fmi2DoStep) and samples the monitors at the step's end.
 
-use actccs_fmi2::{declare_variables, Context, Model, ModelInfo, StepError, Variable};
+use actccs_fmi2::{declare_variables, Context, Model, ModelError, ModelInfo, StepError, Variable};
 use actccs_fmu_glue::lookup;
 use actccs_model::catenary::{
     contact, ContactInputs, ContactOutputs, ContactParams, Line, Monitors,
@@ -73,19 +73,19 @@ struct Setup {
 }
 
 impl Setup {
-    fn from_parameters(ctx: &Context<'_>) -> Result<Setup, String> {
+    fn from_parameters(ctx: &Context<'_>) -> Result<Setup, ModelError> {
         let mut get = lookup::<CatenaryFmu>(ctx.values);
-        let line = Line::from_lookup(&mut get).map_err(|e| e.to_string())?;
-        let contact = ContactParams::from_lookup(&mut get).map_err(|e| e.to_string())?;
+        let line = Line::from_lookup(&mut get)?;
+        let contact = ContactParams::from_lookup(&mut get)?;
         let setup = Setup { line, contact, monitor_from: ctx.values.real(Var::MonitorFrom) };
         setup.validate()?;
         Ok(setup)
     }
 
     /// The line validates itself when it is built (also from an FMU state); the rest here.
-    fn validate(&self) -> Result<(), String> {
-        self.contact.validate().map_err(|e| e.to_string())?;
-        require_finite("monitor_from", self.monitor_from).map_err(|e| e.to_string())
+    fn validate(&self) -> Result<(), ModelError> {
+        self.contact.validate()?;
+        Ok(require_finite("monitor_from", self.monitor_from)?)
     }
 
     fn evaluate(&self, ctx: &Context<'_>) -> ContactOutputs {
@@ -125,17 +125,13 @@ fn write_outputs(ctx: &mut Context<'_>, out: &ContactOutputs, monitors: &Monitor
 }
 
 impl Model for CatenaryFmu {
-    const INFO: ModelInfo = ModelInfo {
-        identifier: "Catenary",
-        description: "ACTCCS trolleybus overhead wire: sag, varying stiffness, line layout, unilateral/bilateral contact law, gap and de-wirement monitors",
-        version: env!("CARGO_PKG_VERSION"),
-        start_time: 0.0,
-        stop_time: 30.0,
-        step_size: 1e-3,
-    };
+    const INFO: ModelInfo = actccs_fmu_glue::model_info!(
+        "Catenary",
+        "ACTCCS trolleybus overhead wire: sag, varying stiffness, line layout, unilateral/bilateral contact law, gap and de-wirement monitors"
+    );
     const VARIABLES: &'static [Variable] = VARIABLES;
 
-    fn initialize(&mut self, ctx: &mut Context<'_>, last: bool) -> Result<(), String> {
+    fn initialize(&mut self, ctx: &mut Context<'_>, last: bool) -> Result<(), ModelError> {
         let setup = Setup::from_parameters(ctx)?;
         let out = setup.evaluate(ctx);
         self.monitors = Monitors::default();
@@ -154,45 +150,24 @@ impl Model for CatenaryFmu {
     }
 
     fn do_step(&mut self, ctx: &mut Context<'_>, time: f64, h: f64) -> Result<(), StepError> {
-        let setup = self.setup.as_ref().ok_or("stepping before initialization")?;
+        let setup =
+            self.setup.as_ref().ok_or_else(|| ModelError::new("stepping before initialization"))?;
         let out = setup.evaluate(ctx);
         self.monitors.sample(time + h, h, setup.monitor_from, &out);
         write_outputs(ctx, &out, &self.monitors);
         Ok(())
     }
 
-    fn check_restored(&self) -> Result<(), String> {
+    fn check_restored(&self) -> Result<(), ModelError> {
         self.setup.as_ref().map_or(Ok(()), Setup::validate)
     }
 }
 
 actccs_fmi2::export_fmu!(CatenaryFmu);
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use actccs_fmu_glue::parameters_asked;
-
-    #[test]
-    fn the_variable_table_is_consistent() {
-        actccs_fmi2::validate_table(VARIABLES).unwrap();
-    }
-
-    #[test]
-    fn every_parameter_name_the_physics_asks_for_is_declared_with_its_type() {
-        // The table's start values are the physics crate's defaults.
-        let asked = parameters_asked::<CatenaryFmu>(|get| {
-            let line = Line::from_lookup(get).unwrap();
-            assert_eq!(line, Line::uniform(actccs_model::catenary::SpanParams::default()).unwrap());
-            assert_eq!(ContactParams::from_lookup(get).unwrap(), ContactParams::default());
-        });
-        assert_eq!(asked.len(), 10);
-    }
-
-    #[test]
-    fn the_model_description_is_written() {
-        let xml = actccs_model_description::model_description::<CatenaryFmu>().unwrap();
-        assert!(xml.contains("modelIdentifier=\"Catenary\""));
-        assert!(xml.contains(&actccs_fmi2::guid_of::<CatenaryFmu>()));
-    }
-}
+actccs_fmu_glue::contract_tests!(CatenaryFmu, parameters: 10, |get| {
+    // The table's start values are the physics crate's defaults.
+    let line = Line::from_lookup(get).unwrap();
+    assert_eq!(line, Line::uniform(actccs_model::catenary::SpanParams::default()).unwrap());
+    assert_eq!(ContactParams::from_lookup(get).unwrap(), ContactParams::default());
+});

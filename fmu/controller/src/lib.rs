@@ -1,7 +1,7 @@
 //! The PAIController FMU (model.md §6): phase-advance + integrator control of the contact force
 //! at F_ref, and position control for planned lowering and raising at crossroads.
 
-use actccs_fmi2::{declare_variables, Context, Model, ModelInfo, StepError, Variable};
+use actccs_fmi2::{declare_variables, Context, Model, ModelError, ModelInfo, StepError, Variable};
 use actccs_fmu_glue::lookup;
 use actccs_model::controller::{Controller, ControllerInputs, ControllerOutputs, ControllerParams};
 use serde::{Deserialize, Serialize};
@@ -72,20 +72,15 @@ fn write_outputs(ctx: &mut Context<'_>, out: &ControllerOutputs) {
 }
 
 impl Model for ControllerFmu {
-    const INFO: ModelInfo = ModelInfo {
-        identifier: "PAIController",
-        description: "ACTCCS active pantograph controller: PA-I contact force control at F_ref, position control for planned de-/re-wiring",
-        version: env!("CARGO_PKG_VERSION"),
-        start_time: 0.0,
-        stop_time: 30.0,
-        step_size: 1e-3,
-    };
+    const INFO: ModelInfo = actccs_fmu_glue::model_info!(
+        "PAIController",
+        "ACTCCS active pantograph controller: PA-I contact force control at F_ref, position control for planned de-/re-wiring"
+    );
     const VARIABLES: &'static [Variable] = VARIABLES;
 
-    fn initialize(&mut self, ctx: &mut Context<'_>, last: bool) -> Result<(), String> {
-        let params = ControllerParams::from_lookup(&mut lookup::<ControllerFmu>(ctx.values))
-            .map_err(|e| e.to_string())?;
-        let mut controller = Controller::new(params).map_err(|e| e.to_string())?;
+    fn initialize(&mut self, ctx: &mut Context<'_>, last: bool) -> Result<(), ModelError> {
+        let params = ControllerParams::from_lookup(&mut lookup::<ControllerFmu>(ctx.values))?;
+        let mut controller = Controller::new(params)?;
         let u = inputs(ctx);
         controller.start(&u);
         write_outputs(ctx, &controller.outputs(&u));
@@ -101,20 +96,23 @@ impl Model for ControllerFmu {
         Ok(())
     }
 
-    fn check_restored(&self) -> Result<(), String> {
-        self.controller.as_ref().map_or(Ok(()), |c| c.check_restored().map_err(|e| e.to_string()))
+    fn check_restored(&self) -> Result<(), ModelError> {
+        Ok(self.controller.as_ref().map_or(Ok(()), |c| c.check_restored())?)
     }
 
     fn do_step(&mut self, ctx: &mut Context<'_>, time: f64, h: f64) -> Result<(), StepError> {
-        let controller = self.controller.as_mut().ok_or("stepping before initialization")?;
+        let controller = self
+            .controller
+            .as_mut()
+            .ok_or_else(|| ModelError::new("stepping before initialization"))?;
         // F_ref is tunable: the importer may change it between steps.
         let f_ref = ctx.values.real(Var::FRef);
         if f_ref != controller.params().f_ref {
-            controller.set_f_ref(f_ref).map_err(|e| e.to_string())?;
+            controller.set_f_ref(f_ref)?;
         }
         let u = inputs(ctx);
         let before = controller.mode();
-        controller.step(&u, h, self.solver_step).map_err(|e| StepError::Refused(e.to_string()))?;
+        controller.step(&u, h, self.solver_step).map_err(StepError::refused)?;
         let after = controller.mode();
         if after != before {
             ctx.event(&format!(
@@ -131,28 +129,7 @@ impl Model for ControllerFmu {
 
 actccs_fmi2::export_fmu!(ControllerFmu);
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use actccs_fmu_glue::parameters_asked;
-
-    #[test]
-    fn the_variable_table_is_consistent() {
-        actccs_fmi2::validate_table(VARIABLES).unwrap();
-    }
-
-    #[test]
-    fn every_parameter_name_the_physics_asks_for_is_declared_with_its_type() {
-        // The table's start values are the physics crate's defaults.
-        let asked = parameters_asked::<ControllerFmu>(|get| {
-            assert_eq!(ControllerParams::from_lookup(get).unwrap(), ControllerParams::default());
-        });
-        assert_eq!(asked.len(), 18);
-    }
-
-    #[test]
-    fn the_model_description_is_written() {
-        let xml = actccs_model_description::model_description::<ControllerFmu>().unwrap();
-        assert!(xml.contains("modelIdentifier=\"PAIController\""));
-    }
-}
+actccs_fmu_glue::contract_tests!(ControllerFmu, parameters: 18, |get| {
+    // The table's start values are the physics crate's defaults.
+    assert_eq!(ControllerParams::from_lookup(get).unwrap(), ControllerParams::default());
+});

@@ -1123,8 +1123,8 @@ pub unsafe fn do_step<M: Model>(
                     instance.state = LifeState::StepComplete;
                     fmi2OK
                 }
-                Err(StepError::Refused(message)) => discard(instance, F, &message),
-                Err(StepError::Failed(message)) => fail(instance, F, &message),
+                Err(StepError::Refused(error)) => discard(instance, F, error.message()),
+                Err(StepError::Failed(error)) => fail(instance, F, error.message()),
             };
             instance.last_step_status = status;
             status

@@ -8,7 +8,7 @@ use crate::fmu_state::Snapshot;
 use crate::guid::{fnv1a, guid};
 use crate::lifecycle::LifeState;
 use crate::logger::Logger;
-use crate::model::{Context, Model, StepError};
+use crate::model::{Context, Model, ModelError, StepError};
 use crate::values::{Value, Values};
 use crate::variables::{Causality, VarType};
 
@@ -110,7 +110,7 @@ impl<M: Model> Instance<M> {
     /// Runs the model's initialization and checks what it produced.
     pub(crate) fn initialize(&mut self, last: bool) -> Result<(), String> {
         let mut ctx = Context { values: &mut self.values, logger: &self.logger };
-        self.model.initialize(&mut ctx, last)?;
+        self.model.initialize(&mut ctx, last).map_err(|e| e.to_string())?;
         self.init_dirty = false;
         self.check_outputs(|| "initialization".to_string())
     }
@@ -119,7 +119,8 @@ impl<M: Model> Instance<M> {
     pub(crate) fn step(&mut self, time: f64, h: f64) -> Result<(), StepError> {
         let mut ctx = Context { values: &mut self.values, logger: &self.logger };
         self.model.do_step(&mut ctx, time, h)?;
-        Ok(self.check_outputs(|| format!("the step from t = {time} by {h}"))?)
+        self.check_outputs(|| format!("the step from t = {time} by {h}"))
+            .map_err(|message| StepError::Failed(ModelError::new(message)))
     }
 
     /// A non-finite output is an error, never a silent NaN handed to the importer. `when` is

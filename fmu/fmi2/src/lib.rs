@@ -25,7 +25,7 @@ pub mod variables;
 
 pub use export::EXPORTED_FUNCTIONS;
 pub use instance::guid_of;
-pub use model::{Context, Model, StepError};
+pub use model::{Context, Model, ModelError, StepError};
 pub use names::FmiName;
 pub use values::{Value, Values};
 pub use variables::{

@@ -1,6 +1,8 @@
 //! What an FMU implements to be served by this layer: its description, its variables, and two
 //! functions of the physics. It never sees a C pointer.
 
+use std::fmt;
+
 use serde::{de::DeserializeOwned, Serialize};
 
 use crate::logger::Logger;
@@ -19,7 +21,7 @@ pub trait Model: Default + Clone + Serialize + DeserializeOwned + 'static {
     /// Called in initialization mode whenever a value is read after one was set (`last` false:
     /// the importer may still be propagating values, so a missing input is not yet an error),
     /// and once more at fmi2ExitInitializationMode (`last` true: the state is final).
-    fn initialize(&mut self, ctx: &mut Context<'_>, last: bool) -> Result<(), String>;
+    fn initialize(&mut self, ctx: &mut Context<'_>, last: bool) -> Result<(), ModelError>;
 
     /// Advances from `time` by `h` (> 0) with the inputs in `ctx` held, and writes the outputs.
     fn do_step(&mut self, ctx: &mut Context<'_>, time: f64, h: f64) -> Result<(), StepError>;
@@ -28,7 +30,40 @@ pub trait Model: Default + Clone + Serialize + DeserializeOwned + 'static {
     /// bytes may not be ones this FMU wrote (the checksum guards against corruption, not
     /// forgery), so whatever `initialize` validated must be validated again here, and anything
     /// derived from it must match what it derives.
-    fn check_restored(&self) -> Result<(), String>;
+    fn check_restored(&self) -> Result<(), ModelError>;
+}
+
+/// Why a model cannot initialize, step or take a restored state: a message that names the
+/// variable as declared and its value (the export layer logs it with the function's name).
+///
+/// Any `std::error::Error` converts with `?` (the physics crate's errors among them), so the
+/// FMU crates need no `.map_err(|e| e.to_string())`. It is deliberately not an `Error` itself:
+/// that blanket conversion would otherwise overlap with `From<T> for T`.
+#[derive(Debug, Clone, PartialEq)]
+pub struct ModelError {
+    message: String,
+}
+
+impl ModelError {
+    pub fn new(message: impl Into<String>) -> Self {
+        ModelError { message: message.into() }
+    }
+
+    pub fn message(&self) -> &str {
+        &self.message
+    }
+}
+
+impl fmt::Display for ModelError {
+    fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
+        f.write_str(&self.message)
+    }
+}
+
+impl<E: std::error::Error> From<E> for ModelError {
+    fn from(error: E) -> Self {
+        ModelError::new(error.to_string())
+    }
 }
 
 /// Why fmi2DoStep did not complete, with the message logged.
@@ -37,21 +72,28 @@ pub enum StepError {
     /// The step cannot be taken as asked (e.g. it would need more solver steps than allowed)
     /// and nothing changed: fmi2Discard, fmi2LastSuccessfulTime is the step's start, and the
     /// importer may retry with a shorter step.
-    Refused(String),
+    Refused(ModelError),
     /// The model failed part-way: fmi2Error, the instance moves to the Error state (FMI 2.0
     /// §4.2.4).
-    Failed(String),
+    Failed(ModelError),
 }
 
-impl From<String> for StepError {
-    fn from(message: String) -> Self {
-        StepError::Failed(message)
+impl StepError {
+    /// A refusal (fmi2Discard) for any error: `.map_err(StepError::refused)`.
+    pub fn refused(error: impl Into<ModelError>) -> Self {
+        StepError::Refused(error.into())
     }
 }
 
-impl From<&str> for StepError {
-    fn from(message: &str) -> Self {
-        StepError::Failed(message.to_string())
+impl From<ModelError> for StepError {
+    fn from(error: ModelError) -> Self {
+        StepError::Failed(error)
+    }
+}
+
+impl<E: std::error::Error> From<E> for StepError {
+    fn from(error: E) -> Self {
+        StepError::Failed(error.into())
     }
 }
 

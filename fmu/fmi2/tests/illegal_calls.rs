@@ -526,7 +526,7 @@ impl Model for OtherModel {
         step_size: 0.1,
     };
     const VARIABLES: &'static [Variable] = OTHER_VARIABLES;
-    fn initialize(&mut self, _: &mut Context<'_>, _: bool) -> Result<(), String> {
+    fn initialize(&mut self, _: &mut Context<'_>, _: bool) -> Result<(), actccs_fmi2::ModelError> {
         Ok(())
     }
     fn do_step(
@@ -537,7 +537,7 @@ impl Model for OtherModel {
     ) -> Result<(), actccs_fmi2::StepError> {
         Ok(())
     }
-    fn check_restored(&self) -> Result<(), String> {
+    fn check_restored(&self) -> Result<(), actccs_fmi2::ModelError> {
         Ok(()) // nothing in it
     }
 }

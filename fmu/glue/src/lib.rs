@@ -1,10 +1,89 @@
 //! What the four FMU crates share between the export layer (actccs-fmi2, which knows no physics)
 //! and the physics (actccs-model, which knows no FMI): reading the physics' parameters from an
-//! instance's values by their variable names, and the test that the names agree.
+//! instance's values by their variable names, the [`model_info!`] of our FMUs, and the contract
+//! tests every FMU crate runs ([`contract_tests!`]).
 
 #![forbid(unsafe_code)]
 
 use actccs_fmi2::{Causality, Model, Value, Values};
+
+#[doc(hidden)]
+pub use actccs_fmi2 as __fmi2;
+
+/// The DefaultExperiment all four FMUs declare: (start, stop, step) in s — the thesis's 30 s runs
+/// at the 1 ms communication step.
+pub const DEFAULT_EXPERIMENT: (f64, f64, f64) = (0.0, 30.0, 1e-3);
+
+/// The [`actccs_fmi2::ModelInfo`] of one of our FMUs: its model identifier and description, the
+/// version of the crate it is expanded in, and [`DEFAULT_EXPERIMENT`].
+///
+/// ```
+/// const INFO: actccs_fmi2::ModelInfo = actccs_fmu_glue::model_info!("Demo", "a demo FMU");
+/// assert_eq!((INFO.identifier, INFO.stop_time), ("Demo", 30.0));
+/// ```
+#[macro_export]
+macro_rules! model_info {
+    ($identifier:literal, $description:literal $(,)?) => {
+        $crate::__fmi2::ModelInfo {
+            identifier: $identifier,
+            description: $description,
+            version: env!("CARGO_PKG_VERSION"),
+            start_time: $crate::DEFAULT_EXPERIMENT.0,
+            stop_time: $crate::DEFAULT_EXPERIMENT.1,
+            step_size: $crate::DEFAULT_EXPERIMENT.2,
+        }
+    };
+}
+
+/// The tests every FMU crate runs on its model `$model`, in a `#[cfg(test)] mod contract`:
+/// the variable table is consistent ([`actccs_fmi2::validate_table`]); every parameter name the
+/// physics' `from_lookup` constructors ask for (`|$get| $read`, which also compares what they
+/// build from the table's start values with the physics crate's defaults) is a declared
+/// parameter, `$n` of them; and the modelDescription.xml is written with this binary's
+/// identifier and GUID.
+#[macro_export]
+macro_rules! contract_tests {
+    ($model:ty, parameters: $n:expr, |$get:ident| $read:block) => {
+        #[cfg(test)]
+        mod contract {
+            use super::*;
+
+            #[test]
+            fn the_variable_table_is_consistent() {
+                $crate::contract::table_is_consistent::<$model>();
+            }
+
+            #[test]
+            fn every_parameter_name_the_physics_asks_for_is_declared_with_its_type() {
+                let asked = $crate::parameters_asked::<$model>(|$get| $read);
+                assert_eq!(asked.len(), $n, "{asked:?}");
+            }
+
+            #[test]
+            fn the_model_description_is_written() {
+                $crate::contract::model_description_is_written::<$model>();
+            }
+        }
+    };
+}
+
+/// The checks behind [`contract_tests!`].
+pub mod contract {
+    use actccs_fmi2::{guid_of, validate_table, Model};
+
+    pub fn table_is_consistent<M: Model>() {
+        if let Err(problems) = validate_table(M::VARIABLES) {
+            panic!("{}: {problems}", M::INFO.identifier);
+        }
+    }
+
+    pub fn model_description_is_written<M: Model>() {
+        let xml = actccs_model_description::model_description::<M>().unwrap();
+        let identifier = format!("modelIdentifier=\"{}\"", M::INFO.identifier);
+        assert!(xml.contains(&identifier), "{xml}");
+        assert!(xml.contains(&format!("guid=\"{}\"", guid_of::<M>())), "{xml}");
+    }
+}
 use actccs_model::{Lookup, ModelError, ParamValue};
 
 /// The instance's values by variable name, for the physics crate's `from_lookup` constructors

@@ -1,7 +1,7 @@
 //! The Pantograph FMU (model.md §4): a solo boom with a sprung head, its static uplift
 //! (E3.2.18), end stop, actuator input and static initialization under the wire.
 
-use actccs_fmi2::{declare_variables, Context, Model, ModelInfo, StepError, Variable};
+use actccs_fmi2::{declare_variables, Context, Model, ModelError, ModelInfo, StepError, Variable};
 use actccs_fmu_glue::lookup;
 use actccs_model::pantograph::{
     outputs, step, Derived, PantographInputs, PantographOutputs, PantographParams, PantographStart,
@@ -116,23 +116,19 @@ impl PantographFmu {
 }
 
 impl Model for PantographFmu {
-    const INFO: ModelInfo = ModelInfo {
-        identifier: "Pantograph",
-        description: "ACTCCS trolleybus pantograph: solo boom with sprung head, static uplift, end stop and actuator input",
-        version: env!("CARGO_PKG_VERSION"),
-        start_time: 0.0,
-        stop_time: 30.0,
-        step_size: 1e-3,
-    };
+    const INFO: ModelInfo = actccs_fmu_glue::model_info!(
+        "Pantograph",
+        "ACTCCS trolleybus pantograph: solo boom with sprung head, static uplift, end stop and actuator input"
+    );
     const VARIABLES: &'static [Variable] = VARIABLES;
 
-    fn initialize(&mut self, ctx: &mut Context<'_>, last: bool) -> Result<(), String> {
+    fn initialize(&mut self, ctx: &mut Context<'_>, last: bool) -> Result<(), ModelError> {
         let (params, start) = {
             let mut get = lookup::<PantographFmu>(ctx.values);
-            let params = PantographParams::from_lookup(&mut get).map_err(|e| e.to_string())?;
-            (params, PantographStart::from_lookup(&mut get).map_err(|e| e.to_string())?)
+            let params = PantographParams::from_lookup(&mut get)?;
+            (params, PantographStart::from_lookup(&mut get)?)
         };
-        params.validate().map_err(|e| e.to_string())?;
+        params.validate()?;
         let derived = params.derived();
         let u = inputs(ctx);
         self.params = params;
@@ -140,7 +136,7 @@ impl Model for PantographFmu {
         self.state = if !start.init_static || u.k_wire > 0.0 || last {
             // Before the last call the importer may not have passed the wire yet (K_wire keeps
             // its start value 0); only the final initialization insists on it.
-            start.state(&params, &derived, &u).map_err(|e| e.to_string())?
+            start.state(&params, &derived, &u)?
         } else {
             PantographState::default()
         };
@@ -162,19 +158,22 @@ impl Model for PantographFmu {
         Ok(())
     }
 
-    fn check_restored(&self) -> Result<(), String> {
-        self.params.validate().map_err(|e| e.to_string())?;
+    fn check_restored(&self) -> Result<(), ModelError> {
+        self.params.validate()?;
         if self.derived.is_some_and(|d| d != self.params.derived()) {
-            return Err("its derived geometry does not follow from its parameters".into());
+            return Err(ModelError::new(
+                "its derived geometry does not follow from its parameters",
+            ));
         }
         Ok(())
     }
 
     fn do_step(&mut self, ctx: &mut Context<'_>, _time: f64, h: f64) -> Result<(), StepError> {
-        let derived = self.derived.ok_or("stepping before initialization")?;
+        let derived =
+            self.derived.ok_or_else(|| ModelError::new("stepping before initialization"))?;
         let u = inputs(ctx);
         step(&self.params, &derived, &u, &mut self.state, h, self.solver_step)
-            .map_err(|e| StepError::Refused(e.to_string()))?;
+            .map_err(StepError::refused)?;
         self.publish(ctx, &u, &derived);
         Ok(())
     }
@@ -182,29 +181,8 @@ impl Model for PantographFmu {
 
 actccs_fmi2::export_fmu!(PantographFmu);
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use actccs_fmu_glue::parameters_asked;
-
-    #[test]
-    fn the_variable_table_is_consistent() {
-        actccs_fmi2::validate_table(VARIABLES).unwrap();
-    }
-
-    #[test]
-    fn every_parameter_name_the_physics_asks_for_is_declared_with_its_type() {
-        // The table's start values are the physics crate's defaults.
-        let asked = parameters_asked::<PantographFmu>(|get| {
-            assert_eq!(PantographParams::from_lookup(get).unwrap(), PantographParams::default());
-            assert_eq!(PantographStart::from_lookup(get).unwrap(), PantographStart::default());
-        });
-        assert_eq!(asked.len(), 22);
-    }
-
-    #[test]
-    fn the_model_description_is_written() {
-        let xml = actccs_model_description::model_description::<PantographFmu>().unwrap();
-        assert!(xml.contains("modelIdentifier=\"Pantograph\""));
-    }
-}
+actccs_fmu_glue::contract_tests!(PantographFmu, parameters: 22, |get| {
+    // The table's start values are the physics crate's defaults.
+    assert_eq!(PantographParams::from_lookup(get).unwrap(), PantographParams::default());
+    assert_eq!(PantographStart::from_lookup(get).unwrap(), PantographStart::default());
+});

@@ -1,7 +1,7 @@
 //! The HalfTrolleybus FMU (model.md §5): the half vehicle on its suspension over a road profile,
 //! travelling at the input speed and carrying the pantograph's force on its roof.
 
-use actccs_fmi2::{declare_variables, Context, Model, ModelInfo, StepError, Variable};
+use actccs_fmi2::{declare_variables, Context, Model, ModelError, ModelInfo, StepError, Variable};
 use actccs_fmu_glue::lookup;
 use actccs_model::road::{Road, RoadParams, ShiftCache};
 use actccs_model::trolleybus::{
@@ -73,19 +73,19 @@ struct Setup {
 }
 
 impl Setup {
-    fn from_parameters(ctx: &Context<'_>) -> Result<Setup, String> {
+    fn from_parameters(ctx: &Context<'_>) -> Result<Setup, ModelError> {
         let mut get = lookup::<TrolleybusFmu>(ctx.values);
-        let params = TrolleybusParams::from_lookup(&mut get).map_err(|e| e.to_string())?;
-        params.validate().map_err(|e| e.to_string())?;
-        let road = RoadParams::from_lookup(&mut get).map_err(|e| e.to_string())?;
-        let road = Road::new(&road).map_err(|e| e.to_string())?;
+        let params = TrolleybusParams::from_lookup(&mut get)?;
+        params.validate()?;
+        let road = RoadParams::from_lookup(&mut get)?;
+        let road = Road::new(&road)?;
         Ok(Setup { params, road, solver_step: ctx.values.real(Var::SolverStep) })
     }
 
     /// What `from_parameters` validated (the road rebuilds, and so validates, itself when it
     /// is decoded from an FMU state).
-    fn validate(&self) -> Result<(), String> {
-        self.params.validate().map_err(|e| e.to_string())
+    fn validate(&self) -> Result<(), ModelError> {
+        Ok(self.params.validate()?)
     }
 
     fn publish(&self, ctx: &mut Context<'_>, state: &TrolleybusState) {
@@ -112,17 +112,13 @@ fn write_outputs(ctx: &mut Context<'_>, out: &TrolleybusOutputs) {
 }
 
 impl Model for TrolleybusFmu {
-    const INFO: ModelInfo = ModelInfo {
-        identifier: "HalfTrolleybus",
-        description: "ACTCCS half trolleybus: front and rear axles, pitching body on its suspension, road profiles, travel along the line",
-        version: env!("CARGO_PKG_VERSION"),
-        start_time: 0.0,
-        stop_time: 30.0,
-        step_size: 1e-3,
-    };
+    const INFO: ModelInfo = actccs_fmu_glue::model_info!(
+        "HalfTrolleybus",
+        "ACTCCS half trolleybus: front and rear axles, pitching body on its suspension, road profiles, travel along the line"
+    );
     const VARIABLES: &'static [Variable] = VARIABLES;
 
-    fn initialize(&mut self, ctx: &mut Context<'_>, _last: bool) -> Result<(), String> {
+    fn initialize(&mut self, ctx: &mut Context<'_>, _last: bool) -> Result<(), ModelError> {
         let setup = Setup::from_parameters(ctx)?;
         // Displacements are measured from static equilibrium (model.md 5.2): all start at zero.
         self.state = TrolleybusState::initial(&setup.params);
@@ -131,12 +127,13 @@ impl Model for TrolleybusFmu {
         Ok(())
     }
 
-    fn check_restored(&self) -> Result<(), String> {
+    fn check_restored(&self) -> Result<(), ModelError> {
         self.setup.as_ref().map_or(Ok(()), Setup::validate)
     }
 
     fn do_step(&mut self, ctx: &mut Context<'_>, _time: f64, h: f64) -> Result<(), StepError> {
-        let setup = self.setup.as_ref().ok_or("stepping before initialization")?;
+        let setup =
+            self.setup.as_ref().ok_or_else(|| ModelError::new("stepping before initialization"))?;
         let speed = ctx.values.real(Var::V);
         let force = ctx.values.real(Var::FPantograph);
         step(
@@ -149,7 +146,7 @@ impl Model for TrolleybusFmu {
             h,
             setup.solver_step,
         )
-        .map_err(|e| StepError::Refused(e.to_string()))?;
+        .map_err(StepError::refused)?;
         setup.publish(ctx, &self.state);
         Ok(())
     }
@@ -157,29 +154,8 @@ impl Model for TrolleybusFmu {
 
 actccs_fmi2::export_fmu!(TrolleybusFmu);
 
-#[cfg(test)]
-mod tests {
-    use super::*;
-    use actccs_fmu_glue::parameters_asked;
-
-    #[test]
-    fn the_variable_table_is_consistent() {
-        actccs_fmi2::validate_table(VARIABLES).unwrap();
-    }
-
-    #[test]
-    fn every_parameter_name_the_physics_asks_for_is_declared_with_its_type() {
-        // The table's start values are the physics crate's defaults.
-        let asked = parameters_asked::<TrolleybusFmu>(|get| {
-            assert_eq!(TrolleybusParams::from_lookup(get).unwrap(), TrolleybusParams::default());
-            assert_eq!(RoadParams::from_lookup(get).unwrap(), RoadParams::default());
-        });
-        assert_eq!(asked.len(), 26);
-    }
-
-    #[test]
-    fn the_model_description_is_written() {
-        let xml = actccs_model_description::model_description::<TrolleybusFmu>().unwrap();
-        assert!(xml.contains("modelIdentifier=\"HalfTrolleybus\""));
-    }
-}
+actccs_fmu_glue::contract_tests!(TrolleybusFmu, parameters: 26, |get| {
+    // The table's start values are the physics crate's defaults.
+    assert_eq!(TrolleybusParams::from_lookup(get).unwrap(), TrolleybusParams::default());
+    assert_eq!(RoadParams::from_lookup(get).unwrap(), RoadParams::default());
+});

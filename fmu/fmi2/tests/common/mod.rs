@@ -13,7 +13,7 @@ use std::sync::Mutex;
 
 pub use actccs_fmi2::ffi::fmi2Status::*;
 pub use actccs_fmi2::ffi::*;
-use actccs_fmi2::{declare_variables, Context, Model, ModelInfo, StepError, Variable};
+use actccs_fmi2::{declare_variables, Context, Model, ModelError, ModelInfo, StepError, Variable};
 use serde::{Deserialize, Serialize};
 
 // ---------------------------------------------------------------------------------------------
@@ -69,7 +69,7 @@ impl Model for TestModel {
     };
     const VARIABLES: &'static [Variable] = VARIABLES;
 
-    fn initialize(&mut self, ctx: &mut Context<'_>, _last: bool) -> Result<(), String> {
+    fn initialize(&mut self, ctx: &mut Context<'_>, _last: bool) -> Result<(), ModelError> {
         let values = &mut *ctx.values;
         self.x = values.real(Var::Y0);
         self.v = 0.0;
@@ -80,12 +80,12 @@ impl Model for TestModel {
         Ok(())
     }
 
-    fn check_restored(&self) -> Result<(), String> {
+    fn check_restored(&self) -> Result<(), ModelError> {
         if !(self.x.is_finite() && self.v.is_finite() && self.steps >= 0) {
-            return Err(format!(
+            return Err(ModelError::new(format!(
                 "x = {}, v = {}, steps = {}: must be finite, steps >= 0",
                 self.x, self.v, self.steps
-            ));
+            )));
         }
         Ok(())
     }
@@ -102,9 +102,9 @@ impl Model for TestModel {
         }
         // Like the ACTCCS models' sub-step bound: refused before anything changes.
         if h > MAX_STEP {
-            return Err(StepError::Refused(format!(
+            return Err(StepError::refused(ModelError::new(format!(
                 "h = {h}: more than the {MAX_STEP} s this model steps at once"
-            )));
+            ))));
         }
         let values = &mut *ctx.values;
         let n = values.integer(Var::Substeps);
