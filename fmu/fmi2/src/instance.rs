@@ -3,11 +3,12 @@
 use std::ffi::CString;
 use std::path::PathBuf;
 
+use crate::ffi::fmi2Status;
 use crate::fmu_state::Snapshot;
 use crate::guid::{fnv1a, guid};
 use crate::lifecycle::LifeState;
 use crate::logger::Logger;
-use crate::model::{Context, Model, StepError};
+use crate::model::{Context, Model, ModelError, StepError};
 use crate::values::{Value, Values};
 use crate::variables::{Causality, VarType};
 
@@ -25,6 +26,8 @@ pub struct Instance<M: Model> {
     /// The current communication point.
     pub(crate) time: f64,
     pub(crate) stop_time: Option<f64>,
+    /// What the last fmi2DoStep returned, for fmi2GetStatus(fmi2DoStepStatus).
+    pub(crate) last_step_status: fmi2Status,
     /// A value was set in initialization mode since the model last computed its outputs.
     pub(crate) init_dirty: bool,
     /// What fmi2GetString handed out; valid until the next fmi2GetString call (FMI 2.0 §2.1.7).
@@ -57,6 +60,7 @@ impl<M: Model> Instance<M> {
             model: M::default(),
             time: 0.0,
             stop_time: None,
+            last_step_status: fmi2Status::fmi2OK,
             init_dirty: true,
             string_buffers: Vec::new(),
             snapshots: Vec::new(),
@@ -86,11 +90,13 @@ impl<M: Model> Instance<M> {
         // Read only the first word (the magic, by repr(C)) before making a reference: a foreign
         // object may be smaller than an Instance and is certainly not one. Unaligned read, as a
         // foreign pointer need not be 8-aligned.
-        let magic = std::ptr::read_unaligned(c as *const u64);
+        // SAFETY: `c` points to a live object of some FMU (contract), at least one word long.
+        let magic = unsafe { std::ptr::read_unaligned(c as *const u64) };
         if magic != magic_of::<M>() {
             return None;
         }
-        Some(&mut *(c as *mut Instance<M>))
+        // SAFETY: the magic says this is a live Instance<M> (retire() clears it before the free).
+        Some(unsafe { &mut *(c as *mut Instance<M>) })
     }
 
     pub(crate) fn retire(&mut self) {
@@ -104,7 +110,7 @@ impl<M: Model> Instance<M> {
     /// Runs the model's initialization and checks what it produced.
     pub(crate) fn initialize(&mut self, last: bool) -> Result<(), String> {
         let mut ctx = Context { values: &mut self.values, logger: &self.logger };
-        self.model.initialize(&mut ctx, last)?;
+        self.model.initialize(&mut ctx, last).map_err(|e| e.to_string())?;
         self.init_dirty = false;
         self.check_outputs(|| "initialization".to_string())
     }
@@ -113,7 +119,8 @@ impl<M: Model> Instance<M> {
     pub(crate) fn step(&mut self, time: f64, h: f64) -> Result<(), StepError> {
         let mut ctx = Context { values: &mut self.values, logger: &self.logger };
         self.model.do_step(&mut ctx, time, h)?;
-        Ok(self.check_outputs(|| format!("the step from t = {time} by {h}"))?)
+        self.check_outputs(|| format!("the step from t = {time} by {h}"))
+            .map_err(|message| StepError::Failed(ModelError::new(message)))
     }
 
     /// A non-finite output is an error, never a silent NaN handed to the importer. `when` is
@@ -142,6 +149,7 @@ impl<M: Model> Instance<M> {
         self.model = M::default();
         self.time = 0.0;
         self.stop_time = None;
+        self.last_step_status = fmi2Status::fmi2OK;
         self.init_dirty = true;
     }
 }
