@@ -15,6 +15,11 @@ use std::io::Write;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+#[path = "build/platform.rs"]
+mod platform;
+#[path = "build/toolchain.rs"]
+mod toolchain;
+
 /// (crate directory under fmu/, library name, model identifier)
 const FMUS: [(&str, &str, &str); 4] = [
     ("catenary", "catenary", "Catenary"),
@@ -50,17 +55,81 @@ fn run() -> Result<(), String> {
     println!("cargo:rerun-if-changed=modelDescription");
     println!("cargo:rerun-if-env-changed=CARGO_TARGET_DIR");
     println!("cargo:rerun-if-env-changed=ACTCCS_FMU_DEBUGINFO");
+    println!("cargo:rerun-if-env-changed=ACTCCS_PORTABLE");
     for (_, _, id) in FMUS {
         println!("cargo:rerun-if-changed={}", fmu_dir.join(format!("{id}.fmu")).display());
     }
 
-    let cargo = env::var("CARGO").unwrap_or_else(|_| "cargo".to_string());
-    let mut cmd = Command::new(cargo);
-    cmd.current_dir(&root)
-        .arg("build")
+    let host = env::var("HOST").map_err(|e| format!("HOST: {e}"))?;
+    let target = env::var("TARGET").map_err(|e| format!("TARGET: {e}"))?;
+    if host != target {
+        // The describer binaries must run here, so the FMUs are built for this machine.
+        println!("cargo:warning=the FMUs are packaged for {host}, not for the target {target}");
+    }
+    let platform = platform::fmi_platform(
+        &env::var("CARGO_CFG_TARGET_OS").unwrap_or_default(),
+        &env::var("CARGO_CFG_TARGET_POINTER_WIDTH").unwrap_or_default(),
+    )?;
+    let request = platform::Request::parse(env::var("ACTCCS_PORTABLE").ok().as_deref())?;
+    let toolchain = toolchain::find(&root);
+    let build = platform::choose_build(request, &host, toolchain.is_some())?;
+    if build == platform::Build::Native && platform::portable_target(&host).is_some() {
+        println!(
+            "cargo:warning=native FMU build: the .so files need this machine's glibc. For \
+             binaries that need only glibc {} (what users' Linux machines have), install \
+             the toolchain into .venv-build (README, \"Portable binaries\") and touch build.rs",
+            platform::GLIBC_BASELINE
+        );
+    }
+
+    let status = nested_build(&root, &build_dir, &build, toolchain.as_ref())
+        .status()
+        .map_err(|e| format!("cannot run the nested build: {e}"))?;
+    if !status.success() {
+        return Err(format!("the nested build of the FMU crates failed ({status})"));
+    }
+
+    fs::create_dir_all(&fmu_dir).map_err(|e| format!("{}: {e}", fmu_dir.display()))?;
+    let release = build_dir.join(platform::artifact_dir(&build, &host));
+    let binaries_note = platform::binaries_note(&platform, &build, &host);
+    for (dir, lib, id) in FMUS {
+        let library = release.join(format!("{}{lib}{}", platform.prefix, platform.suffix));
+        let describer = release.join(format!("{dir}-model-description{}", env::consts::EXE_SUFFIX));
+        let files = FmuFiles {
+            model_description: describe(&describer, &[])?,
+            documentation: describe(&describer, &["--documentation", &binaries_note])?,
+            icon: describe(&describer, &["--icon"])?,
+            binary: fs::read(&library).map_err(|e| format!("{}: {e}", library.display()))?,
+        };
+        let archive = package(&files, &platform, id)?;
+        write_if_changed(&fmu_dir.join(format!("{id}.fmu")), &archive)?;
+    }
+    Ok(())
+}
+
+/// The nested build of the FMU crates: `cargo build`, or `cargo zigbuild` for a portable one.
+fn nested_build(
+    root: &Path,
+    build_dir: &Path,
+    build: &platform::Build,
+    toolchain: Option<&toolchain::Toolchain>,
+) -> Command {
+    let mut cmd = match (build, toolchain) {
+        (platform::Build::Portable { target }, Some(zig)) => {
+            let mut cmd = zig.command();
+            cmd.arg("zigbuild").arg("--target").arg(target);
+            cmd
+        }
+        _ => {
+            let mut cmd = Command::new(env::var("CARGO").unwrap_or_else(|_| "cargo".to_string()));
+            cmd.arg("build");
+            cmd
+        }
+    };
+    cmd.current_dir(root)
         .arg("--release")
         .arg("--target-dir")
-        .arg(&build_dir)
+        .arg(build_dir)
         .env_remove("CARGO_TARGET_DIR");
     // The shipped binaries carry no debug info (the workspace's release profile keeps line
     // tables for profiling the master): it made each .so 6.4 MB instead of about 1 MB, and
@@ -78,56 +147,39 @@ fn run() -> Result<(), String> {
     for (dir, _, _) in FMUS {
         cmd.arg("-p").arg(format!("{dir}-fmu"));
     }
-    let status = cmd.status().map_err(|e| format!("cannot run cargo: {e}"))?;
-    if !status.success() {
-        return Err(format!("the nested cargo build of the FMU crates failed ({status})"));
-    }
-
-    let (platform, prefix, suffix) = platform()?;
-    fs::create_dir_all(&fmu_dir).map_err(|e| format!("{}: {e}", fmu_dir.display()))?;
-    let release = build_dir.join("release");
-    for (dir, lib, id) in FMUS {
-        let library = release.join(format!("{prefix}{lib}{suffix}"));
-        let describer = release.join(format!("{dir}-model-description{}", env::consts::EXE_SUFFIX));
-        let output = Command::new(&describer)
-            .output()
-            .map_err(|e| format!("{}: {e}", describer.display()))?;
-        if !output.status.success() {
-            return Err(format!(
-                "{} failed: {}",
-                describer.display(),
-                String::from_utf8_lossy(&output.stderr)
-            ));
-        }
-        let binary = fs::read(&library).map_err(|e| format!("{}: {e}", library.display()))?;
-        let archive = package(&output.stdout, platform, id, suffix, &binary)?;
-        write_if_changed(&fmu_dir.join(format!("{id}.fmu")), &archive)?;
-    }
-    Ok(())
+    cmd
 }
 
-/// The FMI 2.0 platform folder and the shared-library naming of the target.
-fn platform() -> Result<(&'static str, &'static str, &'static str), String> {
-    let os = env::var("CARGO_CFG_TARGET_OS").unwrap_or_default();
-    let bits = env::var("CARGO_CFG_TARGET_POINTER_WIDTH").unwrap_or_default();
-    match (os.as_str(), bits.as_str()) {
-        ("linux", "64") => Ok(("linux64", "lib", ".so")),
-        ("linux", "32") => Ok(("linux32", "lib", ".so")),
-        ("macos", "64") => Ok(("darwin64", "lib", ".dylib")),
-        ("windows", "64") => Ok(("win64", "", ".dll")),
-        ("windows", "32") => Ok(("win32", "", ".dll")),
-        _ => Err(format!("no FMI 2.0 platform name for {os} {bits}-bit")),
+/// The stdout of an FMU's `<name>-model-description` binary run with `args`.
+fn describe(describer: &Path, args: &[&str]) -> Result<Vec<u8>, String> {
+    let output = Command::new(describer)
+        .args(args)
+        .output()
+        .map_err(|e| format!("{}: {e}", describer.display()))?;
+    if !output.status.success() {
+        return Err(format!(
+            "{} {} failed: {}",
+            describer.display(),
+            args.join(" "),
+            String::from_utf8_lossy(&output.stderr)
+        ));
     }
+    Ok(output.stdout)
 }
 
-/// The .fmu zip: modelDescription.xml and binaries/<platform>/<Identifier><suffix>.
-fn package(
-    xml: &[u8],
-    platform: &str,
-    id: &str,
-    suffix: &str,
-    binary: &[u8],
-) -> Result<Vec<u8>, String> {
+/// What goes into one .fmu besides its layout.
+struct FmuFiles {
+    model_description: Vec<u8>,
+    /// documentation/index.html
+    documentation: Vec<u8>,
+    /// model.png at the archive's root
+    icon: Vec<u8>,
+    binary: Vec<u8>,
+}
+
+/// The .fmu zip (FMI 2.0 §2.3): modelDescription.xml, model.png, documentation/index.html and
+/// binaries/<platform>/<Identifier><suffix>.
+fn package(files: &FmuFiles, platform: &platform::Platform, id: &str) -> Result<Vec<u8>, String> {
     use zip::write::SimpleFileOptions;
     let mut zip = zip::ZipWriter::new(std::io::Cursor::new(Vec::new()));
     // Fixed timestamps (the zip default, 1980-01-01) keep the archive reproducible.
@@ -139,8 +191,10 @@ fn package(
         zip.start_file(name, options).map_err(|e| format!("{id}.fmu: {e}"))?;
         zip.write_all(data).map_err(|e| format!("{id}.fmu: {e}"))
     };
-    add("modelDescription.xml", xml)?;
-    add(&format!("binaries/{platform}/{id}{suffix}"), binary)?;
+    add("modelDescription.xml", &files.model_description)?;
+    add("model.png", &files.icon)?;
+    add("documentation/index.html", &files.documentation)?;
+    add(&format!("binaries/{}/{id}{}", platform.folder, platform.suffix), &files.binary)?;
     let cursor = zip.finish().map_err(|e| format!("{id}.fmu: {e}"))?;
     Ok(cursor.into_inner())
 }

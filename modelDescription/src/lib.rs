@@ -2,7 +2,15 @@
 //! XML and the binary cannot disagree: both read the same table, and the GUID is a hash of it.
 //!
 //! Each FMU crate has a tiny binary (`<name>-model-description`) that calls [`main_for`]; the
-//! workspace build script runs it and puts the output into the `.fmu`.
+//! workspace build script runs it and puts the output into the `.fmu`: the XML, and with
+//! `--documentation` the FMU's documentation/index.html ([`documentation`]), with `--icon` its
+//! model.png ([`icon`]), all from the same table.
+
+mod documentation;
+mod icon;
+
+pub use documentation::{documentation, About};
+pub use icon::icon;
 
 use std::io::Write;
 
@@ -23,7 +31,7 @@ fn causality(c: Causality) -> &'static str {
     }
 }
 
-fn variability(v: Variability) -> &'static str {
+pub(crate) fn variability(v: Variability) -> &'static str {
     match v {
         Variability::Constant => "constant",
         Variability::Fixed => "fixed",
@@ -33,7 +41,7 @@ fn variability(v: Variability) -> &'static str {
     }
 }
 
-fn initial(i: Initial) -> &'static str {
+pub(crate) fn initial(i: Initial) -> &'static str {
     match i {
         Initial::Exact => "exact",
         Initial::Approx => "approx",
@@ -42,7 +50,7 @@ fn initial(i: Initial) -> &'static str {
 }
 
 /// Shortest text that reads back as the same f64 (Rust's Display is round-trip exact).
-fn real(x: f64) -> String {
+pub(crate) fn real(x: f64) -> String {
     format!("{x:?}").replace("inf", "INF")
 }
 
@@ -128,6 +136,30 @@ fn variable(w: &mut Xml, vr: usize, v: &Variable) -> std::io::Result<()> {
     close(w, "ScalarVariable")
 }
 
+/// The project's copyright, shown by tools from the modelDescription's `copyright` attribute.
+pub const COPYRIGHT: &str = "Copyright (c) 2026 the ACTCCS FMU suite authors";
+
+/// The project's license (the workspace's `license` field), the `license` attribute.
+pub const LICENSE: &str = env!("CARGO_PKG_LICENSE");
+
+/// The attributes of the CoSimulation element: the FMU's capability flags. The documentation
+/// lists the same pairs.
+pub(crate) fn co_simulation(info: &actccs_fmi2::ModelInfo) -> Vec<(&'static str, String)> {
+    vec![
+        ("modelIdentifier", info.identifier.into()),
+        ("needsExecutionTool", "false".into()),
+        ("canHandleVariableCommunicationStepSize", "true".into()),
+        ("canInterpolateInputs", "false".into()),
+        ("maxOutputDerivativeOrder", "0".into()),
+        ("canRunAsynchronuously", "false".into()),
+        ("canBeInstantiatedOnlyOncePerProcess", "false".into()),
+        ("canNotUseMemoryManagementFunctions", "true".into()),
+        ("canGetAndSetFMUstate", "true".into()),
+        ("canSerializeFMUstate", "true".into()),
+        ("providesDirectionalDerivative", "false".into()),
+    ]
+}
+
 /// The modelDescription.xml of `M`, after checking its table.
 pub fn model_description<M: Model>() -> Result<String, String> {
     validate_table(M::VARIABLES).map_err(|e| format!("{}: {e}", M::INFO.identifier))?;
@@ -149,28 +181,14 @@ fn write<M: Model>() -> std::io::Result<String> {
             ("description", info.description.into()),
             ("author", "ACTCCS FMU suite".into()),
             ("version", info.version.into()),
+            ("copyright", COPYRIGHT.into()),
+            ("license", LICENSE.into()),
             ("generationTool", format!("actccs-model-description {}", env!("CARGO_PKG_VERSION"))),
             ("variableNamingConvention", "flat".into()),
             ("numberOfEventIndicators", "0".into()),
         ],
     )?;
-    empty(
-        &mut w,
-        "CoSimulation",
-        &[
-            ("modelIdentifier", info.identifier.into()),
-            ("needsExecutionTool", "false".into()),
-            ("canHandleVariableCommunicationStepSize", "true".into()),
-            ("canInterpolateInputs", "false".into()),
-            ("maxOutputDerivativeOrder", "0".into()),
-            ("canRunAsynchronuously", "false".into()),
-            ("canBeInstantiatedOnlyOncePerProcess", "false".into()),
-            ("canNotUseMemoryManagementFunctions", "true".into()),
-            ("canGetAndSetFMUstate", "true".into()),
-            ("canSerializeFMUstate", "true".into()),
-            ("providesDirectionalDerivative", "false".into()),
-        ],
-    )?;
+    empty(&mut w, "CoSimulation", &co_simulation(&info))?;
 
     // Only the units this FMU uses, in the order of UNITS.
     let used: Vec<_> =
@@ -268,24 +286,40 @@ fn write<M: Model>() -> std::io::Result<String> {
     Ok(String::from_utf8(bytes).expect("quick-xml writes UTF-8"))
 }
 
-/// The body of an FMU's `<name>-model-description` binary: writes the XML to the path given as
-/// the first argument, or to stdout.
-pub fn main_for<M: Model>() -> std::process::ExitCode {
-    let xml = match model_description::<M>() {
-        Ok(xml) => xml,
+/// The body of an FMU's `<name>-model-description` binary. Without arguments it writes the XML
+/// to stdout, with a path to that file; `--documentation NOTE` writes documentation/index.html
+/// (NOTE: which binaries the FMU carries, from the packaging) and `--icon` model.png to stdout.
+pub fn main_for<M: Model>(about: &About) -> std::process::ExitCode {
+    let args: Vec<String> = std::env::args().skip(1).collect();
+    let (bytes, path) = match args.iter().map(String::as_str).collect::<Vec<_>>().as_slice() {
+        ["--documentation", note] => {
+            (documentation::<M>(about, note).map(String::into_bytes), None)
+        }
+        ["--icon"] => (icon::<M>(), None),
+        [] => (model_description::<M>().map(String::into_bytes), None),
+        [path] if !path.starts_with("--") => {
+            (model_description::<M>().map(String::into_bytes), Some(*path))
+        }
+        _ => {
+            eprintln!("usage: [PATH] | --documentation NOTE | --icon");
+            return std::process::ExitCode::FAILURE;
+        }
+    };
+    let bytes = match bytes {
+        Ok(bytes) => bytes,
         Err(e) => {
             eprintln!("error: {e}");
             return std::process::ExitCode::FAILURE;
         }
     };
-    let result = match std::env::args_os().nth(1) {
-        Some(path) => std::fs::write(&path, xml.as_bytes()),
-        None => std::io::stdout().write_all(xml.as_bytes()),
+    let result = match path {
+        Some(path) => std::fs::write(path, &bytes),
+        None => std::io::stdout().write_all(&bytes),
     };
     match result {
         Ok(()) => std::process::ExitCode::SUCCESS,
         Err(e) => {
-            eprintln!("error: cannot write the model description: {e}");
+            eprintln!("error: cannot write the output: {e}");
             std::process::ExitCode::FAILURE
         }
     }
