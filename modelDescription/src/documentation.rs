@@ -21,12 +21,21 @@ pub struct About {
     pub sources: &'static [&'static str],
     /// What it assumes and where it stops being valid.
     pub assumptions: &'static [&'static str],
+    /// The start values the FMPy example sets, as (variable, Python literal): ones that let the
+    /// FMU run on its own (without the other FMUs feeding its inputs).
+    pub example: &'static [(&'static str, &'static str)],
 }
 
 /// The documentation/index.html of `M`. `binaries` says which binaries the archive carries
 /// (the packaging knows, the table does not).
 pub fn documentation<M: Model>(about: &About, binaries: &str) -> Result<String, String> {
-    validate_table(M::VARIABLES).map_err(|e| format!("{}: {e}", M::INFO.identifier))?;
+    let id = M::INFO.identifier;
+    validate_table(M::VARIABLES).map_err(|e| format!("{id}: {e}"))?;
+    if let Some((name, _)) =
+        about.example.iter().find(|(n, _)| !M::VARIABLES.iter().any(|v| v.name == *n))
+    {
+        return Err(format!("{id}: the FMPy example sets {name}, which the FMU does not have"));
+    }
     let mut page = Page::default();
     page.write::<M>(about, binaries);
     Ok(page.html)
@@ -172,7 +181,7 @@ impl Page {
 
         self.block("h2", "A minimal FMPy example");
         self.html.push_str("<pre><code class=\"language-python\">");
-        self.text(&fmpy_example::<M>());
+        self.text(&fmpy_example::<M>(about.example));
         self.html.push_str("</code></pre>\n</body>\n</html>\n");
     }
 }
@@ -220,33 +229,28 @@ fn variable_row(vr: usize, v: &Variable) -> Vec<String> {
     .into()
 }
 
-/// A simulation of the FMU alone with FMPy: one second of its default experiment, its first
-/// Real parameter set to its default (to show how), its outputs recorded.
-fn fmpy_example<M: Model>() -> String {
-    let id = M::INFO.identifier;
-    let table = M::VARIABLES;
-    let outputs: Vec<String> = table
+/// A simulation of the FMU alone with FMPy: one second of its default experiment with the
+/// start values `start`, its outputs recorded.
+fn fmpy_example<M: Model>(start: &[(&str, &str)]) -> String {
+    let info = M::INFO;
+    let outputs: Vec<String> = M::VARIABLES
         .iter()
         .filter(|v| v.causality == Causality::Output)
         .map(|v| format!("\"{}\"", v.name))
         .collect();
-    let parameter = table.iter().find_map(|v| match v.start {
-        Start::Real(Some(x)) if v.causality == Causality::Parameter && x.is_finite() => {
-            Some(format!("\"{}\": {}", v.name, real(x)))
-        }
-        _ => None,
-    });
+    let start: Vec<String> =
+        start.iter().map(|(name, value)| format!("\"{name}\": {value}")).collect();
     let mut code = String::from("from fmpy import simulate_fmu\n\n");
-    let _ = writeln!(code, "result = simulate_fmu(\n    \"{id}.fmu\",");
+    let _ = writeln!(code, "result = simulate_fmu(\n    \"{}.fmu\",", info.identifier);
     let _ = writeln!(
         code,
         "    stop_time={},\n    step_size={},\n    output_interval={},",
-        real(M::INFO.start_time + 1.0f64.min(M::INFO.stop_time - M::INFO.start_time)),
-        real(M::INFO.step_size),
-        real(M::INFO.step_size * 10.0)
+        real(info.start_time + 1.0f64.min(info.stop_time - info.start_time)),
+        real(info.step_size),
+        real(info.step_size * 10.0)
     );
-    if let Some(parameter) = parameter {
-        let _ = writeln!(code, "    start_values={{{parameter}}},");
+    if !start.is_empty() {
+        let _ = writeln!(code, "    start_values={{{}}},", start.join(", "));
     }
     let _ = writeln!(code, "    output=[{}],\n)", outputs.join(", "));
     code.push_str("print(result.dtype.names)\nprint(result[-1])\n");

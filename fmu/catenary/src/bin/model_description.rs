@@ -30,6 +30,8 @@ const ABOUT: About = About {
          reach the other FMUs at the next communication point (FMI 2.0 co-simulation).",
         "Monitors are sampled at communication points and only where there is wire.",
     ],
+    // The default contact law, set explicitly to show how; the inputs keep their start values.
+    example: &[("contact_model", "1")],
 };
 
 fn main() -> std::process::ExitCode {

@@ -26,6 +26,8 @@ const ABOUT: About = About {
          declares none.",
         "Ti <= 0 drops the integrator (PA control); Kr = 1 with Ti <= 0 gives P control.",
     ],
+    // The force reference, at its default, to show how.
+    example: &[("F_ref", "110.0")],
 };
 
 fn main() -> std::process::ExitCode {

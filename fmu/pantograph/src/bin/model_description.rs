@@ -27,6 +27,8 @@ const ABOUT: About = About {
         "Fixed-step RK4 at solver_step inside fmi2DoStep; a communication step must be a multiple \
          of it for results independent of the master's step.",
     ],
+    // On its own no wire is above it (K_wire = 0), so there is no static equilibrium to start in.
+    example: &[("init_static", "False")],
 };
 
 fn main() -> std::process::ExitCode {

@@ -25,6 +25,8 @@ const ABOUT: About = About {
          the tyre spring alone takes the jump.",
         "The same seed gives the same random road on every platform.",
     ],
+    // The bump road, so the body has something to ride over.
+    example: &[("road", "2")],
 };
 
 fn main() -> std::process::ExitCode {
