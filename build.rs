@@ -1,13 +1,22 @@
 //! Builds the four FMU cdylibs and packages each into `target/fmu/<Identifier>.fmu`.
 //!
-//! A nested `cargo build` compiles the FMU crates (with their `-model-description` binaries)
-//! into `target/fmu-build`: its own target directory, because the outer build holds the lock on
-//! its own. The FMUs are always built with the release profile, whatever the outer profile: they
+//! A nested build compiles the FMU crates (with their `-model-description` binaries) into
+//! `target/fmu-build`: its own target directory, because the outer build holds the lock on its
+//! own. The FMUs are always built with the release profile, whatever the outer profile: they
 //! are the shipped product, and debug FMUs would make every system test ten times slower.
-//! Each binary writes its modelDescription.xml from the same variable table the code uses.
-//! The zip is written with fixed timestamps and only replaced when its bytes change, and cargo
-//! reruns this script only when a source under fmu/ or modelDescription/ changes (or an .fmu
-//! is missing), so an unchanged tree does not rebuild.
+//!
+//! On a glibc Linux host the nested build is `cargo zigbuild --target <host>.2.17` when
+//! cargo-zigbuild and Zig are installed (in `.venv-build` or on PATH, build/toolchain.rs): the
+//! binaries then need nothing newer than glibc 2.17, so they load on the users' older systems.
+//! Without the toolchain it is a plain `cargo build` with a warning: those binaries need this
+//! machine's glibc. `ACTCCS_PORTABLE=1` makes the toolchain required, `0` refuses it
+//! (build/platform.rs decides; tests/packaging_platform.rs checks the decisions).
+//!
+//! Each describer binary writes its modelDescription.xml, documentation/index.html and
+//! model.png from the same variable table the code uses. The zip is written with fixed
+//! timestamps and only replaced when its bytes change, and cargo reruns this script only when
+//! a source under fmu/ or modelDescription/ changes, ACTCCS_PORTABLE changes (or an .fmu is
+//! missing), so an unchanged tree does not rebuild.
 
 use std::env;
 use std::fs;
@@ -71,7 +80,9 @@ fn run() -> Result<(), String> {
         &env::var("CARGO_CFG_TARGET_POINTER_WIDTH").unwrap_or_default(),
     )?;
     let request = platform::Request::parse(env::var("ACTCCS_PORTABLE").ok().as_deref())?;
-    let toolchain = toolchain::find(&root);
+    // Looked for only where it could be used: a glibc host that is not asked for a native build.
+    let wanted = request != platform::Request::Native && platform::portable_target(&host).is_some();
+    let toolchain = if wanted { toolchain::find(&root) } else { None };
     let build = platform::choose_build(request, &host, toolchain.is_some())?;
     if build == platform::Build::Native && platform::portable_target(&host).is_some() {
         println!(

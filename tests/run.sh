@@ -1,10 +1,31 @@
 #!/usr/bin/env bash
 # Every test of the project: the Rust workspace (physics, FMI export layer, FMUs through the C
 # ABI) and the Python checks of the packaged FMUs with FMPy and libcosim.
-# Creates the Python virtual environment .venv from tests/python/requirements.txt when missing
-# or when the requirements changed.
+# Creates the Python virtual environment .venv from tests/python/requirements.txt, and the build
+# toolchain's .venv-build from tools/build-requirements.txt, when missing or when the
+# requirements changed.
 set -euo pipefail
 cd "$(dirname "$0")/.."
+
+# A venv made from a pinned requirements file, remade when the file changes.
+venv() {
+    local dir=$1 requirements=$2 python=${PYTHON:-python3}
+    if ! cmp -s "$requirements" "$dir/requirements.stamp" 2>/dev/null; then
+        rm -rf "$dir"
+        "$python" -m venv "$dir"
+        "$dir/bin/pip" install --quiet --disable-pip-version-check -r "$requirements"
+        cp "$requirements" "$dir/requirements.stamp"
+    fi
+}
+
+echo "== Build toolchain for portable linux64 FMU binaries (cargo-zigbuild, Zig)"
+# Its own venv, where build.rs looks for it: .venv is remade whenever the test requirements
+# change, and the build has nothing to do with them.
+venv .venv-build tools/build-requirements.txt
+# Portable binaries or a build error, never FMUs that need this machine's glibc
+# (tests/portable_binaries.rs checks them). Also makes cargo rerun the packaging after the
+# toolchain was installed into a tree whose FMUs were packaged natively.
+export ACTCCS_PORTABLE=${ACTCCS_PORTABLE:-1}
 
 echo "== building and packaging the FMUs (cargo build --release)"
 cargo build --release
@@ -16,14 +37,7 @@ echo "== Memory: instantiate/step/free cycles and a short fuzz run under valgrin
 bash tests/memory.sh
 
 echo "== Python environment"
-python=${PYTHON:-python3}
-stamp=.venv/requirements.stamp
-if ! cmp -s tests/python/requirements.txt "$stamp" 2>/dev/null; then
-    rm -rf .venv
-    "$python" -m venv .venv
-    .venv/bin/pip install --quiet --disable-pip-version-check -r tests/python/requirements.txt
-    cp tests/python/requirements.txt "$stamp"
-fi
+venv .venv tests/python/requirements.txt
 
 echo "== Python tests (FMPy, libcosimpy)"
 .venv/bin/python -m pytest tests/python -q -p no:cacheprovider

@@ -222,7 +222,7 @@ fn variable_row(vr: usize, v: &Variable) -> Vec<String> {
         type_name.to_string(),
         escape(&unit).into_owned(),
         escape(&range).into_owned(),
-        escape(&default.unwrap_or_default()).into_owned(),
+        escape(default.unwrap_or_default()).into_owned(),
         variability(v.variability).to_string(),
         escape(description.trim()).into_owned(),
     ]
