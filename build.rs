@@ -75,20 +75,22 @@ fn run() -> Result<(), String> {
         // The describer binaries must run here, so the FMUs are built for this machine.
         println!("cargo:warning=the FMUs are packaged for {host}, not for the target {target}");
     }
-    let platform = platform::fmi_platform(
-        &env::var("CARGO_CFG_TARGET_OS").unwrap_or_default(),
-        &env::var("CARGO_CFG_TARGET_POINTER_WIDTH").unwrap_or_default(),
-    )?;
+    // This script is compiled for the host, which is what the nested build builds for.
+    let platform = platform::fmi_platform(env::consts::OS, &usize::BITS.to_string())?;
     let request = platform::Request::parse(env::var("ACTCCS_PORTABLE").ok().as_deref())?;
     // Looked for only where it could be used: a glibc host that is not asked for a native build.
     let wanted = request != platform::Request::Native && platform::portable_target(&host).is_some();
     let toolchain = if wanted { toolchain::find(&root) } else { None };
     let build = platform::choose_build(request, &host, toolchain.is_some())?;
     if build == platform::Build::Native && platform::portable_target(&host).is_some() {
+        let why = match request {
+            platform::Request::Native => "ACTCCS_PORTABLE=0",
+            _ => "no cargo-zigbuild with zig in .venv-build or on PATH",
+        };
         println!(
-            "cargo:warning=native FMU build: the .so files need this machine's glibc. For \
-             binaries that need only glibc {} (what users' Linux machines have), install \
-             the toolchain into .venv-build (README, \"Portable binaries\") and touch build.rs",
+            "cargo:warning=native FMU build ({why}): the .so files need this machine's glibc. \
+             For binaries that need only glibc {} (what users' Linux machines have), install \
+             the toolchain (README, \"Portable binaries\") and build with ACTCCS_PORTABLE=1",
             platform::GLIBC_BASELINE
         );
     }
