@@ -53,6 +53,9 @@ enum Command {
         /// The RK4 step (s).
         #[arg(long, default_value_t = actccs::monolithic::DEFAULT_FINE_STEP)]
         fine_step: f64,
+        /// The bench's fused fine step (its limit; the same result, faster).
+        #[arg(long)]
+        fused: bool,
     },
     /// Parameter sweep, one ordinary run per cell, in parallel (default: the thesis 4.4.4
     /// risk map, v = 14…22 m/s × L_rh); `sweep merge` joins --shard outputs. See docs/sweep.md.
@@ -155,9 +158,11 @@ fn main() -> ExitCode {
                 }),
             }
         }
-        Command::Monolithic { scenario: file, set, fine_step } => {
+        Command::Monolithic { scenario: file, set, fine_step, fused } => {
+            let simulate =
+                if fused { actccs::bench::fused::simulate } else { actccs::monolithic::simulate };
             load_any(&file, &set).and_then(|opened| {
-                actccs::monolithic::simulate(&opened.0, fine_step).map(|summary| {
+                simulate(&opened.0, fine_step).map(|summary| {
                     println!("{}", serde_json::to_string_pretty(&summary).unwrap_or_default())
                 })
             })

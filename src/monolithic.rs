@@ -26,7 +26,9 @@
 //!   co-simulation's run feeds the same [`Statistics`], so the summaries compare directly.
 
 use actccs_fmi2::VarType;
-use actccs_model::catenary::{self, ContactInputs, ContactOutputs, ContactParams, FreeWire, Line};
+use actccs_model::catenary::{
+    self, ContactInputs, ContactOutputs, ContactParams, FreeWire, Line, WirePoint,
+};
 use actccs_model::controller::{Controller, ControllerInputs, ControllerParams};
 use actccs_model::integrator::{rk4_step, substeps, SubSteps};
 use actccs_model::pantograph::{
@@ -55,38 +57,60 @@ const INSTANCES: [(&str, &str, bool); 4] = [
 ];
 
 /// Everything fixed over a run, read from the FMU instances.
-struct Plant {
-    vehicle: TrolleybusParams,
-    road: Road,
+pub(crate) struct Plant {
+    pub(crate) vehicle: TrolleybusParams,
+    pub(crate) road: Road,
     /// trolleybus.v (an unconnected input: constant over the run).
-    v: f64,
-    pantograph: PantographParams,
-    derived: Derived,
-    start: PantographStart,
+    pub(crate) v: f64,
+    pub(crate) pantograph: PantographParams,
+    pub(crate) derived: Derived,
+    pub(crate) start: PantographStart,
     /// pantograph.F_act's start value, the actuator force without a controller.
-    f_act: f64,
-    line: Line,
-    contact: ContactParams,
+    pub(crate) f_act: f64,
+    pub(crate) line: Line,
+    pub(crate) contact: ContactParams,
     /// The controller's parameters and its unconnected input dewire_request.
-    controller: Option<(ControllerParams, bool)>,
+    pub(crate) controller: Option<(ControllerParams, bool)>,
 }
 
 /// The system state: pantograph, then the vehicle with x.
-const N: usize = 13;
+pub(crate) const N: usize = 13;
 
 /// The pantograph's inputs and the catenary's outputs at one state of the whole system.
-struct Coupled {
-    pantograph: PantographInputs,
-    contact: ContactOutputs,
-    f_base: f64,
+pub(crate) struct Coupled {
+    pub(crate) pantograph: PantographInputs,
+    pub(crate) contact: ContactOutputs,
+    pub(crate) f_base: f64,
 }
 
+/// What the coupling needs of the wire at one x, whatever the head does: the free wire and
+/// F_static there.
+#[derive(Clone, Copy)]
+pub(crate) struct WireHere {
+    /// Where (m).
+    pub(crate) x: f64,
+    wire: WirePoint,
+    free: FreeWire,
+    f_static: f64,
+}
+
+/// One fine step of `dt` of the whole state `y` with the controller (if any) in lock-step; x
+/// (`y[4]`) is set afterwards from the step count. [`reference_fine_step`] or the bench's fused
+/// one.
+pub(crate) type FineStep<'a> = &'a mut dyn FnMut(
+    &Plant,
+    &mut [f64; N],
+    Option<&mut Controller>,
+    bool,
+    f64,
+) -> Result<(), ModelError>;
+
 impl Plant {
-    fn pantograph_state(y: &[f64; N]) -> PantographState {
+    pub(crate) fn pantograph_state(y: &[f64; N]) -> PantographState {
         PantographState { z3: y[0], v3: y[1], z4: y[2], v4: y[3] }
     }
 
-    fn vehicle_state(y: &[f64; N]) -> TrolleybusState {
+    pub(crate) fn vehicle_state(y: &[f64; N]) -> TrolleybusState {
         TrolleybusState {
             x: y[4],
             z1f: y[5],
@@ -105,19 +129,32 @@ impl Plant {
         [p.z3, p.v3, p.z4, p.v4, v.x, v.z1f, v.v1f, v.z1r, v.v1r, v.z2, v.v2, v.beta2, v.w2]
     }
 
+    /// The free wire and F_static at `x`.
+    #[inline]
+    pub(crate) fn wire_here(&self, x: f64) -> WireHere {
+        let wire = self.line.wire_at(x);
+        let free: FreeWire = catenary::free_wire(&wire, &self.contact, self.v);
+        let f_static = pantograph::f_static(&self.derived, free.h_wire, free.k_wire);
+        WireHere { x, wire, free, f_static }
+    }
+
     /// The contact law and the pantograph's inputs at the state `y`, with the actuator force
     /// `f_act`: the wire at the state's x, F_static there, the roof motion of the state.
     #[inline]
     fn couple(&self, y: &[f64; N], f_act: f64) -> Coupled {
+        self.couple_at(&self.wire_here(y[4]), y, f_act)
+    }
+
+    /// [`Plant::couple`] with the wire at the state's x already evaluated (`w.x` = `y[4]`).
+    #[inline]
+    pub(crate) fn couple_at(&self, w: &WireHere, y: &[f64; N], f_act: f64) -> Coupled {
         let pan = Self::pantograph_state(y);
         let veh = Self::vehicle_state(y);
-        let wire = self.line.wire_at(veh.x);
-        let free: FreeWire = catenary::free_wire(&wire, &self.contact, self.v);
-        let f_static = pantograph::f_static(&self.derived, free.h_wire, free.k_wire);
+        let WireHere { x, wire, free, f_static } = *w;
         let contact = catenary::contact(
             &wire,
             &self.contact,
-            &ContactInputs { x: veh.x, v: self.v, z_head: pan.z4, v_head: pan.v4, f_static },
+            &ContactInputs { x, v: self.v, z_head: pan.z4, v_head: pan.v4, f_static },
         );
         let (z_base, v_base) = trolleybus::base_motion(&self.vehicle, &veh);
         let u = PantographInputs {
@@ -136,13 +173,14 @@ impl Plant {
     /// d/dt of the whole state with F_act held.
     #[inline]
     fn rates(&self, y: &[f64; N], f_act: f64) -> [f64; N] {
-        let c = self.couple(y, f_act);
-        let dp = pantograph::derivatives(
-            &self.pantograph,
-            &self.derived,
-            &c.pantograph,
-            &Self::pantograph_state(y),
-        );
+        self.rates_at(&self.wire_here(y[4]), y, f_act)
+    }
+
+    /// [`Plant::rates`] with the wire at the state's x already evaluated (`w.x` = `y[4]`).
+    #[inline]
+    pub(crate) fn rates_at(&self, w: &WireHere, y: &[f64; N], f_act: f64) -> [f64; N] {
+        let c = self.couple_at(w, y, f_act);
+        let dp = self.pantograph_rates(&c, y);
         let dv = trolleybus::derivatives(
             &self.vehicle,
             &self.road,
@@ -156,7 +194,31 @@ impl Plant {
         out
     }
 
-    fn controller_inputs(
+    /// d/dt of the pantograph's states under the coupling `c` at the state `y`.
+    #[inline]
+    pub(crate) fn pantograph_rates(&self, c: &Coupled, y: &[f64; N]) -> [f64; 4] {
+        pantograph::derivatives(
+            &self.pantograph,
+            &self.derived,
+            &c.pantograph,
+            &Self::pantograph_state(y),
+        )
+    }
+
+    /// F_act of the controller (if any) for the inputs `u`, else the pantograph's held input.
+    #[inline]
+    pub(crate) fn f_act(
+        &self,
+        controller: Option<&Controller>,
+        u: Option<&ControllerInputs>,
+    ) -> f64 {
+        match (controller, u) {
+            (Some(c), Some(u)) => c.outputs(u).f_act,
+            _ => self.f_act,
+        }
+    }
+
+    pub(crate) fn controller_inputs(
         &self,
         y: &[f64; N],
         c: &ContactOutputs,
@@ -314,10 +376,42 @@ fn read_plant(loaded: &Loaded) -> Result<Plant, RunError> {
     })
 }
 
+/// The reference fine step: the controller's inputs at the step's start (F_act held over the
+/// step), one RK4 of the whole state with the coupling evaluated afresh at every stage, then
+/// the controller's step of `dt` on those inputs.
+fn reference_fine_step(
+    plant: &Plant,
+    y: &mut [f64; N],
+    controller: Option<&mut Controller>,
+    dewire_request: bool,
+    dt: f64,
+) -> Result<(), ModelError> {
+    let inputs = controller.as_ref().map(|_| {
+        let contact = plant.couple(y, 0.0).contact;
+        plant.controller_inputs(y, &contact, dewire_request)
+    });
+    let f_act = plant.f_act(controller.as_deref(), inputs.as_ref());
+    rk4_step(y, dt, |s| plant.rates(s, f_act));
+    if let (Some(c), Some(u)) = (controller, inputs.as_ref()) {
+        // One solver step of dt: far inside the sub-step bound.
+        c.step(u, dt, dt)?;
+    }
+    Ok(())
+}
+
 /// Simulates the scenario's standard system monolithically with RK4 steps of `fine_step`
 /// seconds (or the nearest shorter step that divides the communication step), and returns the summary of the same statistics as the co-simulation
 /// (sampled at the scenario's communication points).
 pub fn simulate(loaded: &Loaded, fine_step: f64) -> Result<Summary, RunError> {
+    simulate_with(loaded, fine_step, &mut reference_fine_step)
+}
+
+/// [`simulate`] with the fine steps taken by `fine_step_fn`.
+pub(crate) fn simulate_with(
+    loaded: &Loaded,
+    fine_step: f64,
+    fine_step_fn: FineStep,
+) -> Result<Summary, RunError> {
     let scenario = &loaded.scenario;
     let refuse = |message: String| RunError::Scenario {
         file: loaded.file.clone(),
@@ -405,21 +499,10 @@ pub fn simulate(loaded: &Loaded, fine_step: f64) -> Result<Summary, RunError> {
     let mut fine_index: u64 = 0;
     for k in 0..n_steps {
         for _ in 0..fine_per_step {
-            let inputs = controller.as_ref().map(|_| {
-                let contact = plant.couple(&y, 0.0).contact;
-                plant.controller_inputs(&y, &contact, dewire_request)
-            });
-            if let (Some(c), Some(u)) = (controller.as_ref(), inputs.as_ref()) {
-                f_act = c.outputs(u).f_act;
-            }
-            rk4_step(&mut y, dt, |s| plant.rates(s, f_act));
+            fine_step_fn(&plant, &mut y, controller.as_mut(), dewire_request, dt).map_err(model)?;
             fine_index += 1;
             // dx/dt = v exactly: x from the step count, so it does not accumulate roundings.
             y[4] = x0 + plant.v * (fine_index as f64 * dt);
-            if let (Some(c), Some(u)) = (controller.as_mut(), inputs.as_ref()) {
-                // One solver step of dt: far inside the sub-step bound.
-                c.step(u, dt, dt).map_err(|e| refuse(e.message))?;
-            }
         }
         let t = seconds(start_ns + (k as i64 + 1) * step_ns);
         if !y.iter().all(|v| v.is_finite()) {

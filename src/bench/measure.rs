@@ -113,12 +113,28 @@ pub fn time_run(loaded: &Loaded) -> Result<(f64, f64), String> {
     Ok((wall, cpu))
 }
 
-/// The monolithic in-process simulation (crate::monolithic::simulate) at `fine_step`: it too
-/// opens the four FMUs to read their parameters, then integrates and samples the same
-/// statistics at every communication point. (Wall, CPU) seconds of the whole call.
-pub fn time_monolithic(loaded: &Loaded, fine_step: f64) -> Result<(f64, f64), String> {
-    let (wall, cpu, _) =
-        timed(|| crate::monolithic::simulate(loaded, fine_step).map_err(|e| e.to_string()))?;
+/// Which monolithic simulation [`time_monolithic`] times.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Monolithic {
+    /// `crate::bench::fused::simulate`, the limit of ratio 1.
+    Fused,
+    /// `crate::monolithic::simulate`, the reference it equals.
+    Reference,
+}
+
+/// The monolithic in-process simulation at `fine_step`: it too opens the four FMUs to read their
+/// parameters, then integrates and samples the same statistics at every communication point.
+/// (Wall, CPU) seconds of the whole call.
+pub fn time_monolithic(
+    loaded: &Loaded,
+    fine_step: f64,
+    which: Monolithic,
+) -> Result<(f64, f64), String> {
+    let simulate = match which {
+        Monolithic::Fused => crate::bench::fused::simulate,
+        Monolithic::Reference => crate::monolithic::simulate,
+    };
+    let (wall, cpu, _) = timed(|| simulate(loaded, fine_step).map_err(|e| e.to_string()))?;
     Ok((wall, cpu))
 }
 
@@ -362,7 +378,8 @@ pub fn growth(
         ])?;
         let run_s = best_of(n, || time_run(&loaded))?.best;
         let (_, master) = best_master(&loaded, Algorithm::GaussSeidel, n)?;
-        let monolithic_s = best_of(n, || time_monolithic(&loaded, fine_step))?.best;
+        let monolithic_s =
+            best_of(n, || time_monolithic(&loaded, fine_step, Monolithic::Fused))?.best;
         rows.push(GrowthRow {
             stop_time: stop,
             step,

@@ -13,6 +13,7 @@
 //! is the best of N repetitions. Results go to stdout (`--json`: one JSON object) and into
 //! the generated section of docs/performance.md. See docs/performance.md.
 
+pub mod fused;
 pub mod measure;
 pub mod report;
 
@@ -22,7 +23,7 @@ use std::process::ExitCode;
 use serde::Serialize;
 
 use crate::scenario::{self, Algorithm, Loaded};
-use measure::{GrowthRow, MasterPhases, SweepTimes, Timing};
+use measure::{GrowthRow, MasterPhases, Monolithic, SweepTimes, Timing};
 
 /// The thesis risk map (the default `actccs sweep`).
 const SWEEP_AXES: [&str; 2] =
@@ -104,8 +105,10 @@ pub struct Timings {
     pub ours_run: Timing,
     /// `run` as `actccs run --no-plots` does it by default: a CSV row every step.
     pub ours_run_csv_every_step: Timing,
-    /// Ratio 1, the limit.
+    /// Ratio 1, the limit: the fused monolithic simulation (`bench::fused`).
     pub monolithic: Timing,
+    /// The reference monolithic simulation it equals (`monolithic::simulate`), for comparison.
+    pub monolithic_reference: Timing,
     /// Ratios 2 and 3, ours: the master's initialization and steps (Jacobi, as libcosim).
     pub ours_master_jacobi: Timing,
     pub ours_master_jacobi_phases: MasterPhases,
@@ -257,12 +260,17 @@ pub fn bench(args: &BenchArgs) -> Result<Results, String> {
     ));
 
     // Ratio 1 and the master's own times, interleaved so that load changes hit all alike.
-    let (mut run_t, mut csv_t, mut mono_t) =
-        (Vec::<(f64, f64)>::new(), Vec::<(f64, f64)>::new(), Vec::<(f64, f64)>::new());
+    let (mut run_t, mut csv_t, mut mono_t, mut mono_ref_t) = (
+        Vec::<(f64, f64)>::new(),
+        Vec::<(f64, f64)>::new(),
+        Vec::<(f64, f64)>::new(),
+        Vec::<(f64, f64)>::new(),
+    );
     let (mut jac, mut gs): (Vec<MasterPhases>, Vec<MasterPhases>) = (Vec::new(), Vec::new());
     for _ in 0..repeat {
         run_t.push(measure::time_run(&stats_only)?);
-        mono_t.push(measure::time_monolithic(&stats_only, fine_step)?);
+        mono_t.push(measure::time_monolithic(&stats_only, fine_step, Monolithic::Fused)?);
+        mono_ref_t.push(measure::time_monolithic(&stats_only, fine_step, Monolithic::Reference)?);
         jac.push(measure::time_master(&jacobi, Algorithm::Jacobi)?);
         gs.push(measure::time_master(&gauss_seidel, Algorithm::GaussSeidel)?);
         csv_t.push(measure::time_run(&with_csv)?);
@@ -282,6 +290,7 @@ pub fn bench(args: &BenchArgs) -> Result<Results, String> {
         ours_master_gauss_seidel_phases: best_phases(&gs),
         ours_run,
         monolithic,
+        monolithic_reference: Timing::from_samples(&mono_ref_t),
         ours_master_jacobi,
         ours_master_gauss_seidel,
         libcosim: None,

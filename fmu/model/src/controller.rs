@@ -275,6 +275,14 @@ struct Plan {
     total: u64,
 }
 
+/// A fixed step's cut in both modes (see [`Controller::fixed_step`]); `None`: nothing to
+/// integrate.
+#[derive(Debug, Clone, Copy)]
+pub struct FixedStep {
+    force: Option<(Plan, Decays)>,
+    position: Option<(Plan, Decays)>,
+}
+
 /// The PA-I controller with its state (all serde: it is part of the FMU state).
 #[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
 pub struct Controller {
@@ -433,6 +441,31 @@ impl Controller {
         Ok(())
     }
 
+    /// The cut of a step of `dt` (solver step `dt`) for [`Controller::step_fixed`], in both
+    /// modes, with the filter's decays: computed once by a caller that steps at one fixed `dt`
+    /// (the monolithic model's lock-step), where [`Controller::step`] computes it every call.
+    /// Refused as `step(u, dt, dt)` would be.
+    pub fn fixed_step(&self, dt: f64) -> Result<FixedStep, ModelError> {
+        self.plan(dt, dt, self.params.tl_f.min(self.params.tl_p))?;
+        let cut = |tl: f64| -> Result<Option<(Plan, Decays)>, ModelError> {
+            Ok(self.plan(dt, dt, tl)?.map(|p| (p, Decays::new(self.params.tau_meas, p.dt))))
+        };
+        Ok(FixedStep {
+            force: cut(self.params.force_gains().tl)?,
+            position: cut(self.params.position_gains().tl)?,
+        })
+    }
+
+    /// `step(u, dt, dt)` bit for bit, with the cut `fixed` from [`Controller::fixed_step`]`(dt)`
+    /// of this controller (its parameters other than F_ref unchanged since).
+    pub fn step_fixed(&mut self, u: &ControllerInputs, fixed: &FixedStep) {
+        self.update_mode(u);
+        let cut = if self.position_mode() { fixed.position } else { fixed.force };
+        if let Some((plan, decays)) = cut {
+            self.integrate_with(u, plan, decays);
+        }
+    }
+
     pub fn outputs(&self, u: &ControllerInputs) -> ControllerOutputs {
         if self.mode == Mode::Off {
             return ControllerOutputs {
@@ -573,6 +606,11 @@ impl Controller {
     }
 
     fn integrate(&mut self, u: &ControllerInputs, plan: Plan) {
+        self.integrate_with(u, plan, Decays::new(self.params.tau_meas, plan.dt));
+    }
+
+    /// [`Controller::integrate`] with the decays at the plan's `dt` given.
+    fn integrate_with(&mut self, u: &ControllerInputs, plan: Plan, decays: Decays) {
         if self.mode == Mode::Off {
             return;
         }
@@ -582,7 +620,6 @@ impl Controller {
             Mode::Lowering => -self.params.d_de,
             _ => u.z_touch - self.params.g_ia,
         };
-        let decays = Decays::new(self.params.tau_meas, dt);
         for _ in 0..total {
             let sub = SubStep {
                 mode: self.mode,
@@ -667,6 +704,43 @@ fn strip_leading_zeros(mut c: Vec<f64>) -> Vec<f64> {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// `step_fixed` with the cut of `fixed_step(dt)` is `step(u, dt, dt)` to the bit, through
+    /// force control, a manual lowering and the raising back (both modes' cuts).
+    #[test]
+    fn a_fixed_step_is_step_bit_for_bit() {
+        let dt = 1e-4;
+        let mut a = Controller::new(ControllerParams::default()).unwrap();
+        let start = ControllerInputs {
+            f_contact: 100.0,
+            z_head: 0.0,
+            z_touch: 0.0,
+            wire_present: true,
+            x: 0.0,
+            dewire_request: false,
+        };
+        a.start(&start);
+        let mut b = a.clone();
+        let fixed = b.fixed_step(dt).unwrap();
+        let mut modes = Vec::new();
+        for k in 0..30_000 {
+            let t = k as f64 * dt;
+            let u = ControllerInputs {
+                f_contact: 100.0 + 30.0 * (40.0 * t).sin(),
+                z_head: 0.01 * (3.0 * t).sin(),
+                x: 20.0 * t,
+                dewire_request: (0.5..1.5).contains(&t),
+                ..start
+            };
+            a.step(&u, dt, dt).unwrap();
+            b.step_fixed(&u, &fixed);
+            assert_eq!(a, b, "at step {k}");
+            modes.push(a.mode());
+        }
+        for m in [Mode::Force, Mode::Lowering, Mode::Raising] {
+            assert!(modes.contains(&m), "{m:?} was not reached");
+        }
+    }
 
     /// Force mode, no filter, no saturation: the loop is open and e is whatever we feed.
     fn open_loop(g: Gains) -> Controller {
