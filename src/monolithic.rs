@@ -149,25 +149,44 @@ impl Plant {
     #[inline]
     pub(crate) fn couple_at(&self, w: &WireHere, y: &[f64; N], f_act: f64) -> Coupled {
         let pan = Self::pantograph_state(y);
-        let veh = Self::vehicle_state(y);
-        let WireHere { x, wire, free, f_static } = *w;
-        let contact = catenary::contact(
-            &wire,
-            &self.contact,
-            &ContactInputs { x, v: self.v, z_head: pan.z4, v_head: pan.v4, f_static },
-        );
-        let (z_base, v_base) = trolleybus::base_motion(&self.vehicle, &veh);
-        let u = PantographInputs {
+        let contact = self.contact_at(w, &pan);
+        let base = trolleybus::base_motion(&self.vehicle, &Self::vehicle_state(y));
+        let u = Self::pantograph_inputs(w, contact.f_applied, base, f_act);
+        Coupled { f_base: pantograph::base_force(&self.derived, &u, &pan), pantograph: u, contact }
+    }
+
+    /// The contact law on the wire `w` for the head of `pan`.
+    #[inline]
+    pub(crate) fn contact_at(&self, w: &WireHere, pan: &PantographState) -> ContactOutputs {
+        let inputs = ContactInputs {
+            x: w.x,
+            v: self.v,
+            z_head: pan.z4,
+            v_head: pan.v4,
+            f_static: w.f_static,
+        };
+        catenary::contact(&w.wire, &self.contact, &inputs)
+    }
+
+    /// The pantograph's inputs: the wire `w`, its force on the head, the roof motion
+    /// (z_base, v_base) and the actuator force.
+    #[inline]
+    pub(crate) fn pantograph_inputs(
+        w: &WireHere,
+        f_applied: f64,
+        (z_base, v_base): (f64, f64),
+        f_act: f64,
+    ) -> PantographInputs {
+        PantographInputs {
             z_base,
             v_base,
-            f_applied: contact.f_applied,
-            h_wire: free.h_wire,
-            z_wire: free.z_wire,
-            k_wire: free.k_wire,
-            v_wire: free.v_wire,
+            f_applied,
+            h_wire: w.free.h_wire,
+            z_wire: w.free.z_wire,
+            k_wire: w.free.k_wire,
+            v_wire: w.free.v_wire,
             f_act,
-        };
-        Coupled { f_base: pantograph::base_force(&self.derived, &u, &pan), pantograph: u, contact }
+        }
     }
 
     /// d/dt of the whole state with F_act held.

@@ -20,6 +20,8 @@
 
 use actccs_model::controller::{Controller, FixedStep};
 use actccs_model::integrator::rk4_step;
+use actccs_model::pantograph::{self, PantographState};
+use actccs_model::trolleybus;
 use actccs_model::ModelError;
 
 use crate::error::RunError;
@@ -75,23 +77,17 @@ fn fused_fine_step(
             plant.rates_at(&w, s, f_act)
         });
     } else {
-        // Only the pantograph moves; the stage state is y with its pantograph part and x.
+        // Only the pantograph moves: the roof motion is that of the step's start throughout,
+        // and each stage's wire is known by its index (rk4_step evaluates them in order).
+        let base = trolleybus::base_motion(&plant.vehicle, &Plant::vehicle_state(y));
         let mut p = [y[0], y[1], y[2], y[3]];
-        let mut s = *y;
         rk4_step(&mut p, dt, |q| {
-            let x = if stage == 0 {
-                x0
-            } else if stage == 3 {
-                x0 + dt * v
-            } else {
-                x0 + dt / 2.0 * v
-            };
-            let w = stage_wire(plant, &wires, stage, x);
+            let w = &wires[STAGE_WIRE[stage & 3]];
             stage += 1;
-            s[..4].copy_from_slice(q);
-            s[4] = x;
-            let c = plant.couple_at(&w, &s, f_act);
-            plant.pantograph_rates(&c, &s)
+            let pan = PantographState { z3: q[0], v3: q[1], z4: q[2], v4: q[3] };
+            let f_applied = plant.contact_at(w, &pan).f_applied;
+            let u = Plant::pantograph_inputs(w, f_applied, base, f_act);
+            pantograph::derivatives(&plant.pantograph, &plant.derived, &u, &pan)
         });
         y[..4].copy_from_slice(&p);
     }
