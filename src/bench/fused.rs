@@ -7,13 +7,16 @@
 //!   controller's inputs (5 evaluations, each a span look-up and a cosine);
 //! * without suspension the vehicle's states other than x are constant (their rates are 0) and
 //!   x is set from the step count, so the RK4 runs over the pantograph's four states only, not
-//!   over all thirteen;
+//!   over all thirteen, the roof motion is taken once per step, and a stage is the contact law
+//!   on its precomputed wire and the pantograph's rates, nothing else;
 //! * the controller in lock-step as the reference steps it (`Controller::step(u, dt, dt)` at
 //!   every fine step), through `Controller::step_fixed`, which does the same with the cut of dt
 //!   and the measurement filter's two exponentials computed once for the run instead of at
 //!   every step;
-//! * the coupling (contact law, roof motion, pantograph rates) is the monolithic model's own
-//!   [`Plant::couple_at`], inlined into the stage evaluation: the same physics by construction.
+//! * the coupling (contact law, roof motion, pantograph inputs and rates) is the monolithic
+//!   model's own ([`Plant::couple_at`] with suspension; its parts [`Plant::contact_at`] and
+//!   [`Plant::pantograph_inputs`] without), inlined into the stage evaluation: the same physics
+//!   by construction, also when the physics crate changes.
 //!
 //! The result is the reference's to the bit (the same operations on the same values in the same
 //! order); the test below checks the summaries to 1e-9.
