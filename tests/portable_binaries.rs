@@ -168,7 +168,7 @@ fn packaged_linux_binaries_need_glibc_2_17_and_the_c_runtime_only() {
     assert!(
         problems.is_empty(),
         "binaries that a glibc 2.17 system cannot load (packaged by a native build? install the \
-         portable toolchain, README \"Portable binaries\", then touch build.rs and rebuild):\n{}",
+         portable toolchain, README \"Portable binaries\", and build with ACTCCS_PORTABLE=1):\n{}",
         problems.join("\n")
     );
 }
