@@ -351,9 +351,9 @@ impl<'a> Fuzzer<'a> {
 
     /// `h`, unless the FMU would accept it and spend long on it: a step costs h / solver_step
     /// solver steps, up to the 1 000 000 one fmi2DoStep may take (docs/fmi.md). Steps beyond
-    /// that bound are passed as they are (they must be refused at once, with fmi2Error); those
+    /// that bound are passed as they are (they must be refused at once, with fmi2Discard); those
     /// between 10 000 solver steps and the bound are shortened to 10 000, so that a run stays
-    /// fast. The solver_step is read outside the count: any value (5e-324 too) may be set.
+    /// fast. The solver_step is read outside the count: any value (5e-324 too) may be tried.
     fn affordable_step(&mut self, s: usize, h: f64) -> f64 {
         const AFFORDABLE: f64 = 10_000.0;
         const BOUND: f64 = 1_000_000.0;

@@ -7,8 +7,7 @@
 use std::io::Write;
 
 use actccs_fmi2::{
-    guid_of, validate_table, Causality, FmiName, Initial, LogCategory, Model, Start, Variability,
-    Variable, UNITS,
+    guid_of, validate_table, Causality, Initial, LogCategory, Model, Start, Variable, UNITS,
 };
 use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
 use quick_xml::Writer;

@@ -90,17 +90,18 @@ fn fail<M: Model>(instance: &mut Instance<M>, function: &str, message: &str) -> 
     fmi2Error
 }
 
-/// The step cannot be taken as asked but nothing changed (FMI 2.0 §4.2.3 fmi2Discard): the
-/// instance is in stepFailed with fmi2LastSuccessfulTime at the step's start, and the importer
-/// may retry a shorter step from there (fmi2DoStep is accepted in stepFailed, since the FMU is
-/// still exactly at that communication point) or restore an FMU state first.
+/// The step cannot be taken as asked but nothing changed (FMI 2.0 §4.2.3 fmi2Discard):
+/// fmi2LastSuccessfulTime is the step's start. FMI 2.0 §4.2.4 would have the instance in
+/// stepFailed, where only a restored FMU state lets it step again; since a refused step changed
+/// nothing, the FMU is still exactly at a completed communication point, so it stays in
+/// stepComplete: a master that retries a shorter step at once and one that restores an FMU state
+/// first both go on (and the status getters are allowed in either state).
 fn discard<M: Model>(instance: &mut Instance<M>, function: &str, message: &str) -> fmi2Status {
     instance.logger.discard(&format!(
         "{function}: {message}; nothing changed, the FMU is still at t = {} (a shorter step may \
          succeed)",
         instance.time
     ));
-    instance.state = LifeState::StepFailed;
     fmi2Discard
 }
 
@@ -1120,7 +1121,6 @@ pub unsafe fn do_step<M: Model>(
             let status = match instance.step(current, h) {
                 Ok(()) => {
                     instance.time = current + h;
-                    instance.state = LifeState::StepComplete;
                     fmi2OK
                 }
                 Err(StepError::Refused(error)) => discard(instance, F, error.message()),

@@ -31,5 +31,5 @@ pub use values::{Value, Values};
 pub use variables::{
     type_code, validate_table, BooleanVar, Causality, Handle, Initial, IntegerVar, LogCategory,
     ModelInfo, RealVar, SetPhase, Start, StringVar, UnitDef, VarId, VarType, Variability, Variable,
-    UNITS,
+    POSITIVE_MIN, UNITS,
 };

@@ -88,9 +88,7 @@ impl Call {
             Call::FmuState => INSTANTIATED | INIT | after_init,
             Call::GetDirectionalDerivative => INIT | after_init,
             Call::GetRealOutputDerivatives => after_init,
-            // stepFailed only follows an fmi2Discard that changed nothing (the FMU is still at
-            // its communication point), so a retry with a shorter step is accepted there.
-            Call::DoStep => STEP_COMPLETE | STEP_FAILED,
+            Call::DoStep => STEP_COMPLETE,
             // Only meaningful while an asynchronous step is pending, which never happens here.
             Call::CancelStep => 0,
             Call::GetStatus => STEP_COMPLETE | STEP_FAILED | TERMINATED,
@@ -109,8 +107,7 @@ mod tests {
     #[test]
     fn do_step_only_after_initialization() {
         for s in LifeState::ALL {
-            let stepping = matches!(s, LifeState::StepComplete | LifeState::StepFailed);
-            assert_eq!(Call::DoStep.allowed_in(s), stepping, "{s:?}");
+            assert_eq!(Call::DoStep.allowed_in(s), s == LifeState::StepComplete, "{s:?}");
         }
     }
 

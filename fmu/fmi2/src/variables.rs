@@ -51,6 +51,11 @@ pub enum VarType {
     String,
 }
 
+/// The declared minimum of a quantity that must be > 0: positive, and far enough above the f64
+/// underflow (2.2e-308) that the physics' reciprocals and quotients (1/L, F/m, sag ∝ 1/T) stay
+/// finite at it; `tests/fmu_limits.rs` initializes every FMU with each such parameter there.
+pub const POSITIVE_MIN: f64 = 1e-300;
+
 /// One variable of an FMU, declared once.
 #[derive(Debug, Clone, Copy, PartialEq)]
 pub struct Variable {
@@ -65,9 +70,6 @@ pub struct Variable {
     pub display_unit: Option<&'static str>,
     pub min: Option<f64>,
     pub max: Option<f64>,
-    /// Values must be strictly above `min` (the XML can only say "at least"; masses, lengths,
-    /// stiffnesses and steps must not be zero either).
-    pub exclusive_min: bool,
     /// The names of the inputs an output depends on directly (its ModelStructure entry).
     pub depends_on: &'static [&'static str],
     /// A Real whose unit changes with the FMU's mode (the controller's error: N or m), so no
@@ -93,7 +95,6 @@ impl Variable {
             display_unit: None,
             min: None,
             max: None,
-            exclusive_min: false,
             depends_on: &[],
             unit_varies: false,
         }
@@ -232,11 +233,11 @@ impl Variable {
         self
     }
 
-    /// Strictly positive: min = 0 in the XML, and 0 itself is rejected.
-    pub const fn positive(mut self) -> Self {
-        self.min = Some(0.0);
-        self.exclusive_min = true;
-        self
+    /// Strictly positive (masses, lengths, stiffnesses, steps): the declared minimum is
+    /// [`POSITIVE_MIN`], so that the bound the FMU enforces is the declared one and inclusive
+    /// (FMI 2.0 §2.2.7), and a tool sampling [min, max] never meets a refusal.
+    pub const fn positive(self) -> Self {
+        self.min(POSITIVE_MIN)
     }
 
     /// Not negative: min = 0.
@@ -272,7 +273,7 @@ impl Variable {
             return false;
         }
         if let Some(min) = self.min {
-            if value < min || (self.exclusive_min && value <= min) {
+            if value < min {
                 return false;
             }
         }
@@ -312,17 +313,16 @@ impl Variable {
     /// Checks a Real value against the declared bounds; `None` when it is acceptable.
     pub fn check_real(&self, value: f64) -> Option<String> {
         if !value.is_finite() {
-            return Some(format!("{} = {value}: must be finite", self.name));
+            return Some(format!("{} = {}: must be finite", self.name, readable(value)));
         }
         if let Some(min) = self.min {
-            if value < min || (self.exclusive_min && value <= min) {
-                let relation = if self.exclusive_min { ">" } else { ">=" };
-                return Some(format!("{} = {value}: must be {relation} {min}", self.name));
+            if value < min {
+                return Some(format!("{} = {}: must be >= {min:?}", self.name, readable(value)));
             }
         }
         if let Some(max) = self.max {
             if value > max {
-                return Some(format!("{} = {value}: must be <= {max}", self.name));
+                return Some(format!("{} = {}: must be <= {max:?}", self.name, readable(value)));
             }
         }
         None
@@ -331,7 +331,7 @@ impl Variable {
     /// Checks an Integer value against the declared bounds.
     pub fn check_integer(&self, value: i32) -> Option<String> {
         let v = f64::from(value);
-        let below = self.min.is_some_and(|min| v < min || (self.exclusive_min && v <= min));
+        let below = self.min.is_some_and(|min| v < min);
         let above = self.max.is_some_and(|max| v > max);
         if below || above {
             let lo = self.min.map_or("-inf".to_string(), |m| m.to_string());
@@ -340,6 +340,17 @@ impl Variable {
         } else {
             None
         }
+    }
+}
+
+/// `x` as Rust prints it, unless that is long (Display never uses an exponent: 1e-300 would be
+/// 300 digits); then in scientific notation.
+fn readable(x: f64) -> String {
+    let plain = x.to_string();
+    if plain.len() > 24 {
+        format!("{x:e}")
+    } else {
+        plain
     }
 }
 

@@ -17,13 +17,17 @@ fn bad_real_values_are_refused_naming_variable_and_value() {
     );
     fmu.expect_error(fmu.set_real(&[Var::K], &[f64::INFINITY]), &["k = inf: must be finite"]);
     fmu.expect_error(fmu.set_real(&[Var::U], &[f64::NEG_INFINITY]), &["u = -inf: must be finite"]);
-    fmu.expect_error(fmu.set_real(&[Var::K], &[0.0]), &["k = 0: must be > 0"]);
-    fmu.expect_error(fmu.set_real(&[Var::K], &[-0.0]), &["k = -0: must be > 0"]);
-    fmu.expect_error(fmu.set_real(&[Var::K], &[-3.5]), &["k = -3.5: must be > 0"]);
-    fmu.expect_error(fmu.set_real(&[Var::D], &[-0.5]), &["d = -0.5: must be >= 0"]);
+    fmu.expect_error(fmu.set_real(&[Var::K], &[0.0]), &["k = 0: must be >= 1e-300"]);
+    fmu.expect_error(fmu.set_real(&[Var::K], &[-0.0]), &["k = -0: must be >= 1e-300"]);
+    fmu.expect_error(fmu.set_real(&[Var::K], &[-3.5]), &["k = -3.5: must be >= 1e-300"]);
+    fmu.expect_error(fmu.set_real(&[Var::D], &[-0.5]), &["d = -0.5: must be >= 0.0"]);
     // Boundary values that are allowed.
     fmu.expect_ok(fmu.set_real(&[Var::D], &[0.0]));
-    fmu.expect_ok(fmu.set_real(&[Var::K], &[f64::MIN_POSITIVE]));
+    fmu.expect_error(
+        fmu.set_real(&[Var::K], &[f64::MIN_POSITIVE]),
+        &["k = 2.2250738585072014e-308"],
+    );
+    fmu.expect_ok(fmu.set_real(&[Var::K], &[actccs_fmi2::POSITIVE_MIN]));
     fmu.expect_ok(fmu.set_real(&[Var::K], &[2.25]));
     fmu.expect_ok(fmu.enter_init());
     assert_eq!(fmu.reals([Var::K, Var::D, Var::Omega]), [2.25, 0.0, 1.5]);

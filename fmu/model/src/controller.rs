@@ -144,24 +144,25 @@ impl ControllerParams {
 
     /// Checks every parameter and the de-wirement windows.
     pub fn validate(&self) -> Result<(), ModelError> {
-        require_finite("f_ref", self.f_ref)?;
+        // Messages name the parameters as the FMU declares them (from_lookup above).
+        require_finite("F_ref", self.f_ref)?;
         for (name, value) in [
-            ("k_f", self.k_f),
-            ("kr_f", self.kr_f),
-            ("tl_f", self.tl_f),
-            ("k_p", self.k_p),
-            ("kr_p", self.kr_p),
-            ("tl_p", self.tl_p),
-            ("f_act_max", self.f_act_max),
-            ("d_de", self.d_de),
+            ("K_f", self.k_f),
+            ("Kr_f", self.kr_f),
+            ("Tl_f", self.tl_f),
+            ("K_p", self.k_p),
+            ("Kr_p", self.kr_p),
+            ("Tl_p", self.tl_p),
+            ("F_act_max", self.f_act_max),
+            ("D_de", self.d_de),
             ("v_a", self.v_a),
         ] {
             require_positive(name, value)?;
         }
-        require_finite("ti_f", self.ti_f)?;
-        require_finite("ti_p", self.ti_p)?;
+        require_finite("Ti_f", self.ti_f)?;
+        require_finite("Ti_p", self.ti_p)?;
         require_non_negative("tau_meas", self.tau_meas)?;
-        require_non_negative("g_ia", self.g_ia)?;
+        require_non_negative("G_ia", self.g_ia)?;
         self.windows().map(|_| ())
     }
 
@@ -389,7 +390,7 @@ impl Controller {
 
     /// F_ref is tunable (§6.3); the force error follows it from the next evaluation on.
     pub fn set_f_ref(&mut self, f_ref: f64) -> Result<(), ModelError> {
-        require_finite("f_ref", f_ref)?;
+        require_finite("F_ref", f_ref)?;
         self.params.f_ref = f_ref;
         Ok(())
     }
@@ -1049,7 +1050,7 @@ mod tests {
             ));
         assert_eq!(
             err(ControllerParams { tl_f: 0.0, ..ControllerParams::default() }),
-            "tl_f = 0: must be finite and > 0"
+            "Tl_f = 0: must be finite and > 0"
         );
         assert_eq!(
             err(ControllerParams { tau_meas: -0.1, ..ControllerParams::default() }),

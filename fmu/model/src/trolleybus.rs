@@ -118,8 +118,8 @@ impl TrolleybusParams {
             ("m2", self.m2),
             ("k2f", self.k2f),
             ("k2r", self.k2r),
-            ("lf", self.lf),
-            ("lr", self.lr),
+            ("Lf", self.lf),
+            ("Lr", self.lr),
         ] {
             require_positive(name, value)?;
         }
@@ -129,7 +129,7 @@ impl TrolleybusParams {
             require_non_negative(name, value)?;
         }
         for (name, value) in
-            [("lcc", self.lcc), ("d_head_front", self.d_head_front), ("x0", self.x0)]
+            [("Lcc", self.lcc), ("d_head_front", self.d_head_front), ("x0", self.x0)]
         {
             require_finite(name, value)?;
         }
