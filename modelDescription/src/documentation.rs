@@ -207,7 +207,7 @@ fn variable_row(vr: usize, v: &Variable) -> Vec<String> {
         (None, None) => String::new(),
         (min, max) => format!(
             "{}{}, {}",
-            if v.exclusive_min || min.is_none() { "(" } else { "[" },
+            if min.is_none() { "(" } else { "[" },
             min.map_or("-∞".to_string(), bound),
             max.map_or("∞)".to_string(), |x| format!("{}]", bound(x)))
         ),
