@@ -1,4 +1,4 @@
-//! The figures of a run (model.md §7–§8: the thesis's Figures 3.2.8–3.2.10 and 5.3.6) and of
+//! The figures of a run (docs/model.md §7–§8: the thesis's Figures 3.2.8–3.2.10 and 5.3.6) and of
 //! the default study's side-by-side comparison.
 
 use std::path::Path;

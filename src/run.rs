@@ -1,5 +1,5 @@
 //! One scenario run: build the system, initialize, step, and write what an engineer looks at —
-//! `results.csv`, `summary.json` (model.md §7) and the plots. A failure mid-run still leaves a
+//! `results.csv`, `summary.json` (docs/model.md §7) and the plots. A failure mid-run still leaves a
 //! valid CSV up to the last completed step and a summary that says why the run stopped.
 
 use std::fs::File;

@@ -70,7 +70,7 @@ pub struct Scenario {
     /// monitors.
     #[serde(default)]
     pub outputs: Vec<String>,
-    /// Add the connections of model.md §2 between the instances present (by instance name).
+    /// Add the connections of docs/model.md §2 between the instances present (by instance name).
     #[serde(default = "default_true")]
     pub standard_connections: bool,
     /// More connections, `["from_instance.output", "to_instance.input"]`.
@@ -97,7 +97,7 @@ pub struct InstanceSpec {
     pub parameters: BTreeMap<String, toml::Value>,
 }
 
-/// The connections of model.md §2: (from, to).
+/// The connections of docs/model.md §2: (from, to).
 pub const STANDARD_CONNECTIONS: &[(&str, &str)] = &[
     ("trolleybus.x", "catenary.x"),
     ("trolleybus.x", "controller.x"),

@@ -1,5 +1,5 @@
 //! The default study of `actccs run` without a scenario: the passive and the PA-I controlled
-//! pantograph at 20 m/s, side by side (model.md §8, S1 and S6).
+//! pantograph at 20 m/s, side by side (docs/model.md §8, S1 and S6).
 
 use std::fmt::Write as _;
 use std::path::{Path, PathBuf};

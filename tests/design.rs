@@ -1,5 +1,5 @@
 //! `actccs design` (src/design): the linearized plant, the loop analysis and the thesis's gain
-//! procedure against model.md E8 and against hand derivations. Run with `--release`.
+//! procedure against docs/model.md E8 and against hand derivations. Run with `--release`.
 
 use std::process::Command;
 

@@ -58,14 +58,14 @@ fn compare(file: &str) -> (Summary, Summary) {
 #[test]
 fn passive_at_20_m_s_agrees_with_the_monolithic_reference() {
     let (_, mono) = compare("passive_v20.toml");
-    // model.md §8: passive at 20 m/s, the force nearly vanishes at the supports.
+    // docs/model.md §8: passive at 20 m/s, the force nearly vanishes at the supports.
     assert!(mono.F_act_max.is_none() && mono.F_contact_min.unwrap() < 5.0, "{mono:?}");
 }
 
 #[test]
 fn active_at_20_m_s_agrees_with_the_monolithic_reference() {
     let (_, mono) = compare("active_v20.toml");
-    // model.md §8: PA-I at 20 m/s, no contact loss, mean within a few N of F_ref = 110 N.
+    // docs/model.md §8: PA-I at 20 m/s, no contact loss, mean within a few N of F_ref = 110 N.
     assert_eq!(mono.contact_loss_pct, Some(0.0));
     assert!((mono.F_contact_mean.unwrap() - 110.0).abs() < 3.0, "{mono:?}");
 }
@@ -90,7 +90,7 @@ fn only_the_standard_system_is_simulated() {
 #[test]
 fn parameters_come_from_the_fmu_instances() {
     // A parameter set in the scenario reaches the monolithic model through fmi2Get: without
-    // contact damping the passive head loses contact at 20 m/s (model.md E7).
+    // contact damping the passive head loses contact at 20 m/s (docs/model.md E7).
     let short = ["stop_time=8".to_string()];
     let damped =
         simulate(&scenario::load(&example("passive_v20.toml"), &short).unwrap(), DEFAULT_FINE_STEP)

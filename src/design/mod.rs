@@ -6,7 +6,7 @@
 //! * [`analysis`]: margins, closed-loop poles and step metrics; the thesis's gain procedure.
 //! * [`report`]: design_<mode>.md, the `--json` records and the figures ([`plots`]).
 //!
-//! Reference values: model.md E8 and the thesis's Tables 5.3.2, 5.3.3, 6.3.1 and 6.3.4's text.
+//! Reference values: docs/model.md E8 and the thesis's Tables 5.3.2, 5.3.3, 6.3.1 and 6.3.4's text.
 
 pub mod analysis;
 pub mod lti;
@@ -165,7 +165,7 @@ impl DesignOptions {
             _ => {
                 return Err(format!(
                     "--set {assignment}: unknown key '{key}' (plant: K_wire, c_w, F_act0, z_head0, span and \
-                     pantograph parameters by their model.md names; controller: K_f, Kr_f, Tl_f, Ti_f, K_p, \
+                     pantograph parameters by their docs/model.md names; controller: K_f, Kr_f, Tl_f, Ti_f, K_p, \
                      Kr_p, Tl_p, Ti_p, tau_meas; procedure: wc, Kr_design, delta, design_with_filter)"
                 ))
             }

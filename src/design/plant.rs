@@ -60,7 +60,7 @@ pub struct PlantSpec {
 }
 
 impl PlantSpec {
-    /// model.md defaults: pantograph §4.1, span §3.5, K_wire = k_mean, c_w = 120, passive.
+    /// docs/model.md defaults: pantograph §4.1, span §3.5, K_wire = k_mean, c_w = 120, passive.
     pub fn new(mode: Mode) -> PlantSpec {
         let span = SpanParams::default();
         PlantSpec {
@@ -275,7 +275,7 @@ pub fn linearize(spec: &PlantSpec) -> Result<Plant, String> {
     Ok(Plant { spec: spec.clone(), op, ss: Ss { a, b, c, d: 0.0 } })
 }
 
-/// The same plant written out by hand from model.md §4.3 (for the tests): the state matrix with
+/// The same plant written out by hand from docs/model.md §4.3 (for the tests): the state matrix with
 /// cos θ at the operating point, plus the θ-dependence of the boom equation, which at rest is
 /// ∂z̈3/∂z4 += 3·F_act·(d_ap/L_pb)·sin θ/(cos θ·L_pb·m3) (zero at the passive point, F_act = 0).
 pub fn analytic(spec: &PlantSpec, op: &OperatingPoint) -> Ss {

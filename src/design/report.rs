@@ -468,9 +468,9 @@ fn e8_section(st: &Study) -> String {
     let mut s = String::new();
     let rows = match e8_comparison(st) {
         Ok(r) => r,
-        Err(e) => return format!("## model.md E8 against this tool\n\nnot computed: {e}\n"),
+        Err(e) => return format!("## docs/model.md E8 against this tool\n\nnot computed: {e}\n"),
     };
-    let _ = writeln!(s, "## model.md E8 against this tool\n");
+    let _ = writeln!(s, "## docs/model.md E8 against this tool\n");
     let _ = writeln!(s, "Computed with E8's settings (c_w, K_wire, tau_meas as the claim says) and every other parameter as given to this run.\n");
     let _ =
         writeln!(s, "| claim (E8) | E8 | ours | agrees | why |\n| --- | --- | --- | --- | --- |");

@@ -1,4 +1,4 @@
-//! Run summary of model.md §7, accumulated sample by sample at each communication point.
+//! Run summary of docs/model.md §7, accumulated sample by sample at each communication point.
 //!
 //! Memory is O(1) in the run length except for the 1 s ring buffer of the MTVV (allocated in
 //! [`Statistics::new`]) and one [`DewireEvent`] per planned de-wirement.
@@ -11,7 +11,7 @@
 //! - `contact_loss_pct`: 100 · (window samples without contact) / (window samples).
 //! - `n_separations`: contact → no contact between two consecutive samples that are both in the
 //!   window; `n_arcs`: every change of contact between two such samples (separations and
-//!   re-contacts each cross the arcing band, model.md §3.4).
+//!   re-contacts each cross the arcing band, docs/model.md §3.4).
 //! - `t_arcing`: step · (window samples without contact and gap ≤ 0.035 mm).
 //! - `dF_act_dt_max`: max |ΔF_act/Δt| over consecutive window samples (Δt from their `t`).
 //! - `a2_rms_wk`: the Wk filter (ISO 2631-1) runs on every sample that has `a2`, from t = 0,
@@ -34,7 +34,7 @@ use serde::Serialize;
 
 use super::weighting::WkFilter;
 
-/// Upper gap bound of the arcing band (m), model.md §3.4.
+/// Upper gap bound of the arcing band (m), docs/model.md §3.4.
 pub const ARCING_GAP: f64 = 0.035e-3;
 /// Time after re-contact over which the impact force is taken (s).
 pub const IMPACT_WINDOW: f64 = 0.5;

@@ -1,7 +1,7 @@
 //! `actccs sweep`: a parameter study over a grid of scenario overrides, each cell one ordinary
 //! `run` (plots off, quiet), in parallel over the machine's cores; with `--shard I/N` a
 //! deterministic subset for job arrays, joined again by `actccs sweep merge`. Without axes: the
-//! risk map of thesis 4.4.4 (model.md §8 S5) — passive pantograph, v = 14…22 m/s × rigid
+//! risk map of thesis 4.4.4 (docs/model.md §8 S5) — passive pantograph, v = 14…22 m/s × rigid
 //! hardware L_rh ∈ {0, 1.5, 6.5, 10, 12.5, 15} m. Documented in docs/sweep.md.
 
 pub mod axes;

@@ -24,10 +24,10 @@ pub const METRICS: [&str; 8] = [
     "F_contact_max",
     "F_contact_std",
 ];
-/// Risk-rank bounds of model.md §3.4 (mm).
+/// Risk-rank bounds of docs/model.md §3.4 (mm).
 pub const RISK_BOUNDS_MM: [f64; 4] = [0.035, 7.5, 12.5, 17.5];
 
-/// The cell's statistics (model.md §7); all None for a failed cell.
+/// The cell's statistics (docs/model.md §7); all None for a failed cell.
 #[allow(non_snake_case)]
 #[derive(Debug, Clone, Copy, PartialEq, Default)]
 pub struct Metrics {
@@ -376,7 +376,7 @@ pub fn markdown(def: &Definition, results: &[CellResult], note: &str) -> String 
     let keys: Vec<&str> = def.axes.iter().map(|a| a.key.as_str()).collect();
     let failed: Vec<&CellResult> = results.iter().filter(|r| !r.ok).collect();
     let _ = writeln!(md, "# Sweep of {} over {}\n", def.base, keys.join(" × "));
-    let _ = writeln!(md, "{note} {} cells, {} failed; `--set` {}; definition hash `{}`. Every cell is one ordinary `actccs run` (plots off); the statistics are over t ≥ stats_from where the wire is present (model.md §7).\n", def.n_cells(), failed.len(), if def.set.is_empty() { "none".to_string() } else { format!("`{}`", def.set.join(" ")) }, def.hash());
+    let _ = writeln!(md, "{note} {} cells, {} failed; `--set` {}; definition hash `{}`. Every cell is one ordinary `actccs run` (plots off); the statistics are over t ≥ stats_from where the wire is present (docs/model.md §7).\n", def.n_cells(), failed.len(), if def.set.is_empty() { "none".to_string() } else { format!("`{}`", def.set.join(" ")) }, def.hash());
     let by = |i: usize| results.iter().find(|r| r.index == i);
     if def.axes.len() == 2 {
         let (a0, a1) = (&def.axes[0], &def.axes[1]);
@@ -493,8 +493,8 @@ fn thesis_comparison(md: &mut String, def: &Definition, results: &[CellResult]) 
             cells.iter().map(|(a, b)| format!("({a}, {b})")).collect::<Vec<_>>().join(", ")
         }
     };
-    md.push_str("## Against the thesis (4.4.4, Figs. 4.4.10/4.4.11; model.md §8 S5, E7)\n\n");
-    md.push_str("Cells are (v [m/s], L_rh [m]). Every loss of contact passes the arcing band (gap ≤ 0.035 mm, model.md §3.4), so \"arcing\" below means at least one separation.\n\n");
+    md.push_str("## Against the thesis (4.4.4, Figs. 4.4.10/4.4.11; docs/model.md §8 S5, E7)\n\n");
+    md.push_str("Cells are (v [m/s], L_rh [m]). Every loss of contact passes the arcing band (gap ≤ 0.035 mm, docs/model.md §3.4), so \"arcing\" below means at least one separation.\n\n");
     let first_loss = ok.iter().filter(|c| lost(c.2)).map(|c| c.0).fold(f64::INFINITY, f64::min);
     let below17: Vec<(f64, f64)> =
         ok.iter().filter(|c| c.0 < 17.0 && lost(c.2)).map(|c| (c.0, c.1)).collect();

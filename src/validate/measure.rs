@@ -182,7 +182,7 @@ pub struct VehiclePeaks {
 
 /// Peaks of the axles and the body over the first road event of a trolleybus run. Axle
 /// velocities are central differences of the recorded displacements; axle accelerations come
-/// from the force balance of model.md §5.2 with those (so the tyre's jump at a step is exact);
+/// from the force balance of docs/model.md §5.2 with those (so the tyre's jump at a step is exact);
 /// the body's acceleration is the recorded a2. `road_rate_zero`: the road has no rate (a step,
 /// §5.3), else the road rate is the difference of z0. `final_value`: where the displacements
 /// settle (the step height, or 0 after a bump); `band` the settling band (m).
@@ -266,7 +266,7 @@ pub fn vehicle_peaks(
     })
 }
 
-/// The run summary's body-acceleration statistics (model.md §7: a2 RMS, Wk-weighted RMS, MTVV)
+/// The run summary's body-acceleration statistics (docs/model.md §7: a2 RMS, Wk-weighted RMS, MTVV)
 /// for a run without catenary: the recorded a2 fed to the same [`Statistics`] a system run uses,
 /// with the wire taken as present everywhere.
 pub fn a2_summary(rec: &Recorded, stats_from: f64) -> Result<Summary, String> {
@@ -389,7 +389,7 @@ pub fn flights(
     Ok(out)
 }
 
-/// The planned de-/re-wiring as it happened (model.md §6.2, thesis Fig. 6.2.2): times from the
+/// The planned de-/re-wiring as it happened (docs/model.md §6.2, thesis Fig. 6.2.2): times from the
 /// recorded controller mode, demand, head and wire.
 #[derive(Debug, Clone, Copy, Default)]
 pub struct DewireTimeline {

@@ -1,4 +1,4 @@
-//! `actccs validate`: reproduces the thesis's studies S1–S7 (model.md §8) and writes
+//! `actccs validate`: reproduces the thesis's studies S1–S7 (docs/model.md §8) and writes
 //! DIR/report.md — one table per thesis table, thesis | ours | difference | why — with its
 //! figures beside it, DIR/report.json (every "ours" number by key, and the checks) and each
 //! run's results in DIR/runs/<key>/.
@@ -201,8 +201,8 @@ fn markdown(
         "Written by `actccs validate{}{}` ({} runs, {} of simulated time each, {:.1} s wall time for the runs). Every number \
          in the \"ours\" columns was computed by those runs or by the design module in that invocation; the \"thesis\" \
          columns are typed in from the thesis table each heading cites. \"difference\" is ours − thesis (and relative to the \
-         thesis); \"why\" says \"agrees\" within the row's tolerance, or gives the reason: model.md's errata E1–E11 \
-         (shared/design/model.md §9) and the findings of docs/model-notes.md. Each run's results.csv and summary.json are in \
+         thesis); \"why\" says \"agrees\" within the row's tolerance, or gives the reason: docs/model.md's errata E1–E11 \
+         (docs/model.md §9) and the findings of docs/model-notes.md. Each run's results.csv and summary.json are in \
          runs/<key>/; every number is also in report.json.\n",
         if args.quick { " --quick" } else { "" },
         args.set.iter().map(|x| format!(" --set {x}")).collect::<String>(),

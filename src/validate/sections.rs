@@ -88,7 +88,7 @@ pub fn s1(ctx: &Ctx) -> Res<Table> {
     let rms1 = req(ctx.summary(runs::S1_V1)?.F_contact_rms, "rms")?;
     let offset = 89.0 - rms1;
     let preload = format!(
-        "the level is the static uplift F_static (E3.2.18, model.md §4.2): {}–{} N here (mid-span–support); E3.2.18 with \
+        "the level is the static uplift F_static (E3.2.18, docs/model.md §4.2): {}–{} N here (mid-span–support); E3.2.18 with \
          Table 3.2.2's values gives no 89 N either ({} N at mid-span with the thesis's printed +Zc, E3), so the thesis's \
          Simulink preload was ≈ {} N larger than its printed parameters give",
         fmt_num(su.mid),
@@ -302,7 +302,7 @@ pub fn s2(ctx: &Ctx) -> Res<Vec<Table>> {
              road = 1); the front tyre meets the step at t = {} s, the rear one at {} s. Before/after: the \
              intervals [front, rear) and [rear, end); after the rear hit the displacement minimum is the trough \
              after the peak (the start of that interval belongs to the front hit's transient). Axle velocities are central differences of the \
-             recorded displacements, axle accelerations their force balance (model.md §5.2), the body's \
+             recorded displacements, axle accelerations their force balance (docs/model.md §5.2), the body's \
              the recorded a2.",
             fmt_num(vp.t_front),
             fmt_num(vp.t_rear)
@@ -325,7 +325,7 @@ pub fn s2(ctx: &Ctx) -> Res<Vec<Table>> {
         "Table 3.3.3 — S2: half trolleybus alone over bumps at 14 m/s, peaks of the first bump",
         format!(
             "Thesis: Table 3.3.3 (as printed). Ours: run s2_bumps_v14 (road = 2: trapezoids 0.05 m × 3 m every \
-             20 m, model.md E11: the thesis's Fig. 3.3.4 bump is not described in its text, so every peak here \
+             20 m, docs/model.md E11: the thesis's Fig. 3.3.4 bump is not described in its text, so every peak here \
              depends on that assumption; the thesis read its peaks by eye); first bump under the front tyre at t = {} s, under the rear at {} s, the next \
              bump under the front at {} s. Peaks as in Table 3.3.2 (\"after\" ends at the next bump).",
             fmt_num(vb.t_front),
@@ -340,9 +340,9 @@ pub fn s2(ctx: &Ctx) -> Res<Vec<Table>> {
     let mut t = Table::new(
         "Table 3.3.4 — S2: body vertical acceleration (RMS) over bumps at 1, 14 and 20 m/s",
         "Thesis: Table 3.3.4 (\"Max. acceleration (RMS)\", ≈ values). Ours: runs s2_bumps_v1/v14/v20 \
-         (trolleybus alone), the recorded a2 through the run summary's statistics (model.md §7): plain RMS, \
+         (trolleybus alone), the recorded a2 through the run summary's statistics (docs/model.md §7): plain RMS, \
          ISO 2631-1 Wk-weighted RMS, and the MTVV (largest 1 s running RMS of the weighted a2), which is \
-         what model.md §7 says the thesis's \"max (RMS)\" appears to be.",
+         what docs/model.md §7 says the thesis's \"max (RMS)\" appears to be.",
     );
     for ((key, v), thesis) in runs::S2_BUMPS.iter().zip([0.23, 3.1, 2.7]) {
         let d = ctx.run(key)?;
@@ -391,7 +391,7 @@ pub fn s2(ctx: &Ctx) -> Res<Vec<Table>> {
     let mut t = Table::new(
         "S2 random road (thesis 3.3.3 text, Figs 3.3.13–3.3.14) — body displacement and acceleration ranges",
         "Thesis: the text after Fig. 3.3.14 (\"displacement from −0.007 to 0.015 m … acceleration from −3 to 3 \
-         m/s²\", both speeds). Ours: runs s2_random_v14/v20 (ISO 8608 class A, seed 1, model.md §5.3), over the \
+         m/s²\", both speeds). Ours: runs s2_random_v14/v20 (ISO 8608 class A, seed 1, docs/model.md §5.3), over the \
          statistics window.",
     );
     for (key, v) in runs::S2_RANDOM {
@@ -592,7 +592,7 @@ pub struct Bounce {
 }
 
 /// E4.2.3–E4.2.5 as printed (m3 + m4 on keq + Kc, the series damper b3eq·b4/(b3eq + b4), the
-/// exponent b3eq·b4/(2(m3 + m4)ωd)), and model.md E10's reading: the head m4 on the wire's
+/// exponent b3eq·b4/(2(m3 + m4)ωd)), and docs/model.md E10's reading: the head m4 on the wire's
 /// Kelvin–Voigt contact Kc + k4 with damping c_w + b4 (the boom barely moves during an impact),
 /// ωd = √(k/m4 − (c/2m4)²), ΔT = π/ωd, e = exp(−ζπ/√(1 − ζ²)).
 pub fn bounce(d: &Done, kc: f64) -> Bounce {
@@ -716,7 +716,7 @@ pub fn s5(ctx: &Ctx) -> Res<RiskMap> {
          6.5, 10, 12.5, 15} m, k_min from Table 4.4.3), largest gap and worst risk rank (Table 4.4.1) over each \
          run's statistics window. A speed of 0 below means no contact loss at any speed of the grid.",
     );
-    let e7 = "E7: with c_w = 120 N·s/m contact is kept up to 20 m/s on plain spans; the threshold moves with c_w and θ (model.md §8)";
+    let e7 = "E7: with c_w = 120 N·s/m contact is kept up to 20 m/s on plain spans; the threshold moves with c_w and θ (docs/model.md §8)";
     t.num("s5.first_loss_l0", "plain spans (L_rh 0): lowest speed with contact loss (m/s)", 17.0, Some(first_loss(0).unwrap_or(0.0)), (0.0, 0.5), e7)
         .text("s5.first_loss_l15", "L_rh 15 m: lowest speed with contact loss (m/s)", "lower than on plain spans", Some(first_loss(last).unwrap_or(0.0)), "stiffer mid-spans (k_min 2000 N/m) lift the head off earlier, as the thesis found")
         .text("s5.risk_l15_v20", "L_rh 15 m, 20 m/s: worst risk rank", "", Some(risk[last][iv20]), "rank 3 is \"possible de-wirement\" (gap > 7.5 mm), Table 4.4.1")
@@ -960,7 +960,7 @@ pub fn s6(ctx: &Ctx) -> Res<Vec<Table>> {
         .num("t534.active.uplift", "PA-I: uplift z4 − Zc max variation (mm)", 46.7, Some(ua), (0.10, 0.0), "as above")
         .text("t534.passive.loss", "passive: contact loss (% of time)", "> 0 (zero force at the supports)", p.contact_loss_pct, "E7: none at 20 m/s here")
         .num("t534.active.loss", "PA-I: contact loss (% of time)", 0.0, ac.contact_loss_pct, (0.0, 0.0), "")
-        .text("t534.passive.std", "passive: F_ic std (N)", "", p.F_contact_std, "model.md §8 expects the PA-I std well under half the passive one")
+        .text("t534.passive.std", "passive: F_ic std (N)", "", p.F_contact_std, "docs/model.md §8 expects the PA-I std well under half the passive one")
         .text("t534.active.std", "PA-I: F_ic std (N)", "", ac.F_contact_std, "");
     out.push(t);
     Ok(out)
@@ -1166,7 +1166,7 @@ pub fn s7(ctx: &Ctx) -> Res<S7> {
         "Thesis: Table 6.4.1 and 6.3.5's text (down/up forces both ≈ 380 N; head speeds 440 mm/s down, 484 mm/s \
          up). Ours: force control = s6_active_v20's window (mode 1); de-/re-wiring = s7_dewire_v14's mode 2/3 \
          samples (the run summary's dewire record). v_act is the actuator's stroke speed ż3·(d_ap/L_pb)·cos θ \
-         (model.md §4.3); v_head the head's.",
+         (docs/model.md §4.3); v_head the head's.",
     );
     t.num("t641.force.f", "force control: highest |F_act| (N)", 600.0, Some(force_peak), (0.10, 0.0), "E9: the support kink (≈ −2.4 kN) and the lever d_ap/L_pb = 1/12")
         .num("t641.dewire.f", "de-/re-wiring: highest |F_act| (N)", 380.0, Some(dw_peak), (0.10, 0.0), "E9: the preload stays on the lowered head (E4), so holding it takes ≈ 870 N; the thesis's E6.2.1 drops it")
@@ -1205,7 +1205,7 @@ pub fn sizing(ctx: &Ctx, tl: &DewireTimeline) -> Res<(String, Table)> {
     let after: Duty = measure::duty(&dw.outcome.recorded, &idx_dw_force, pd.d_ap, pd.l_pb)?;
     let f_act_max = measure::controller_params(&dw.loaded).f_act_max;
     let mut md = String::from(
-        "Duty per mode (from the runs; F_act·v_act is the power the actuator term delivers, model.md §4.3; stroke: the range of \
+        "Duty per mode (from the runs; F_act·v_act is the power the actuator term delivers, docs/model.md §4.3; stroke: the range of \
          the actuator point's displacement z_boom·d_ap/L_pb and of ∫v_act dt):\n\n\
          | mode | F_act max (N) | F_act min (N) | F_act RMS (N) | max dF/dt (N/s) | max v_head (mm/s) | max v_act (mm/s) | stroke z_boom·d_ap/L_pb (mm) | stroke ∫v_act (mm) | head travel (mm) | max F·v (W) |\n\
          | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n",
@@ -1263,7 +1263,7 @@ pub fn sizing(ctx: &Ctx, tl: &DewireTimeline) -> Res<(String, Table)> {
         .text("sizing.kink", "support-kink force in force control at 20 m/s (N, F_act min)", "−200 (Table 5.3.4)", Some(force.f_min), "E9: ≈ −2.4 kN for a moment at each support")
         .text("sizing.saturated", "force control after re-contact: F_act min (N)", "", Some(after.f_min), &format!("the re-contact transient reaches the limit F_act_max = {} N", fmt_num(f_act_max)));
     t.note(format!(
-        "Finding (model.md E9): holding the lowered head takes {} N (pulling down) here (≈ 870 N expected) and the support kink asks for {} N \
+        "Finding (docs/model.md E9): holding the lowered head takes {} N (pulling down) here (≈ 870 N expected) and the support kink asks for {} N \
          (≈ −2.4 kN expected) — both above the thesis's 575 N actuator (Table 6.4.2). F_act_max defaults to 3000 N so the default \
          loop does not saturate; with a 575 N actuator the anti-windup keeps the loop stable but the mean force drifts above F_ref.",
         fmt_num(tl.f_hold.unwrap_or(f64::NAN).abs()),

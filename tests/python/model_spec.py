@@ -1,7 +1,7 @@
-"""The formulas of /work/shared/design/model.md, written out independently of the Rust sources,
+"""The formulas of docs/model.md, written out independently of the Rust sources,
 so that the tests compute their expectations from the specification (never from FMU output).
 
-Section numbers refer to model.md; E-numbers to the thesis equations it cites.
+Section numbers refer to docs/model.md; E-numbers to the thesis equations it cites.
 """
 
 import json
@@ -9,7 +9,7 @@ import math
 
 import numpy as np
 
-G = 9.8  # m/s², model.md §1 (E2: the table's 9.18 is a misprint)
+G = 9.8  # m/s², docs/model.md §1 (E2: the table's 9.18 is a misprint)
 
 # --- §3 Catenary ------------------------------------------------------------------------------
 

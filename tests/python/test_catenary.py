@@ -1,6 +1,6 @@
-"""Catenary FMU standalone in FMPy (model.md §3), inputs given as structured numpy arrays.
+"""Catenary FMU standalone in FMPy (docs/model.md §3), inputs given as structured numpy arrays.
 
-Timing convention (model.md §2): the catenary evaluates its outputs inside fmi2DoStep from the
+Timing convention (docs/model.md §2): the catenary evaluates its outputs inside fmi2DoStep from the
 inputs held over that step. FMPy sets the inputs at t_k, calls doStep(t_k, h) and records at
 t_k+1, so the row recorded at t_k+1 belongs to the inputs at t_k; row 0 is the initialization
 with the inputs at t = 0. Every check below compares row k+1 with the formulas evaluated at the
@@ -15,7 +15,7 @@ from fmpy import simulate_fmu
 import model_spec as spec
 from fmu_helpers import input_table
 
-H = 1e-3  # communication step (s), the model.md §2 default
+H = 1e-3  # communication step (s), the docs/model.md §2 default
 V = 20.0  # travel speed (m/s)
 L = spec.CATENARY["span_length"]
 H_CW = spec.CATENARY["H_cw"]
@@ -74,11 +74,11 @@ def test_sag_and_stiffness_profile_over_two_spans(catenary_fmu):
     z_mid = spec.span_wire(15.0)[0]
     assert out["Z_wire"][mid[0]] == pytest.approx(z_mid, abs=1e-12)
     assert out["K_wire"][mid[0]] == pytest.approx(spec.CATENARY["k_min"], rel=1e-12)
-    # ... and the formula gives the thesis's 104-105 mm (model.md E2; -0.1047 m to 4 digits).
+    # ... and the formula gives the thesis's 104-105 mm (docs/model.md E2; -0.1047 m to 4 digits).
     assert z_mid == pytest.approx(-0.1047, abs=5e-5)
     assert out["Z_wire"].min() == pytest.approx(z_mid, abs=1e-12)
 
-    # The output really is one step behind the input (model.md §2): against the input of the
+    # The output really is one step behind the input (docs/model.md §2): against the input of the
     # same row the sag is off by up to |Zc'|·V·h ≈ 2.8e-4 m, far above the tolerance above.
     same_row = spec.uniform_wire(V * result["time"][1:])[0]
     assert np.max(np.abs(out["Z_wire"] - same_row)) > 1e-5

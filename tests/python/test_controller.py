@@ -1,4 +1,4 @@
-"""PAIController FMU standalone in FMPy (model.md §6.1): the PA-I law against its analytic
+"""PAIController FMU standalone in FMPy (docs/model.md §6.1): the PA-I law against its analytic
 responses, without the measurement filter (tau_meas = 0) and without saturation."""
 
 import numpy as np

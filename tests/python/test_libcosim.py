@@ -133,7 +133,7 @@ def test_fmu_loads_and_steps_for_one_second(fmu_paths, name):
 def test_connected_position_reaches_the_catenary(fmu_paths):
     """trolleybus.x -> catenary.x: after 0.75 s the head is at mid-span (15 m). libcosim's
     fixed-step algorithm passes outputs at the end of each step, and the catenary evaluates
-    with the inputs held over its step (model.md §2), so Z_wire at 0.75 s may belong to x one
+    with the inputs held over its step (docs/model.md §2), so Z_wire at 0.75 s may belong to x one
     step back (14.98 m): it must lie between Zc(15 - V·h) and Zc(15)."""
     ex = Execution()
     ex.add(fmu_paths["HalfTrolleybus"], "trolleybus")

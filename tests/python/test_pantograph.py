@@ -1,4 +1,4 @@
-"""Pantograph FMU (model.md §4) through FMPy's low-level API (fmpy.fmi2.FMU2Slave).
+"""Pantograph FMU (docs/model.md §4) through FMPy's low-level API (fmpy.fmi2.FMU2Slave).
 
 The pantograph under a constant wire needs F_applied fed back from its own z_head, which
 simulate_fmu cannot do; the few lines of master loop below do it with a 1 ms step, F_applied
@@ -56,7 +56,7 @@ def test_calculated_parameters(pantograph_fmu, unzipped):
     assert theta_i == pytest.approx(d["theta_i"], rel=1e-12)
     assert theta_max == pytest.approx(d["theta_max"], rel=1e-12)
     assert h_od == pytest.approx(d["H_od"], rel=1e-12)
-    # model.md §4.2 quotes them rounded: θi ≈ 77.3°, θmax ≈ 72.6°, H_od ≈ 9.23 m (so the
+    # docs/model.md §4.2 quotes them rounded: θi ≈ 77.3°, θmax ≈ 72.6°, H_od ≈ 9.23 m (so the
     # tolerance is half a unit of the last quoted digit).
     assert math.degrees(d["theta_i"]) == pytest.approx(77.3, abs=0.05)
     assert math.degrees(d["theta_max"]) == pytest.approx(72.6, abs=0.05)
@@ -82,7 +82,7 @@ def test_static_uplift_output(pantograph_fmu, unzipped, s):
     assert f_init == pytest.approx(expected, rel=1e-9)
     assert f_step == pytest.approx(expected, rel=1e-9)
     if s == 15.0:
-        assert 74.0 <= expected <= 75.0  # model.md §4.2: "about 74-75 N with defaults"
+        assert 74.0 <= expected <= 75.0  # docs/model.md §4.2: "about 74-75 N with defaults"
 
 
 def test_static_uplift_without_wire(pantograph_fmu, unzipped):

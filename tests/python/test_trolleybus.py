@@ -1,4 +1,4 @@
-"""HalfTrolleybus FMU standalone in FMPy (model.md §5): travel, the step road, suspension off."""
+"""HalfTrolleybus FMU standalone in FMPy (docs/model.md §5): travel, the step road, suspension off."""
 
 import numpy as np
 import pytest

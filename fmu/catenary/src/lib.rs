@@ -1,9 +1,9 @@
-//! The Catenary FMU (model.md §3): the overhead wire under the pantograph head — sag, stiffness,
+//! The Catenary FMU (docs/model.md §3): the overhead wire under the pantograph head — sag, stiffness,
 //! line layout with wire-free gaps and rigid hardware — the contact law, and the gap, arcing and
 //! de-wirement monitors.
 //!
 //! The wire is massless, so there is no state to integrate: each fmi2DoStep evaluates the
-//! contact law with the inputs held over the step (model.md §2: outputs that depend on inputs
+//! contact law with the inputs held over the step (docs/model.md §2: outputs that depend on inputs
 //! are computed inside fmi2DoStep) and samples the monitors at the step's end.
 
 use actccs_fmi2::{declare_variables, Context, Model, ModelInfo, StepError, Variable};
@@ -26,7 +26,7 @@ declare_variables! {
         KMax = Variable::parameter("k_max", 3000.0).unit("N/m").positive().describe("Wire stiffness at the supports"),
         HardwareLength = Variable::parameter("hardware_length", 0.0).unit("m").non_negative().describe("Equivalent rigid-hardware length L_rh; > 0 replaces k_min by Table 4.4.3"),
         HCw = Variable::parameter("H_cw", 5.5).unit("m").positive().describe("Wire height at the supports above the road"),
-        CW = Variable::parameter("c_w", 120.0).unit("N.s/m").non_negative().describe("Contact damping (model.md E7)"),
+        CW = Variable::parameter("c_w", 120.0).unit("N.s/m").non_negative().describe("Contact damping (docs/model.md E7)"),
         ContactModelPar = Variable::integer_parameter("contact_model", 1).min(0.0).max(1.0).describe("0 normal (bilateral, chapter 3), 1 hybrid (unilateral with bouncing, chapter 4)"),
         LinePar = Variable::string_parameter("line", "").describe("Line layout (JSON list of {\"spans\":N,...overrides} and {\"gap\":m}); empty: identical spans"),
         MonitorFrom = Variable::parameter("monitor_from", 0.0).unit("s").describe("Time from which the monitors count"),

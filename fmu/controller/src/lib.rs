@@ -1,4 +1,4 @@
-//! The PAIController FMU (model.md §6): phase-advance + integrator control of the contact force
+//! The PAIController FMU (docs/model.md §6): phase-advance + integrator control of the contact force
 //! at F_ref, and position control for planned lowering and raising at crossroads.
 
 use actccs_fmi2::{declare_variables, Context, Model, ModelInfo, StepError, Variable};
@@ -21,7 +21,7 @@ declare_variables! {
         TlP = Variable::parameter("Tl_p", 0.048).unit("s").positive().describe("Position-mode lead time constant Tl"),
         TiP = Variable::parameter("Ti_p", 1.96).unit("s").describe("Position-mode integral time Ti (<= 0: no integrator)"),
         TauMeas = Variable::parameter("tau_meas", 0.01).unit("s").non_negative().describe("Force measurement filter time constant (0: none)"),
-        FActMax = Variable::parameter("F_act_max", 3000.0).unit("N").positive().describe("Actuator force limit (model.md E9)"),
+        FActMax = Variable::parameter("F_act_max", 3000.0).unit("N").positive().describe("Actuator force limit (docs/model.md E9)"),
         XDewire = Variable::parameter("x_dewire", -1.0).unit("m").describe("Position where lowering starts (< 0: no position schedule)"),
         XRewire = Variable::parameter("x_rewire", -1.0).unit("m").describe("Position where raising starts (> x_dewire)"),
         Schedule = Variable::string_parameter("schedule", "").describe("More de-wirements: \"x_dewire:x_rewire;...\", increasing"),

@@ -1,11 +1,11 @@
-//! The trolleybus contact wire and the pantograph–wire contact law (model.md §3).
+//! The trolleybus contact wire and the pantograph–wire contact law (docs/model.md §3).
 //!
 //! * [`SpanParams`], [`hardware_k_min`]: one span's parameters (§3.1, §3.5, Table 4.4.3).
 //! * [`Line`]: the layout along x (§3.2) and the free wire at any x ([`Line::wire_at`]).
 //! * [`contact`]: the spring–damper contact law, hybrid or normal (§3.3), with the gap and the
 //!   de-wirement risk rank (§3.4, Table 4.4.1); [`Monitors`]: the running counts of §3.4.
 //!
-//! Coordinates (model.md §1): x along the line, 0 at a support; vertical displacements positive
+//! Coordinates (docs/model.md §1): x along the line, 0 at a support; vertical displacements positive
 //! upward, so the sag Zc is ≤ 0.
 
 use std::f64::consts::PI;
@@ -21,7 +21,7 @@ use crate::G;
 // Span parameters
 // ---------------------------------------------------------------------------------------------
 
-/// The parameters of one span of wire (model.md §3.1, defaults §3.5 from Table 3.2.2).
+/// The parameters of one span of wire (docs/model.md §3.1, defaults §3.5 from Table 3.2.2).
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct SpanParams {
     /// L, distance between two supports (m).
@@ -40,7 +40,7 @@ pub struct SpanParams {
 }
 
 impl Default for SpanParams {
-    /// model.md §3.5.
+    /// docs/model.md §3.5.
     fn default() -> Self {
         SpanParams {
             span_length: 30.0,
@@ -54,7 +54,7 @@ impl Default for SpanParams {
 }
 
 impl SpanParams {
-    /// Reads the span parameters by their FMU variable names (model.md §3.5); not validated.
+    /// Reads the span parameters by their FMU variable names (docs/model.md §3.5); not validated.
     pub fn from_lookup(get: &mut dyn Lookup) -> Result<SpanParams, ModelError> {
         Ok(SpanParams {
             span_length: get.real("span_length")?,
@@ -227,7 +227,7 @@ struct Section {
     kind: SectionKind,
 }
 
-/// The line layout of model.md §3.2: sections laid end to end from x = 0; after the last,
+/// The line layout of docs/model.md §3.2: sections laid end to end from x = 0; after the last,
 /// default spans continue forever; for x < 0 default spans continue backwards, periodic with a
 /// support at 0 (so a run may start before the first section).
 ///
@@ -687,7 +687,7 @@ pub fn contact_forces(
     ContactForces { f_s, f_raw, f_applied, f_contact }
 }
 
-/// The contact law of model.md §3.3 and the gap/risk of §3.4 at one wire point.
+/// The contact law of docs/model.md §3.3 and the gap/risk of §3.4 at one wire point.
 ///
 /// `wire` must come from [`Line::wire_at`] (Kc > 0 where the wire is present).
 #[inline]

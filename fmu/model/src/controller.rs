@@ -1,4 +1,4 @@
-//! PA-I controller of the active pantograph with planned de-/re-wirement, model.md §6
+//! PA-I controller of the active pantograph with planned de-/re-wirement, docs/model.md §6
 //! (thesis E5.3.1–E5.3.3, 5.3.4, 6.2–6.3; defaults re-derived per E8, E9).
 //!
 //! Control law (§6.1): C(s) = K·(1 + Kr·Tl·s)/(1 + Tl·s) · (1 + 1/(Ti·s)), realized as
@@ -109,7 +109,7 @@ pub struct Window {
 }
 
 impl ControllerParams {
-    /// Reads the parameters by their FMU variable names (model.md §6.3); not validated
+    /// Reads the parameters by their FMU variable names (docs/model.md §6.3); not validated
     /// ([`Controller::new`] does).
     pub fn from_lookup(get: &mut dyn Lookup) -> Result<ControllerParams, ModelError> {
         Ok(ControllerParams {

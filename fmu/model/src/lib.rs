@@ -1,4 +1,4 @@
-//! The physics of the ACTCCS model (`shared/design/model.md`), as plain Rust.
+//! The physics of the ACTCCS model (docs/model.md), as plain Rust.
 //!
 //! No FFI, no `unsafe`, no knowledge of FMI: the FMU crates under `fmu/` wrap these types, the
 //! master uses them directly for the monolithic reference simulation. Every quantity is SI

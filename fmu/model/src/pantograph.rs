@@ -1,4 +1,4 @@
-//! The single-boom trolleybus pantograph (model.md §4, thesis 3.2.2–3.2.3).
+//! The single-boom trolleybus pantograph (docs/model.md §4, thesis 3.2.2–3.2.3).
 //!
 //! Two degrees of freedom in perturbation form about the static equilibrium under the preload:
 //! the boom tip z3 (E3.2.13, with the base motion of E3.4.1 per E5 and the actuator of E5.2.1)
@@ -13,7 +13,7 @@ use crate::integrator::integrate;
 use crate::params::Lookup;
 use crate::G;
 
-/// Pantograph parameters (model.md §4.1; Tables 3.2.2 and 5.2.1). Lengths in m, angles derived.
+/// Pantograph parameters (docs/model.md §4.1; Tables 3.2.2 and 5.2.1). Lengths in m, angles derived.
 #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
 pub struct PantographParams {
     /// Boom mass (kg).
@@ -53,7 +53,7 @@ pub struct PantographParams {
 }
 
 impl Default for PantographParams {
-    /// model.md §4.1.
+    /// docs/model.md §4.1.
     fn default() -> Self {
         PantographParams {
             m3: 120.0,
@@ -99,7 +99,7 @@ pub struct Derived {
 }
 
 impl PantographParams {
-    /// Reads the parameters by their FMU variable names (model.md §4.1); not validated.
+    /// Reads the parameters by their FMU variable names (docs/model.md §4.1); not validated.
     pub fn from_lookup(get: &mut dyn Lookup) -> Result<PantographParams, ModelError> {
         Ok(PantographParams {
             m3: get.real("m3")?,
@@ -598,7 +598,7 @@ mod tests {
         (p, p.derived())
     }
 
-    /// The wire of the default catenary (model.md §3.5) at mid-span and at a support.
+    /// The wire of the default catenary (docs/model.md §3.5) at mid-span and at a support.
     const SAG_MID: f64 = -0.1047375;
     fn wire_inputs(at_support: bool, f_act: f64) -> PantographInputs {
         let (zc, kc) = if at_support { (0.0, 3000.0) } else { (SAG_MID, 1000.0) };
@@ -636,7 +636,7 @@ mod tests {
         assert!(close(mid, keq * (h_od - 5.5 + 0.1047375) / (1.0 + keq / 1000.0), 1e-9));
         assert!((74.9..=75.0).contains(&mid), "mid-span {mid}");
         // At a support the wire is higher (less compression) and stiffer: 73.83 N, a little
-        // under model.md's "about 74–75 N".
+        // under docs/model.md's "about 74–75 N".
         let support = f_static(&d, 5.5, 3000.0);
         // keq = 140000/7020 = 19.943019943 N/m, H_od − H_cw = 3.726879868 m.
         let by_hand = 19.943_019_943 * 3.726_879_868 / (1.0 + 19.943_019_943 / 3000.0);

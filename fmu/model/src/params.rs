@@ -1,4 +1,4 @@
-//! Parameters by name: the one place where an FMU variable name (model.md's `m3`, `L_pb`,
+//! Parameters by name: the one place where an FMU variable name (docs/model.md's `m3`, `L_pb`,
 //! `k_min`, `contact_model`, `seed`, `schedule`, ...) meets a field of a parameter struct.
 //!
 //! Each parameter struct has a `from_lookup` constructor that asks a [`Lookup`] for its values

@@ -1,4 +1,4 @@
-//! Road profiles under the tyres of the half trolleybus (model.md §5.3, erratum E11).
+//! Road profiles under the tyres of the half trolleybus (docs/model.md §5.3, erratum E11).
 //!
 //! A [`Road`] is a pure function of the distance along the road: its height (m, upward) and its
 //! slope d height/dx (unit 1). The vehicle turns the slope into the tyre input rate
@@ -91,7 +91,7 @@ impl Default for RoadParams {
 }
 
 impl RoadParams {
-    /// Reads the road parameters by their FMU variable names (model.md §5.3): `road` (0..=3,
+    /// Reads the road parameters by their FMU variable names (docs/model.md §5.3): `road` (0..=3,
     /// else an error) and `seed` (>= 0, else an error) are checked; the rest is not validated.
     pub fn from_lookup(get: &mut dyn Lookup) -> Result<RoadParams, ModelError> {
         let seed = get.integer("seed")?;

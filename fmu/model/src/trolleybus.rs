@@ -1,4 +1,4 @@
-//! Half trolleybus: travel along the line and the pitch-plane suspension of model.md §5
+//! Half trolleybus: travel along the line and the pitch-plane suspension of docs/model.md §5
 //! (thesis 3.3, E3.3.1–E3.3.4 with erratum E6).
 //!
 //! Coordinates are perturbations from static equilibrium (gravity is balanced, §5.2), upward
@@ -84,7 +84,7 @@ impl Default for TrolleybusParams {
 }
 
 impl TrolleybusParams {
-    /// Reads the parameters by their FMU variable names (model.md §5.1); not validated.
+    /// Reads the parameters by their FMU variable names (docs/model.md §5.1); not validated.
     pub fn from_lookup(get: &mut dyn Lookup) -> Result<TrolleybusParams, ModelError> {
         Ok(TrolleybusParams {
             m1f: get.real("m1f")?,

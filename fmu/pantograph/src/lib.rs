@@ -1,4 +1,4 @@
-//! The Pantograph FMU (model.md §4): a solo boom with a sprung head, its static uplift
+//! The Pantograph FMU (docs/model.md §4): a solo boom with a sprung head, its static uplift
 //! (E3.2.18), end stop, actuator input and static initialization under the wire.
 
 use actccs_fmi2::{declare_variables, Context, Model, ModelInfo, StepError, Variable};
@@ -28,7 +28,7 @@ declare_variables! {
         LPrv = Variable::parameter("L_prv", 0.40).unit("m").positive().describe("Vertical size of the physical restriction (E3.2.3)"),
         HCw = Variable::parameter("H_cw", 5.5).unit("m").positive().describe("Wire height at the supports"),
         HLst = Variable::parameter("H_lst", 4.7).unit("m").positive().describe("Lowest preferred head height (a warning below it)"),
-        InitStatic = Variable::boolean_parameter("init_static", true).describe("Start in static equilibrium under the wire (model.md 4.4)"),
+        InitStatic = Variable::boolean_parameter("init_static", true).describe("Start in static equilibrium under the wire (docs/model.md 4.4)"),
         Z30 = Variable::parameter("z3_0", 0.0).unit("m").describe("Initial boom displacement (init_static = false)"),
         V30 = Variable::parameter("v3_0", 0.0).unit("m/s").describe("Initial boom velocity (init_static = false)"),
         Z40 = Variable::parameter("z4_0", 0.0).unit("m").describe("Initial head displacement (init_static = false)"),

@@ -1,4 +1,4 @@
-//! The HalfTrolleybus FMU (model.md §5): the half vehicle on its suspension over a road profile,
+//! The HalfTrolleybus FMU (docs/model.md §5): the half vehicle on its suspension over a road profile,
 //! travelling at the input speed and carrying the pantograph's force on its roof.
 
 use actccs_fmi2::{declare_variables, Context, Model, ModelInfo, StepError, Variable};
@@ -124,7 +124,7 @@ impl Model for TrolleybusFmu {
 
     fn initialize(&mut self, ctx: &mut Context<'_>, _last: bool) -> Result<(), String> {
         let setup = Setup::from_parameters(ctx)?;
-        // Displacements are measured from static equilibrium (model.md 5.2): all start at zero.
+        // Displacements are measured from static equilibrium (docs/model.md 5.2): all start at zero.
         self.state = TrolleybusState::initial(&setup.params);
         setup.publish(ctx, &self.state);
         self.setup = Some(setup);
