@@ -26,7 +26,9 @@
 //!   co-simulation's run feeds the same [`Statistics`], so the summaries compare directly.
 
 use actccs_fmi2::VarType;
-use actccs_model::catenary::{self, ContactInputs, ContactOutputs, ContactParams, FreeWire, Line};
+use actccs_model::catenary::{
+    self, ContactInputs, ContactOutputs, ContactParams, ContactState, FreeWire, Line,
+};
 use actccs_model::controller::{Controller, ControllerInputs, ControllerParams};
 use actccs_model::integrator::{rk4_step, substeps, SubSteps};
 use actccs_model::pantograph::{
@@ -106,18 +108,20 @@ impl Plant {
     }
 
     /// The contact law and the pantograph's inputs at the state `y`, with the actuator force
-    /// `f_act`: the wire at the state's x, F_static there, the roof motion of the state.
+    /// `f_act` and the contact's state `cs` (de-wired, wire seen) at the fine step's start: the
+    /// wire at the state's x, F_static there, the roof motion of the state.
     #[inline]
-    fn couple(&self, y: &[f64; N], f_act: f64) -> Coupled {
+    fn couple(&self, y: &[f64; N], f_act: f64, cs: &ContactState) -> Coupled {
         let pan = Self::pantograph_state(y);
         let veh = Self::vehicle_state(y);
         let wire = self.line.wire_at(veh.x);
         let free: FreeWire = catenary::free_wire(&wire, &self.contact, self.v);
-        let f_static = pantograph::f_static(&self.derived, free.h_wire, free.k_wire);
-        let contact = catenary::contact(
+        let f_static = pantograph::f_static(&self.derived, free.k_wire);
+        let contact = catenary::contact_from(
             &wire,
             &self.contact,
             &ContactInputs { x: veh.x, v: self.v, z_head: pan.z4, v_head: pan.v4, f_static },
+            cs,
         );
         let (z_base, v_base) = trolleybus::base_motion(&self.vehicle, &veh);
         let u = PantographInputs {
@@ -135,8 +139,8 @@ impl Plant {
 
     /// d/dt of the whole state with F_act held.
     #[inline]
-    fn rates(&self, y: &[f64; N], f_act: f64) -> [f64; N] {
-        let c = self.couple(y, f_act);
+    fn rates(&self, y: &[f64; N], f_act: f64, cs: &ContactState) -> [f64; N] {
+        let c = self.couple(y, f_act, cs);
         let dp = pantograph::derivatives(
             &self.pantograph,
             &self.derived,
@@ -339,12 +343,14 @@ pub fn simulate(loaded: &Loaded, fine_step: f64) -> Result<Summary, RunError> {
     // The controller starts with F_act = 0 (§6.1); without one the pantograph's input holds.
     let mut f_act = if controller.is_some() { 0.0 } else { plant.f_act };
     let mut y = Plant::pack(&PantographState::default(), &vehicle);
+    // A run starts wired, as the Catenary FMU does (docs/model.md §3.4).
+    let wired = ContactState::WIRED;
     for _ in 0..scenario.init_iterations.max(1) {
-        let u = plant.couple(&y, f_act).pantograph;
+        let u = plant.couple(&y, f_act, &wired).pantograph;
         let state = plant.start.state(&plant.pantograph, &plant.derived, &u).map_err(model)?;
         y = Plant::pack(&state, &vehicle);
         let Some(c) = controller.as_mut() else { break };
-        let contact = plant.couple(&y, f_act).contact;
+        let contact = plant.couple(&y, f_act, &wired).contact;
         let inputs = plant.controller_inputs(&y, &contact, dewire_request);
         c.start(&inputs);
         let started = c.outputs(&inputs).f_act;
@@ -363,9 +369,10 @@ pub fn simulate(loaded: &Loaded, fine_step: f64) -> Result<Summary, RunError> {
 
     let mut stats =
         Statistics::new(StatsConfig { stats_from: scenario.stats_from, step: scenario.step });
-    let sample = |t: f64, y: &[f64; N], controller: &Option<Controller>| -> Sample {
+    let mut cs = ContactState::start(&plant.couple(&y, f_act, &wired).contact);
+    let sample = |t: f64, y: &[f64; N], controller: &Option<Controller>, cs: &ContactState| {
         // The contact does not depend on F_act; the pantograph's outputs do.
-        let mut c = plant.couple(y, plant.f_act);
+        let mut c = plant.couple(y, plant.f_act, cs);
         let inputs = plant.controller_inputs(y, &c.contact, dewire_request);
         let out = controller.as_ref().map(|ctl| ctl.outputs(&inputs));
         if let Some(o) = out {
@@ -399,23 +406,26 @@ pub fn simulate(loaded: &Loaded, fine_step: f64) -> Result<Summary, RunError> {
             v_head: pan.v_head,
             v_act: Some(pan.v_act),
             a2,
+            x: y[4],
+            dewired: c.contact.dewired,
         }
     };
-    stats.push(&sample(seconds(start_ns), &y, &controller));
+    stats.push(&sample(seconds(start_ns), &y, &controller, &wired));
     let mut fine_index: u64 = 0;
     for k in 0..n_steps {
         for _ in 0..fine_per_step {
             let inputs = controller.as_ref().map(|_| {
-                let contact = plant.couple(&y, 0.0).contact;
+                let contact = plant.couple(&y, 0.0, &cs).contact;
                 plant.controller_inputs(&y, &contact, dewire_request)
             });
             if let (Some(c), Some(u)) = (controller.as_ref(), inputs.as_ref()) {
                 f_act = c.outputs(u).f_act;
             }
-            rk4_step(&mut y, dt, |s| plant.rates(s, f_act));
+            rk4_step(&mut y, dt, |s| plant.rates(s, f_act, &cs));
             fine_index += 1;
             // dx/dt = v exactly: x from the step count, so it does not accumulate roundings.
             y[4] = x0 + plant.v * (fine_index as f64 * dt);
+            cs = ContactState::after(&plant.couple(&y, f_act, &cs).contact);
             if let (Some(c), Some(u)) = (controller.as_mut(), inputs.as_ref()) {
                 // One solver step of dt: far inside the sub-step bound.
                 c.step(u, dt, dt).map_err(|e| refuse(e.message))?;
@@ -425,7 +435,15 @@ pub fn simulate(loaded: &Loaded, fine_step: f64) -> Result<Summary, RunError> {
         if !y.iter().all(|v| v.is_finite()) {
             return Err(refuse(format!("the state is not finite at t = {t} s: {y:?}")));
         }
-        stats.push(&sample(t, &y, &controller));
+        let u = plant.couple(&y, f_act, &cs).pantograph;
+        pantograph::check_range(
+            &plant.pantograph,
+            &plant.derived,
+            &u,
+            &Plant::pantograph_state(&y),
+        )
+        .map_err(|e| refuse(format!("at t = {t} s: {}", e.message)))?;
+        stats.push(&sample(t, &y, &controller, &cs));
     }
     Ok(stats.summary())
 }

@@ -30,6 +30,7 @@ fn line_of(system: &mut System) -> Option<Line> {
         k_min: real("k_min")?,
         k_max: real("k_max")?,
         hardware_length: real("hardware_length")?,
+        support_width: real("support_width")?,
     };
     let vr = desc.variable("line")?.value_reference;
     let json = inst.slave.get_string(&[vr]).ok()?.pop()?;

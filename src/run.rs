@@ -60,6 +60,7 @@ const MONITORS: &[&str] = &[
     "contact",
     "gap",
     "risk",
+    "dewired",
     "n_separations",
     "n_arcs",
     "t_loss",
@@ -74,6 +75,8 @@ const STATS_VARIABLES: &[&str] = &[
     "catenary.wire_present",
     "catenary.gap",
     "catenary.risk",
+    "catenary.dewired",
+    "trolleybus.x",
     "controller.F_act",
     "controller.mode",
     "pantograph.v_head",
@@ -116,6 +119,8 @@ struct StatsProbe {
     v_head: Option<Signal>,
     v_act: Option<Signal>,
     a2: Option<Signal>,
+    x: Option<Signal>,
+    dewired: Option<Signal>,
 }
 
 impl StatsProbe {
@@ -132,6 +137,8 @@ impl StatsProbe {
             v_head: get("pantograph.v_head"),
             v_act: get("pantograph.v_act"),
             a2: get("trolleybus.a2").filter(|_| vehicle_moves),
+            x: get("trolleybus.x"),
+            dewired: get("catenary.dewired"),
         })
     }
 
@@ -150,6 +157,8 @@ impl StatsProbe {
             v_head: opt(self.v_head).unwrap_or(0.0),
             v_act: opt(self.v_act),
             a2: opt(self.a2),
+            x: opt(self.x).unwrap_or(0.0),
+            dewired: opt(self.dewired).is_some_and(|d| d != 0.0),
         }
     }
 }

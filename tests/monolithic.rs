@@ -58,8 +58,10 @@ fn compare(file: &str) -> (Summary, Summary) {
 #[test]
 fn passive_at_20_m_s_agrees_with_the_monolithic_reference() {
     let (_, mono) = compare("passive_v20.toml");
-    // docs/model.md §8: passive at 20 m/s, the force nearly vanishes at the supports.
-    assert!(mono.F_act_max.is_none() && mono.F_contact_min.unwrap() < 5.0, "{mono:?}");
+    // docs/model.md §8: passive at 20 m/s, the force dips to ≈ 14 N at the supports (with the
+    // calibrated 89 N uplift of E12; the thesis reaches 0 there).
+    let min = mono.F_contact_min.unwrap();
+    assert!(mono.F_act_max.is_none() && min > 5.0 && min < 25.0, "{mono:?}");
 }
 
 #[test]
@@ -89,18 +91,24 @@ fn only_the_standard_system_is_simulated() {
 
 #[test]
 fn parameters_come_from_the_fmu_instances() {
-    // A parameter set in the scenario reaches the monolithic model through fmi2Get: without
-    // contact damping the passive head loses contact at 20 m/s (docs/model.md E7).
+    // A parameter set in the scenario reaches the monolithic model through fmi2Get: the
+    // calibrated uplift sets the mean contact force (docs/model.md E12), and the contact
+    // damping the spread (E7).
     let short = ["stop_time=8".to_string()];
-    let damped =
-        simulate(&scenario::load(&example("passive_v20.toml"), &short).unwrap(), DEFAULT_FINE_STEP)
-            .unwrap();
-    let undamped_set = [short[0].clone(), "catenary.c_w=0".to_string()];
-    let undamped = simulate(
-        &scenario::load(&example("passive_v20.toml"), &undamped_set).unwrap(),
-        DEFAULT_FINE_STEP,
-    )
-    .unwrap();
-    assert_eq!(damped.contact_loss_pct, Some(0.0));
-    assert!(undamped.contact_loss_pct.unwrap() > 1.0, "{undamped:?}");
+    let run = |extra: &[&str]| {
+        let mut set = short.to_vec();
+        set.extend(extra.iter().map(|s| s.to_string()));
+        simulate(&scenario::load(&example("passive_v20.toml"), &set).unwrap(), DEFAULT_FINE_STEP)
+            .unwrap()
+    };
+    let default = run(&[]);
+    let lower = run(&["pantograph.F_uplift=60"]);
+    let undamped = run(&["catenary.c_w=0"]);
+    let shift = default.F_contact_mean.unwrap() - lower.F_contact_mean.unwrap();
+    // 29 N less preload; a little more is lost where the lighter head leaves the wire.
+    assert!(shift > 28.0 && shift < 40.0, "F_uplift 89 → 60 N moves the mean by {shift} N");
+    assert!(
+        undamped.F_contact_std.unwrap() > default.F_contact_std.unwrap() + 1.0,
+        "{undamped:?} vs {default:?}"
+    );
 }

@@ -166,7 +166,12 @@ fn model(spec: &PlantSpec) -> Result<(Model, WirePoint), String> {
         return Err(format!("c_w = {}: must be finite and >= 0", spec.c_w));
     }
     let point = WirePoint { kc: spec.k_wire, slope: 0.0, ..mid };
-    let contact = ContactParams { c_w: spec.c_w, h_cw: spec.h_cw, model: ContactModel::Hybrid };
+    let contact = ContactParams {
+        c_w: spec.c_w,
+        h_cw: spec.h_cw,
+        model: ContactModel::Hybrid,
+        ..ContactParams::default()
+    };
     let wire = catenary::free_wire(&point, &contact, 0.0);
     let d = spec.pantograph.derived();
     let base = PantographInputs {
@@ -179,7 +184,7 @@ fn model(spec: &PlantSpec) -> Result<(Model, WirePoint), String> {
         v_wire: 0.0,
         f_act: spec.f_act0,
     };
-    let f_static = pantograph::f_static(&d, wire.h_wire, wire.k_wire);
+    let f_static = pantograph::f_static(&d, wire.k_wire);
     Ok((Model { p: spec.pantograph, d, base, wire, f_static, mode: spec.mode }, point))
 }
 

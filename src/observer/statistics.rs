@@ -34,8 +34,8 @@ use serde::Serialize;
 
 use super::weighting::WkFilter;
 
-/// Upper gap bound of the arcing band (m), docs/model.md §3.4.
-pub const ARCING_GAP: f64 = 0.035e-3;
+/// Upper gap bound of the arcing band (m), docs/model.md §3.4: the physics crate's.
+pub use actccs_model::catenary::ARCING_GAP;
 /// Time after re-contact over which the impact force is taken (s).
 pub const IMPACT_WINDOW: f64 = 0.5;
 /// Integration time of the MTVV running RMS (s), ISO 2631-1 6.3.1.
@@ -56,6 +56,21 @@ pub struct Sample {
     pub v_head: f64,
     pub v_act: Option<f64>,
     pub a2: Option<f64>,
+    /// Position along the line (m).
+    pub x: f64,
+    /// catenary.dewired: the head above the wire where there is wire (docs/model.md §3.4).
+    pub dewired: bool,
+}
+
+/// One de-wirement of the head (docs/model.md §3.4): where it passed above the wire.
+#[derive(Debug, Clone, PartialEq, Serialize)]
+pub struct Dewirement {
+    /// First sample de-wired (s).
+    pub t: f64,
+    /// x there (m).
+    pub x: f64,
+    /// Height of the head above the free wire there (m, catenary.gap).
+    pub height: f64,
 }
 
 #[derive(Debug, Clone, Copy, PartialEq)]
@@ -227,6 +242,9 @@ pub struct Summary {
     pub samples: u64,
     pub window_s: f64,
     pub dewire: Option<DewireSummary>,
+    /// Every de-wirement of the head, anywhere in the run (empty: the head never passed above
+    /// the wire).
+    pub dewirements: Vec<Dewirement>,
 }
 
 #[derive(Debug, Clone)]
@@ -336,6 +354,8 @@ pub struct Statistics {
     dewire_current: Option<DewireTracker>,
     dewire_done: Vec<DewireEvent>,
     touched_wire_free: bool,
+    dewirements: Vec<Dewirement>,
+    prev_dewired: bool,
 }
 
 impl Statistics {
@@ -367,6 +387,8 @@ impl Statistics {
             dewire_current: None,
             dewire_done: Vec::new(),
             touched_wire_free: false,
+            dewirements: Vec::new(),
+            prev_dewired: false,
         }
     }
 
@@ -432,6 +454,11 @@ impl Statistics {
             None => self.mtvv.restart(),
         }
 
+        if s.dewired && !self.prev_dewired {
+            self.dewirements.push(Dewirement { t: s.t, x: s.x, height: s.gap });
+        }
+        self.prev_dewired = s.dewired;
+
         // Planned de-wirement.
         if s.contact && !s.wire_present {
             self.touched_wire_free = true;
@@ -488,6 +515,7 @@ impl Statistics {
             samples: n,
             window_s: n as f64 * self.cfg.step,
             dewire: self.dewire_summary(),
+            dewirements: self.dewirements.clone(),
         }
     }
 
@@ -622,6 +650,7 @@ mod tests {
             "samples",
             "window_s",
             "dewire",
+            "dewirements",
         ];
         want.sort();
         assert_eq!(keys, want);
@@ -755,6 +784,33 @@ mod tests {
     /// 20–24 mode 3, wire present, no contact; 25 mode 1, no contact (3 → 1 below the wire);
     /// 26 re-contact with 300 N, then 27.. contact at 150 N down to 1 s after.
     #[test]
+    fn each_dewirement_is_recorded_once_with_where_and_how_high() {
+        let mut st = Statistics::new(StatsConfig { stats_from: 0.0, step: 0.1 });
+        for (i, (dewired, gap)) in
+            [(false, 0.0), (true, 1.8), (true, 1.7), (false, 0.0), (true, 0.3)].iter().enumerate()
+        {
+            st.push(&Sample {
+                t: i as f64 * 0.1,
+                x: 10.0 * i as f64,
+                dewired: *dewired,
+                gap: *gap,
+                wire_present: true,
+                risk: if *dewired { 5 } else { 0 },
+                contact: !dewired,
+                ..Default::default()
+            });
+        }
+        let d = st.summary().dewirements;
+        assert_eq!(
+            d,
+            vec![
+                Dewirement { t: 0.1, x: 10.0, height: 1.8 },
+                Dewirement { t: 0.4, x: 40.0, height: 0.3 }
+            ]
+        );
+    }
+
+    #[test]
     fn dewire_stretch_reported_on_its_own() {
         let dt = 0.1;
         let mut st = Statistics::new(StatsConfig { stats_from: 0.0, step: dt });
@@ -772,6 +828,8 @@ mod tests {
                     v_head: vh,
                     v_act: Some(vh / 10.0),
                     a2: None,
+                    x: i as f64,
+                    dewired: false,
                 });
             };
         for i in 0..10 {

@@ -4,7 +4,7 @@
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 
-use actccs_model::pantograph::f_static;
+use actccs_model::pantograph::{f_static, thesis_static_uplift};
 use actccs_model::trolleybus::TrolleybusParams;
 use actccs_model::G;
 
@@ -46,11 +46,13 @@ fn pct(a: f64, b: f64) -> f64 {
 // ---------------------------------------------------------------------------------------------
 // S1
 
-/// F_static at a support and at mid-span, with E3's sign (ours) and the thesis's printed +Zc.
+/// F_static at a support and at mid-span (docs/model.md §4.2, E12), and E3.2.18 as printed.
 pub struct StaticUplift {
     pub support: f64,
+    /// F_static at mid-span plus what the springs add there (k_head·(−Zc)): the static force.
     pub mid: f64,
-    pub mid_thesis_sign: f64,
+    /// E3.2.18 with Table 3.2.2's values at a support.
+    pub thesis_support: f64,
 }
 
 pub fn static_uplift(d: &Done) -> StaticUplift {
@@ -59,10 +61,12 @@ pub fn static_uplift(d: &Done) -> StaticUplift {
     let dv = p.derived();
     let sag = G * s.rho * s.span_length * s.span_length / (8.0 * s.tension);
     let k_mid = s.effective_k_min();
+    // At mid-span the head sits at z4 ≈ Zc: the springs add k_head·(−Zc) in series with Kc.
+    let mid = (dv.f_uplift + dv.k_head * sag) / (1.0 + dv.k_head / k_mid);
     StaticUplift {
-        support: f_static(&dv, p.h_cw, s.k_max),
-        mid: f_static(&dv, p.h_cw - sag, k_mid),
-        mid_thesis_sign: f_static(&dv, p.h_cw + sag, k_mid),
+        support: f_static(&dv, s.k_max),
+        mid,
+        thesis_support: thesis_static_uplift(&dv, p.h_cw, s.k_max),
     }
 }
 
@@ -88,13 +92,13 @@ pub fn s1(ctx: &Ctx) -> Res<Table> {
     let rms1 = req(ctx.summary(runs::S1_V1)?.F_contact_rms, "rms")?;
     let offset = 89.0 - rms1;
     let preload = format!(
-        "the level is the static uplift F_static (E3.2.18, docs/model.md §4.2): {}–{} N here (mid-span–support); E3.2.18 with \
-         Table 3.2.2's values gives no 89 N either ({} N at mid-span with the thesis's printed +Zc, E3), so the thesis's \
-         Simulink preload was ≈ {} N larger than its printed parameters give",
-        fmt_num(su.mid),
+        "the level is the static uplift (docs/model.md §4.2, E12): {}–{} N here (support–mid-span), from F_uplift; \
+         E3.2.18 with Table 3.2.2's values gives {} N at a support, so the thesis's Simulink preload was larger than its \
+         printed parameters give; the 1 m/s RMS differs from the thesis's 89 N by {} N",
         fmt_num(su.support),
-        fmt_num(su.mid_thesis_sign),
-        fmt_num(offset)
+        fmt_num(su.mid),
+        fmt_num(su.thesis_support),
+        fmt_num(-offset)
     );
     for (key, v, rms, max, min, variation) in thesis {
         let s = ctx.summary(key)?;
@@ -153,11 +157,11 @@ pub fn s1(ctx: &Ctx) -> Res<Table> {
             );
     }
     t.note(format!(
-        "F_static here: {} N at a support, {} N at mid-span (E3.2.18 with E3's sign); {} N at mid-span with the thesis's printed \
-         +Zc. Wire slope at a support g·ρ·L/(2·Tc) = {}.",
+        "Static uplift here: {} N at a support, {} N at mid-span (F_uplift with one spring law, docs/model.md E12); E3.2.18 \
+         as printed gives {} N at a support. Wire slope at a support g·ρ·L/(2·Tc) = {}.",
         fmt_num(su.support),
         fmt_num(su.mid),
-        fmt_num(su.mid_thesis_sign),
+        fmt_num(su.thesis_support),
         fmt_num(slope0)
     ));
     Ok(t)

@@ -9,7 +9,8 @@
 use actccs_fmi2::{declare_variables, Context, Model, ModelInfo, StepError, Variable};
 use actccs_fmu_glue::lookup;
 use actccs_model::catenary::{
-    contact, ContactInputs, ContactOutputs, ContactParams, Line, Monitors,
+    contact_from, ContactInputs, ContactOutputs, ContactParams, ContactState, Line, Monitors,
+    DEFAULT_CAPTURE_HEIGHT, DEFAULT_SUPPORT_WIDTH,
 };
 use actccs_model::error::require_finite;
 use serde::{Deserialize, Serialize};
@@ -25,10 +26,12 @@ declare_variables! {
         KMin = Variable::parameter("k_min", 1000.0).unit("N/m").positive().describe("Wire stiffness at mid-span"),
         KMax = Variable::parameter("k_max", 3000.0).unit("N/m").positive().describe("Wire stiffness at the supports"),
         HardwareLength = Variable::parameter("hardware_length", 0.0).unit("m").non_negative().describe("Equivalent rigid-hardware length L_rh; > 0 replaces k_min by Table 4.4.3"),
+        SupportWidth = Variable::parameter("support_width", DEFAULT_SUPPORT_WIDTH).unit("m").non_negative().describe("Length over which the wire bends across a support (docs/model.md E13); 0: a point support with a slope kink"),
         HCw = Variable::parameter("H_cw", 5.5).unit("m").positive().describe("Wire height at the supports above the road"),
         CW = Variable::parameter("c_w", 120.0).unit("N.s/m").non_negative().describe("Contact damping (docs/model.md E7)"),
         ContactModelPar = Variable::integer_parameter("contact_model", 1).min(0.0).max(1.0).describe("0 normal (bilateral, chapter 3), 1 hybrid (unilateral with bouncing, chapter 4)"),
         LinePar = Variable::string_parameter("line", "").describe("Line layout (JSON list of {\"spans\":N,...overrides} and {\"gap\":m}); empty: identical spans"),
+        CaptureHeight = Variable::parameter("capture_height", DEFAULT_CAPTURE_HEIGHT).unit("m").non_negative().describe("Highest a head may arrive above its static contact point where the wire begins and still catch it; above: de-wired"),
         MonitorFrom = Variable::parameter("monitor_from", 0.0).unit("s").describe("Time from which the monitors count"),
         X = Variable::input("x", 0.0).unit("m").describe("Position of the pantograph head along the line"),
         V = Variable::input("v", 0.0).unit("m/s").describe("Travel speed"),
@@ -48,7 +51,8 @@ declare_variables! {
         WirePresent = Variable::boolean_output("wire_present").depends_on(POSITION).describe("Whether there is wire at x"),
         ContactOut = Variable::boolean_output("contact").depends_on(ALL_INPUTS).describe("F_contact > 0"),
         Gap = Variable::output("gap").unit("m").display_unit("mm").depends_on(&["x", "z_head", "F_static"]).describe("Distance from the head to the free wire"),
-        Risk = Variable::integer_output("risk").depends_on(ALL_INPUTS).describe("Risk rank (Table 4.4.1): 0 contact, 1 arcing, 2, 3 de-wirement possible, 4 critical, 5 extreme"),
+        Risk = Variable::integer_output("risk").depends_on(ALL_INPUTS).describe("Risk rank (Table 4.4.1): 0 contact, 1 arcing, 2, 3 de-wirement possible, 4 critical, 5 extreme or de-wired"),
+        Dewired = Variable::boolean_output("dewired").depends_on(ALL_INPUTS).describe("The head is above the wire where there is wire (no force; risk 5)"),
         NSeparations = Variable::integer_output("n_separations").depends_on(ALL_INPUTS).describe("Separations counted since monitor_from"),
         NArcs = Variable::integer_output("n_arcs").depends_on(ALL_INPUTS).describe("Arcs (separations and re-contacts) since monitor_from"),
         TLoss = Variable::output("t_loss").unit("s").discrete().depends_on(ALL_INPUTS).describe("Time without contact since monitor_from"),
@@ -63,6 +67,8 @@ pub struct CatenaryFmu {
     /// Built at initialization from the parameters; `None` before.
     setup: Option<Setup>,
     monitors: Monitors,
+    /// Wire seen at the last evaluation and de-wired (docs/model.md §3.4).
+    state: Option<ContactState>,
 }
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -88,7 +94,7 @@ impl Setup {
         require_finite("monitor_from", self.monitor_from).map_err(|e| e.to_string())
     }
 
-    fn evaluate(&self, ctx: &Context<'_>) -> ContactOutputs {
+    fn evaluate(&self, ctx: &Context<'_>, state: &ContactState) -> ContactOutputs {
         let v = &ctx.values;
         let inputs = ContactInputs {
             x: v.real(Var::X),
@@ -97,7 +103,7 @@ impl Setup {
             v_head: v.real(Var::VHead),
             f_static: v.real(Var::FStatic),
         };
-        contact(&self.line.wire_at(inputs.x), &self.contact, &inputs)
+        contact_from(&self.line.wire_at(inputs.x), &self.contact, &inputs, state)
     }
 }
 
@@ -117,6 +123,7 @@ fn write_outputs(ctx: &mut Context<'_>, out: &ContactOutputs, monitors: &Monitor
     v.set_boolean(Var::ContactOut, out.contact);
     v.set_real(Var::Gap, out.gap);
     v.set_integer(Var::Risk, out.risk);
+    v.set_boolean(Var::Dewired, out.dewired);
     v.set_integer(Var::NSeparations, monitors.n_separations);
     v.set_integer(Var::NArcs, monitors.n_arcs);
     v.set_real(Var::TLoss, monitors.t_loss);
@@ -137,7 +144,10 @@ impl Model for CatenaryFmu {
 
     fn initialize(&mut self, ctx: &mut Context<'_>, last: bool) -> Result<(), String> {
         let setup = Setup::from_parameters(ctx)?;
-        let out = setup.evaluate(ctx);
+        // A run starts wired: a pantograph initialized under the wire rests on it, and the
+        // values the importer is still propagating are no arrival at the wire.
+        let out = setup.evaluate(ctx, &ContactState::WIRED);
+        self.state = Some(ContactState::start(&out));
         self.monitors = Monitors::default();
         write_outputs(ctx, &out, &self.monitors);
         if last {
@@ -155,7 +165,16 @@ impl Model for CatenaryFmu {
 
     fn do_step(&mut self, ctx: &mut Context<'_>, time: f64, h: f64) -> Result<(), StepError> {
         let setup = self.setup.as_ref().ok_or("stepping before initialization")?;
-        let out = setup.evaluate(ctx);
+        let state = self.state.unwrap_or(ContactState::WIRED);
+        let out = setup.evaluate(ctx, &state);
+        if out.dewired && !state.dewired {
+            ctx.warning(&format!(
+                "de-wired at t = {time} s, x = {} m: the head arrived {:.3} m above the wire",
+                ctx.values.real(Var::X),
+                out.gap
+            ));
+        }
+        self.state = Some(ContactState::after(&out));
         self.monitors.sample(time + h, h, setup.monitor_from, &out);
         write_outputs(ctx, &out, &self.monitors);
         Ok(())
@@ -186,7 +205,7 @@ mod tests {
             assert_eq!(line, Line::uniform(actccs_model::catenary::SpanParams::default()).unwrap());
             assert_eq!(ContactParams::from_lookup(get).unwrap(), ContactParams::default());
         });
-        assert_eq!(asked.len(), 10);
+        assert_eq!(asked.len(), 12);
     }
 
     #[test]

@@ -37,6 +37,10 @@ pub struct SpanParams {
     /// L_rh, equivalent length of rigid hardware in the span (m, thesis 4.4.3); > 0 replaces
     /// `k_min` by [`hardware_k_min`].
     pub hardware_length: f64,
+    /// Length over which the wire bends across a support (m, §3.1, E13): the clamp and the
+    /// wire's own bending stiffness turn the parabolas' slope kink into a fillet. 0: the kink.
+    #[serde(default)]
+    pub support_width: f64,
 }
 
 impl Default for SpanParams {
@@ -49,9 +53,15 @@ impl Default for SpanParams {
             k_min: 1000.0,
             k_max: 3000.0,
             hardware_length: 0.0,
+            support_width: DEFAULT_SUPPORT_WIDTH,
         }
     }
 }
+
+/// The default [`SpanParams::support_width`] (m): a suspension clamp of a few decimetres plus
+/// the wire's bending length √(EI/Tc) ≈ 0.1 m on each side (E13, an assumption: the thesis
+/// models the support as a point).
+pub const DEFAULT_SUPPORT_WIDTH: f64 = 0.5;
 
 impl SpanParams {
     /// Reads the span parameters by their FMU variable names (docs/model.md §3.5); not validated.
@@ -63,6 +73,7 @@ impl SpanParams {
             k_min: get.real("k_min")?,
             k_max: get.real("k_max")?,
             hardware_length: get.real("hardware_length")?,
+            support_width: get.real("support_width")?,
         })
     }
 
@@ -78,6 +89,13 @@ impl SpanParams {
         require_positive("k_min", self.k_min).map_err(prefix)?;
         require_positive("k_max", self.k_max).map_err(prefix)?;
         require_non_negative("hardware_length", self.hardware_length).map_err(prefix)?;
+        require_non_negative("support_width", self.support_width).map_err(prefix)?;
+        if self.support_width >= self.span_length {
+            return Err(ModelError::new(format!(
+                "{context}support_width = {}: must be < span_length = {}",
+                self.support_width, self.span_length
+            )));
+        }
         if self.k_min > self.k_max {
             return Err(ModelError::new(format!(
                 "{context}k_min = {}: must be <= k_max = {}",
@@ -108,6 +126,13 @@ impl SpanParams {
     pub fn sag_coefficient(&self) -> f64 {
         G * self.rho / (2.0 * self.tension)
     }
+}
+
+/// The fillet's height at the support, −gρ·b·L/(8Tc) (m; 0 for b = 0): C¹ with the parabolas
+/// at d = ±b/2 with a slope that turns linearly, so the wire passes b·L·gρ/(8Tc) below the
+/// support point (1.7 mm with the defaults), as a wire bent over a clamp does.
+fn fillet_zc0(sag: f64, l: f64, b: f64) -> f64 {
+    -sag * b * l / 4.0
 }
 
 /// Table 4.4.3: the mid-span stiffness (N/m) of a span carrying rigid hardware of equivalent
@@ -170,6 +195,12 @@ struct SpanShape {
     a: f64,
     /// 2π/L.
     wavenumber: f64,
+    /// Half the support width b/2 (m).
+    half_width: f64,
+    /// The fillet across a support (E13): Zc = fillet_zc0 − fillet_curv·d² for |d| < b/2,
+    /// d the signed distance from the support; tangent to both parabolas at d = ±b/2.
+    fillet_zc0: f64,
+    fillet_curv: f64,
 }
 
 impl SpanShape {
@@ -184,6 +215,18 @@ impl SpanShape {
             k_mean: 0.5 * (k_max + k_min),
             a: (k_max - k_min) / (k_max + k_min),
             wavenumber: 2.0 * PI / params.span_length,
+            half_width: 0.5 * params.support_width,
+            fillet_zc0: fillet_zc0(
+                params.sag_coefficient(),
+                params.span_length,
+                params.support_width,
+            ),
+            fillet_curv: if params.support_width > 0.0 {
+                params.sag_coefficient() * (params.span_length - params.support_width)
+                    / params.support_width
+            } else {
+                0.0
+            },
         }
     }
 
@@ -199,11 +242,24 @@ impl SpanShape {
         if s < 0.0 {
             s = 0.0;
         }
+        // Signed distance from the nearest support, for the fillet (E13).
+        let d = if s < self.half_width {
+            s
+        } else if l - s < self.half_width {
+            s - l
+        } else {
+            f64::NAN
+        };
+        let (zc, slope) = if d.is_nan() {
+            // E3.2.1: Zc(s) = (gρ/2Tc)(s² − sL), 0 at both supports, −gρL²/(8Tc) at mid-span.
+            (self.sag * s * (s - l), self.sag * (2.0 * s - l))
+        } else {
+            (self.fillet_zc0 - self.fillet_curv * d * d, -2.0 * self.fillet_curv * d)
+        };
         WirePoint {
             present: true,
-            // E3.2.1: Zc(s) = (gρ/2Tc)(s² − sL), 0 at both supports, −gρL²/(8Tc) at mid-span.
-            zc: self.sag * s * (s - l),
-            slope: self.sag * (2.0 * s - l),
+            zc,
+            slope,
             // E3.2.2 with the sign of E1: Kc = k_mean(1 + a·cos(2πs/L)), k_max at the supports.
             kc: self.k_mean * (1.0 + self.a * (self.wavenumber * s).cos()),
         }
@@ -245,7 +301,8 @@ pub struct Line {
 }
 
 /// The keys a `{"spans": N, ...}` section may override.
-const OVERRIDES: [&str; 6] = ["span_length", "tension", "rho", "k_min", "k_max", "hardware_length"];
+const OVERRIDES: [&str; 7] =
+    ["span_length", "tension", "rho", "k_min", "k_max", "hardware_length", "support_width"];
 
 impl Line {
     /// The layout of the FMU parameters: the default spans ([`SpanParams::from_lookup`],
@@ -315,6 +372,7 @@ impl Line {
                             "k_min" => &mut params.k_min,
                             "k_max" => &mut params.k_max,
                             "hardware_length" => &mut params.hardware_length,
+                            "support_width" => &mut params.support_width,
                             _ => {
                                 return Err(fail(format!(
                                     "unknown key \"{key}\" (expected \"spans\" or \"gap\" and the overrides {})",
@@ -540,11 +598,23 @@ pub struct ContactParams {
     /// H_cw, installation height of the wire at the supports (m).
     pub h_cw: f64,
     pub model: ContactModel,
+    /// How far above its static contact point (z_head − Zc) a head may arrive where the wire
+    /// begins and still catch it (m, §3.4): higher, it passes above the wire and is de-wired.
+    pub capture_height: f64,
 }
+
+/// The default [`ContactParams::capture_height`] (m): the depth of a trolley shoe's groove, a
+/// few centimetres (an assumption, §3.4).
+pub const DEFAULT_CAPTURE_HEIGHT: f64 = 0.05;
 
 impl Default for ContactParams {
     fn default() -> Self {
-        ContactParams { c_w: 120.0, h_cw: 5.5, model: ContactModel::Hybrid }
+        ContactParams {
+            c_w: 120.0,
+            h_cw: 5.5,
+            model: ContactModel::Hybrid,
+            capture_height: DEFAULT_CAPTURE_HEIGHT,
+        }
     }
 }
 
@@ -555,12 +625,15 @@ impl ContactParams {
             c_w: get.real("c_w")?,
             h_cw: get.real("H_cw")?,
             model: ContactModel::from_i32(get.integer("contact_model")?)?,
+            capture_height: get.real("capture_height")?,
         })
     }
 
-    /// c_w finite and ≥ 0 (0 is the thesis's undamped wire, E7), h_cw finite and > 0.
+    /// c_w finite and ≥ 0 (0 is the thesis's undamped wire, E7), h_cw finite and > 0,
+    /// capture_height finite and ≥ 0.
     pub fn validate(&self) -> Result<(), ModelError> {
         require_non_negative("c_w", self.c_w)?;
+        require_non_negative("capture_height", self.capture_height)?;
         require_positive("H_cw", self.h_cw)
     }
 }
@@ -606,10 +679,37 @@ pub struct ContactOutputs {
     pub wire_present: bool,
     /// F_contact > 0.
     pub contact: bool,
-    /// Distance from the head to the free wire, max(0, −F_s/Kc) (m).
+    /// Distance from the head to the free wire (m): max(0, −F_s/Kc) below it; F_s/Kc, the
+    /// head's height above the free wire, when de-wired.
     pub gap: f64,
-    /// Table 4.4.1 rank, see [`risk_rank`].
+    /// Table 4.4.1 rank, see [`risk_rank`]; 5 when de-wired.
     pub risk: i32,
+    /// The head is above the wire where there is wire (§3.4): no force, risk 5.
+    pub dewired: bool,
+}
+
+/// What the contact remembers from one evaluation to the next (§3.4): whether the wire was
+/// present (so that the point where it begins is seen) and whether the head is de-wired.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Serialize, Deserialize)]
+pub struct ContactState {
+    pub wire_before: bool,
+    pub dewired: bool,
+}
+
+impl ContactState {
+    /// On the wire and wired: what a run that starts under the wire starts with (a pantograph
+    /// initialized on the wire is at its static contact point).
+    pub const WIRED: ContactState = ContactState { wire_before: true, dewired: false };
+
+    /// The state to start from given the first outputs: wired, with the wire as found.
+    pub fn start(out: &ContactOutputs) -> ContactState {
+        ContactState { wire_before: out.wire_present, dewired: false }
+    }
+
+    /// The state after an evaluation that gave `out`.
+    pub fn after(out: &ContactOutputs) -> ContactState {
+        ContactState { wire_before: out.wire_present, dewired: out.dewired }
+    }
 }
 
 /// The free wire under the head as the catenary reports it to the pantograph (§3.3): what does
@@ -687,21 +787,52 @@ pub fn contact_forces(
     ContactForces { f_s, f_raw, f_applied, f_contact }
 }
 
-/// The contact law of docs/model.md §3.3 and the gap/risk of §3.4 at one wire point.
+/// The contact law of docs/model.md §3.3 and the gap/risk of §3.4 at one wire point, for a head
+/// that is wired ([`ContactState::WIRED`]).
 ///
 /// `wire` must come from [`Line::wire_at`] (Kc > 0 where the wire is present).
 #[inline]
 pub fn contact(wire: &WirePoint, params: &ContactParams, inputs: &ContactInputs) -> ContactOutputs {
+    contact_from(wire, params, inputs, &ContactState::WIRED)
+}
+
+/// [`contact`] from the state of the previous evaluation (§3.4): where the wire begins, a head
+/// more than `capture_height` above its static contact point (z_head − Zc) passes above the
+/// wire and is de-wired; a de-wired head stays so while it is above the free wire (F_s > 0) and
+/// gets no force from it: the wire never pushes a head from above. Back below the free wire it
+/// is under the wire again and may rise into contact.
+#[inline]
+pub fn contact_from(
+    wire: &WirePoint,
+    params: &ContactParams,
+    inputs: &ContactInputs,
+    state: &ContactState,
+) -> ContactOutputs {
     if !wire.present {
         // §3.3, "where the wire is absent": every force and wire quantity 0, h_wire = H_cw.
         return ContactOutputs { h_wire: params.h_cw, ..ContactOutputs::default() };
     }
     let free = free_wire(wire, params, inputs.v);
     let (zc, kc, v_wire) = (free.z_wire, free.k_wire, free.v_wire);
-    let ContactForces { f_s, f_raw, f_applied, f_contact } =
+    let ContactForces { f_s, f_raw, mut f_applied, mut f_contact } =
         contact_forces(params.model, &free, inputs.f_static, inputs.z_head, inputs.v_head);
-    let gap = (-f_s / kc).max(0.0);
-    let contact = f_contact > 0.0;
+    let dewired = if state.wire_before {
+        state.dewired && f_s > 0.0
+    } else {
+        inputs.z_head - zc > params.capture_height
+    };
+    let (gap, contact) = if dewired {
+        (f_applied, f_contact) = (0.0, 0.0);
+        (f_s / kc, false)
+    } else {
+        let contact = match params.model {
+            // The head touches the wire while it presses it (F_s > 0, gap 0), even where the
+            // damper's pull is clipped: separation is the head leaving the wire (§3.4).
+            ContactModel::Hybrid => f_s > 0.0,
+            ContactModel::Normal => f_contact > 0.0,
+        };
+        ((-f_s / kc).max(0.0), contact)
+    };
     ContactOutputs {
         f_applied,
         f_contact,
@@ -716,7 +847,8 @@ pub fn contact(wire: &WirePoint, params: &ContactParams, inputs: &ContactInputs)
         wire_present: true,
         contact,
         gap,
-        risk: risk_rank(gap, contact, true),
+        risk: if dewired { 5 } else { risk_rank(gap, contact, true) },
+        dewired,
     }
 }
 
@@ -809,12 +941,17 @@ mod tests {
         (a - b).abs() <= tol
     }
 
+    /// The default span with point supports (support_width 0): E3.2.1 exactly, kinks included.
+    fn point() -> SpanParams {
+        SpanParams { support_width: 0.0, ..SpanParams::default() }
+    }
+
     fn line(json: &str) -> Line {
-        Line::parse(json, SpanParams::default()).unwrap()
+        Line::parse(json, point()).unwrap()
     }
 
     fn err(json: &str) -> String {
-        Line::parse(json, SpanParams::default()).unwrap_err().message
+        Line::parse(json, point()).unwrap_err().message
     }
 
     // --- serialized lines (FMU states) -----------------------------------------------------
@@ -908,7 +1045,7 @@ mod tests {
 
     #[test]
     fn sag_and_stiffness_of_the_default_span() {
-        let line = Line::uniform(SpanParams::default()).unwrap();
+        let line = Line::uniform(point()).unwrap();
         let mid = line.wire_at(15.0);
         // −gρL²/(8Tc) = −9.8·0.95·900/80000 = −0.1047375 m (the thesis's 104 mm, E2).
         assert!(close(mid.zc, -0.1047, 1e-4), "{}", mid.zc);
@@ -932,8 +1069,47 @@ mod tests {
     }
 
     #[test]
-    fn wire_is_periodic_and_continues_backwards() {
+    fn the_support_fillet_is_smooth_and_meets_the_parabolas() {
+        // E13: over b = 0.5 m around each support the slope turns linearly from +gρ(L − b)/(2Tc)
+        // to −gρ(L − b)/(2Tc); the wire passes gρ·b·L/(8Tc) = 1.746 mm below the support point.
         let line = Line::uniform(SpanParams::default()).unwrap();
+        let exact = Line::uniform(point()).unwrap();
+        let c = 9.8 * 0.95 / 2.0e4;
+        for support in [0.0, 30.0, -30.0, 300.0] {
+            let w = line.wire_at(support);
+            assert!(close(w.zc, -c * 0.5 * 30.0 / 4.0, 1e-12), "{}", w.zc);
+            assert!(close(w.zc, -1.74562e-3, 1e-8) && close(w.slope, 0.0, 1e-12));
+            assert!(close(w.kc, 3000.0, 1e-9), "the stiffness is E3.2.2's");
+        }
+        // Beyond b/2 the parabola, exactly; at b/2 the fillet meets it in value and slope.
+        for x in [0.25, 0.3, 7.0, 15.0, 29.75] {
+            let (a, b) = (line.wire_at(x), exact.wire_at(x));
+            assert!(close(a.zc, b.zc, 1e-12) && close(a.slope, b.slope, 1e-12), "x = {x}");
+        }
+        let inside = line.wire_at(0.25 - 1e-9);
+        assert!(close(inside.zc, exact.wire_at(0.25).zc, 1e-10));
+        assert!(close(inside.slope, exact.wire_at(0.25).slope, 1e-8));
+        // Continuous slope everywhere: no step bigger than the curvature allows, and the
+        // fillet's curvature 2·gρ(L − b)/(2Tc·b) = 0.0549 1/m.
+        let mut x = -1.0;
+        let mut worst: f64 = 0.0;
+        while x < 31.0 {
+            worst = worst.max((line.wire_at(x + 1e-4).slope - line.wire_at(x).slope).abs());
+            x += 1e-4;
+        }
+        assert!(worst < 0.0549 * 1e-4 * 1.01, "largest slope step {worst}");
+        assert!((exact.wire_at(1e-9).slope - exact.wire_at(-1e-9).slope).abs() > 0.027);
+        // b must be below the span.
+        let bad = SpanParams { support_width: 30.0, ..SpanParams::default() };
+        assert_eq!(
+            bad.validate("").unwrap_err().message,
+            "support_width = 30: must be < span_length = 30"
+        );
+    }
+
+    #[test]
+    fn wire_is_periodic_and_continues_backwards() {
+        let line = Line::uniform(point()).unwrap();
         for x in [0.3, 7.0, 14.9, 22.2, 29.7] {
             let w = line.wire_at(x);
             for k in [-3.0, -1.0, 1.0, 5.0, 100.0] {
@@ -1038,7 +1214,7 @@ mod tests {
 
     #[test]
     fn empty_and_trivial_lines_are_uniform() {
-        let uniform = Line::uniform(SpanParams::default()).unwrap();
+        let uniform = Line::uniform(point()).unwrap();
         assert_eq!(line(""), uniform);
         assert_eq!(line("  \n\t"), uniform);
         assert_eq!(line("[]").wire_at(15.0), uniform.wire_at(15.0));
@@ -1116,7 +1292,7 @@ mod tests {
 
     #[test]
     fn slope_enters_the_relative_velocity() {
-        let w = Line::uniform(SpanParams::default()).unwrap().wire_at(0.0);
+        let w = Line::uniform(point()).unwrap().wire_at(0.0);
         let p = ContactParams::default();
         let o = contact(
             &w,
@@ -1145,16 +1321,61 @@ mod tests {
         assert_eq!(n.f_contact, 0.0);
         assert!(!n.contact && close(n.gap, 0.05, 1e-12));
         // Touching (F_s > 0) but separating fast enough that F_raw < 0: hybrid gives 0, no
-        // tension; the head is at the wire, so gap 0 and rank 1 (arcing band).
+        // tension; the head still presses the wire (gap 0), so it is in contact: no separation,
+        // no arc, no loss (§3.4, issue 15 item 4).
         let i = inputs(w.zc, -1.0);
         let h = contact(&w, &hybrid, &i);
         assert!(close(h.f_s, 75.0, 1e-9) && close(h.f_raw, -45.0, 1e-9));
-        assert_eq!((h.f_applied, h.f_contact, h.gap, h.risk), (0.0, 0.0, 0.0, 1));
+        assert_eq!((h.f_applied, h.f_contact, h.gap, h.risk), (0.0, 0.0, 0.0, 0));
+        assert!(h.contact);
         let n = contact(&w, &normal, &i);
         assert!(close(n.f_applied, -45.0, 1e-9) && n.f_contact == 0.0 && n.risk == 1);
         // In contact both models agree.
         let i = inputs(w.zc + 0.01, 0.3);
         assert_eq!(contact(&w, &hybrid, &i), contact(&w, &normal, &i));
+    }
+
+    #[test]
+    fn a_head_arriving_above_the_wire_is_dewired_and_never_pushed_down() {
+        // The wire begins at a support after a gap (x = 30): the head arrives 1.8 m above it.
+        let l = line(r#"[{"gap": 30}]"#);
+        let p = ContactParams::default();
+        let w = l.wire_at(30.0);
+        let mut state = ContactState { wire_before: false, dewired: false };
+        let high = ContactInputs { x: 30.0, v: 14.0, z_head: 1.8, v_head: 0.0, f_static: 88.8 };
+        let o = contact_from(&w, &p, &high, &state);
+        assert!(o.dewired && !o.contact && o.risk == 5, "{o:?}");
+        assert_eq!((o.f_applied, o.f_contact), (0.0, 0.0), "the wire never pushes from above");
+        // gap: the head's height above the free wire, F_s/Kc = 1.8 + 88.8/3000.
+        assert!(close(o.gap, 1.8 + 88.8 / 3000.0, 1e-12), "{}", o.gap);
+        assert!(o.f_raw > 5000.0, "the raw law would have pushed it down with {} N", o.f_raw);
+        state = ContactState::after(&o);
+        // It stays de-wired while above the free wire, even coming down to touch it...
+        let lower = ContactInputs { z_head: 0.0, x: 31.0, ..high };
+        let o = contact_from(&l.wire_at(31.0), &p, &lower, &state);
+        assert!(o.dewired && o.f_applied == 0.0 && o.risk == 5);
+        state = ContactState::after(&o);
+        // ...and is under the wire again once below it (F_s ≤ 0): then ordinary contact.
+        let under = ContactInputs { z_head: -0.2, x: 32.0, ..high };
+        let o = contact_from(&l.wire_at(32.0), &p, &under, &state);
+        assert!(!o.dewired && !o.contact && o.gap > 0.1 && o.risk == 5, "{o:?}");
+        state = ContactState::after(&o);
+        let w33 = l.wire_at(33.0);
+        let touching = ContactInputs { z_head: w33.zc + 0.001, x: 33.0, ..high };
+        let o = contact_from(&w33, &p, &touching, &state);
+        assert!(!o.dewired && o.contact && o.f_applied > 88.0);
+        // A head arriving within capture_height of its static contact point catches the wire.
+        let fresh = ContactState { wire_before: false, dewired: false };
+        let near = ContactInputs { z_head: 0.049, ..high };
+        assert!(!contact_from(&w, &p, &near, &fresh).dewired);
+        let above = ContactInputs { z_head: 0.051, ..high };
+        assert!(contact_from(&w, &p, &above, &fresh).dewired);
+        // Without wire nothing is de-wired, and the state says so.
+        let gap = contact_from(&l.wire_at(10.0), &p, &high, &ContactState::WIRED);
+        assert!(!gap.dewired && ContactState::after(&gap) == fresh);
+        // The bilateral model is de-wired the same way (no wire holds a head above it).
+        let normal = ContactParams { model: ContactModel::Normal, ..p };
+        assert!(contact_from(&w, &normal, &high, &fresh).dewired);
     }
 
     #[test]
@@ -1202,6 +1423,7 @@ mod tests {
                 contact: false,
                 gap: 0.0,
                 risk: 0,
+                dewired: false,
             };
             assert_eq!(o, expected);
         }

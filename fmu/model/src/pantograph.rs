@@ -3,8 +3,15 @@
 //! Two degrees of freedom in perturbation form about the static equilibrium under the preload:
 //! the boom tip z3 (E3.2.13, with the base motion of E3.4.1 per E5 and the actuator of E5.2.1)
 //! and the head z4 (E3.2.9 with E4). The lift angle θ that scales the boom equation is recomputed
-//! from the absolute head height at every evaluation (§4.2), and a stiff one-sided end stop keeps
-//! the head at or below H_od (§4.2).
+//! from the absolute head height at every evaluation (§4.2); two stiff one-sided stops keep the
+//! head between the roof rest H_lst and the end stop H_od (§4.2), and a step that would leave
+//! the boom's range of angles anyway is refused, never clamped.
+//!
+//! The preload is calibrated (§4.2, E12): the pantograph pushes up with `F_uplift` when the head
+//! is at the supports' wire height H_cw, and with F_uplift − k_head·(h_head − H_cw) elsewhere,
+//! k_head being the static stiffness the dynamics themselves give at the head (the boom spring
+//! k3eq/3 referred to the tip in series with k4). One spring law thus gives the static uplift
+//! and the dynamics.
 
 use serde::{Deserialize, Serialize};
 
@@ -46,10 +53,13 @@ pub struct PantographParams {
     pub h_cw: f64,
     /// H_lst, lowest preferred head height (m).
     pub h_lst: f64,
-    /// End-stop stiffness (N/m).
+    /// Stop stiffness (N/m), the end stop at H_od and the roof rest at H_lst alike.
     pub k_stop: f64,
-    /// End-stop damping (N·s/m).
+    /// Stop damping (N·s/m).
     pub b_stop: f64,
+    /// F_uplift, the static uplift with the head at the supports' wire height H_cw (N): the
+    /// thesis's own results show 89 N (Table 3.2.3 at 1 m/s), E3.2.18 gives 74 N (E12).
+    pub f_uplift: f64,
 }
 
 impl Default for PantographParams {
@@ -73,6 +83,7 @@ impl Default for PantographParams {
             h_lst: 4.7,
             k_stop: 1.0e5,
             b_stop: 1.0e3,
+            f_uplift: 89.0,
         }
     }
 }
@@ -84,8 +95,14 @@ pub struct Derived {
     pub k3eq: f64,
     /// Boom damper referred to the tip, 3·b3·d_bp²/L_pb² (E3.2.14).
     pub b3eq: f64,
-    /// k3eq in series with k4 (E3.2.15), the preload stiffness of E3.2.18.
+    /// k3eq in series with k4 (E3.2.15), the preload stiffness of E3.2.18 as printed; only for
+    /// the comparison with the thesis ([`thesis_static_uplift`]).
     pub keq: f64,
+    /// The static stiffness at the head that the dynamics of §4.3 give: k3eq/3 (E3.2.13 with
+    /// I_end = m3·L_pb²/3 refers the boom spring to the tip as k3eq/3) in series with k4 (N/m).
+    pub k_head: f64,
+    /// F_uplift, the preload at h_head = H_cw (N).
+    pub f_uplift: f64,
     /// Initial lift angle of E3.2.7.
     pub theta_i: f64,
     /// Highest lift angle 90° − atan(L_prl/L_prv) (E3.2.3, computed per E2).
@@ -119,6 +136,7 @@ impl PantographParams {
             h_lst: get.real("H_lst")?,
             k_stop: get.real("k_stop")?,
             b_stop: get.real("b_stop")?,
+            f_uplift: get.real("F_uplift")?,
         })
     }
 
@@ -141,6 +159,7 @@ impl PantographParams {
             ("H_cw", self.h_cw),
             ("H_lst", self.h_lst),
             ("k_stop", self.k_stop),
+            ("F_uplift", self.f_uplift),
         ] {
             require_positive(name, value)?;
         }
@@ -183,6 +202,8 @@ impl PantographParams {
         let k3eq = self.k3 * lever(self.d_kp);
         let b3eq = self.b3 * lever(self.d_bp);
         let keq = k3eq * self.k4 / (k3eq + self.k4);
+        let k3_tip = k3eq / 3.0;
+        let k_head = k3_tip * self.k4 / (k3_tip + self.k4);
         // E3.2.7 as printed (see the report: it is not the root of E3.2.5–E3.2.6, which would
         // weight the masses m4 + m3/2; with the defaults θ0 = θmax either way).
         let b = 3.0 * self.k3 * self.d_kp * self.d_kp;
@@ -197,6 +218,8 @@ impl PantographParams {
             k3eq,
             b3eq,
             keq,
+            k_head,
+            f_uplift: self.f_uplift,
             theta_i,
             theta_max,
             theta0,
@@ -206,18 +229,37 @@ impl PantographParams {
     }
 }
 
-/// Static uplift at a wire point of free height `h_wire` and stiffness `k_wire` (E3.2.18 with
-/// the sign of E3): keq·(H_od − h_wire)/(1 + keq/K_wire). The preload spring keq and the wire
-/// K_wire in series share the compression H_od − h_wire. With no wire (K_wire ≤ 0) the factor
-/// is 1: the full preload keq·(H_od − h_wire).
+/// The preload F_static of §4.2 (E12) at a wire point of stiffness `k_wire`: the head pushes
+/// with F_uplift − k_head·(h_head − H_cw); on the wire it rests lifted by Zsg = F_static/K_wire
+/// above the support level, so F_static = F_uplift/(1 + k_head/K_wire). The sag needs no term
+/// here: the §4.3 springs, at rest at z = 0, already add k_head·(−Zc) where z4 ≈ Zc. With no
+/// wire (K_wire ≤ 0) Zsg = 0 and F_static = F_uplift.
 #[inline]
-pub fn f_static(d: &Derived, h_wire: f64, k_wire: f64) -> f64 {
+pub fn f_static(d: &Derived, k_wire: f64) -> f64 {
+    if k_wire > 0.0 {
+        d.f_uplift / (1.0 + d.k_head / k_wire)
+    } else {
+        d.f_uplift
+    }
+}
+
+/// E3.2.18 as the thesis prints it (sign of E3): keq·(H_od − h_wire)/(1 + keq/K_wire), 73.8 N at
+/// a support with the defaults. Not used by the dynamics (E12); kept to show the difference.
+pub fn thesis_static_uplift(d: &Derived, h_wire: f64, k_wire: f64) -> f64 {
     let preload = d.keq * (d.h_od - h_wire);
     if k_wire > 0.0 {
         preload / (1.0 + d.keq / k_wire)
     } else {
         preload
     }
+}
+
+/// The pantograph's upward force on a head held at absolute height `h_head` with the boom at
+/// rest (no wire, no actuator): F_uplift − k_head·(h_head − H_cw) (N). Zero at
+/// H_cw + F_uplift/k_head, far above H_od: a free head flies to its end stop and rests there
+/// with this force at H_od.
+pub fn free_uplift(p: &PantographParams, d: &Derived, h_head: f64) -> f64 {
+    d.f_uplift - d.k_head * (h_head - p.h_cw)
 }
 
 /// Inputs of the pantograph FMU (§4.1), held over a step.
@@ -338,7 +380,7 @@ pub struct Kinematics {
     pub theta: f64,
     /// cos θ ≥ 0 from the clamped sin θ.
     pub cos_theta: f64,
-    /// End-stop force on the head (N, ≤ 0).
+    /// Force of the two stops on the head (N): ≤ 0 at the end stop, ≥ 0 at the roof rest.
     pub f_stop: f64,
 }
 
@@ -360,21 +402,33 @@ fn geometry(
     u: &PantographInputs,
     s: &PantographState,
 ) -> Geometry {
-    let f_static = f_static(d, u.h_wire, u.k_wire);
+    let f_static = f_static(d, u.k_wire);
     let zsg = if u.k_wire > 0.0 { f_static / u.k_wire } else { 0.0 };
     // §4.2: z4 = Zc is the static contact point, where the head sits on the wire lifted by Zsg;
     // h_wire − Z_wire = H_cw, so h_head = H_cw + Zsg + z4.
     let h_head = u.h_wire - u.z_wire + s.z4 + zsg;
-    // E3.2.21 in absolute form.
+    // E3.2.21 in absolute form. The stops keep |sin θ| < 1 ([`step`] refuses a state outside
+    // the boom's range); the clamp only keeps an RK4 stage of such a step finite.
     let sin_theta = (h_head - p.h_pt) / p.l_pb;
     let sc = sin_theta.clamp(-1.0, 1.0);
     let cos_theta = (1.0 - sc * sc).sqrt();
-    // §4.2 end stop, one-sided like the contact of §3.3: it pushes the head down while
-    // penetrating and never pulls it up (the damper part is clipped at 0, see the report).
-    let penetration = h_head - d.h_od;
-    let f_stop =
-        if penetration > 0.0 { (-p.k_stop * penetration - p.b_stop * s.v4).min(0.0) } else { 0.0 };
-    Geometry { f_static, zsg, h_head, sin_theta, cos_theta, f_stop }
+    Geometry { f_static, zsg, h_head, sin_theta, cos_theta, f_stop: stop_force(p, d, h_head, s.v4) }
+}
+
+/// The §4.2 stops on the head, one-sided like the contact of §3.3: the end stop at H_od pushes
+/// the head down while it penetrates, the roof rest at H_lst pushes it up; neither pulls (the
+/// damper part is clipped so that the stop never holds the head back as it leaves).
+#[inline]
+fn stop_force(p: &PantographParams, d: &Derived, h_head: f64, v_head: f64) -> f64 {
+    let above = h_head - d.h_od;
+    let below = p.h_lst - h_head;
+    if above > 0.0 {
+        (-p.k_stop * above - p.b_stop * v_head).min(0.0)
+    } else if below > 0.0 {
+        (p.k_stop * below - p.b_stop * v_head).max(0.0)
+    } else {
+        0.0
+    }
 }
 
 /// The §4.2 quantities at state `s` under inputs `u`.
@@ -447,33 +501,50 @@ pub fn step(
     let solver_step = if solver_step > 0.0 && solver_step.is_finite() { solver_step } else { h };
     let mut y = s.to_array();
     integrate(&mut y, h, solver_step, |y| derivatives(p, d, u, &PantographState::from_array(y)))?;
-    *s = PantographState::from_array(&y);
+    let next = PantographState::from_array(&y);
+    check_range(p, d, u, &next)?;
+    *s = next;
     Ok(())
 }
 
+/// The boom's physical range: the lift angle between 0 and 90° (h_head strictly between H_pt and
+/// H_pt + L_pb) and every state finite. The stops keep a sane run far inside it (reaching the
+/// pivot through the roof rest takes ≈ 120 kN); a state outside it is an error, not a clamp.
+pub fn check_range(
+    p: &PantographParams,
+    d: &Derived,
+    u: &PantographInputs,
+    s: &PantographState,
+) -> Result<(), ModelError> {
+    let g = geometry(p, d, u, s);
+    let finite = [s.z3, s.v3, s.z4, s.v4].iter().all(|v| v.is_finite());
+    if finite && g.h_head > p.h_pt && g.h_head < p.h_pt + p.l_pb {
+        return Ok(());
+    }
+    Err(ModelError::new(format!(
+        "the boom left its range of angles (0 to 90 deg): h_head = {} m with H_pt = {} m, L_pb = {} m (z3 = {}, z4 = {}, F_applied = {}, F_act = {})",
+        g.h_head, p.h_pt, p.l_pb, s.z3, s.z4, u.f_applied, u.f_act
+    )))
+}
+
 /// The §4.4 equilibrium for the inputs `u` (F_act, z_base, Z_wire, K_wire, h_wire), taking
-/// F_applied as the spring law F_static + K_wire·(z4 − Z_wire):
+/// F_applied as the spring law F_static + K_wire·(z4 − Z_wire) where there is wire and 0 where
+/// there is none:
 ///
 /// * boom: −k3eq·(z3 − z_base) + 3·k4·(z4 − z3) = −3·F_act·(d_ap/L_pb)/cos θ (E3.2.13 at rest,
 ///   divided by cos²θ),
-/// * head: −k4·(z4 − z3) − K_wire·(z4 − Z_wire) + F_stop = 0 (E3.2.9 with E4),
+/// * head: −k4·(z4 − z3) − (F_applied − F_static) + F_stop = 0 (E3.2.9 with E4),
 ///
-/// linear in (z3, z4) for a given θ; θ depends on z4 (through h_head), so the pair is iterated
-/// to a fixed point (|Δz| ≤ 1e-12 m, at most 100 rounds; it contracts by far more than 10 per
-/// round with any sane parameters). ż3 = ż4 = v_wire. With v_wire = 0 (and v_base = 0) every
-/// derivative vanishes.
+/// linear in (z3, z4) for a given θ and stop; θ depends on z4 (through h_head), so the pair is
+/// iterated to a fixed point (|Δz| ≤ 1e-12 m, at most 100 rounds; it contracts by far more than
+/// 10 per round with any sane parameters). ż3 = ż4 = v_wire. With v_wire = 0 (and v_base = 0)
+/// every derivative vanishes. With no wire (K_wire ≤ 0) the free head comes to rest on its end
+/// stop, pushed by F_uplift − k_head·(H_od − H_cw) (the caller warns: [`rests_on_end_stop`]).
 pub fn static_equilibrium(
     p: &PantographParams,
     d: &Derived,
     u: &PantographInputs,
 ) -> Result<PantographState, ModelError> {
-    let has_wire = u.k_wire > 0.0; // false for NaN too
-    if !has_wire {
-        return Err(ModelError::new(format!(
-            "init_static needs a wire: K_wire = {} at the start position (start under the wire, or set init_static = false)",
-            u.k_wire
-        )));
-    }
     for (name, value) in [
         ("z_base", u.z_base),
         ("h_wire", u.h_wire),
@@ -484,17 +555,21 @@ pub fn static_equilibrium(
     ] {
         require_finite(name, value)?;
     }
-    let k = u.k_wire;
-    let fs = f_static(d, u.h_wire, k);
+    let has_wire = u.k_wire > 0.0;
+    let k = if has_wire { u.k_wire } else { 0.0 };
+    let fs = f_static(d, k);
     // h_head = base + z4 (see `geometry`).
-    let base = u.h_wire - u.z_wire + fs / k;
+    let base = u.h_wire - u.z_wire + if has_wire { fs / k } else { 0.0 };
+    // Without wire nothing balances the preload: F_applied − F_static = −F_static.
+    let (k_wire_term, r_wire) = if has_wire { (k, -k * u.z_wire) } else { (0.0, -fs) };
     let lever = 3.0 * u.f_act * p.d_ap / p.l_pb;
-    let solve = |cos_theta: f64, stop: bool| -> (f64, f64) {
-        let k_stop = if stop { p.k_stop } else { 0.0 };
+    // `stop`: the engaged stop's height (H_od or H_lst), None for none.
+    let solve = |cos_theta: f64, stop: Option<f64>| -> (f64, f64) {
+        let (k_stop, r_stop) = stop.map_or((0.0, 0.0), |h| (p.k_stop, p.k_stop * (base - h)));
         let (a11, a12) = (-(d.k3eq + 3.0 * p.k4), 3.0 * p.k4);
-        let (a21, a22) = (p.k4, -(p.k4 + k + k_stop));
+        let (a21, a22) = (p.k4, -(p.k4 + k_wire_term + k_stop));
         let r1 = -d.k3eq * u.z_base - lever / cos_theta;
-        let r2 = -k * u.z_wire + k_stop * (base - d.h_od);
+        let r2 = r_wire + r_stop;
         let det = a11 * a22 - a12 * a21; // (k3eq + 3k4)(k4 + K + k_stop) − 3k4² > 0
         ((r1 * a22 - a12 * r2) / det, (a11 * r2 - a21 * r1) / det)
     };
@@ -502,7 +577,7 @@ pub fn static_equilibrium(
         let s = ((base + z4 - p.h_pt) / p.l_pb).clamp(-1.0, 1.0);
         (1.0 - s * s).sqrt()
     };
-    let (mut z3, mut z4) = (u.z_base, u.z_wire);
+    let (mut z3, mut z4) = (u.z_base, if has_wire { u.z_wire } else { d.h_od - base });
     for _ in 0..100 {
         let c = cos_at(z4);
         if u.f_act != 0.0 && c < 1e-9 {
@@ -511,22 +586,33 @@ pub fn static_equilibrium(
                 base + z4
             )));
         }
-        let (mut n3, mut n4) = solve(c, false);
-        // The stop acts only while penetrating; the penetration grows monotonically with the
-        // unstopped solution's, so one re-solve with the stop engaged is exact.
+        let (mut n3, mut n4) = solve(c, None);
+        // A stop acts only while penetrated; the penetration grows monotonically with the
+        // unstopped solution's, so one re-solve with that stop engaged is exact.
         if base + n4 > d.h_od {
-            (n3, n4) = solve(c, true);
+            (n3, n4) = solve(c, Some(d.h_od));
+        } else if base + n4 < p.h_lst {
+            (n3, n4) = solve(c, Some(p.h_lst));
         }
         let converged = (n3 - z3).abs() <= 1e-12 && (n4 - z4).abs() <= 1e-12;
         (z3, z4) = (n3, n4);
         if converged {
-            return Ok(PantographState { z3, v3: u.v_wire, z4, v4: u.v_wire });
+            let s = PantographState { z3, v3: u.v_wire, z4, v4: u.v_wire };
+            check_range(p, d, u, &s)?;
+            return Ok(s);
         }
     }
     Err(ModelError::new(format!(
         "init_static: the equilibrium iteration on θ did not converge (F_act = {}, z3 = {z3}, z4 = {z4})",
         u.f_act
     )))
+}
+
+/// Whether [`static_equilibrium`] has no wire to rest on (K_wire ≤ 0, or NaN): the head then
+/// starts on its end stop, which the FMU reports as a warning (a standalone pantograph, or a
+/// run starting in a wire-free stretch).
+pub fn rests_on_end_stop(u: &PantographInputs) -> bool {
+    u.k_wire.is_nan() || u.k_wire <= 0.0
 }
 
 /// Outputs of the pantograph FMU (§4.3).
@@ -628,24 +714,40 @@ mod tests {
     }
 
     #[test]
-    fn static_uplift_at_mid_span_and_support() {
-        let (_, d) = defaults();
-        let keq = 140000.0 / 7020.0;
-        let h_od = 3.5 + 6.0 / 1.09765625_f64.sqrt();
-        let mid = f_static(&d, 5.5 + SAG_MID, 1000.0);
-        assert!(close(mid, keq * (h_od - 5.5 + 0.1047375) / (1.0 + keq / 1000.0), 1e-9));
-        assert!((74.9..=75.0).contains(&mid), "mid-span {mid}");
-        // At a support the wire is higher (less compression) and stiffer: 73.83 N, a little
-        // under docs/model.md's "about 74–75 N".
-        let support = f_static(&d, 5.5, 3000.0);
-        // keq = 140000/7020 = 19.943019943 N/m, H_od − H_cw = 3.726879868 m.
-        let by_hand = 19.943_019_943 * 3.726_879_868 / (1.0 + 19.943_019_943 / 3000.0);
-        assert!(close(support, by_hand, 1e-6), "{support} vs {by_hand}");
-        assert!(close(support, 73.83, 0.01), "support {support}");
-        // E3's +Zc reading would give 70.8 N at mid-span; this is 4 N more.
-        assert!(close(mid - keq * (h_od - 5.5 - 0.1047375) / (1.0 + keq / 1000.0), 4.1, 0.05));
-        assert!(close(f_static(&d, 5.5, 0.0), keq * (h_od - 5.5), 1e-9), "no wire: factor 1");
-        assert!(close(f_static(&d, 5.5, -1.0), keq * (h_od - 5.5), 1e-9));
+    fn static_uplift_is_calibrated_and_consistent_with_the_dynamics() {
+        let (p, d) = defaults();
+        // k_head = (k3eq/3) in series with k4 = (20/3)·7000/(20/3 + 7000) = 6.6603 N/m.
+        let k_head = (20.0 / 3.0) * 7000.0 / (20.0 / 3.0 + 7000.0);
+        assert!(close(d.k_head, k_head, 1e-12), "{}", d.k_head);
+        let support = f_static(&d, 3000.0);
+        assert!(close(support, 89.0 / (1.0 + k_head / 3000.0), 1e-12));
+        assert!(close(support, 88.80, 0.01), "support {support}");
+        assert_eq!(f_static(&d, 0.0), 89.0, "no wire: the whole F_uplift");
+        assert_eq!(f_static(&d, -1.0), 89.0);
+        // E3.2.18 as printed gives 73.83 N at a support, 74.92 N at mid-span (E12: 15 N less
+        // than the thesis's own 1 m/s results show).
+        assert!(close(thesis_static_uplift(&d, 5.5, 3000.0), 73.83, 0.01));
+        assert!(close(thesis_static_uplift(&d, 5.5 + SAG_MID, 1000.0), 74.92, 0.01));
+        // One spring law: in the static equilibrium on any wire point the wire carries exactly
+        // the free pantograph's force at that head height, F_uplift − k_head·(h_head − H_cw).
+        for at_support in [true, false] {
+            let u = wire_inputs(at_support, 0.0);
+            let s = static_equilibrium(&p, &d, &u).unwrap();
+            let on_wire = f_static(&d, u.k_wire) + u.k_wire * (s.z4 - u.z_wire);
+            let h_head = kinematics(&p, &d, &u, &s).h_head;
+            assert!(
+                close(on_wire, free_uplift(&p, &d, h_head), 1e-9),
+                "support {at_support}: {on_wire} vs {}",
+                free_uplift(&p, &d, h_head)
+            );
+            // And the head sits on the wire lifted by on_wire/K above the free wire.
+            assert!(close(h_head - u.h_wire, on_wire / u.k_wire, 1e-12));
+        }
+        // Scaling F_uplift scales the static uplift and nothing else of the dynamics.
+        let p2 = PantographParams { f_uplift: 74.0, ..p };
+        let d2 = p2.derived();
+        assert_eq!((d2.k_head, d2.k3eq, d2.h_od), (d.k_head, d.k3eq, d.h_od));
+        assert!(close(f_static(&d2, 3000.0), 74.0 / (1.0 + k_head / 3000.0), 1e-12));
     }
 
     #[test]
@@ -667,6 +769,10 @@ mod tests {
             .starts_with("H_cw = 4.5: must be > H_lst = 4.7"));
         assert!(msg(PantographParams { h_cw: 9.5, ..p0 })
             .starts_with("H_cw = 9.5: must be < H_od = 9.22"));
+        assert_eq!(
+            msg(PantographParams { f_uplift: 0.0, ..p0 }),
+            "F_uplift = 0: must be finite and > 0"
+        );
         assert!(PantographParams { b3: 0.0, b4: 0.0, b_stop: 0.0, ..p0 }.validate().is_ok());
     }
 
@@ -676,7 +782,7 @@ mod tests {
         let mut u = wire_inputs(at_support, f_act);
         let s0 = static_equilibrium(&p, &d, &u).unwrap();
         let spring = |u: &PantographInputs, s: &PantographState| {
-            f_static(&d, u.h_wire, u.k_wire) + u.k_wire * (s.z4 - u.z_wire)
+            f_static(&d, u.k_wire) + u.k_wire * (s.z4 - u.z_wire)
         };
         u.f_applied = spring(&u, &s0);
         let der = derivatives(&p, &d, &u, &s0);
@@ -720,8 +826,9 @@ mod tests {
     fn passive_equilibrium_by_hand() {
         // Passive, z_base = 0: the perturbation springs are at rest at z = 0 (the support
         // level), so at mid-span they push the head a little above the free-wire sag:
-        // z4 = K·Zc/(K + k'), k' = k4·(1 − r) = k3eq/3 in series with k4, r = 3k4/(k3eq + 3k4);
-        // the wire then carries F_static + K·(z4 − Zc) = F_static + 0.69 N.
+        // z4 = K·Zc/(K + k'), k' = k4·(1 − r) = k_head, r = 3k4/(k3eq + 3k4); the wire then
+        // carries F_static + K·(z4 − Zc) = F_static + 0.69 N: the k_head·(−Zc) by which the lower
+        // wire compresses the spring law more (E12; it was a double count beside E3.2.18's sag).
         let (p, d) = defaults();
         let u = wire_inputs(false, 0.0);
         let s = static_equilibrium(&p, &d, &u).unwrap();
@@ -745,15 +852,57 @@ mod tests {
     }
 
     #[test]
-    fn init_static_needs_a_wire() {
+    fn init_static_without_wire_rests_on_the_end_stop() {
         let (p, d) = defaults();
-        let e = static_equilibrium(&p, &d, &PantographInputs::default()).unwrap_err();
-        assert!(e.message.starts_with("init_static needs a wire: K_wire = 0"), "{}", e.message);
-        let u = PantographInputs { z_base: f64::NAN, ..wire_inputs(true, 0.0) };
+        let u = PantographInputs::default();
+        assert!(rests_on_end_stop(&u) && !rests_on_end_stop(&wire_inputs(true, 0.0)));
+        let s = static_equilibrium(&p, &d, &u).unwrap();
+        let k = kinematics(&p, &d, &u, &s);
+        // The stop carries what the spring law has left at H_od: 89 − 6.66·3.727 = 64.2 N.
+        let on_stop = free_uplift(&p, &d, k.h_head);
+        assert!(close(-k.f_stop, on_stop, 1e-9) && close(on_stop, 64.17, 0.01), "{on_stop}");
+        assert!(close(k.h_head, d.h_od + on_stop / p.k_stop, 1e-9), "{}", k.h_head);
+        assert!(derivatives(&p, &d, &u, &s).iter().all(|x| x.abs() < 1e-9));
+        let bad = PantographInputs { z_base: f64::NAN, ..wire_inputs(true, 0.0) };
         assert_eq!(
-            static_equilibrium(&p, &d, &u).unwrap_err().message,
+            static_equilibrium(&p, &d, &bad).unwrap_err().message,
             "z_base = NaN: must be finite"
         );
+    }
+
+    #[test]
+    fn the_roof_rest_stops_a_head_pushed_down() {
+        // 800 N pushing the head down from the support equilibrium (a de-wired head under a
+        // wire pushing from above, before the catenary stopped doing that): the roof rest at
+        // H_lst catches it, and the boom stays inside its range.
+        let (p, d) = defaults();
+        let mut s = static_equilibrium(&p, &d, &wire_inputs(true, 0.0)).unwrap();
+        let u = PantographInputs { f_applied: 800.0, ..wire_inputs(true, 0.0) };
+        let mut lowest = f64::MAX;
+        for _ in 0..20_000 {
+            step(&p, &d, &u, &mut s, 1e-3, 1e-4).unwrap();
+            let k = kinematics(&p, &d, &u, &s);
+            assert!(k.f_stop >= 0.0, "only the roof rest acts down here");
+            lowest = lowest.min(k.h_head);
+        }
+        assert!(lowest < p.h_lst && lowest > p.h_lst - 0.05, "lowest h_head {lowest}");
+        let k = kinematics(&p, &d, &u, &s);
+        assert!(k.sin_theta > d.theta_min.sin() - 0.05 / p.l_pb);
+        // At rest on it: the stop balances 800 N − F_static − what the springs push up.
+        assert!(s.v4.abs() < 0.05 && k.f_stop > 600.0, "{s:?} {k:?}");
+    }
+
+    #[test]
+    fn a_state_outside_the_booms_range_is_refused_not_clamped() {
+        let (p, d) = defaults();
+        let s0 = static_equilibrium(&p, &d, &wire_inputs(true, 0.0)).unwrap();
+        // 1 MN on the head drives it through the roof rest and below the pivot in one step.
+        let u = PantographInputs { f_applied: 1.0e6, ..wire_inputs(true, 0.0) };
+        let mut s = s0;
+        let e = step(&p, &d, &u, &mut s, 0.1, 1e-4).unwrap_err();
+        assert!(e.message.starts_with("the boom left its range of angles"), "{}", e.message);
+        assert!(e.message.contains("F_applied = 1000000"), "{}", e.message);
+        assert_eq!(s, s0, "the refused step leaves the state unchanged");
     }
 
     #[test]
@@ -762,7 +911,7 @@ mod tests {
         let u = PantographInputs { z_base: 0.01, v_base: 0.2, ..wire_inputs(false, 0.0) };
         let s = PantographState { z3: 0.02, v3: 0.3, z4: -0.1, v4: 0.5 };
         let k = kinematics(&p, &d, &u, &s);
-        let fs = f_static(&d, u.h_wire, 1000.0);
+        let fs = f_static(&d, 1000.0);
         assert!(close(k.f_static, fs, 1e-12) && close(k.zsg, fs / 1000.0, 1e-15));
         assert!(close(k.h_head, 5.5 - 0.1 + fs / 1000.0, 1e-12));
         assert!(close(k.sin_theta, (k.h_head - 3.5) / 6.0, 1e-15));
@@ -814,10 +963,11 @@ mod tests {
         assert!(h[999] > 6.0, "1 s after losing the wire the head is {} m high", h[999]);
         let first = h.iter().position(|&x| x > d.h_od).expect("reaches the stop");
         assert!(first < 3000, "reaches the stop after {first} ms");
-        // The boom (effective vertical mass m3/cos²θ ≈ 1350 kg near θ0) arrives at ≈ 2.4 m/s
-        // and is caught through k4 by the head on the stop: peak penetration ≈ 45 mm (≈ 4.5 kN
-        // on 1e5 N/m); without the stop the preload would carry the head to ≈ 11 m above H_cw.
-        assert!(pen_max > 0.0 && pen_max < 0.05, "peak penetration {pen_max}");
+        // The boom (effective vertical mass m3/cos²θ ≈ 1350 kg near θ0) arrives at ≈ 2.6 m/s
+        // and is caught through k4 by the head on the stop: peak penetration ≈ 50 mm (≈ 5 kN
+        // on 1e5 N/m); without the stop the spring law would carry the head to
+        // H_cw + F_uplift/k_head ≈ 18.9 m (E12).
+        assert!(pen_max > 0.04 && pen_max < 0.06, "peak penetration {pen_max}");
         assert!(h.iter().all(|&x| x <= d.h_od + pen_max));
         // sin θ exceeds sin θ0 by the penetration only.
         assert!(sin_max <= d.theta0.sin() + pen_max / p.l_pb + 1e-15);
@@ -833,16 +983,16 @@ mod tests {
         let d = p.derived();
         let (h, pen_max, sin_max) = lose_the_wire(&p, 30);
         // At rest on the stop: boom k3eq·z3 = 3k4·(z4 − z3), so z4 − z3 = r·z3 with
-        // r = k3eq/(3k4); head: preload keq·(H_od − H_cw) = k4·(z4 − z3) + k_stop·pen with
-        // z4 = H_od − H_cw + pen. The boom spring referred to the head is k3eq/3 (in series with
-        // k4), not keq: 2/3 of the preload is left for the stop (see the report).
-        let preload = f_static(&d, 5.5, 0.0);
+        // r = k3eq/(3k4); head: F_uplift = k4·(z4 − z3) + k_stop·pen with z4 = H_od − H_cw + pen,
+        // i.e. the spring law F_uplift − k_head·(h_head − H_cw) rests on the stop (E12).
+        let preload = f_static(&d, 0.0);
         let k_head = d.k3eq / 3.0 / (1.0 + d.k3eq / (3.0 * p.k4));
+        assert!(close(k_head, d.k_head, 1e-12));
         let pen_static = (preload - k_head * (d.h_od - 5.5)) / (p.k_stop + k_head);
-        assert!(close(pen_static, 4.95e-4, 1e-6), "{pen_static}");
+        assert!(close(pen_static, 6.417e-4, 1e-6), "{pen_static}");
         let late = &h[20_000..];
         assert!(late.iter().all(|&x| close(x - d.h_od, pen_static, 1e-9)), "{:?}", late.last());
-        assert!(pen_max < 0.05 && sin_max <= d.theta0.sin() + pen_max / p.l_pb + 1e-15);
+        assert!(pen_max < 0.06 && sin_max <= d.theta0.sin() + pen_max / p.l_pb + 1e-15);
     }
 
     #[test]

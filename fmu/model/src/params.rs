@@ -112,14 +112,14 @@ mod tests {
     fn pantograph_parameters_by_name() {
         let names = [
             "m3", "k3", "b3", "m4", "k4", "b4", "L_pb", "d_kp", "d_bp", "d_ap", "H_pt", "L_prl",
-            "L_prv", "H_cw", "H_lst", "k_stop", "b_stop",
+            "L_prv", "H_cw", "H_lst", "k_stop", "b_stop", "F_uplift",
         ];
         let p = PantographParams::from_lookup(&mut from_pairs(&numbered(&names))).unwrap();
         let fields = [
             p.m3, p.k3, p.b3, p.m4, p.k4, p.b4, p.l_pb, p.d_kp, p.d_bp, p.d_ap, p.h_pt, p.l_prl,
-            p.l_prv, p.h_cw, p.h_lst, p.k_stop, p.b_stop,
+            p.l_prv, p.h_cw, p.h_lst, p.k_stop, p.b_stop, p.f_uplift,
         ];
-        assert_eq!(fields.to_vec(), (1..=17).map(f64::from).collect::<Vec<_>>());
+        assert_eq!(fields.to_vec(), (1..=18).map(f64::from).collect::<Vec<_>>());
         let mut pairs = numbered(&["z3_0", "v3_0", "z4_0", "v4_0"]);
         pairs.push(("init_static", ParamValue::Boolean(false)));
         let start = PantographStart::from_lookup(&mut from_pairs(&pairs)).unwrap();
@@ -147,21 +147,31 @@ mod tests {
             "k_min",
             "k_max",
             "hardware_length",
+            "support_width",
             "c_w",
             "H_cw",
+            "capture_height",
         ]);
         let s = SpanParams::from_lookup(&mut from_pairs(&pairs)).unwrap();
         assert_eq!(
-            [s.span_length, s.tension, s.rho, s.k_min, s.k_max, s.hardware_length],
-            [1.0, 2.0, 3.0, 4.0, 5.0, 6.0]
+            [s.span_length, s.tension, s.rho, s.k_min, s.k_max, s.hardware_length, s.support_width],
+            [1.0, 2.0, 3.0, 4.0, 5.0, 6.0, 7.0]
         );
         pairs.push(("contact_model", ParamValue::Integer(0)));
         let c = ContactParams::from_lookup(&mut from_pairs(&pairs)).unwrap();
-        assert_eq!(c, ContactParams { c_w: 7.0, h_cw: 8.0, model: ContactModel::Normal });
-        pairs.push(("contact_model", ParamValue::Integer(2)));
-        pairs.swap_remove(8);
+        assert_eq!(
+            c,
+            ContactParams {
+                c_w: 8.0,
+                h_cw: 9.0,
+                model: ContactModel::Normal,
+                capture_height: 10.0
+            }
+        );
+        pairs.push(("contact_model", ParamValue::Integer(7)));
+        pairs.swap_remove(10);
         let e = ContactParams::from_lookup(&mut from_pairs(&pairs)).unwrap_err();
-        assert!(e.message.starts_with("contact_model = 2"), "{e}");
+        assert!(e.message.starts_with("contact_model = 7"), "{e}");
         // The line: default spans validated, then the `line` string.
         let spans = SpanParams::default();
         let mut pairs = vec![
@@ -171,6 +181,7 @@ mod tests {
             ("k_min", ParamValue::Real(spans.k_min)),
             ("k_max", ParamValue::Real(spans.k_max)),
             ("hardware_length", ParamValue::Real(0.0)),
+            ("support_width", ParamValue::Real(spans.support_width)),
             ("line", ParamValue::String(r#"[{"spans": 2}, {"gap": 10}]"#.into())),
         ];
         let line = Line::from_lookup(&mut from_pairs(&pairs)).unwrap();

@@ -4,12 +4,20 @@
 use actccs_fmi2::{declare_variables, Context, Model, ModelInfo, StepError, Variable};
 use actccs_fmu_glue::lookup;
 use actccs_model::pantograph::{
-    outputs, step, Derived, PantographInputs, PantographOutputs, PantographParams, PantographStart,
-    PantographState,
+    outputs, rests_on_end_stop, step, Derived, PantographInputs, PantographOutputs,
+    PantographParams, PantographStart, PantographState,
 };
 use serde::{Deserialize, Serialize};
 
 const WIRE: &[&str] = &["h_wire", "Z_wire", "K_wire"];
+
+/// The inputs' start values describe the wire at a support (what the Catenary outputs at
+/// x = 0 with a point support: h_wire = H_cw, Z_wire = 0, the default k_max; the support fillet
+/// of E13 puts the wire there 1.7 mm lower) carrying the static uplift there, so
+/// that the FMU simulates standalone at rest with its DefaultExperiment.
+const SUPPORT_STIFFNESS: f64 = 3000.0;
+/// F_uplift/(1 + k_head/k_max) with the defaults: 89/(1 + 6.6603/3000) N (docs/model.md §4.2).
+const STATIC_WIRE_FORCE: f64 = 88.802_848_101_265_82;
 
 declare_variables! {
     pub enum Var in VARIABLES {
@@ -27,24 +35,25 @@ declare_variables! {
         LPrl = Variable::parameter("L_prl", 0.125).unit("m").positive().describe("Horizontal size of the physical restriction (E3.2.3)"),
         LPrv = Variable::parameter("L_prv", 0.40).unit("m").positive().describe("Vertical size of the physical restriction (E3.2.3)"),
         HCw = Variable::parameter("H_cw", 5.5).unit("m").positive().describe("Wire height at the supports"),
-        HLst = Variable::parameter("H_lst", 4.7).unit("m").positive().describe("Lowest preferred head height (a warning below it)"),
+        HLst = Variable::parameter("H_lst", 4.7).unit("m").positive().describe("Roof rest: the lower stop of the head (a warning on it)"),
         InitStatic = Variable::boolean_parameter("init_static", true).describe("Start in static equilibrium under the wire (docs/model.md 4.4)"),
         Z30 = Variable::parameter("z3_0", 0.0).unit("m").describe("Initial boom displacement (init_static = false)"),
         V30 = Variable::parameter("v3_0", 0.0).unit("m/s").describe("Initial boom velocity (init_static = false)"),
         Z40 = Variable::parameter("z4_0", 0.0).unit("m").describe("Initial head displacement (init_static = false)"),
         V40 = Variable::parameter("v4_0", 0.0).unit("m/s").describe("Initial head velocity (init_static = false)"),
-        KStop = Variable::parameter("k_stop", 1e5).unit("N/m").positive().describe("End-stop stiffness at H_od"),
-        BStop = Variable::parameter("b_stop", 1e3).unit("N.s/m").non_negative().describe("End-stop damping"),
+        KStop = Variable::parameter("k_stop", 1e5).unit("N/m").positive().describe("Stop stiffness: end stop at H_od, roof rest at H_lst"),
+        BStop = Variable::parameter("b_stop", 1e3).unit("N.s/m").non_negative().describe("Stop damping (end stop and roof rest)"),
+        FUplift = Variable::parameter("F_uplift", 89.0).unit("N").positive().describe("Static uplift with the head at H_cw (docs/model.md E12; thesis results: 89 N)"),
         SolverStep = Variable::parameter("solver_step", 1e-4).unit("s").positive().describe("Fixed RK4 step inside fmi2DoStep"),
         ThetaI = Variable::calculated_parameter("theta_i").unit("rad").display_unit("deg").describe("Initial lift angle (E3.2.7)"),
         ThetaMax = Variable::calculated_parameter("theta_max").unit("rad").display_unit("deg").describe("Highest lift angle (E3.2.3)"),
         HOd = Variable::calculated_parameter("H_od").unit("m").describe("Free head height H_pt + L_pb sin(min(theta_i, theta_max))"),
         ZBase = Variable::input("z_base", 0.0).unit("m").describe("Roof displacement at the base"),
         VBase = Variable::input("v_base", 0.0).unit("m/s").describe("Roof velocity at the base"),
-        FApplied = Variable::input("F_applied", 0.0).unit("N").describe("Force of the wire on the head (catenary.F_applied)"),
+        FApplied = Variable::input("F_applied", STATIC_WIRE_FORCE).unit("N").describe("Force of the wire on the head (catenary.F_applied); start: the static uplift on the wire of the start values"),
         HWire = Variable::input("h_wire", 5.5).unit("m").describe("Free wire height at the head"),
         ZWire = Variable::input("Z_wire", 0.0).unit("m").describe("Wire sag at the head"),
-        KWire = Variable::input("K_wire", 0.0).unit("N/m").describe("Wire stiffness at the head (0: no wire)"),
+        KWire = Variable::input("K_wire", SUPPORT_STIFFNESS).unit("N/m").describe("Wire stiffness at the head (0: no wire); start: the supports' k_max"),
         VWire = Variable::input("v_wire", 0.0).unit("m/s").describe("Vertical speed of the wire point under the head"),
         FAct = Variable::input("F_act", 0.0).unit("N").describe("Actuator force (controller.F_act)"),
         ZHead = Variable::output("z_head").unit("m").describe("Head displacement z4"),
@@ -137,13 +146,13 @@ impl Model for PantographFmu {
         let u = inputs(ctx);
         self.params = params;
         self.solver_step = ctx.values.real(Var::SolverStep);
-        self.state = if !start.init_static || u.k_wire > 0.0 || last {
-            // Before the last call the importer may not have passed the wire yet (K_wire keeps
-            // its start value 0); only the final initialization insists on it.
-            start.state(&params, &derived, &u).map_err(|e| e.to_string())?
-        } else {
-            PantographState::default()
-        };
+        self.state = start.state(&params, &derived, &u).map_err(|e| e.to_string())?;
+        if last && start.init_static && rests_on_end_stop(&u) {
+            ctx.warning(&format!(
+                "init_static with no wire (K_wire = {}): the head starts at rest on its end stop at H_od = {:.3} m",
+                u.k_wire, derived.h_od
+            ));
+        }
         ctx.values.set_real(Var::ThetaI, derived.theta_i);
         ctx.values.set_real(Var::ThetaMax, derived.theta_max);
         ctx.values.set_real(Var::HOd, derived.h_od);
@@ -199,7 +208,35 @@ mod tests {
             assert_eq!(PantographParams::from_lookup(get).unwrap(), PantographParams::default());
             assert_eq!(PantographStart::from_lookup(get).unwrap(), PantographStart::default());
         });
-        assert_eq!(asked.len(), 22);
+        assert_eq!(asked.len(), 23);
+    }
+
+    #[test]
+    fn the_input_start_values_are_a_static_wire_at_a_support() {
+        use actccs_model::catenary::{free_wire, ContactParams, Line, SpanParams};
+        use actccs_model::pantograph::{f_static, static_equilibrium};
+        let p = PantographParams::default();
+        let d = p.derived();
+        let line = Line::uniform(SpanParams { support_width: 0.0, ..SpanParams::default() });
+        let wire = free_wire(&line.unwrap().wire_at(0.0), &ContactParams::default(), 0.0);
+        assert_eq!((wire.h_wire, wire.z_wire, wire.k_wire), (5.5, 0.0, SUPPORT_STIFFNESS));
+        let start = |name: &str| VARIABLES.iter().find(|v| v.name == name).unwrap().start;
+        assert_eq!(start("h_wire"), actccs_fmi2::Start::Real(Some(wire.h_wire)));
+        assert_eq!(start("Z_wire"), actccs_fmi2::Start::Real(Some(wire.z_wire)));
+        assert_eq!(start("K_wire"), actccs_fmi2::Start::Real(Some(wire.k_wire)));
+        let fs = f_static(&d, SUPPORT_STIFFNESS);
+        assert!((STATIC_WIRE_FORCE - fs).abs() < 1e-12, "{fs}");
+        // With these inputs held the static equilibrium is at rest: F_applied there is the
+        // spring law's value at the equilibrium (F_static, Z_wire = 0 and z4 = 0 at a support).
+        let u = PantographInputs {
+            f_applied: STATIC_WIRE_FORCE,
+            h_wire: 5.5,
+            k_wire: SUPPORT_STIFFNESS,
+            ..PantographInputs::default()
+        };
+        let s = static_equilibrium(&p, &d, &u).unwrap();
+        let rates = actccs_model::pantograph::derivatives(&p, &d, &u, &s);
+        assert!(rates.iter().all(|r| r.abs() < 1e-5), "{rates:?}");
     }
 
     #[test]
