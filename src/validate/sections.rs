@@ -152,7 +152,7 @@ pub fn s1(ctx: &Ctx) -> Res<Table> {
                 if v < 15.0 {
                     "agrees: no loss"
                 } else {
-                    "E7: with c_w = 120 N·s/m the force nearly vanishes at the supports but stays positive at 20 m/s (loss from 21–22 m/s, S5); the thesis loses contact at 20 m/s"
+                    "E12/E7: with the 89 N uplift and c_w = 120 N·s/m the force dips at the supports (see the minimum) but stays positive at 20 m/s; the thesis loses contact at 20 m/s"
                 },
             );
     }

@@ -15,7 +15,7 @@ G = 9.8  # m/s², docs/model.md §1 (E2: the table's 9.18 is a misprint)
 
 #: §3.5 defaults.
 CATENARY = dict(span_length=30.0, tension=1.0e4, rho=0.95, k_min=1000.0, k_max=3000.0,
-                H_cw=5.5, c_w=120.0)
+                H_cw=5.5, c_w=120.0, support_width=0.5)
 
 
 def sag_coefficient(rho=CATENARY["rho"], tension=CATENARY["tension"]):
@@ -24,12 +24,18 @@ def sag_coefficient(rho=CATENARY["rho"], tension=CATENARY["tension"]):
 
 
 def span_wire(s, L=CATENARY["span_length"], rho=CATENARY["rho"], tension=CATENARY["tension"],
-              k_min=CATENARY["k_min"], k_max=CATENARY["k_max"]):
-    """(Zc, Zc', Kc) at s metres into a span of length L (§3.1, E3.2.1, E3.2.2 with E1)."""
+              k_min=CATENARY["k_min"], k_max=CATENARY["k_max"], b=CATENARY["support_width"]):
+    """(Zc, Zc', Kc) at s metres into a span of length L (§3.1, E3.2.1, E3.2.2 with E1, and
+    the support fillet of E13 over b metres around each support)."""
     s = np.asarray(s, dtype=float)
     c = sag_coefficient(rho, tension)
     zc = c * (s * s - s * L)
     dzc = c * (2.0 * s - L)
+    if b > 0.0:
+        d = np.where(s < b / 2.0, s, s - L)  # signed distance from the nearest support
+        near = np.abs(d) < b / 2.0
+        zc = np.where(near, -c * b * L / 4.0 - c * (L - b) / b * d * d, zc)
+        dzc = np.where(near, -2.0 * c * (L - b) / b * d, dzc)
     k_mean = 0.5 * (k_max + k_min)
     a = (k_max - k_min) / (k_max + k_min)
     kc = k_mean * (1.0 + a * np.cos(2.0 * np.pi * s / L))
@@ -91,7 +97,8 @@ def contact_law(zc, dzc, kc, z_head, v_head, f_static, v, c_w=CATENARY["c_w"], h
     f_raw = f_s + c_w * (v_head - v_wire)
     f_contact = np.where(f_s > 0.0, np.maximum(0.0, f_raw), 0.0) if hybrid else np.maximum(0.0, f_raw)
     f_applied = f_contact if hybrid else f_raw
-    contact = f_contact > 0.0
+    # E14: in the hybrid model the head is in contact while it presses the wire (F_s > 0).
+    contact = f_s > 0.0 if hybrid else f_contact > 0.0
     gap = np.maximum(0.0, -f_s / kc)
     return dict(F_s=f_s, F_raw=f_raw, F_applied=f_applied, F_contact=f_contact, contact=contact,
                 gap=gap, risk=risk_rank(gap, contact), z_touch=zc - f_static / kc, v_wire=v_wire)
@@ -101,28 +108,32 @@ def contact_law(zc, dzc, kc, z_head, v_head, f_static, v, c_w=CATENARY["c_w"], h
 
 #: §4.1 defaults.
 PANTOGRAPH = dict(m3=120.0, k3=24000.0, b3=150.0, m4=4.0, k4=7000.0, b4=30.0, L_pb=6.0,
-                  d_kp=0.1, d_bp=0.1, d_ap=0.5, H_pt=3.5, L_prl=0.125, L_prv=0.40, H_cw=5.5)
+                  d_kp=0.1, d_bp=0.1, d_ap=0.5, H_pt=3.5, L_prl=0.125, L_prv=0.40, H_cw=5.5,
+                  F_uplift=89.0)
 
 
 def pantograph_derived(p=PANTOGRAPH):
-    """§4.2: k3eq, keq, θi (E3.2.7 as printed, thesis line ~448), θmax (E3.2.3), θ0, H_od."""
+    """§4.2: k3eq, keq, k_head, θi (E3.2.7 as printed, thesis line ~448), θmax (E3.2.3), θ0,
+    H_od."""
     k3eq = 3.0 * p["k3"] * p["d_kp"] ** 2 / p["L_pb"] ** 2
     keq = k3eq * p["k4"] / (k3eq + p["k4"])
+    k_head = (k3eq / 3.0) * p["k4"] / (k3eq / 3.0 + p["k4"])
     b = 3.0 * p["k3"] * p["d_kp"] ** 2
     w = (p["m4"] + p["m3"]) * G * p["L_pb"]
     theta_i = math.asin((-b + math.sqrt(b * b + 16.0 * w * w)) / (4.0 * w))
     theta_max = math.pi / 2.0 - math.atan(p["L_prl"] / p["L_prv"])
     theta0 = min(theta_i, theta_max)
     h_od = p["H_pt"] + p["L_pb"] * math.sin(theta0)
-    return dict(k3eq=k3eq, keq=keq, theta_i=theta_i, theta_max=theta_max, theta0=theta0,
-                H_od=h_od)
+    return dict(k3eq=k3eq, keq=keq, k_head=k_head, theta_i=theta_i, theta_max=theta_max,
+                theta0=theta0, H_od=h_od)
 
 
 def f_static(h_wire, k_wire, p=PANTOGRAPH):
-    """E3.2.18 with E3: keq·(H_od − h_wire)/(1 + keq/K_wire); factor 1 where K_wire ≤ 0."""
+    """§4.2 with E12: F_uplift/(1 + k_head/K_wire); F_uplift where K_wire ≤ 0. The free wire
+    height does not enter (the §4.3 springs carry the sag); `h_wire` is kept for the callers."""
+    del h_wire
     d = pantograph_derived(p)
-    preload = d["keq"] * (d["H_od"] - h_wire)
-    return preload / (1.0 + d["keq"] / k_wire) if k_wire > 0 else preload
+    return p["F_uplift"] / (1.0 + d["k_head"] / k_wire) if k_wire > 0 else p["F_uplift"]
 
 
 def pantograph_equilibrium(z_wire, k_wire, p=PANTOGRAPH):

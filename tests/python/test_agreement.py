@@ -40,8 +40,8 @@ fmi/v2/fmu.cpp):
   has no Boolean time series) are compared from t = h on.
 
 fmpy.ssp.simulation.simulate_ssp reads (and schema-validates) our SSD, but cannot run it: it
-exits initialization without passing any connection (the pantograph's init_static then finds no
-wire and fmi2ExitInitializationMode fails), ignores component ParameterBindings, writes 0 to
+exits initialization without passing any connection (the pantograph's init_static then rests on
+its inputs' start values, not on the catenary's wire), ignores component ParameterBindings, writes 0 to
 every unconnected input connector at every step and advances time by repeated addition. So the required hand loop below
 is the FMPy reference; simulate_ssp is only used for its SSD reader.
 """

@@ -40,6 +40,9 @@ def travel_ramp(stop, z_head=0.0, v_head=0.0, f_static=0.0):
             "F_static": [f_static] * 2}
 
 
+G_RHO = spec.G * spec.CATENARY["rho"]
+
+
 def test_sag_and_stiffness_profile_over_two_spans(catenary_fmu):
     stop = 3.0  # two 30 m spans at 20 m/s
     result, t_in, out = run(catenary_fmu, stop, travel_ramp(stop))
@@ -62,10 +65,14 @@ def test_sag_and_stiffness_profile_over_two_spans(catenary_fmu):
     np.testing.assert_allclose(out["dZ_wire"][smooth], dzc[smooth], rtol=0, atol=1e-12)
     np.testing.assert_allclose(out["v_wire"][smooth], V * dzc[smooth], rtol=0, atol=1e-11)
 
-    # Initialization row: x = 0 is a support, Zc = 0, Kc = k_max, h_wire = H_cw.
+    # Initialization row: x = 0 is a support, Kc = k_max; the support fillet (docs/model.md E13)
+    # puts the wire g·ρ·b·L/(8·Tc) below the support point, slope 0.
     first = result[0]
-    assert first["Z_wire"] == pytest.approx(0.0, abs=1e-15)
-    assert first["h_wire"] == pytest.approx(H_CW, abs=1e-15)
+    dip = -G_RHO * spec.CATENARY["support_width"] * L / (8.0 * spec.CATENARY["tension"])
+    assert dip == pytest.approx(-1.746e-3, abs=1e-6)
+    assert first["Z_wire"] == pytest.approx(dip, abs=1e-15)
+    assert first["h_wire"] == pytest.approx(H_CW + dip, abs=1e-15)
+    assert first["dZ_wire"] == pytest.approx(0.0, abs=1e-15)
     assert first["K_wire"] == pytest.approx(spec.CATENARY["k_max"], rel=1e-15)
 
     # Mid-span: the row computed from x = 15 m (t_in = 0.75 s) carries the whole sag.
@@ -162,9 +169,18 @@ def test_contact_law_gap_and_risk(catenary_fmu, x, contact_model):
     np.testing.assert_array_equal(out["risk"][ok], exp["risk"][ok])
 
     # The sweep really covers what it is meant to (else the checks above prove little).
-    assert set(np.unique(exp["risk"])) == {0, 1, 2, 3, 4, 5}
     touching_but_separating = (exp["F_s"] > 0) & (exp["F_raw"] < 0)
     assert touching_but_separating.sum() > 10
+    if hybrid:
+        # E14: the head pressing the wire is in contact even where the damper's pull is
+        # clipped (F_contact = 0): rank 0, not the arcing band; rank 1 needs a real gap
+        # ≤ 0.035 mm, which the 0.1 mm-per-sample sweep steps over.
+        assert set(np.unique(exp["risk"])) >= {0, 2, 3, 4, 5}
+        assert np.all(out["contact"][touching_but_separating & ok])
+        assert np.all(out["risk"][touching_but_separating & ok] == 0)
+        assert np.all(out["F_contact"][touching_but_separating & ok] == 0.0)
+    else:
+        assert set(np.unique(exp["risk"])) == {0, 1, 2, 3, 4, 5}
     if hybrid:
         # Unilateral: no tension and no force at a distance.
         assert np.all(out["F_applied"] >= 0.0)

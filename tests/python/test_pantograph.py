@@ -77,17 +77,17 @@ def test_static_uplift_output(pantograph_fmu, unzipped, s):
         fmu.terminate()
         fmu.freeInstance()
     expected = spec.f_static(h_wire, k_wire)
-    # E3.2.18 is a closed form: 1e-9 relative is far above round-off (~1e-15) and far below
-    # any modelling change (the E3 sign choice alone is 4 N of 75).
+    # A closed form: 1e-9 relative is far above round-off (~1e-15) and far below any modelling
+    # change (E3.2.18 as printed differs by 15 N of 89).
     assert f_init == pytest.approx(expected, rel=1e-9)
     assert f_step == pytest.approx(expected, rel=1e-9)
-    if s == 15.0:
-        assert 74.0 <= expected <= 75.0  # docs/model.md §4.2: "about 74-75 N with defaults"
+    if s == 0.0:
+        assert expected == pytest.approx(88.80, abs=0.005)  # docs/model.md §4.2
 
 
 def test_static_uplift_without_wire(pantograph_fmu, unzipped):
-    """K_wire = 0 (no wire): the factor is 1 and h_wire = H_cw (§4.2); init_static would be an
-    error there (§4.4), so the start values apply."""
+    """K_wire = 0 (no wire): F_static = F_uplift (§4.2); the start values apply here
+    (init_static would rest the head on its end stop, §4.4)."""
     fmu, vr = start(pantograph_fmu, unzipped(pantograph_fmu),
                     {"h_wire": H_CW, "Z_wire": 0.0, "K_wire": 0.0},
                     start_values={"init_static": False})
@@ -96,8 +96,7 @@ def test_static_uplift_without_wire(pantograph_fmu, unzipped):
     finally:
         fmu.terminate()
         fmu.freeInstance()
-    d = spec.pantograph_derived()
-    assert f == pytest.approx(d["keq"] * (d["H_od"] - H_CW), rel=1e-9)
+    assert f == pytest.approx(spec.PANTOGRAPH["F_uplift"], rel=1e-9)
 
 
 def test_static_equilibrium_holds_for_two_seconds(pantograph_fmu, unzipped):
