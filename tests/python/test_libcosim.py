@@ -90,9 +90,10 @@ def _check_trolleybus(ex):
 
 
 def _check_catenary(ex):
-    # At x = 0 (input start value), a support: h_wire = H_cw, Kc = k_max. Closed forms,
-    # round-off only.
-    assert ex.real("catenary", "h_wire") == pytest.approx(spec.CATENARY["H_cw"], abs=1e-12)
+    # At x = 0 (input start value), a support: h_wire = H_cw + Zc(0) (the support fillet of
+    # docs/model.md E13), Kc = k_max. Closed forms, round-off only.
+    zc0 = float(spec.span_wire(0.0)[0])
+    assert ex.real("catenary", "h_wire") == pytest.approx(spec.CATENARY["H_cw"] + zc0, abs=1e-12)
     assert ex.real("catenary", "K_wire") == pytest.approx(spec.CATENARY["k_max"], rel=1e-12)
 
 
