@@ -134,3 +134,17 @@ def test_static_equilibrium_holds_for_two_seconds(pantograph_fmu, unzipped):
     assert abs(v_head) < 1e-6
     # And the head is where §4.2 puts it: h_head = h_wire - Z_wire + z_head + F_static/K_wire.
     assert h_head == pytest.approx(h_wire - z_wire + z4 + f_static / k_wire, abs=1e-9)
+
+
+def test_simulates_standalone_with_its_default_experiment(pantograph_fmu):
+    """Issue 13: the inputs' start values are a static wire at a support (docs/model.md §4.1),
+    so FMPy's plain simulate_fmu (DefaultExperiment, no inputs given) runs 30 s at rest on it."""
+    from fmpy import simulate_fmu
+    r = simulate_fmu(pantograph_fmu, output=["z_head", "v_head", "F_static", "h_head"])
+    assert r["time"][-1] == pytest.approx(30.0)
+    k_wire = spec.CATENARY["k_max"]
+    assert r["F_static"][0] == pytest.approx(spec.f_static(H_CW, k_wire), rel=1e-12)
+    # At rest: the head stays on the wire, lifted by F_static/K above H_cw.
+    assert np.max(np.abs(r["v_head"])) < 1e-9
+    assert np.ptp(r["z_head"]) < 1e-9
+    assert r["h_head"][0] == pytest.approx(H_CW + r["F_static"][0] / k_wire, abs=1e-9)
