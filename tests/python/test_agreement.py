@@ -23,8 +23,10 @@ fmi/v2/fmu.cpp):
   Two visible consequences:
   - Without the controller (N = 3) the passes end one hop short: the pantograph exits with a
     catenary.F_applied computed from v_head = 0 (its own output before it saw v_wire), i.e.
-    c_w·(0 - v_wire) = 33.5 N too much, so libcosim's pantograph.a_head(0) is
-    -c_w·(0 - v_wire(0))/m4 = -8.379 m/s² where ours is 0. init_static's state does not use
+    c_w·(0 - v_wire) too much, so libcosim's pantograph.a_head(0) is off by
+    -c_w·(0 - v_wire(0))/m4. Our runs start at a support, where the support fillet
+    (docs/model.md E13) makes v_wire(0) = 0, so this is 0 now (−8.379 m/s² with a point
+    support). init_static's state does not use
     F_applied, so nothing else changes and from t = h on both runs are bitwise equal.
   - With the controller (N = 4) both reach a bitwise fixed point of the initial algebraic loop
     pantograph.z_head -> catenary.F_contact -> controller.F_act (bumpless start: K_f·e - K_f·e,
@@ -466,8 +468,12 @@ def test_libcosim_as_exported_differs_only_in_its_initialization(case):
         c_w = float(md["catenary"]["c_w"].start)
         m4 = float(md["pantograph"]["m4"].start)
         v_wire = ours.columns["catenary.v_wire"][0]
-        expected -= c_w * (0.0 - v_wire) / m4
-        assert abs(expected) > 1.0  # the difference is real, not round-off
+        correction = c_w * (0.0 - v_wire) / m4
+        expected -= correction
+        # The runs start at a support, where the support fillet (docs/model.md E13) has slope
+        # 0: v_wire(0) = 0, so the one-hop-short F_applied is the right one and there is no
+        # difference at all (it was −8.379 m/s² with the point support's slope kink).
+        assert v_wire == 0.0 and correction == 0.0
     assert lc.columns[a_head][0] == pytest.approx(expected, rel=REL, abs=1e-12)
     patched = Series(lc.time_ns, dict(lc.columns), lc.first)
     patched.columns[a_head] = lc.columns[a_head].copy()
