@@ -68,9 +68,10 @@ fn linearization_matches_the_hand_derivation() {
     let frozen = force_plant(120.0, 2000.0);
     assert!((p.ss.a[(1, 2)] - frozen.ss.a[(1, 2)]).abs() > 1e-3, "the θ-term shows");
     assert_matrices_close(&p, "force, F_act0 = 300 N");
-    // Position mode: head held out of contact by the actuator (E9: ≈ 870 N down).
+    // Position mode: head held out of contact by the actuator (E9 with the 89 N uplift of E12:
+    // ≈ 1016 N down; it was 868 N with E3.2.18's 75 N).
     let p = position_plant();
-    assert!((p.op.f_act + 868.0).abs() < 5.0, "hold-down force {}", p.op.f_act);
+    assert!((p.op.f_act + 1016.0).abs() < 5.0, "hold-down force {}", p.op.f_act);
     assert_eq!(p.op.f_contact, 0.0);
     assert_matrices_close(&p, "position");
 }

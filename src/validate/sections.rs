@@ -1173,12 +1173,12 @@ pub fn s7(ctx: &Ctx) -> Res<S7> {
          (docs/model.md §4.3); v_head the head's.",
     );
     t.num("t641.force.f", "force control: highest |F_act| (N)", 600.0, Some(force_peak), (0.10, 0.0), "E9: the support kink (≈ −2.4 kN) and the lever d_ap/L_pb = 1/12")
-        .num("t641.dewire.f", "de-/re-wiring: highest |F_act| (N)", 380.0, Some(dw_peak), (0.10, 0.0), "E9: the preload stays on the lowered head (E4), so holding it takes ≈ 870 N; the thesis's E6.2.1 drops it")
+        .num("t641.dewire.f", "de-/re-wiring: highest |F_act| (N)", 380.0, Some(dw_peak), (0.10, 0.0), "E9: the preload stays on the lowered head (E4), so holding it takes ≈ 1020 N; the thesis's E6.2.1 drops it")
         .num("t641.force.v_act", "force control: highest actuator speed |v_act| (mm/s)", 23.0, a.v_act_max.map(|v| 1000.0 * v), (0.15, 0.0), "the thesis's 23 mm/s is an actuator speed (the head moves ≈ 12× faster)")
         .num("t641.dewire.v_head", "de-/re-wiring: highest head speed |v_head| (mm/s)", 445.0, Some(1000.0 * dw.v_head_max), (0.15, 0.0), "the thesis's 445 mm/s is the head's (v_a = 0.5 m/s); ours overshoots the raising ramp (next rows)")
         .text("t641.dewire.v_act", "de-/re-wiring: highest actuator speed |v_act| (mm/s)", "", dw.v_act_max.map(|v| 1000.0 * v), "at the actuator: the head speed × (d_ap/L_pb)·cos θ")
         .text("t641.force.v_head", "force control: highest head speed |v_head| (mm/s)", "", a.v_head_max.map(|v| 1000.0 * v), "")
-        .num("t641.dewire.f_down", "de-/re-wiring: F_act min, drawing down (N)", -380.0, dw.F_act_min, (0.10, 0.0), "E9 (holding ≈ 870 N) and the start of the lowering ramp")
+        .num("t641.dewire.f_down", "de-/re-wiring: F_act min, drawing down (N)", -380.0, dw.F_act_min, (0.10, 0.0), "E9 (holding ≈ 1020 N) and the start of the lowering ramp")
         .num("t641.dewire.f_up", "de-/re-wiring: F_act max, lifting up (N)", 380.0, dw.F_act_max, (0.10, 0.0), "E9: the loop first stops the falling head, then lifts it")
         .num("t641.dewire.v_down", "de-/re-wiring: head speed down (mm/s)", -440.0, Some(1000.0 * tl.v_head_down), (0.10, 0.0), "")
         .num("t641.dewire.v_up", "de-/re-wiring: head speed up (mm/s)", 484.0, Some(1000.0 * tl.v_head_up), (0.10, 0.0), "the raising ramp (v_a = 0.5 m/s) overshoots: the PA-I position loop's step overshoots ≈ 34 % (Table 6.3.1)")
@@ -1254,7 +1254,7 @@ pub fn sizing(ctx: &Ctx, tl: &DewireTimeline) -> Res<(String, Table)> {
              the pivot); the force rating from the two unsaturated duties (the re-contact transient saturates at F_act_max)."
         ),
     );
-    let e9 = "E9: the held-down head needs ≈ 870 N and the support kink ≈ −2.4 kN, both above the thesis's 575 N";
+    let e9 = "E9: the held-down head needs ≈ 1020 N and the support kink ≈ −2.4 kN, both above the thesis's 575 N";
     t.num("sizing.force", "peak force rating (N)", 575.0, Some(RATING_MARGIN * peak_f), (0.10, 0.0), e9)
         .text("sizing.force_cont", "continuous force (largest RMS over a mode) (N)", "", Some(cont), "sets the thermal rating; the holding force dominates the de-wired stretch")
         .num("sizing.speed", "speed rating at the actuator (mm/s)", 500.0, Some(1000.0 * RATING_MARGIN * peak_v), (0.10, 0.0), "the thesis rated the actuator for the head's speed (v_a = 0.5 m/s); at d_ap = 0.5 m on a 6 m boom the actuator moves ≈ 12× slower")
@@ -1263,11 +1263,11 @@ pub fn sizing(ctx: &Ctx, tl: &DewireTimeline) -> Res<(String, Table)> {
         .num("sizing.head_travel", "head travel (mm)", 800.0, Some(1000.0 * RATING_MARGIN * travel), (0.10, 0.0), "the thesis's 800 mm (±400) allows for the mounting plane and static displacement too; the runs move the head over D_de and the sag")
         .text("sizing.power", "peak mechanical power F·v (W)", "575 N × 0.5 m/s = 288 (implied)", Some(RATING_MARGIN * peak_p), "")
         .text("sizing.rate", "force rate dF/dt (N/s)", "", Some(RATING_MARGIN * peak_rate), "a force-controlled (current-controlled) drive must slew this fast at the support kinks")
-        .text("sizing.hold", "holding force over the wire-free stretch (N, mean F_act)", "380 (E6.2.1 drops the preload)", tl.f_hold, "E9: ≈ 870 N, the preload F_static through the 0.5 m/6 m lever")
+        .text("sizing.hold", "holding force over the wire-free stretch (N, mean F_act)", "380 (E6.2.1 drops the preload)", tl.f_hold, "E9: ≈ 1020 N, the preload F_static through the 0.5 m/6 m lever")
         .text("sizing.kink", "support-kink force in force control at 20 m/s (N, F_act min)", "−200 (Table 5.3.4)", Some(force.f_min), "E9: ≈ −2.4 kN for a moment at each support")
         .text("sizing.saturated", "force control after re-contact: F_act min (N)", "", Some(after.f_min), &format!("the re-contact transient reaches the limit F_act_max = {} N", fmt_num(f_act_max)));
     t.note(format!(
-        "Finding (docs/model.md E9): holding the lowered head takes {} N (pulling down) here (≈ 870 N expected) and the support kink asks for {} N \
+        "Finding (docs/model.md E9): holding the lowered head takes {} N (pulling down) here (≈ 1020 N expected) and the support kink asks for {} N \
          (≈ −2.4 kN expected) — both above the thesis's 575 N actuator (Table 6.4.2). F_act_max defaults to 3000 N so the default \
          loop does not saturate; with a 575 N actuator the anti-windup keeps the loop stable but the mean force drifts above F_ref.",
         fmt_num(tl.f_hold.unwrap_or(f64::NAN).abs()),

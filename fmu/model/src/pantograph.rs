@@ -508,8 +508,9 @@ pub fn step(
 }
 
 /// The boom's physical range: the lift angle between 0 and 90° (h_head strictly between H_pt and
-/// H_pt + L_pb) and every state finite. The stops keep a sane run far inside it (reaching the
-/// pivot through the roof rest takes ≈ 120 kN); a state outside it is an error, not a clamp.
+/// H_pt + L_pb). The stops keep a sane run far inside it (reaching the pivot through the roof
+/// rest takes ≈ 120 kN); a state outside it is an error, not a clamp. A state that is not
+/// finite passes here: the FMU layer refuses it naming the output it reaches.
 pub fn check_range(
     p: &PantographParams,
     d: &Derived,
@@ -518,7 +519,7 @@ pub fn check_range(
 ) -> Result<(), ModelError> {
     let g = geometry(p, d, u, s);
     let finite = [s.z3, s.v3, s.z4, s.v4].iter().all(|v| v.is_finite());
-    if finite && g.h_head > p.h_pt && g.h_head < p.h_pt + p.l_pb {
+    if !finite || (g.h_head > p.h_pt && g.h_head < p.h_pt + p.l_pb) {
         return Ok(());
     }
     Err(ModelError::new(format!(
