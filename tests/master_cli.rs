@@ -738,8 +738,9 @@ fn bad_steps_and_times_are_refused() {
     assert!(!case.path("x").exists(), "a refused scenario wrote results");
 }
 
-/// A head of 1e-9 kg makes the pantograph's RK4 blow up within two steps: the FMU reports the
-/// first non-finite output with fmi2Error. The run stops with the instance, the variable and
+/// A head of 1e-9 kg makes the pantograph's RK4 blow up within two steps: the FMU refuses the
+/// step that throws the boom out of its range (naming h_head) or reports the first non-finite
+/// output, with fmi2Error. The run stops with the instance, the variable and
 /// the time; the CSV keeps the completed rows; the summary says "failed".
 #[test]
 fn an_fmu_error_mid_run_stops_with_instance_variable_and_time() {
@@ -778,7 +779,9 @@ fn an_fmu_error_mid_run_stops_with_instance_variable_and_time() {
         .unwrap()
         .parse()
         .unwrap_or_else(|_| panic!("time: {err}"));
-    assert!(t > 0.0 && t < 2.0, "{err}");
+    // The pantograph refuses the first step that leaves the boom's range (docs/model.md §4.2):
+    // with m4 = 1e-9 that may be the step from t = 0.
+    assert!((0.0..2.0).contains(&t), "{err}");
 
     let csv = Csv::read(&out.join("results.csv"));
     let times = csv.times();

@@ -147,7 +147,9 @@ fn an_fmu_error_is_returned_with_instance_function_and_time() {
     assert_eq!(error.instance, "pantograph");
     assert_eq!(error.function, "fmi2DoStep");
     assert_eq!(error.status, Status::Error);
-    assert!(*t > 0.0 && *t < 1.0, "t = {t}");
+    // m4 = 1e-9 throws the boom out of its range within the first step, which the pantograph
+    // refuses (docs/model.md §4.2), so t may be 0.
+    assert!(*t >= 0.0 && *t < 1.0, "t = {t}");
     assert!(error.messages.iter().any(|m| m.message.contains("after the step")), "{err}");
     let text = err.to_string();
     assert!(

@@ -46,7 +46,7 @@ pub const S3_RANDOM_V20: &str = "s3_vehicle_random_v20";
 pub const S4_NORMAL_V20: &str = "s4_normal_v20";
 pub const S4_HW15: &str = "s4_hybrid_hw15_v20";
 pub const S4_HW15_NORMAL: &str = "s4_normal_hw15_v20";
-pub const S4_V21: &str = "s4_hybrid_v21";
+pub const S4_V22: &str = "s4_hybrid_v22";
 pub const S6_ACTIVE_V20: &str = "s6_active_v20";
 pub const S7_DEWIRE_V14: &str = "s7_dewire_v14";
 
@@ -227,11 +227,11 @@ pub fn specs(quick: bool) -> Vec<Spec> {
             &[cp.clone(), s("catenary.contact_model=0")],
         ),
         spec(
-            S4_V21,
-            "S4 bounces: hybrid contact, 21 m/s",
+            S4_V22,
+            "S4 bounces: hybrid contact, 22 m/s (with the 89 N uplift of E12 nothing separates at 20-21 m/s)",
             PASSIVE_V20,
             "examples/passive_v20.toml",
-            &[cp.clone(), s("trolleybus.v=21.0")],
+            &[cp.clone(), s("trolleybus.v=22.0")],
         ),
         spec(
             S6_ACTIVE_V20,

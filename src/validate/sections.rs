@@ -629,13 +629,13 @@ pub fn bounces(ctx: &Ctx) -> Res<Table> {
     let span = measure::span_params(&d.loaded);
     let c = bounce(d, span.k_max);
     let mut t = Table::new(
-        "E4.2.3–E4.2.5 — S4: hybrid-bounce closed forms beside the simulated bounces at 20 m/s",
+        "E4.2.3–E4.2.5 — S4: hybrid-bounce closed forms beside the simulated bounces at 22 m/s",
         "Thesis: 4.2 (E4.2.3 restitution, E4.2.4 ωd, E4.2.5 ΔT = π/ωd, no numbers) and 4.3.3's reading of its \
          Fig. 4.3.3 (a first bounce 14.84–14.94 s, a 0.01 s contact, a second bounce 14.95–15.025 s, a 0.01 s \
          contact, after each support). Ours: the closed forms from the parameters; the bounces measured from \
-         the recorded series of run s4_hybrid_hw15_v20 (passive, 20 m/s, `--set catenary.hardware_length=15`, \
-         the parameter set that bounces at 20 m/s; with the defaults the head does not separate at 20 m/s, \
-         E7) and, for comparison, s4_hybrid_v21 (`--set trolleybus.v=21`).",
+         the recorded series of run s4_hybrid_v22 (passive, `--set trolleybus.v=22`): with the calibrated 89 N \
+         uplift (docs/model.md E12) the Kelvin–Voigt head separates neither at 20 m/s (also not with 15 m of \
+         hardware) nor at 21 m/s; the thesis's restitution model (contact_model = 2) is not built yet.",
     );
     let kc_note = format!("Kc = k_max = {} N/m", fmt_num(span.k_max));
     t.text("e42.wd_printed", &format!("E4.2.4 as printed, {kc_note}: ωd (rad/s)"), "", Some(c.wd_printed), "m3 + m4 = 124 kg on keq + Kc: the boom's mode, not a head impact")
@@ -644,7 +644,9 @@ pub fn bounces(ctx: &Ctx) -> Res<Table> {
         .text("e42.wd_kv", &format!("E10 (head m4 on Kc + k4, c_w + b4), {kc_note}: ωd (rad/s)"), "", Some(c.wd_kv), "")
         .num("e42.dt_kv", &format!("E10, {kc_note}: ΔT = π/ωd (s)"), 0.01, Some(c.dt_kv), (0.2, 0.0), "a damped half period of the head on the wire; the thesis's 0.01 s contacts are shorter (its undamped wire, E7)")
         .text("e42.e_kv", &format!("E10, {kc_note}: restitution e = exp(−ζπ/√(1−ζ²))"), "", Some(c.e_kv), "c_w sets the loss (E10)");
-    for (key, label) in [(runs::S4_HW15, "L_rh 15 m, 20 m/s"), (runs::S4_V21, "21 m/s")] {
+    // With the 89 N uplift (docs/model.md E12) the head separates neither at 20 m/s with 15 m of
+    // hardware nor at 21 m/s: the bounces are measured where it does, at 22 m/s.
+    for (key, label) in [(runs::S4_V22, "22 m/s")] {
         let d = ctx.run(key)?;
         let span = measure::span_params(&d.loaded);
         let from = d.loaded.scenario.stats_from;

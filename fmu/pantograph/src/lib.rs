@@ -179,11 +179,14 @@ impl Model for PantographFmu {
         Ok(())
     }
 
-    fn do_step(&mut self, ctx: &mut Context<'_>, _time: f64, h: f64) -> Result<(), StepError> {
+    fn do_step(&mut self, ctx: &mut Context<'_>, time: f64, h: f64) -> Result<(), StepError> {
         let derived = self.derived.ok_or("stepping before initialization")?;
         let u = inputs(ctx);
-        step(&self.params, &derived, &u, &mut self.state, h, self.solver_step)
-            .map_err(|e| StepError::Refused(e.to_string()))?;
+        // A step that would leave the boom's range (docs/model.md §4.2) or the work bound is
+        // refused with the state unchanged.
+        step(&self.params, &derived, &u, &mut self.state, h, self.solver_step).map_err(|e| {
+            StepError::Refused(format!("{e} after the step from t = {time} by {h}"))
+        })?;
         self.publish(ctx, &u, &derived);
         Ok(())
     }
