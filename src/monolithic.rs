@@ -27,7 +27,7 @@
 
 use actccs_fmi2::VarType;
 use actccs_model::catenary::{
-    self, ContactInputs, ContactOutputs, ContactParams, FreeWire, Line, WirePoint,
+    self, ContactInputs, ContactOutputs, ContactParams, ContactState, FreeWire, Line, WirePoint,
 };
 use actccs_model::controller::{Controller, ControllerInputs, ControllerParams};
 use actccs_model::integrator::{rk4_step, substeps, SubSteps};
@@ -103,6 +103,7 @@ pub(crate) type FineStep<'a> = &'a mut dyn FnMut(
     Option<&mut Controller>,
     bool,
     f64,
+    &ContactState,
 ) -> Result<(), ModelError>;
 
 impl Plant {
@@ -134,30 +135,42 @@ impl Plant {
     pub(crate) fn wire_here(&self, x: f64) -> WireHere {
         let wire = self.line.wire_at(x);
         let free: FreeWire = catenary::free_wire(&wire, &self.contact, self.v);
-        let f_static = pantograph::f_static(&self.derived, free.h_wire, free.k_wire);
+        let f_static = pantograph::f_static(&self.derived, free.k_wire);
         WireHere { x, wire, free, f_static }
     }
 
     /// The contact law and the pantograph's inputs at the state `y`, with the actuator force
-    /// `f_act`: the wire at the state's x, F_static there, the roof motion of the state.
+    /// `f_act` and the contact's state `cs` (de-wired, wire seen) at the fine step's start: the
+    /// wire at the state's x, F_static there, the roof motion of the state.
     #[inline]
-    fn couple(&self, y: &[f64; N], f_act: f64) -> Coupled {
-        self.couple_at(&self.wire_here(y[4]), y, f_act)
+    fn couple(&self, y: &[f64; N], f_act: f64, cs: &ContactState) -> Coupled {
+        self.couple_at(&self.wire_here(y[4]), y, f_act, cs)
     }
 
     /// [`Plant::couple`] with the wire at the state's x already evaluated (`w.x` = `y[4]`).
     #[inline]
-    pub(crate) fn couple_at(&self, w: &WireHere, y: &[f64; N], f_act: f64) -> Coupled {
+    pub(crate) fn couple_at(
+        &self,
+        w: &WireHere,
+        y: &[f64; N],
+        f_act: f64,
+        cs: &ContactState,
+    ) -> Coupled {
         let pan = Self::pantograph_state(y);
-        let contact = self.contact_at(w, &pan);
+        let contact = self.contact_at(w, &pan, cs);
         let base = trolleybus::base_motion(&self.vehicle, &Self::vehicle_state(y));
         let u = Self::pantograph_inputs(w, contact.f_applied, base, f_act);
         Coupled { f_base: pantograph::base_force(&self.derived, &u, &pan), pantograph: u, contact }
     }
 
-    /// The contact law on the wire `w` for the head of `pan`.
+    /// The contact law on the wire `w` for the head of `pan`, the contact's state being `cs`.
     #[inline]
-    pub(crate) fn contact_at(&self, w: &WireHere, pan: &PantographState) -> ContactOutputs {
+    pub(crate) fn contact_at(
+        &self,
+        w: &WireHere,
+        pan: &PantographState,
+        cs: &ContactState,
+    ) -> ContactOutputs {
         let inputs = ContactInputs {
             x: w.x,
             v: self.v,
@@ -165,7 +178,7 @@ impl Plant {
             v_head: pan.v4,
             f_static: w.f_static,
         };
-        catenary::contact(&w.wire, &self.contact, &inputs)
+        catenary::contact_from(&w.wire, &self.contact, &inputs, cs)
     }
 
     /// The pantograph's inputs: the wire `w`, its force on the head, the roof motion
@@ -191,14 +204,20 @@ impl Plant {
 
     /// d/dt of the whole state with F_act held.
     #[inline]
-    fn rates(&self, y: &[f64; N], f_act: f64) -> [f64; N] {
-        self.rates_at(&self.wire_here(y[4]), y, f_act)
+    fn rates(&self, y: &[f64; N], f_act: f64, cs: &ContactState) -> [f64; N] {
+        self.rates_at(&self.wire_here(y[4]), y, f_act, cs)
     }
 
     /// [`Plant::rates`] with the wire at the state's x already evaluated (`w.x` = `y[4]`).
     #[inline]
-    pub(crate) fn rates_at(&self, w: &WireHere, y: &[f64; N], f_act: f64) -> [f64; N] {
-        let c = self.couple_at(w, y, f_act);
+    pub(crate) fn rates_at(
+        &self,
+        w: &WireHere,
+        y: &[f64; N],
+        f_act: f64,
+        cs: &ContactState,
+    ) -> [f64; N] {
+        let c = self.couple_at(w, y, f_act, cs);
         let dp = self.pantograph_rates(&c, y);
         let dv = trolleybus::derivatives(
             &self.vehicle,
@@ -404,13 +423,14 @@ fn reference_fine_step(
     controller: Option<&mut Controller>,
     dewire_request: bool,
     dt: f64,
+    cs: &ContactState,
 ) -> Result<(), ModelError> {
     let inputs = controller.as_ref().map(|_| {
-        let contact = plant.couple(y, 0.0).contact;
+        let contact = plant.couple(y, 0.0, cs).contact;
         plant.controller_inputs(y, &contact, dewire_request)
     });
     let f_act = plant.f_act(controller.as_deref(), inputs.as_ref());
-    rk4_step(y, dt, |s| plant.rates(s, f_act));
+    rk4_step(y, dt, |s| plant.rates(s, f_act, cs));
     if let (Some(c), Some(u)) = (controller, inputs.as_ref()) {
         // One solver step of dt: far inside the sub-step bound.
         c.step(u, dt, dt)?;
@@ -452,12 +472,14 @@ pub(crate) fn simulate_with(
     // The controller starts with F_act = 0 (§6.1); without one the pantograph's input holds.
     let mut f_act = if controller.is_some() { 0.0 } else { plant.f_act };
     let mut y = Plant::pack(&PantographState::default(), &vehicle);
+    // A run starts wired, as the Catenary FMU does (docs/model.md §3.4).
+    let wired = ContactState::WIRED;
     for _ in 0..scenario.init_iterations.max(1) {
-        let u = plant.couple(&y, f_act).pantograph;
+        let u = plant.couple(&y, f_act, &wired).pantograph;
         let state = plant.start.state(&plant.pantograph, &plant.derived, &u).map_err(model)?;
         y = Plant::pack(&state, &vehicle);
         let Some(c) = controller.as_mut() else { break };
-        let contact = plant.couple(&y, f_act).contact;
+        let contact = plant.couple(&y, f_act, &wired).contact;
         let inputs = plant.controller_inputs(&y, &contact, dewire_request);
         c.start(&inputs);
         let started = c.outputs(&inputs).f_act;
@@ -476,9 +498,10 @@ pub(crate) fn simulate_with(
 
     let mut stats =
         Statistics::new(StatsConfig { stats_from: scenario.stats_from, step: scenario.step });
-    let sample = |t: f64, y: &[f64; N], controller: &Option<Controller>| -> Sample {
+    let mut cs = ContactState::start(&plant.couple(&y, f_act, &wired).contact);
+    let sample = |t: f64, y: &[f64; N], controller: &Option<Controller>, cs: &ContactState| {
         // The contact does not depend on F_act; the pantograph's outputs do.
-        let mut c = plant.couple(y, plant.f_act);
+        let mut c = plant.couple(y, plant.f_act, cs);
         let inputs = plant.controller_inputs(y, &c.contact, dewire_request);
         let out = controller.as_ref().map(|ctl| ctl.outputs(&inputs));
         if let Some(o) = out {
@@ -512,22 +535,40 @@ pub(crate) fn simulate_with(
             v_head: pan.v_head,
             v_act: Some(pan.v_act),
             a2,
+            x: y[4],
+            dewired: c.contact.dewired,
         }
     };
-    stats.push(&sample(seconds(start_ns), &y, &controller));
+    stats.push(&sample(seconds(start_ns), &y, &controller, &wired));
     let mut fine_index: u64 = 0;
     for k in 0..n_steps {
         for _ in 0..fine_per_step {
-            fine_step_fn(&plant, &mut y, controller.as_mut(), dewire_request, dt).map_err(model)?;
+            fine_step_fn(&plant, &mut y, controller.as_mut(), dewire_request, dt, &cs)
+                .map_err(model)?;
             fine_index += 1;
             // dx/dt = v exactly: x from the step count, so it does not accumulate roundings.
             y[4] = x0 + plant.v * (fine_index as f64 * dt);
+            // The contact does not depend on F_act.
+            cs = ContactState::after(&plant.couple(&y, plant.f_act, &cs).contact);
         }
         let t = seconds(start_ns + (k as i64 + 1) * step_ns);
         if !y.iter().all(|v| v.is_finite()) {
             return Err(refuse(format!("the state is not finite at t = {t} s: {y:?}")));
         }
-        stats.push(&sample(t, &y, &controller));
+        // The boom stays in its range (docs/model.md §4.2), as the Pantograph FMU checks it.
+        let mut c = plant.couple(&y, plant.f_act, &cs);
+        if let Some(ctl) = controller.as_ref() {
+            let inputs = plant.controller_inputs(&y, &c.contact, dewire_request);
+            c.pantograph.f_act = ctl.outputs(&inputs).f_act;
+        }
+        pantograph::check_range(
+            &plant.pantograph,
+            &plant.derived,
+            &c.pantograph,
+            &Plant::pantograph_state(&y),
+        )
+        .map_err(|e| refuse(format!("at t = {t} s: {}", e.message)))?;
+        stats.push(&sample(t, &y, &controller, &cs));
     }
     Ok(stats.summary())
 }

@@ -1,4 +1,4 @@
-//! The figures of a run (model.md §7–§8: the thesis's Figures 3.2.8–3.2.10 and 5.3.6) and of
+//! The figures of a run (docs/model.md §7–§8: the thesis's Figures 3.2.8–3.2.10 and 5.3.6) and of
 //! the default study's side-by-side comparison.
 
 use std::path::Path;
@@ -30,6 +30,7 @@ fn line_of(system: &mut System) -> Option<Line> {
         k_min: real("k_min")?,
         k_max: real("k_max")?,
         hardware_length: real("hardware_length")?,
+        support_width: real("support_width")?,
     };
     let vr = desc.variable("line")?.value_reference;
     let json = inst.slave.get_string(&[vr]).ok()?.pop()?;

@@ -21,6 +21,7 @@
 //! The result is the reference's to the bit (the same operations on the same values in the same
 //! order); the test below checks the summaries to 1e-9.
 
+use actccs_model::catenary::ContactState;
 use actccs_model::controller::{Controller, FixedStep};
 use actccs_model::integrator::rk4_step;
 use actccs_model::pantograph::{self, PantographState};
@@ -36,9 +37,13 @@ use crate::scenario::Loaded;
 /// [`monolithic::simulate`]).
 pub fn simulate(loaded: &Loaded, fine_step: f64) -> Result<Summary, RunError> {
     let mut fixed = None;
-    monolithic::simulate_with(loaded, fine_step, &mut |plant, y, controller, dewire_request, dt| {
-        fused_fine_step(plant, y, controller, dewire_request, dt, &mut fixed)
-    })
+    monolithic::simulate_with(
+        loaded,
+        fine_step,
+        &mut |plant, y, controller, dewire_request, dt, cs| {
+            fused_fine_step(plant, y, controller, dewire_request, dt, cs, &mut fixed)
+        },
+    )
 }
 
 /// Which of the step's three wire points each RK4 stage sees.
@@ -61,6 +66,7 @@ fn fused_fine_step(
     controller: Option<&mut Controller>,
     dewire_request: bool,
     dt: f64,
+    cs: &ContactState,
     fixed: &mut Option<FixedStep>,
 ) -> Result<(), ModelError> {
     let (x0, v) = (y[4], plant.v);
@@ -68,7 +74,7 @@ fn fused_fine_step(
     let wires =
         [plant.wire_here(x0), plant.wire_here(x0 + dt / 2.0 * v), plant.wire_here(x0 + dt * v)];
     let inputs = controller.as_ref().map(|_| {
-        let contact = plant.couple_at(&wires[0], y, 0.0).contact;
+        let contact = plant.couple_at(&wires[0], y, 0.0, cs).contact;
         plant.controller_inputs(y, &contact, dewire_request)
     });
     let f_act = plant.f_act(controller.as_deref(), inputs.as_ref());
@@ -77,7 +83,7 @@ fn fused_fine_step(
         rk4_step(y, dt, |s| {
             let w = stage_wire(plant, &wires, stage, s[4]);
             stage += 1;
-            plant.rates_at(&w, s, f_act)
+            plant.rates_at(&w, s, f_act, cs)
         });
     } else {
         // Only the pantograph moves: the roof motion is that of the step's start throughout,
@@ -88,7 +94,7 @@ fn fused_fine_step(
             let w = &wires[STAGE_WIRE[stage & 3]];
             stage += 1;
             let pan = PantographState { z3: q[0], v3: q[1], z4: q[2], v4: q[3] };
-            let f_applied = plant.contact_at(w, &pan).f_applied;
+            let f_applied = plant.contact_at(w, &pan, cs).f_applied;
             let u = Plant::pantograph_inputs(w, f_applied, base, f_act);
             pantograph::derivatives(&plant.pantograph, &plant.derived, &u, &pan)
         });

@@ -60,7 +60,7 @@ pub struct PlantSpec {
 }
 
 impl PlantSpec {
-    /// model.md defaults: pantograph §4.1, span §3.5, K_wire = k_mean, c_w = 120, passive.
+    /// docs/model.md defaults: pantograph §4.1, span §3.5, K_wire = k_mean, c_w = 120, passive.
     pub fn new(mode: Mode) -> PlantSpec {
         let span = SpanParams::default();
         PlantSpec {
@@ -166,7 +166,12 @@ fn model(spec: &PlantSpec) -> Result<(Model, WirePoint), String> {
         return Err(format!("c_w = {}: must be finite and >= 0", spec.c_w));
     }
     let point = WirePoint { kc: spec.k_wire, slope: 0.0, ..mid };
-    let contact = ContactParams { c_w: spec.c_w, h_cw: spec.h_cw, model: ContactModel::Hybrid };
+    let contact = ContactParams {
+        c_w: spec.c_w,
+        h_cw: spec.h_cw,
+        model: ContactModel::Hybrid,
+        ..ContactParams::default()
+    };
     let wire = catenary::free_wire(&point, &contact, 0.0);
     let d = spec.pantograph.derived();
     let base = PantographInputs {
@@ -179,7 +184,7 @@ fn model(spec: &PlantSpec) -> Result<(Model, WirePoint), String> {
         v_wire: 0.0,
         f_act: spec.f_act0,
     };
-    let f_static = pantograph::f_static(&d, wire.h_wire, wire.k_wire);
+    let f_static = pantograph::f_static(&d, wire.k_wire);
     Ok((Model { p: spec.pantograph, d, base, wire, f_static, mode: spec.mode }, point))
 }
 
@@ -275,7 +280,7 @@ pub fn linearize(spec: &PlantSpec) -> Result<Plant, String> {
     Ok(Plant { spec: spec.clone(), op, ss: Ss { a, b, c, d: 0.0 } })
 }
 
-/// The same plant written out by hand from model.md §4.3 (for the tests): the state matrix with
+/// The same plant written out by hand from docs/model.md §4.3 (for the tests): the state matrix with
 /// cos θ at the operating point, plus the θ-dependence of the boom equation, which at rest is
 /// ∂z̈3/∂z4 += 3·F_act·(d_ap/L_pb)·sin θ/(cos θ·L_pb·m3) (zero at the passive point, F_act = 0).
 pub fn analytic(spec: &PlantSpec, op: &OperatingPoint) -> Ss {

@@ -4,7 +4,7 @@
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
 
-use actccs_model::pantograph::f_static;
+use actccs_model::pantograph::{f_static, thesis_static_uplift};
 use actccs_model::trolleybus::TrolleybusParams;
 use actccs_model::G;
 
@@ -46,11 +46,13 @@ fn pct(a: f64, b: f64) -> f64 {
 // ---------------------------------------------------------------------------------------------
 // S1
 
-/// F_static at a support and at mid-span, with E3's sign (ours) and the thesis's printed +Zc.
+/// F_static at a support and at mid-span (docs/model.md §4.2, E12), and E3.2.18 as printed.
 pub struct StaticUplift {
     pub support: f64,
+    /// F_static at mid-span plus what the springs add there (k_head·(−Zc)): the static force.
     pub mid: f64,
-    pub mid_thesis_sign: f64,
+    /// E3.2.18 with Table 3.2.2's values at a support.
+    pub thesis_support: f64,
 }
 
 pub fn static_uplift(d: &Done) -> StaticUplift {
@@ -59,10 +61,12 @@ pub fn static_uplift(d: &Done) -> StaticUplift {
     let dv = p.derived();
     let sag = G * s.rho * s.span_length * s.span_length / (8.0 * s.tension);
     let k_mid = s.effective_k_min();
+    // At mid-span the head sits at z4 ≈ Zc: the springs add k_head·(−Zc) in series with Kc.
+    let mid = (dv.f_uplift + dv.k_head * sag) / (1.0 + dv.k_head / k_mid);
     StaticUplift {
-        support: f_static(&dv, p.h_cw, s.k_max),
-        mid: f_static(&dv, p.h_cw - sag, k_mid),
-        mid_thesis_sign: f_static(&dv, p.h_cw + sag, k_mid),
+        support: f_static(&dv, s.k_max),
+        mid,
+        thesis_support: thesis_static_uplift(&dv, p.h_cw, s.k_max),
     }
 }
 
@@ -88,13 +92,13 @@ pub fn s1(ctx: &Ctx) -> Res<Table> {
     let rms1 = req(ctx.summary(runs::S1_V1)?.F_contact_rms, "rms")?;
     let offset = 89.0 - rms1;
     let preload = format!(
-        "the level is the static uplift F_static (E3.2.18, model.md §4.2): {}–{} N here (mid-span–support); E3.2.18 with \
-         Table 3.2.2's values gives no 89 N either ({} N at mid-span with the thesis's printed +Zc, E3), so the thesis's \
-         Simulink preload was ≈ {} N larger than its printed parameters give",
-        fmt_num(su.mid),
+        "the level is the static uplift (docs/model.md §4.2, E12): {}–{} N here (support–mid-span), from F_uplift; \
+         E3.2.18 with Table 3.2.2's values gives {} N at a support, so the thesis's Simulink preload was larger than its \
+         printed parameters give; the 1 m/s RMS differs from the thesis's 89 N by {} N",
         fmt_num(su.support),
-        fmt_num(su.mid_thesis_sign),
-        fmt_num(offset)
+        fmt_num(su.mid),
+        fmt_num(su.thesis_support),
+        fmt_num(-offset)
     );
     for (key, v, rms, max, min, variation) in thesis {
         let s = ctx.summary(key)?;
@@ -148,16 +152,16 @@ pub fn s1(ctx: &Ctx) -> Res<Table> {
                 if v < 15.0 {
                     "agrees: no loss"
                 } else {
-                    "E7: with c_w = 120 N·s/m the force nearly vanishes at the supports but stays positive at 20 m/s (loss from 21–22 m/s, S5); the thesis loses contact at 20 m/s"
+                    "E12/E7: with the 89 N uplift and c_w = 120 N·s/m the force dips at the supports (see the minimum) but stays positive at 20 m/s; the thesis loses contact at 20 m/s"
                 },
             );
     }
     t.note(format!(
-        "F_static here: {} N at a support, {} N at mid-span (E3.2.18 with E3's sign); {} N at mid-span with the thesis's printed \
-         +Zc. Wire slope at a support g·ρ·L/(2·Tc) = {}.",
+        "Static uplift here: {} N at a support, {} N at mid-span (F_uplift with one spring law, docs/model.md E12); E3.2.18 \
+         as printed gives {} N at a support. Wire slope at a support g·ρ·L/(2·Tc) = {}.",
         fmt_num(su.support),
         fmt_num(su.mid),
-        fmt_num(su.mid_thesis_sign),
+        fmt_num(su.thesis_support),
         fmt_num(slope0)
     ));
     Ok(t)
@@ -302,7 +306,7 @@ pub fn s2(ctx: &Ctx) -> Res<Vec<Table>> {
              road = 1); the front tyre meets the step at t = {} s, the rear one at {} s. Before/after: the \
              intervals [front, rear) and [rear, end); after the rear hit the displacement minimum is the trough \
              after the peak (the start of that interval belongs to the front hit's transient). Axle velocities are central differences of the \
-             recorded displacements, axle accelerations their force balance (model.md §5.2), the body's \
+             recorded displacements, axle accelerations their force balance (docs/model.md §5.2), the body's \
              the recorded a2.",
             fmt_num(vp.t_front),
             fmt_num(vp.t_rear)
@@ -325,7 +329,7 @@ pub fn s2(ctx: &Ctx) -> Res<Vec<Table>> {
         "Table 3.3.3 — S2: half trolleybus alone over bumps at 14 m/s, peaks of the first bump",
         format!(
             "Thesis: Table 3.3.3 (as printed). Ours: run s2_bumps_v14 (road = 2: trapezoids 0.05 m × 3 m every \
-             20 m, model.md E11: the thesis's Fig. 3.3.4 bump is not described in its text, so every peak here \
+             20 m, docs/model.md E11: the thesis's Fig. 3.3.4 bump is not described in its text, so every peak here \
              depends on that assumption; the thesis read its peaks by eye); first bump under the front tyre at t = {} s, under the rear at {} s, the next \
              bump under the front at {} s. Peaks as in Table 3.3.2 (\"after\" ends at the next bump).",
             fmt_num(vb.t_front),
@@ -340,9 +344,9 @@ pub fn s2(ctx: &Ctx) -> Res<Vec<Table>> {
     let mut t = Table::new(
         "Table 3.3.4 — S2: body vertical acceleration (RMS) over bumps at 1, 14 and 20 m/s",
         "Thesis: Table 3.3.4 (\"Max. acceleration (RMS)\", ≈ values). Ours: runs s2_bumps_v1/v14/v20 \
-         (trolleybus alone), the recorded a2 through the run summary's statistics (model.md §7): plain RMS, \
+         (trolleybus alone), the recorded a2 through the run summary's statistics (docs/model.md §7): plain RMS, \
          ISO 2631-1 Wk-weighted RMS, and the MTVV (largest 1 s running RMS of the weighted a2), which is \
-         what model.md §7 says the thesis's \"max (RMS)\" appears to be.",
+         what docs/model.md §7 says the thesis's \"max (RMS)\" appears to be.",
     );
     for ((key, v), thesis) in runs::S2_BUMPS.iter().zip([0.23, 3.1, 2.7]) {
         let d = ctx.run(key)?;
@@ -391,7 +395,7 @@ pub fn s2(ctx: &Ctx) -> Res<Vec<Table>> {
     let mut t = Table::new(
         "S2 random road (thesis 3.3.3 text, Figs 3.3.13–3.3.14) — body displacement and acceleration ranges",
         "Thesis: the text after Fig. 3.3.14 (\"displacement from −0.007 to 0.015 m … acceleration from −3 to 3 \
-         m/s²\", both speeds). Ours: runs s2_random_v14/v20 (ISO 8608 class A, seed 1, model.md §5.3), over the \
+         m/s²\", both speeds). Ours: runs s2_random_v14/v20 (ISO 8608 class A, seed 1, docs/model.md §5.3), over the \
          statistics window.",
     );
     for (key, v) in runs::S2_RANDOM {
@@ -592,7 +596,7 @@ pub struct Bounce {
 }
 
 /// E4.2.3–E4.2.5 as printed (m3 + m4 on keq + Kc, the series damper b3eq·b4/(b3eq + b4), the
-/// exponent b3eq·b4/(2(m3 + m4)ωd)), and model.md E10's reading: the head m4 on the wire's
+/// exponent b3eq·b4/(2(m3 + m4)ωd)), and docs/model.md E10's reading: the head m4 on the wire's
 /// Kelvin–Voigt contact Kc + k4 with damping c_w + b4 (the boom barely moves during an impact),
 /// ωd = √(k/m4 − (c/2m4)²), ΔT = π/ωd, e = exp(−ζπ/√(1 − ζ²)).
 pub fn bounce(d: &Done, kc: f64) -> Bounce {
@@ -625,13 +629,13 @@ pub fn bounces(ctx: &Ctx) -> Res<Table> {
     let span = measure::span_params(&d.loaded);
     let c = bounce(d, span.k_max);
     let mut t = Table::new(
-        "E4.2.3–E4.2.5 — S4: hybrid-bounce closed forms beside the simulated bounces at 20 m/s",
+        "E4.2.3–E4.2.5 — S4: hybrid-bounce closed forms beside the simulated bounces at 22 m/s",
         "Thesis: 4.2 (E4.2.3 restitution, E4.2.4 ωd, E4.2.5 ΔT = π/ωd, no numbers) and 4.3.3's reading of its \
          Fig. 4.3.3 (a first bounce 14.84–14.94 s, a 0.01 s contact, a second bounce 14.95–15.025 s, a 0.01 s \
          contact, after each support). Ours: the closed forms from the parameters; the bounces measured from \
-         the recorded series of run s4_hybrid_hw15_v20 (passive, 20 m/s, `--set catenary.hardware_length=15`, \
-         the parameter set that bounces at 20 m/s; with the defaults the head does not separate at 20 m/s, \
-         E7) and, for comparison, s4_hybrid_v21 (`--set trolleybus.v=21`).",
+         the recorded series of run s4_hybrid_v22 (passive, `--set trolleybus.v=22`): with the calibrated 89 N \
+         uplift (docs/model.md E12) the Kelvin–Voigt head separates neither at 20 m/s (also not with 15 m of \
+         hardware) nor at 21 m/s; the thesis's restitution model (contact_model = 2) is not built yet.",
     );
     let kc_note = format!("Kc = k_max = {} N/m", fmt_num(span.k_max));
     t.text("e42.wd_printed", &format!("E4.2.4 as printed, {kc_note}: ωd (rad/s)"), "", Some(c.wd_printed), "m3 + m4 = 124 kg on keq + Kc: the boom's mode, not a head impact")
@@ -640,7 +644,9 @@ pub fn bounces(ctx: &Ctx) -> Res<Table> {
         .text("e42.wd_kv", &format!("E10 (head m4 on Kc + k4, c_w + b4), {kc_note}: ωd (rad/s)"), "", Some(c.wd_kv), "")
         .num("e42.dt_kv", &format!("E10, {kc_note}: ΔT = π/ωd (s)"), 0.01, Some(c.dt_kv), (0.2, 0.0), "a damped half period of the head on the wire; the thesis's 0.01 s contacts are shorter (its undamped wire, E7)")
         .text("e42.e_kv", &format!("E10, {kc_note}: restitution e = exp(−ζπ/√(1−ζ²))"), "", Some(c.e_kv), "c_w sets the loss (E10)");
-    for (key, label) in [(runs::S4_HW15, "L_rh 15 m, 20 m/s"), (runs::S4_V21, "21 m/s")] {
+    // With the 89 N uplift (docs/model.md E12) the head separates neither at 20 m/s with 15 m of
+    // hardware nor at 21 m/s: the bounces are measured where it does, at 22 m/s.
+    for (key, label) in [(runs::S4_V22, "22 m/s")] {
         let d = ctx.run(key)?;
         let span = measure::span_params(&d.loaded);
         let from = d.loaded.scenario.stats_from;
@@ -716,7 +722,7 @@ pub fn s5(ctx: &Ctx) -> Res<RiskMap> {
          6.5, 10, 12.5, 15} m, k_min from Table 4.4.3), largest gap and worst risk rank (Table 4.4.1) over each \
          run's statistics window. A speed of 0 below means no contact loss at any speed of the grid.",
     );
-    let e7 = "E7: with c_w = 120 N·s/m contact is kept up to 20 m/s on plain spans; the threshold moves with c_w and θ (model.md §8)";
+    let e7 = "E7: with c_w = 120 N·s/m contact is kept up to 20 m/s on plain spans; the threshold moves with c_w and θ (docs/model.md §8)";
     t.num("s5.first_loss_l0", "plain spans (L_rh 0): lowest speed with contact loss (m/s)", 17.0, Some(first_loss(0).unwrap_or(0.0)), (0.0, 0.5), e7)
         .text("s5.first_loss_l15", "L_rh 15 m: lowest speed with contact loss (m/s)", "lower than on plain spans", Some(first_loss(last).unwrap_or(0.0)), "stiffer mid-spans (k_min 2000 N/m) lift the head off earlier, as the thesis found")
         .text("s5.risk_l15_v20", "L_rh 15 m, 20 m/s: worst risk rank", "", Some(risk[last][iv20]), "rank 3 is \"possible de-wirement\" (gap > 7.5 mm), Table 4.4.1")
@@ -960,7 +966,7 @@ pub fn s6(ctx: &Ctx) -> Res<Vec<Table>> {
         .num("t534.active.uplift", "PA-I: uplift z4 − Zc max variation (mm)", 46.7, Some(ua), (0.10, 0.0), "as above")
         .text("t534.passive.loss", "passive: contact loss (% of time)", "> 0 (zero force at the supports)", p.contact_loss_pct, "E7: none at 20 m/s here")
         .num("t534.active.loss", "PA-I: contact loss (% of time)", 0.0, ac.contact_loss_pct, (0.0, 0.0), "")
-        .text("t534.passive.std", "passive: F_ic std (N)", "", p.F_contact_std, "model.md §8 expects the PA-I std well under half the passive one")
+        .text("t534.passive.std", "passive: F_ic std (N)", "", p.F_contact_std, "docs/model.md §8 expects the PA-I std well under half the passive one")
         .text("t534.active.std", "PA-I: F_ic std (N)", "", ac.F_contact_std, "");
     out.push(t);
     Ok(out)
@@ -1166,15 +1172,15 @@ pub fn s7(ctx: &Ctx) -> Res<S7> {
         "Thesis: Table 6.4.1 and 6.3.5's text (down/up forces both ≈ 380 N; head speeds 440 mm/s down, 484 mm/s \
          up). Ours: force control = s6_active_v20's window (mode 1); de-/re-wiring = s7_dewire_v14's mode 2/3 \
          samples (the run summary's dewire record). v_act is the actuator's stroke speed ż3·(d_ap/L_pb)·cos θ \
-         (model.md §4.3); v_head the head's.",
+         (docs/model.md §4.3); v_head the head's.",
     );
     t.num("t641.force.f", "force control: highest |F_act| (N)", 600.0, Some(force_peak), (0.10, 0.0), "E9: the support kink (≈ −2.4 kN) and the lever d_ap/L_pb = 1/12")
-        .num("t641.dewire.f", "de-/re-wiring: highest |F_act| (N)", 380.0, Some(dw_peak), (0.10, 0.0), "E9: the preload stays on the lowered head (E4), so holding it takes ≈ 870 N; the thesis's E6.2.1 drops it")
+        .num("t641.dewire.f", "de-/re-wiring: highest |F_act| (N)", 380.0, Some(dw_peak), (0.10, 0.0), "E9: the preload stays on the lowered head (E4), so holding it takes ≈ 1020 N; the thesis's E6.2.1 drops it")
         .num("t641.force.v_act", "force control: highest actuator speed |v_act| (mm/s)", 23.0, a.v_act_max.map(|v| 1000.0 * v), (0.15, 0.0), "the thesis's 23 mm/s is an actuator speed (the head moves ≈ 12× faster)")
         .num("t641.dewire.v_head", "de-/re-wiring: highest head speed |v_head| (mm/s)", 445.0, Some(1000.0 * dw.v_head_max), (0.15, 0.0), "the thesis's 445 mm/s is the head's (v_a = 0.5 m/s); ours overshoots the raising ramp (next rows)")
         .text("t641.dewire.v_act", "de-/re-wiring: highest actuator speed |v_act| (mm/s)", "", dw.v_act_max.map(|v| 1000.0 * v), "at the actuator: the head speed × (d_ap/L_pb)·cos θ")
         .text("t641.force.v_head", "force control: highest head speed |v_head| (mm/s)", "", a.v_head_max.map(|v| 1000.0 * v), "")
-        .num("t641.dewire.f_down", "de-/re-wiring: F_act min, drawing down (N)", -380.0, dw.F_act_min, (0.10, 0.0), "E9 (holding ≈ 870 N) and the start of the lowering ramp")
+        .num("t641.dewire.f_down", "de-/re-wiring: F_act min, drawing down (N)", -380.0, dw.F_act_min, (0.10, 0.0), "E9 (holding ≈ 1020 N) and the start of the lowering ramp")
         .num("t641.dewire.f_up", "de-/re-wiring: F_act max, lifting up (N)", 380.0, dw.F_act_max, (0.10, 0.0), "E9: the loop first stops the falling head, then lifts it")
         .num("t641.dewire.v_down", "de-/re-wiring: head speed down (mm/s)", -440.0, Some(1000.0 * tl.v_head_down), (0.10, 0.0), "")
         .num("t641.dewire.v_up", "de-/re-wiring: head speed up (mm/s)", 484.0, Some(1000.0 * tl.v_head_up), (0.10, 0.0), "the raising ramp (v_a = 0.5 m/s) overshoots: the PA-I position loop's step overshoots ≈ 34 % (Table 6.3.1)")
@@ -1205,7 +1211,7 @@ pub fn sizing(ctx: &Ctx, tl: &DewireTimeline) -> Res<(String, Table)> {
     let after: Duty = measure::duty(&dw.outcome.recorded, &idx_dw_force, pd.d_ap, pd.l_pb)?;
     let f_act_max = measure::controller_params(&dw.loaded).f_act_max;
     let mut md = String::from(
-        "Duty per mode (from the runs; F_act·v_act is the power the actuator term delivers, model.md §4.3; stroke: the range of \
+        "Duty per mode (from the runs; F_act·v_act is the power the actuator term delivers, docs/model.md §4.3; stroke: the range of \
          the actuator point's displacement z_boom·d_ap/L_pb and of ∫v_act dt):\n\n\
          | mode | F_act max (N) | F_act min (N) | F_act RMS (N) | max dF/dt (N/s) | max v_head (mm/s) | max v_act (mm/s) | stroke z_boom·d_ap/L_pb (mm) | stroke ∫v_act (mm) | head travel (mm) | max F·v (W) |\n\
          | --- | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: | ---: |\n",
@@ -1250,7 +1256,7 @@ pub fn sizing(ctx: &Ctx, tl: &DewireTimeline) -> Res<(String, Table)> {
              the pivot); the force rating from the two unsaturated duties (the re-contact transient saturates at F_act_max)."
         ),
     );
-    let e9 = "E9: the held-down head needs ≈ 870 N and the support kink ≈ −2.4 kN, both above the thesis's 575 N";
+    let e9 = "E9: the held-down head needs ≈ 1020 N and the support kink ≈ −2.4 kN, both above the thesis's 575 N";
     t.num("sizing.force", "peak force rating (N)", 575.0, Some(RATING_MARGIN * peak_f), (0.10, 0.0), e9)
         .text("sizing.force_cont", "continuous force (largest RMS over a mode) (N)", "", Some(cont), "sets the thermal rating; the holding force dominates the de-wired stretch")
         .num("sizing.speed", "speed rating at the actuator (mm/s)", 500.0, Some(1000.0 * RATING_MARGIN * peak_v), (0.10, 0.0), "the thesis rated the actuator for the head's speed (v_a = 0.5 m/s); at d_ap = 0.5 m on a 6 m boom the actuator moves ≈ 12× slower")
@@ -1259,11 +1265,11 @@ pub fn sizing(ctx: &Ctx, tl: &DewireTimeline) -> Res<(String, Table)> {
         .num("sizing.head_travel", "head travel (mm)", 800.0, Some(1000.0 * RATING_MARGIN * travel), (0.10, 0.0), "the thesis's 800 mm (±400) allows for the mounting plane and static displacement too; the runs move the head over D_de and the sag")
         .text("sizing.power", "peak mechanical power F·v (W)", "575 N × 0.5 m/s = 288 (implied)", Some(RATING_MARGIN * peak_p), "")
         .text("sizing.rate", "force rate dF/dt (N/s)", "", Some(RATING_MARGIN * peak_rate), "a force-controlled (current-controlled) drive must slew this fast at the support kinks")
-        .text("sizing.hold", "holding force over the wire-free stretch (N, mean F_act)", "380 (E6.2.1 drops the preload)", tl.f_hold, "E9: ≈ 870 N, the preload F_static through the 0.5 m/6 m lever")
+        .text("sizing.hold", "holding force over the wire-free stretch (N, mean F_act)", "380 (E6.2.1 drops the preload)", tl.f_hold, "E9: ≈ 1020 N, the preload F_static through the 0.5 m/6 m lever")
         .text("sizing.kink", "support-kink force in force control at 20 m/s (N, F_act min)", "−200 (Table 5.3.4)", Some(force.f_min), "E9: ≈ −2.4 kN for a moment at each support")
         .text("sizing.saturated", "force control after re-contact: F_act min (N)", "", Some(after.f_min), &format!("the re-contact transient reaches the limit F_act_max = {} N", fmt_num(f_act_max)));
     t.note(format!(
-        "Finding (model.md E9): holding the lowered head takes {} N (pulling down) here (≈ 870 N expected) and the support kink asks for {} N \
+        "Finding (docs/model.md E9): holding the lowered head takes {} N (pulling down) here (≈ 1020 N expected) and the support kink asks for {} N \
          (≈ −2.4 kN expected) — both above the thesis's 575 N actuator (Table 6.4.2). F_act_max defaults to 3000 N so the default \
          loop does not saturate; with a 575 N actuator the anti-windup keeps the loop stable but the mean force drifts above F_ref.",
         fmt_num(tl.f_hold.unwrap_or(f64::NAN).abs()),

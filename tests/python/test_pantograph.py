@@ -1,4 +1,4 @@
-"""Pantograph FMU (model.md §4) through FMPy's low-level API (fmpy.fmi2.FMU2Slave).
+"""Pantograph FMU (docs/model.md §4) through FMPy's low-level API (fmpy.fmi2.FMU2Slave).
 
 The pantograph under a constant wire needs F_applied fed back from its own z_head, which
 simulate_fmu cannot do; the few lines of master loop below do it with a 1 ms step, F_applied
@@ -56,7 +56,7 @@ def test_calculated_parameters(pantograph_fmu, unzipped):
     assert theta_i == pytest.approx(d["theta_i"], rel=1e-12)
     assert theta_max == pytest.approx(d["theta_max"], rel=1e-12)
     assert h_od == pytest.approx(d["H_od"], rel=1e-12)
-    # model.md §4.2 quotes them rounded: θi ≈ 77.3°, θmax ≈ 72.6°, H_od ≈ 9.23 m (so the
+    # docs/model.md §4.2 quotes them rounded: θi ≈ 77.3°, θmax ≈ 72.6°, H_od ≈ 9.23 m (so the
     # tolerance is half a unit of the last quoted digit).
     assert math.degrees(d["theta_i"]) == pytest.approx(77.3, abs=0.05)
     assert math.degrees(d["theta_max"]) == pytest.approx(72.6, abs=0.05)
@@ -77,17 +77,17 @@ def test_static_uplift_output(pantograph_fmu, unzipped, s):
         fmu.terminate()
         fmu.freeInstance()
     expected = spec.f_static(h_wire, k_wire)
-    # E3.2.18 is a closed form: 1e-9 relative is far above round-off (~1e-15) and far below
-    # any modelling change (the E3 sign choice alone is 4 N of 75).
+    # A closed form: 1e-9 relative is far above round-off (~1e-15) and far below any modelling
+    # change (E3.2.18 as printed differs by 15 N of 89).
     assert f_init == pytest.approx(expected, rel=1e-9)
     assert f_step == pytest.approx(expected, rel=1e-9)
-    if s == 15.0:
-        assert 74.0 <= expected <= 75.0  # model.md §4.2: "about 74-75 N with defaults"
+    if s == 0.0:
+        assert expected == pytest.approx(88.80, abs=0.005)  # docs/model.md §4.2
 
 
 def test_static_uplift_without_wire(pantograph_fmu, unzipped):
-    """K_wire = 0 (no wire): the factor is 1 and h_wire = H_cw (§4.2); init_static would be an
-    error there (§4.4), so the start values apply."""
+    """K_wire = 0 (no wire): F_static = F_uplift (§4.2); the start values apply here
+    (init_static would rest the head on its end stop, §4.4)."""
     fmu, vr = start(pantograph_fmu, unzipped(pantograph_fmu),
                     {"h_wire": H_CW, "Z_wire": 0.0, "K_wire": 0.0},
                     start_values={"init_static": False})
@@ -96,8 +96,7 @@ def test_static_uplift_without_wire(pantograph_fmu, unzipped):
     finally:
         fmu.terminate()
         fmu.freeInstance()
-    d = spec.pantograph_derived()
-    assert f == pytest.approx(d["keq"] * (d["H_od"] - H_CW), rel=1e-9)
+    assert f == pytest.approx(spec.PANTOGRAPH["F_uplift"], rel=1e-9)
 
 
 def test_static_equilibrium_holds_for_two_seconds(pantograph_fmu, unzipped):
@@ -135,3 +134,17 @@ def test_static_equilibrium_holds_for_two_seconds(pantograph_fmu, unzipped):
     assert abs(v_head) < 1e-6
     # And the head is where §4.2 puts it: h_head = h_wire - Z_wire + z_head + F_static/K_wire.
     assert h_head == pytest.approx(h_wire - z_wire + z4 + f_static / k_wire, abs=1e-9)
+
+
+def test_simulates_standalone_with_its_default_experiment(pantograph_fmu):
+    """Issue 13: the inputs' start values are a static wire at a support (docs/model.md §4.1),
+    so FMPy's plain simulate_fmu (DefaultExperiment, no inputs given) runs 30 s at rest on it."""
+    from fmpy import simulate_fmu
+    r = simulate_fmu(pantograph_fmu, output=["z_head", "v_head", "F_static", "h_head"])
+    assert r["time"][-1] == pytest.approx(30.0)
+    k_wire = spec.CATENARY["k_max"]
+    assert r["F_static"][0] == pytest.approx(spec.f_static(H_CW, k_wire), rel=1e-12)
+    # At rest: the head stays on the wire, lifted by F_static/K above H_cw.
+    assert np.max(np.abs(r["v_head"])) < 1e-9
+    assert np.ptp(r["z_head"]) < 1e-9
+    assert r["h_head"][0] == pytest.approx(H_CW + r["F_static"][0] / k_wire, abs=1e-9)
