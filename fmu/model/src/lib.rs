@@ -13,6 +13,7 @@ pub mod pantograph;
 pub mod params;
 pub mod road;
 pub mod trolleybus;
+pub mod wire;
 
 pub use error::ModelError;
 pub use params::{Lookup, ParamValue};

@@ -1,0 +1,12 @@
+//! The dynamic contact wire (`wire_model` = 1, docs/dynamic-wire.md): the contact wire as a
+//! taut string with mass on elastic, damped supports, in a window that travels with the head.
+//!
+//! * [`support`]: closed forms of the string on springs (the support spring from k_max, the
+//!   quasi-static stiffness anywhere) and the Rayleigh damping fit.
+//! * [`string`]: the finite-element string, its leapfrog step, static solve and energy.
+
+pub mod string;
+pub mod support;
+
+#[cfg(test)]
+mod string_tests;
