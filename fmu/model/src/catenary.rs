@@ -449,6 +449,55 @@ impl Line {
     }
 }
 
+/// One piece of a [`Line`]: a span between two supports or a wire-free gap (for the dynamic
+/// wire, which meshes the line piece by piece).
+#[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
+pub enum Piece {
+    Span { start: f64, params: SpanParams },
+    Gap { start: f64, end: f64 },
+}
+
+impl Piece {
+    pub fn start(&self) -> f64 {
+        match *self {
+            Piece::Span { start, .. } | Piece::Gap { start, .. } => start,
+        }
+    }
+
+    pub fn end(&self) -> f64 {
+        match *self {
+            Piece::Span { start, params } => start + params.span_length,
+            Piece::Gap { end, .. } => end,
+        }
+    }
+}
+
+impl Line {
+    /// The span or gap that holds `x` (finite), with the same [start, end) rule as
+    /// [`Line::wire_at`].
+    pub fn piece_at(&self, x: f64) -> Piece {
+        let periodic = |origin: f64, shape: &SpanShape| {
+            let k = ((x - origin) / shape.length).floor();
+            Piece::Span { start: origin + k * shape.length, params: shape.params }
+        };
+        if x < 0.0 {
+            return periodic(0.0, &self.default);
+        }
+        if x >= self.end {
+            return periodic(self.end, &self.default);
+        }
+        let i = self.sections.partition_point(|s| s.start <= x);
+        let section = &self.sections[i - 1];
+        match section.kind {
+            SectionKind::Spans { shape, count } => {
+                let k = ((x - section.start) / shape.length).floor().clamp(0.0, count as f64 - 1.0);
+                Piece::Span { start: section.start + k * shape.length, params: shape.params }
+            }
+            SectionKind::Gap { .. } => Piece::Gap { start: section.start, end: section.end },
+        }
+    }
+}
+
 /// `"spans"`: an integer ≥ 1 (2.0 is accepted as 2: JSON does not tell integers from reals).
 fn span_count(v: &Value) -> Result<u64, String> {
     let bad = || format!("spans = {v}: must be an integer >= 1");

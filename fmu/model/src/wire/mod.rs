@@ -7,6 +7,9 @@
 
 pub mod string;
 pub mod support;
+pub mod window;
 
 #[cfg(test)]
 mod string_tests;
+#[cfg(test)]
+mod window_tests;

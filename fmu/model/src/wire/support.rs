@@ -43,6 +43,13 @@ pub fn compliance(span_flexibility: f64, k_s: f64, xi: f64) -> f64 {
     string + supports
 }
 
+/// dC/dξ of [`compliance`] (m/N).
+pub fn compliance_slope(span_flexibility: f64, k_s: f64, xi: f64) -> f64 {
+    let k_sup = stiffness_at_support(span_flexibility, k_s);
+    let r = decay_ratio(span_flexibility, k_s);
+    span_flexibility * (1.0 - 2.0 * xi) + (4.0 * xi - 2.0 + 2.0 * r * (1.0 - 2.0 * xi)) / k_sup
+}
+
 /// Rayleigh damping C = α·M + β·K, fitted to the damping ratio ζ at two circular frequencies.
 #[derive(Debug, Clone, Copy, PartialEq, Default, Serialize, Deserialize)]
 pub struct Rayleigh {
@@ -96,6 +103,16 @@ mod tests {
         // The numbers: 4T/L = 1333 N/m alone; k_s = 1714 gives 1000 N/m at mid-span.
         assert!((1.0 / compliance(A, 1.0e12, 0.5) - 4.0e4 / 30.0).abs() < 1e-3);
         assert!((1.0 / compliance(A, 16.0e6 / 9333.33, 0.5) - 1000.0).abs() < 0.1);
+    }
+
+    #[test]
+    fn the_compliance_slope_is_the_derivative() {
+        let k_s = 2406.5;
+        for xi in [0.1, 0.3, 0.5, 0.77] {
+            let h = 1e-6;
+            let numeric = (compliance(A, k_s, xi + h) - compliance(A, k_s, xi - h)) / (2.0 * h);
+            assert!((compliance_slope(A, k_s, xi) - numeric).abs() < 1e-9, "ξ = {xi}");
+        }
     }
 
     #[test]

@@ -1,0 +1,131 @@
+//! The travelling window: the quasi-static limit, shifting, gaps, and its serialized state.
+
+use super::window::{Head, Window, WireParams};
+use crate::catenary::{ContactModel, Line, SpanParams};
+
+fn line(json: &str) -> Line {
+    Line::parse(json, SpanParams::default()).unwrap()
+}
+
+fn window(line: &Line, x: f64) -> Window {
+    Window::new(
+        line,
+        WireParams { zeta: 0.02, ..WireParams::default() },
+        0.0,
+        SpanParams::default(),
+        x,
+    )
+    .unwrap()
+}
+
+/// A head that rides the static wire profile at `v` (z4 = Zc, ż4 = v·Zc') with uplift `f`.
+fn ride(line: &Line, w: &mut Window, x: f64, v: f64, f: f64) -> Head {
+    let p = line.wire_at(x);
+    let head = Head { x, v, z: p.zc, vz: v * p.slope, f_static: f };
+    w.advance(line, ContactModel::Hybrid, &head, 1e-3).unwrap();
+    head
+}
+
+#[test]
+fn a_slow_head_on_the_static_profile_feels_its_static_uplift() {
+    // At 1 m/s the wire is quasi-static: the closed-form compliance that places the head must
+    // agree with the meshed line's, so F_contact stays at F_static over two spans and the
+    // window's shifts at every support.
+    let l = line("");
+    let mut w = window(&l, 2.0);
+    let f = 100.0;
+    let p = l.wire_at(2.0);
+    w.settle(&l, &Head { x: 2.0, v: 1.0, z: p.zc, vz: p.slope, f_static: f }).unwrap();
+    let (mut worst, mut worst_near) = (0.0f64, 0.0f64);
+    let mut x = 2.0;
+    for _ in 0..60_000 {
+        ride(&l, &mut w, x, 1.0, f);
+        // Passing a support, the head's slope kink starts a small transient (window_tests with
+        // c_contact = 0 measured 0.3 %); bounded separately.
+        let error = (w.force() - f).abs();
+        if x < 3.0 {
+            // The start from the static shape (not the moving one) settles within a metre.
+        } else if (x - 30.0 * (x / 30.0).round()).abs() < 1.0 {
+            worst_near = worst_near.max(error);
+        } else {
+            worst = worst.max(error);
+        }
+        x += 1e-3;
+    }
+    assert!(worst < 0.01 * f, "F_contact strays {worst} N from F_static = {f} N in the spans");
+    assert!(worst_near < 0.02 * f, "F_contact strays {worst_near} N from {f} N at supports");
+    let (x0, x1) = w.extent();
+    assert!(x0 < x && x < x1 && (x - x0) > 60.0, "window {x0}..{x1} follows the head at {x}");
+}
+
+#[test]
+fn the_uplift_under_the_head_is_the_quasi_static_deflection() {
+    let l = line("");
+    let mut w = window(&l, 15.0);
+    for _ in 0..3000 {
+        ride(&l, &mut w, 15.0, 0.0, 100.0);
+    }
+    // Mid-span of the periodic line: L/(4T) + 1/(k_s + k_max), k_s from k_max (support.rs).
+    let k_s = super::support::support_spring(30.0 / 1.0e4, 3000.0);
+    let expected = 100.0 * (30.0 / 4.0e4 + 1.0 / (k_s + 3000.0));
+    assert!((w.displacement_at(15.0) / expected - 1.0).abs() < 0.01, "{}", w.displacement_at(15.0));
+    let (xs, up) = w.support_uplift(14.0).unwrap();
+    assert!(xs == 0.0 || xs == 30.0);
+    assert!(up > 0.0 && up < w.displacement_at(15.0));
+}
+
+#[test]
+fn a_head_below_the_wire_gets_no_force_and_the_wire_rings_on() {
+    let l = line("");
+    let mut w = window(&l, 10.0);
+    for _ in 0..500 {
+        ride(&l, &mut w, 10.0, 0.0, 100.0);
+    }
+    let lifted = w.displacement_at(10.0);
+    let head = Head { x: 10.0, v: 0.0, z: -0.5, vz: 0.0, f_static: 100.0 };
+    let c = w.advance(&l, ContactModel::Hybrid, &head, 1e-3).unwrap();
+    assert_eq!(c.f_applied, 0.0);
+    assert!(c.penetration < 0.0);
+    // Released, the wire falls back through its rest position (it has mass).
+    let mut lowest = f64::MAX;
+    for _ in 0..400 {
+        w.advance(&l, ContactModel::Hybrid, &head, 1e-3).unwrap();
+        lowest = lowest.min(w.displacement_at(10.0));
+    }
+    assert!(lifted > 0.05 && lowest < -0.3 * lifted, "lifted {lifted}, lowest {lowest}");
+}
+
+#[test]
+fn a_gap_has_no_wire_and_its_ends_are_anchors() {
+    let l = line(r#"[{"spans": 2}, {"gap": 20}, {"spans": 2}]"#);
+    let mut w = window(&l, 55.0);
+    let head = Head { x: 65.0, v: 0.0, z: 0.0, vz: 0.0, f_static: 100.0 };
+    let c = w.advance(&l, ContactModel::Hybrid, &head, 1e-3).unwrap();
+    assert!(!c.present && c.f_applied == 0.0);
+    assert_eq!(w.displacement_at(60.0), 0.0);
+    assert!(w.supports().all(|x| x != 60.0 && x != 80.0), "gap ends are anchors, not supports");
+}
+
+#[test]
+fn the_window_round_trips_through_its_state_and_refuses_a_forged_one() {
+    let l = line(r#"[{"spans": 1, "hardware_length": 6.5}]"#);
+    let mut w = window(&l, 3.0);
+    let mut x = 3.0;
+    for _ in 0..200 {
+        ride(&l, &mut w, x, 20.0, 100.0);
+        x += 0.02;
+    }
+    let bytes = postcard::to_stdvec(&w).unwrap();
+    let mut back: Window = postcard::from_bytes(&bytes).unwrap();
+    assert!(back == w, "restored as saved");
+    for _ in 0..50 {
+        ride(&l, &mut w, x, 20.0, 100.0);
+        ride(&l, &mut back, x, 20.0, 100.0);
+        x += 0.02;
+    }
+    assert!(back == w, "the restored window goes on bit for bit");
+    let mut value = serde_json::to_value(&w).unwrap();
+    value["motion"]["u"].as_array_mut().unwrap().pop();
+    let err = serde_json::from_value::<Window>(value).unwrap_err().to_string();
+    assert!(err.contains("displacements"), "{err}");
+}
