@@ -6,6 +6,7 @@
 //! * [`string`]: the finite-element string, its leapfrog step, static solve and energy.
 
 pub mod string;
+pub mod dynamic;
 pub mod support;
 pub mod window;
 

@@ -18,6 +18,7 @@ use super::string::{add_point_load, static_displacement, Mesh, Motion};
 use super::support::{compliance, compliance_slope, support_spring, Rayleigh};
 use crate::catenary::{ContactModel, Line, Piece, SpanParams};
 use crate::error::{require_non_negative, require_positive, ModelError};
+use crate::params::Lookup;
 
 /// Tension factor of the elements under rigid hardware: their flexibility is 1/25 of the wire's,
 /// and the local wave speed 5·c shortens the stable step five-fold only in such spans' windows.
@@ -44,6 +45,23 @@ impl Default for WireParams {
 }
 
 impl WireParams {
+    /// Reads the parameters by their Catenary FMU names; not validated.
+    pub fn from_lookup(get: &mut dyn Lookup) -> Result<WireParams, ModelError> {
+        let mut count = |name: &str| -> Result<usize, ModelError> {
+            let v = get.integer(name)?;
+            usize::try_from(v)
+                .map_err(|_| ModelError::bad_value(name, f64::from(v), "must be an integer in 1..=50"))
+        };
+        let (behind, ahead) = (count("wire_spans_behind")?, count("wire_spans_ahead")?);
+        Ok(WireParams {
+            element: get.real("wire_element")?,
+            zeta: get.real("wire_damping")?,
+            k_contact: get.real("k_contact")?,
+            behind,
+            ahead,
+        })
+    }
+
     /// element > 0 and at most a span's worth (checked per span when meshing), zeta in [0, 1),
     /// k_contact > 0, at least one piece on each side.
     pub fn validate(&self) -> Result<(), ModelError> {
@@ -88,7 +106,10 @@ pub struct WireContact {
     pub f_raw: f64,
     /// Penetration δ of the head into the wire (m), < 0 when apart.
     pub penetration: f64,
-    /// Displacement and velocity of the wire under the head (m, m/s), from its static sag.
+    /// The contact spring in series with the string inside the head's element (N/m).
+    pub k_contact: f64,
+    /// Displacement and velocity of the wire under the head (m, m/s), from its static sag; the
+    /// string inside the head's element included.
     pub w: f64,
     pub w_dot: f64,
     /// Quasi-static compliance of the line at the head (m/N, closed form).
@@ -436,7 +457,8 @@ impl Window {
             f_s,
             f_raw,
             penetration,
-            w,
+            k_contact: k,
+            w: w + f_applied * local,
             w_dot,
             compliance: c,
             zc,
