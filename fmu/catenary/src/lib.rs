@@ -14,6 +14,8 @@ use actccs_model::catenary::{
 use actccs_model::error::require_finite;
 use serde::{Deserialize, Serialize};
 
+mod dynamic;
+
 const ALL_INPUTS: &[&str] = &["x", "v", "z_head", "v_head", "F_static"];
 const POSITION: &[&str] = &["x"];
 
@@ -54,6 +56,22 @@ declare_variables! {
         TLoss = Variable::output("t_loss").unit("s").discrete().depends_on(ALL_INPUTS).describe("Time without contact since monitor_from"),
         TArcing = Variable::output("t_arcing").unit("s").discrete().depends_on(ALL_INPUTS).describe("Time without contact within the arcing gap since monitor_from"),
         GapMax = Variable::output("gap_max").unit("m").display_unit("mm").discrete().depends_on(ALL_INPUTS).describe("Largest gap since monitor_from"),
+        WireModel = Variable::integer_parameter("wire_model", 0).min(0.0).max(1.0).describe("0 quasi-static massless wire (thesis), 1 dynamic string on elastic supports (docs/dynamic-wire.md)"),
+        KContact = Variable::parameter("k_contact", 1.0e4).unit("N/m").positive().describe("wire_model 1: contact stiffness of the collector (penalty)"),
+        CContact = Variable::parameter("c_contact", 0.0).unit("N.s/m").non_negative().describe("wire_model 1: contact damping"),
+        WireDamping = Variable::parameter("wire_damping", 0.01).unit("1").non_negative().describe("wire_model 1: structural damping ratio (Rayleigh, at a span's 1st and 10th frequency)"),
+        WireElement = Variable::parameter("wire_element", 0.25).unit("m").positive().describe("wire_model 1: finite element length"),
+        WireSpansBehind = Variable::integer_parameter("wire_spans_behind", 2).min(1.0).max(50.0).describe("wire_model 1: spans meshed behind the head's"),
+        WireSpansAhead = Variable::integer_parameter("wire_spans_ahead", 3).min(1.0).max(50.0).describe("wire_model 1: spans meshed ahead of the head's"),
+        MonitorX1 = Variable::parameter("monitor_x1", 15.0).unit("m").describe("wire_model 1: position of monitor point 1"),
+        MonitorX2 = Variable::parameter("monitor_x2", 30.0).unit("m").describe("wire_model 1: position of monitor point 2"),
+        MonitorX3 = Variable::parameter("monitor_x3", 45.0).unit("m").describe("wire_model 1: position of monitor point 3"),
+        WHead = Variable::output("w_head").unit("m").depends_on(ALL_INPUTS).describe("wire_model 1: displacement of the wire under the head from its static sag"),
+        SupportX = Variable::output("support_x").unit("m").depends_on(POSITION).describe("wire_model 1: the support nearest the head"),
+        SupportUplift = Variable::output("support_uplift").unit("m").depends_on(ALL_INPUTS).describe("wire_model 1: uplift of the support nearest the head"),
+        WMonitor1 = Variable::output("w_monitor1").unit("m").depends_on(ALL_INPUTS).describe("wire_model 1: wire displacement at monitor_x1"),
+        WMonitor2 = Variable::output("w_monitor2").unit("m").depends_on(ALL_INPUTS).describe("wire_model 1: wire displacement at monitor_x2"),
+        WMonitor3 = Variable::output("w_monitor3").unit("m").depends_on(ALL_INPUTS).describe("wire_model 1: wire displacement at monitor_x3"),
     }
 }
 
@@ -63,6 +81,8 @@ pub struct CatenaryFmu {
     /// Built at initialization from the parameters; `None` before.
     setup: Option<Setup>,
     monitors: Monitors,
+    /// The dynamic wire (`wire_model` = 1); `None` with the quasi-static wire.
+    dynamic: Option<dynamic::Dynamic>,
 }
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -89,15 +109,19 @@ impl Setup {
     }
 
     fn evaluate(&self, ctx: &Context<'_>) -> ContactOutputs {
-        let v = &ctx.values;
-        let inputs = ContactInputs {
-            x: v.real(Var::X),
-            v: v.real(Var::V),
-            z_head: v.real(Var::ZHead),
-            v_head: v.real(Var::VHead),
-            f_static: v.real(Var::FStatic),
-        };
+        let inputs = inputs(ctx);
         contact(&self.line.wire_at(inputs.x), &self.contact, &inputs)
+    }
+}
+
+fn inputs(ctx: &Context<'_>) -> ContactInputs {
+    let v = &ctx.values;
+    ContactInputs {
+        x: v.real(Var::X),
+        v: v.real(Var::V),
+        z_head: v.real(Var::ZHead),
+        v_head: v.real(Var::VHead),
+        f_static: v.real(Var::FStatic),
     }
 }
 
@@ -137,7 +161,18 @@ impl Model for CatenaryFmu {
 
     fn initialize(&mut self, ctx: &mut Context<'_>, last: bool) -> Result<(), String> {
         let setup = Setup::from_parameters(ctx)?;
-        let out = setup.evaluate(ctx);
+        self.dynamic = None;
+        let out = if dynamic::wire_model(ctx)? {
+            let now = inputs(ctx);
+            let wire = dynamic::Dynamic::from_parameters(ctx, &setup.line, setup.contact, &now)?;
+            let out = wire.outputs(&setup.line, &now);
+            wire.write(ctx, &out);
+            self.dynamic = Some(wire);
+            out.contact
+        } else {
+            dynamic::write_wire_outputs(ctx, &Default::default(), [0.0; dynamic::MONITORS]);
+            setup.evaluate(ctx)
+        };
         self.monitors = Monitors::default();
         write_outputs(ctx, &out, &self.monitors);
         if last {
@@ -155,7 +190,14 @@ impl Model for CatenaryFmu {
 
     fn do_step(&mut self, ctx: &mut Context<'_>, time: f64, h: f64) -> Result<(), StepError> {
         let setup = self.setup.as_ref().ok_or("stepping before initialization")?;
-        let out = setup.evaluate(ctx);
+        let out = match self.dynamic.as_mut() {
+            Some(wire) => {
+                let out = wire.step(&setup.line, &inputs(ctx), h)?;
+                wire.write(ctx, &out);
+                out.contact
+            }
+            None => setup.evaluate(ctx),
+        };
         self.monitors.sample(time + h, h, setup.monitor_from, &out);
         write_outputs(ctx, &out, &self.monitors);
         Ok(())

@@ -5,7 +5,7 @@
 //! What the pantograph is given is the linearized interface of docs/dynamic-wire.md: the wire
 //! under the head as a spring K_wire = 1/(C + 1/k_c) about its free position Zc + w_free, with
 //! w_free = w − F·C the wire's displacement less its quasi-static response to the contact force
-//! now. Its own in-step contact law F_static + K_wire·(z4 − Z_wire) is then the quasi-static
+//! F it was last loaded with. Its own in-step contact law F_static + K_wire·(z4 − Z_wire) is then the quasi-static
 //! limit of the penalty contact the window integrates.
 
 use serde::{Deserialize, Serialize};
@@ -36,7 +36,13 @@ pub struct DynamicWire {
 }
 
 fn head(inputs: &ContactInputs) -> Head {
-    Head { x: inputs.x, v: inputs.v, z: inputs.z_head, vz: inputs.v_head, f_static: inputs.f_static }
+    Head {
+        x: inputs.x,
+        v: inputs.v,
+        z: inputs.z_head,
+        vz: inputs.v_head,
+        f_static: inputs.f_static,
+    }
 }
 
 impl DynamicWire {
@@ -58,10 +64,21 @@ impl DynamicWire {
         Ok(DynamicWire { window, contact, started: false })
     }
 
-    /// The outputs at the inputs now, without stepping.
+    /// The outputs at the inputs now, without stepping. Before the first step the wire is
+    /// reported as it will start: in its static shape under the F_static given now (during
+    /// initialization the master iterates the loop catenary → pantograph → catenary, and a
+    /// wire settled under an earlier F_static would report a blow the run never has).
     pub fn outputs(&self, line: &Line, inputs: &ContactInputs) -> WireOutputs {
-        let c = self.window.contact(line, self.contact.model, &head(inputs));
-        self.report(&c, inputs)
+        let h = head(inputs);
+        if !self.started {
+            let mut settled = self.window.clone();
+            if settled.settle(line, &h).is_ok() {
+                let c = settled.contact(line, self.contact.model, &h);
+                return report(&settled, &self.contact, &c, inputs);
+            }
+        }
+        let c = self.window.contact(line, self.contact.model, &h);
+        report(&self.window, &self.contact, &c, inputs)
     }
 
     /// Integrates the wire over `h` with the head moving from `inputs` (held speeds).
@@ -92,17 +109,7 @@ impl DynamicWire {
             z_head: inputs.z_head + inputs.v_head * h,
             ..*inputs
         };
-        Ok(self.report(&c, &end))
-    }
-
-    fn report(&self, c: &WireContact, inputs: &ContactInputs) -> WireOutputs {
-        let (support_x, support_uplift) = self.window.support_uplift(inputs.x).unwrap_or((0.0, 0.0));
-        WireOutputs {
-            contact: contact_outputs(c, &self.contact, inputs),
-            w_head: if c.present { c.w } else { 0.0 },
-            support_x,
-            support_uplift,
-        }
+        Ok(report(&self.window, &self.contact, &c, &end))
     }
 
     /// The wire's displacement at `x` (m, 0 outside the window).
@@ -115,13 +122,39 @@ impl DynamicWire {
     }
 }
 
+/// The outputs of `window` with the contact `c`.
+fn report(
+    window: &Window,
+    params: &ContactParams,
+    c: &WireContact,
+    inputs: &ContactInputs,
+) -> WireOutputs {
+    let (support_x, support_uplift) = window.support_uplift(inputs.x).unwrap_or((0.0, 0.0));
+    WireOutputs {
+        contact: contact_outputs(c, window.force(), params, inputs),
+        w_head: if c.present { c.w } else { 0.0 },
+        support_x,
+        support_uplift,
+    }
+}
+
 /// The §3.3–3.4 outputs of a dynamic contact (see the module comment for Z_wire and K_wire).
-fn contact_outputs(c: &WireContact, params: &ContactParams, inputs: &ContactInputs) -> ContactOutputs {
+///
+/// `loaded` is the force the wire's shape answers to (the last sub-step's): w_free = w −
+/// loaded·C then does not depend on the head's inputs now, as Z_wire must not (its declared
+/// dependencies are x only; with the force now, Z_wire would move by −k_c·C ≈ −17 times any
+/// change of z_head and the initialization's fixed-point passes would diverge).
+fn contact_outputs(
+    c: &WireContact,
+    loaded: f64,
+    params: &ContactParams,
+    inputs: &ContactInputs,
+) -> ContactOutputs {
     if !c.present {
         return ContactOutputs { h_wire: params.h_cw, ..ContactOutputs::default() };
     }
     let k_wire = 1.0 / (c.compliance + 1.0 / c.k_contact);
-    let w_free = c.w - c.f_applied * c.compliance;
+    let w_free = c.w - loaded * c.compliance;
     let z_wire = c.zc + w_free;
     let f_contact = c.f_applied.max(0.0);
     let contact = f_contact > 0.0;

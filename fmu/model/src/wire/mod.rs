@@ -5,8 +5,8 @@
 //!   quasi-static stiffness anywhere) and the Rayleigh damping fit.
 //! * [`string`]: the finite-element string, its leapfrog step, static solve and energy.
 
-pub mod string;
 pub mod dynamic;
+pub mod string;
 pub mod support;
 pub mod window;
 

@@ -31,7 +31,9 @@ pub struct WireParams {
     pub element: f64,
     /// Structural damping ratio ζ (Rayleigh, fitted at a span's 1st and 10th frequency).
     pub zeta: f64,
-    /// Contact stiffness of the collector (N/m).
+    /// Contact stiffness of the collector (N/m). Default 10 kN/m: with EN 50318's 50 kN/m and
+    /// no contact damper the explicit 1 ms force exchange with the pantograph grows an
+    /// oscillation (measured: passive 1 m/s, 60 s, F_contact range 195 N against 14 N).
     pub k_contact: f64,
     /// Pieces kept behind and ahead of the head's piece.
     pub behind: usize,
@@ -40,7 +42,7 @@ pub struct WireParams {
 
 impl Default for WireParams {
     fn default() -> Self {
-        WireParams { element: 0.25, zeta: 0.01, k_contact: 5.0e4, behind: 2, ahead: 3 }
+        WireParams { element: 0.25, zeta: 0.01, k_contact: 1.0e4, behind: 2, ahead: 3 }
     }
 }
 
@@ -49,8 +51,9 @@ impl WireParams {
     pub fn from_lookup(get: &mut dyn Lookup) -> Result<WireParams, ModelError> {
         let mut count = |name: &str| -> Result<usize, ModelError> {
             let v = get.integer(name)?;
-            usize::try_from(v)
-                .map_err(|_| ModelError::bad_value(name, f64::from(v), "must be an integer in 1..=50"))
+            usize::try_from(v).map_err(|_| {
+                ModelError::bad_value(name, f64::from(v), "must be an integer in 1..=50")
+            })
         };
         let (behind, ahead) = (count("wire_spans_behind")?, count("wire_spans_ahead")?);
         Ok(WireParams {
@@ -142,7 +145,7 @@ pub struct WindowState {
     pub reference: SpanParams,
     pub pieces: Vec<Piece>,
     pub motion: Motion,
-    /// The last contact force (N), for the wire's free position.
+    /// The contact force the wire was last loaded with (N), for its free position.
     pub force: f64,
 }
 
@@ -497,11 +500,11 @@ impl Window {
             // The wire is pushed up by what pushes the head down.
             add_point_load(&self.mesh, &mut loads, at.x, contact.f_applied);
             self.state.motion.step(&self.mesh, &self.damping, &loads, dt);
+            self.state.force = contact.f_applied;
         }
         let end = Head { x: head.x + head.v * h, z: head.z + head.vz * h, ..*head };
         self.follow(line, end.x)?;
         let contact = self.contact(line, model, &end);
-        self.state.force = contact.f_applied;
         if !self.state.motion.u.iter().all(|u| u.is_finite()) {
             return Err(ModelError::new(format!(
                 "wire_model = 1: the wire's motion is no longer finite at x = {} (k_contact = {} too stiff for the step?)",
@@ -543,7 +546,8 @@ impl Window {
         self.supports.iter().map(|s| s.1)
     }
 
-    /// The last contact force (N).
+    /// The contact force the wire was last loaded with (N): the last sub-step's, or the static
+    /// uplift it was settled under.
     pub fn force(&self) -> f64 {
         self.state.force
     }

@@ -1,0 +1,86 @@
+//! `wire_model` = 1 in the Catenary FMU: the dynamic wire of `actccs_model::wire`, its
+//! parameters, its own outputs and its sub-stepping inside fmi2DoStep (docs/dynamic-wire.md).
+
+use actccs_fmi2::Context;
+use actccs_fmu_glue::lookup;
+use actccs_model::catenary::{ContactInputs, ContactParams, Line, SpanParams};
+use actccs_model::error::require_finite;
+use actccs_model::wire::dynamic::{DynamicWire, WireOutputs};
+use actccs_model::wire::window::WireParams;
+use actccs_model::{Lookup, ModelError};
+use serde::{Deserialize, Serialize};
+
+use crate::{CatenaryFmu, Var};
+
+/// How many monitor points the FMU declares (`monitor_x1..3`, `w_monitor1..3`).
+pub const MONITORS: usize = 3;
+
+/// The dynamic wire of an instance and where it is monitored.
+#[derive(Debug, Clone, PartialEq, Serialize, Deserialize)]
+pub struct Dynamic {
+    wire: DynamicWire,
+    monitor_x: [f64; MONITORS],
+}
+
+/// `wire_model`: 0 the thesis's massless wire, 1 the dynamic string; anything else an error.
+pub fn wire_model(ctx: &Context<'_>) -> Result<bool, String> {
+    match ctx.values.integer(Var::WireModel) {
+        0 => Ok(false),
+        1 => Ok(true),
+        v => Err(format!("wire_model = {v}: must be 0 (quasi-static wire) or 1 (dynamic string)")),
+    }
+}
+
+impl Dynamic {
+    /// Builds the wire from the parameters, at rest in its static shape under the head.
+    pub fn from_parameters(
+        ctx: &Context<'_>,
+        line: &Line,
+        contact: ContactParams,
+        inputs: &ContactInputs,
+    ) -> Result<Dynamic, String> {
+        let mut get = lookup::<CatenaryFmu>(ctx.values);
+        let text = |e: ModelError| e.to_string();
+        let params = WireParams::from_lookup(&mut get).map_err(text)?;
+        let reference = SpanParams::from_lookup(&mut get).map_err(text)?;
+        let c_contact = get.real("c_contact").map_err(text)?;
+        let monitor_x =
+            [Var::MonitorX1, Var::MonitorX2, Var::MonitorX3].map(|v| ctx.values.real(v));
+        for (i, x) in monitor_x.iter().enumerate() {
+            require_finite(&format!("monitor_x{}", i + 1), *x).map_err(text)?;
+        }
+        let wire =
+            DynamicWire::new(line, params, contact, c_contact, reference, inputs).map_err(text)?;
+        Ok(Dynamic { wire, monitor_x })
+    }
+
+    pub fn outputs(&self, line: &Line, inputs: &ContactInputs) -> WireOutputs {
+        self.wire.outputs(line, inputs)
+    }
+
+    /// One communication step of the wire (its own sub-steps).
+    pub fn step(
+        &mut self,
+        line: &Line,
+        inputs: &ContactInputs,
+        h: f64,
+    ) -> Result<WireOutputs, String> {
+        self.wire.step(line, inputs, h).map_err(|e| e.to_string())
+    }
+
+    /// Writes the outputs only the dynamic wire has.
+    pub fn write(&self, ctx: &mut Context<'_>, out: &WireOutputs) {
+        write_wire_outputs(ctx, out, self.monitor_x.map(|x| self.wire.displacement_at(x)));
+    }
+}
+
+/// The dynamic wire's own outputs; all 0 with `wire_model` = 0.
+pub fn write_wire_outputs(ctx: &mut Context<'_>, out: &WireOutputs, monitors: [f64; MONITORS]) {
+    let v = &mut ctx.values;
+    v.set_real(Var::WHead, out.w_head);
+    v.set_real(Var::SupportX, out.support_x);
+    v.set_real(Var::SupportUplift, out.support_uplift);
+    for (var, w) in [Var::WMonitor1, Var::WMonitor2, Var::WMonitor3].into_iter().zip(monitors) {
+        v.set_real(var, w);
+    }
+}
