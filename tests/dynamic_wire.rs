@@ -123,7 +123,7 @@ fn bad_wire_parameters_are_errors_that_name_them() {
         ("wire_damping", 1.5, "wire_damping = 1.5: must be < 1"),
         ("monitor_x2", f64::NAN, "monitor_x2 = NaN: must be finite"),
     ] {
-        let mut s = fmu.instantiate("bad", false).unwrap();
+        let mut s = fmu.instantiate("bad", true).unwrap();
         s.setup_experiment(0.0, None).unwrap();
         s.set_integer(&[vr(&fmu, "wire_model")], &[1]).unwrap();
         let set = s.set_real(&[vr(&fmu, name)], &[value]);
@@ -131,8 +131,9 @@ fn bad_wire_parameters_are_errors_that_name_them() {
             .and_then(|_| s.enter_initialization_mode())
             .and_then(|_| s.exit_initialization_mode());
         let log: Vec<String> = s.take_log().into_iter().map(|r| r.message).collect();
-        assert!(outcome.is_err(), "{name} = {value} accepted");
-        assert!(log.iter().any(|m| m.contains(expected)), "{name}: {log:?}");
+        let Err(error) = outcome else { panic!("{name} = {value} accepted") };
+        let text = format!("{error} {log:?}");
+        assert!(text.contains(expected), "{name}: {text}");
     }
 }
 
