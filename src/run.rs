@@ -2,22 +2,24 @@
 //! `results.csv`, `summary.json` (model.md §7) and the plots. A failure mid-run still leaves a
 //! valid CSV up to the last completed step and a summary that says why the run stopped.
 
-use std::fs::File;
-use std::io::BufWriter;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
-use std::time::{Duration, Instant};
 
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
 use serde_json::json;
 
-use crate::algorithm::{self, seconds};
+use crate::algorithm;
 use crate::error::RunError;
 use crate::fmu_cache::FmuCache;
-use crate::observer::statistics::{Sample, Statistics, StatsConfig, Summary};
+use crate::observer::csv_writer::CsvWriter;
+use crate::observer::progress::Progress;
+pub use crate::observer::recorder::Recorded;
+use crate::observer::recorder::Recorder;
+use crate::observer::run_statistics::{self, RunStatistics};
+use crate::observer::statistics::{Statistics, StatsConfig, Summary};
 use crate::report;
+use crate::run_loop::{self, Status};
 use crate::scenario::Loaded;
-use crate::system::{Signal, System};
+use crate::system::System;
 
 /// How to run.
 #[derive(Debug, Clone)]
@@ -30,20 +32,6 @@ pub struct RunOptions {
     /// Where to take unpacked FMUs from (a sweep's, shared by its runs); None: this run
     /// unpacks its own.
     pub fmus: Option<Arc<FmuCache>>,
-}
-
-/// The recorded series the figures are drawn from (at the CSV's output interval).
-#[derive(Debug, Clone, Default)]
-pub struct Recorded {
-    pub names: Vec<String>,
-    pub time: Vec<f64>,
-    pub columns: Vec<Vec<f64>>,
-}
-
-impl Recorded {
-    pub fn column(&self, name: &str) -> Option<&[f64]> {
-        self.names.iter().position(|n| n == name).map(|i| self.columns[i].as_slice())
-    }
 }
 
 /// What a completed run produced.
@@ -65,20 +53,6 @@ const MONITORS: &[&str] = &[
     "t_loss",
     "t_arcing",
     "gap_max",
-];
-
-/// Variables the statistics read at every communication point, when the instance exists.
-const STATS_VARIABLES: &[&str] = &[
-    "catenary.F_contact",
-    "catenary.contact",
-    "catenary.wire_present",
-    "catenary.gap",
-    "catenary.risk",
-    "controller.F_act",
-    "controller.mode",
-    "pantograph.v_head",
-    "pantograph.v_act",
-    "trolleybus.a2",
 ];
 
 /// The CSV columns: the scenario's, or every connected signal and the catenary monitors.
@@ -104,84 +78,24 @@ fn csv_columns(loaded: &Loaded) -> Vec<String> {
     cols
 }
 
-/// Reads the statistics' variables off the bus.
-struct StatsProbe {
-    f_contact: Signal,
-    contact: Signal,
-    wire_present: Signal,
-    gap: Signal,
-    risk: Signal,
-    f_act: Option<Signal>,
-    mode: Option<Signal>,
-    v_head: Option<Signal>,
-    v_act: Option<Signal>,
-    a2: Option<Signal>,
-}
-
-impl StatsProbe {
-    fn new(system: &System, vehicle_moves: bool) -> Option<StatsProbe> {
-        let get = |n: &str| system.signals.get(n).copied();
-        Some(StatsProbe {
-            f_contact: get("catenary.F_contact")?,
-            contact: get("catenary.contact")?,
-            wire_present: get("catenary.wire_present")?,
-            gap: get("catenary.gap")?,
-            risk: get("catenary.risk")?,
-            f_act: get("controller.F_act"),
-            mode: get("controller.mode"),
-            v_head: get("pantograph.v_head"),
-            v_act: get("pantograph.v_act"),
-            a2: get("trolleybus.a2").filter(|_| vehicle_moves),
-        })
-    }
-
-    fn sample(&self, t: f64, system: &System) -> Sample {
-        let bus = &system.bus;
-        let opt = |s: Option<Signal>| s.map(|s| bus.value(s));
-        Sample {
-            t,
-            f_contact: bus.value(self.f_contact),
-            contact: bus.value(self.contact) != 0.0,
-            wire_present: bus.value(self.wire_present) != 0.0,
-            gap: bus.value(self.gap),
-            risk: bus.value(self.risk) as i32,
-            f_act: opt(self.f_act),
-            mode: opt(self.mode).map(|m| m as i32),
-            v_head: opt(self.v_head).unwrap_or(0.0),
-            v_act: opt(self.v_act),
-            a2: opt(self.a2),
-        }
-    }
-}
-
-fn progress_bar(quiet: bool, steps: u64) -> ProgressBar {
-    if quiet {
-        return ProgressBar::hidden();
-    }
-    let bar = ProgressBar::with_draw_target(Some(steps), ProgressDrawTarget::hidden());
-    bar.set_style(
-        ProgressStyle::with_template(
-            "{prefix} [{bar:40}] {percent:>3}% {elapsed_precise} eta {eta}",
-        )
-        .unwrap_or_else(|_| ProgressStyle::default_bar())
-        .progress_chars("=> "),
-    );
-    bar
-}
+/// The keys `summary.json` has beside the statistics' ([`Summary::KEYS`]): how the run ended
+/// ("ok", "failed"), the error, the time reached, and the scenario it ran.
+pub const RUN_KEYS: &[&str] = &["status", "error", "t_end", "scenario_file", "scenario"];
 
 /// Writes the summary file, with the scenario and how the run ended.
 pub fn write_summary(
     out_dir: &Path,
     loaded: &Loaded,
     summary: &Summary,
-    failure: Option<&str>,
+    status: &str,
+    error: Option<&str>,
     t_end: f64,
 ) -> Result<(), RunError> {
     let path = out_dir.join("summary.json");
     let mut value = serde_json::to_value(summary).map_err(|e| RunError::io(&path, e))?;
     if let Some(map) = value.as_object_mut() {
-        map.insert("status".into(), json!(if failure.is_some() { "failed" } else { "ok" }));
-        map.insert("error".into(), json!(failure));
+        map.insert("status".into(), json!(status));
+        map.insert("error".into(), json!(error));
         map.insert("t_end".into(), json!(t_end));
         map.insert("scenario_file".into(), json!(loaded.file));
         map.insert(
@@ -199,9 +113,8 @@ pub fn run(loaded: &Loaded, opts: &RunOptions) -> Result<RunOutcome, RunError> {
     std::fs::create_dir_all(&opts.out_dir).map_err(|e| RunError::io(&opts.out_dir, e))?;
     let columns = csv_columns(loaded);
     let mut observed = columns.clone();
-    for v in STATS_VARIABLES {
-        let instance = v.split_once('.').map(|(i, _)| i).unwrap_or_default();
-        if scenario.instances.contains_key(instance) && !observed.iter().any(|o| o == v) {
+    for v in run_statistics::variables(|i| scenario.instances.contains_key(i)) {
+        if !observed.iter().any(|o| o == v) {
             observed.push(v.to_string());
         }
     }
@@ -215,6 +128,7 @@ pub fn run(loaded: &Loaded, opts: &RunOptions) -> Result<RunOutcome, RunError> {
         _ => {}
     }
     report::remove_run_figures(&opts.out_dir)?;
+    let stats_config = StatsConfig { stats_from: scenario.stats_from, step: scenario.step };
     let setup = System::build_with(&loaded.system_spec(), &observed, opts.fmus.as_deref())
         .and_then(|mut system| {
             let order = system.gauss_seidel_order();
@@ -225,16 +139,13 @@ pub fn run(loaded: &Loaded, opts: &RunOptions) -> Result<RunOutcome, RunError> {
     let (mut system, order) = match setup {
         Ok(ready) => ready,
         Err(e) => {
-            let empty = Statistics::new(StatsConfig {
-                stats_from: scenario.stats_from,
-                step: scenario.step,
-            })
-            .summary();
+            let empty = Statistics::new(stats_config).summary();
             // The setup error is the one to report, even if the summary cannot be written.
             let _ = write_summary(
                 &opts.out_dir,
                 loaded,
                 &empty,
+                "failed",
                 Some(&e.to_string()),
                 scenario.start_time,
             );
@@ -245,88 +156,33 @@ pub fn run(loaded: &Loaded, opts: &RunOptions) -> Result<RunOutcome, RunError> {
     let vehicle_moves = scenario.instances.get("trolleybus").is_some_and(|t| {
         t.parameters.get("suspension").and_then(toml::Value::as_bool).unwrap_or(true)
     });
-    let probe = StatsProbe::new(&system, vehicle_moves);
-    let mut stats =
-        Statistics::new(StatsConfig { stats_from: scenario.stats_from, step: scenario.step });
-
-    let file = File::create(&csv_path).map_err(|e| RunError::io(&csv_path, e))?;
-    let mut csv = csv::Writer::from_writer(BufWriter::new(file));
-    let header: Vec<&str> =
-        std::iter::once("time").chain(columns.iter().map(String::as_str)).collect();
-    csv.write_record(&header).map_err(|e| RunError::io(&csv_path, e))?;
-    let column_signals: Vec<Signal> = columns.iter().map(|c| system.signals[c]).collect();
-    let (start_ns, step_ns, n_steps) = scenario.time_grid();
     let every = scenario.output_every();
-    // Every row the loop records (t = start, every `every`-th step, the last), reserved up front
-    // so that recording does not reallocate during the run.
-    let rows = 1 + (n_steps / every + 1) as usize;
-    let mut recorded = Recorded {
-        names: columns.clone(),
-        time: Vec::with_capacity(rows),
-        columns: (0..columns.len()).map(|_| Vec::with_capacity(rows)).collect(),
-    };
-    // The row's fields, each formatted into its own reused String: no allocation per row.
-    let mut row: Vec<String> = (0..=columns.len()).map(|_| String::with_capacity(32)).collect();
-    let mut record_row = |t: f64,
-                          system: &System,
-                          csv: &mut csv::Writer<BufWriter<File>>,
-                          recorded: &mut Recorded|
-     -> Result<(), RunError> {
-        use std::fmt::Write as _;
-        row[0].clear();
-        let _ = write!(row[0], "{t}");
-        recorded.time.push(t);
-        for (i, s) in column_signals.iter().enumerate() {
-            let v = system.bus.value(*s);
-            row[i + 1].clear();
-            let _ = write!(row[i + 1], "{v}");
-            recorded.columns[i].push(v);
-        }
-        csv.write_record(&row).map_err(|e| RunError::io(&csv_path, e))
-    };
-
-    record_row(seconds(start_ns), &system, &mut csv, &mut recorded)?;
-    if let Some(p) = &probe {
-        stats.push(&p.sample(seconds(start_ns), &system));
-    }
-    let bar = progress_bar(opts.quiet, n_steps);
-    bar.set_prefix(scenario.name.clone());
-    let started = Instant::now();
-    let mut shown = false;
-    let mut failure: Option<RunError> = None;
-    let mut t_end = seconds(start_ns);
-    for k in 0..n_steps {
-        let t_ns = start_ns + k as i64 * step_ns;
-        if let Err(e) = algorithm::step(&mut system, scenario.algorithm, &order, t_ns, step_ns) {
-            failure = Some(e.in_scenario(&loaded.file));
-            break;
-        }
-        let t = seconds(t_ns + step_ns);
-        t_end = t;
-        if let Some(p) = &probe {
-            stats.push(&p.sample(t, &system));
-        }
-        if (k + 1) % every == 0 || k + 1 == n_steps {
-            record_row(t, &system, &mut csv, &mut recorded)?;
-        }
-        if k % 256 == 0 {
-            if !shown && !opts.quiet && started.elapsed() > Duration::from_secs(1) {
-                bar.set_draw_target(ProgressDrawTarget::stderr());
-                shown = true;
-            }
-            bar.set_position(k);
-        }
-    }
-    bar.finish_and_clear();
-    csv.flush().map_err(|e| RunError::io(&csv_path, e))?;
+    let mut stats = RunStatistics::new(stats_config, vehicle_moves);
+    let mut csv = CsvWriter::create(&csv_path, &columns, every)?;
+    let mut recorder = Recorder::new(&columns, every);
+    let mut progress = Progress::new(&scenario.name, opts.quiet);
+    let end = run_loop::run(
+        &mut system,
+        scenario.algorithm,
+        &order,
+        &scenario.grid(),
+        &mut [&mut csv, &mut stats, &mut recorder, &mut progress],
+        None,
+    )?;
     let summary = stats.summary();
+    let status = end.status.word();
+    let failure = match end.status {
+        Status::Failed(e) => Some(e.in_scenario(&loaded.file)),
+        _ => None,
+    };
     let message = failure.as_ref().map(|e| e.to_string());
-    write_summary(&opts.out_dir, loaded, &summary, message.as_deref(), t_end)?;
+    write_summary(&opts.out_dir, loaded, &summary, status, message.as_deref(), end.t_end)?;
     if let Some(e) = failure {
         return Err(e);
     }
     algorithm::terminate(&mut system).map_err(|e| e.in_scenario(&loaded.file))?;
-    let outcome = RunOutcome { summary, recorded, out_dir: opts.out_dir.clone() };
+    let outcome =
+        RunOutcome { summary, recorded: recorder.recorded, out_dir: opts.out_dir.clone() };
     if opts.plots {
         report::plot_run(&outcome, loaded, &mut system)?;
     }

@@ -6,6 +6,7 @@ use std::fmt;
 use std::path::{Path, PathBuf};
 
 use actccs_cosim::error::RunError;
+use actccs_cosim::run_loop::Grid;
 use actccs_cosim::spec::{self, StartValue, SystemSpec};
 use serde::{Deserialize, Serialize};
 
@@ -340,6 +341,12 @@ impl Scenario {
         let stop = (self.stop_time * 1e9).round() as i64;
         let n = ((stop - start) as f64 / step as f64).round() as u64;
         (start, step, n)
+    }
+
+    /// The communication points of the run loop.
+    pub fn grid(&self) -> Grid {
+        let (start_ns, step_ns, n_steps) = self.time_grid();
+        Grid { start_ns, step_ns, n_steps }
     }
 
     /// Every how many steps a CSV row is written.

@@ -17,36 +17,17 @@ use std::io::Write as _;
 use std::path::{Path, PathBuf};
 use std::process::Command;
 
+use actccs::observer::statistics::Summary;
+use actccs::run::RUN_KEYS;
 use serde_json::Value;
 use tempfile::TempDir;
 
 const BIN: &str = env!("CARGO_BIN_EXE_actccs");
 
-/// The summary keys every run writes (docs/scenario.md).
-const SUMMARY_KEYS: &[&str] = &[
-    "F_contact_mean",
-    "F_contact_std",
-    "F_contact_rms",
-    "F_contact_max",
-    "F_contact_min",
-    "F_contact_stat_max",
-    "F_contact_stat_min",
-    "contact_loss_pct",
-    "n_separations",
-    "gap_max_mm",
-    "t_arcing",
-    "n_arcs",
-    "risk_max",
-    "F_act_min",
-    "F_act_max",
-    "dF_act_dt_max",
-    "v_head_max",
-    "v_act_max",
-    "a2_rms",
-    "a2_rms_wk",
-    "scenario",
-    "status",
-];
+/// The summary keys every run writes (docs/scenario.md): the statistics' and the run's.
+fn summary_keys() -> impl Iterator<Item = &'static str> {
+    Summary::KEYS.iter().chain(RUN_KEYS).copied()
+}
 
 fn examples_dir() -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("examples")
@@ -264,7 +245,7 @@ fn summary(dir: &Path) -> Value {
 
 fn assert_summary_keys(s: &Value, what: &str) {
     let map = s.as_object().unwrap_or_else(|| panic!("{what}: summary.json is not an object"));
-    let missing: Vec<_> = SUMMARY_KEYS.iter().filter(|k| !map.contains_key(**k)).collect();
+    let missing: Vec<_> = summary_keys().filter(|k| !map.contains_key(*k)).collect();
     assert!(missing.is_empty(), "{what}: summary.json lacks {missing:?}");
 }
 
@@ -863,8 +844,8 @@ fn an_exported_ssp_runs_exactly_like_its_scenario() {
     let (sa, sb) = (summary(&a), summary(&b));
     assert_eq!(sb["status"], "ok");
     assert_eq!(sb["scenario"]["name"], "dewire_v14");
-    for k in SUMMARY_KEYS.iter().filter(|k| **k != "scenario") {
-        assert_eq!(sa[*k], sb[*k], "{k}");
+    for k in summary_keys().filter(|k| !["scenario", "scenario_file"].contains(k)) {
+        assert_eq!(sa[k], sb[k], "{k}");
     }
     assert_eq!(sa["dewire"], sb["dewire"]);
     assert!(

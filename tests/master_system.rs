@@ -8,8 +8,9 @@ use actccs::algorithm::seconds;
 use actccs::error::RunError;
 use actccs::import::Status;
 use actccs::run::{run, RunOptions, RunOutcome};
+use actccs::run_loop::{self, Grid, RunEnd};
 use actccs::scenario::{self, Algorithm, Loaded};
-use actccs::system::System;
+use actccs::system::{Bus, System};
 
 fn example(name: &str) -> PathBuf {
     Path::new(env!("CARGO_MANIFEST_DIR")).join("examples").join(name)
@@ -238,4 +239,68 @@ fn ssp_round_trip_keeps_the_scenario() {
     let err = actccs::ssp::export(&bad, &tmp.path().join("bad.ssp"))
         .expect_err("exported an unknown parameter");
     assert!(err.to_string().contains("no_such"), "{err}");
+}
+
+/// An observer that logs what it sees and raises the stop flag after `stop_after` steps.
+struct Log<'a> {
+    seen: Vec<(u64, f64)>,
+    start: Option<f64>,
+    end: Option<(String, u64, f64)>,
+    stop: &'a std::sync::atomic::AtomicBool,
+    stop_after: u64,
+}
+
+impl actccs::run_loop::Observer for Log<'_> {
+    fn on_start(&mut self, grid: &Grid, system: &System) -> Result<(), RunError> {
+        assert!(!system.bus.reals.is_empty());
+        self.start = Some(grid.time(0));
+        Ok(())
+    }
+    fn on_step(&mut self, k: u64, t: f64, _bus: &Bus) -> Result<(), RunError> {
+        self.seen.push((k, t));
+        if k == self.stop_after {
+            self.stop.store(true, std::sync::atomic::Ordering::Relaxed);
+        }
+        Ok(())
+    }
+    fn on_end(&mut self, end: &RunEnd, _bus: &Bus) -> Result<(), RunError> {
+        self.end = Some((end.status.word().to_string(), end.steps, end.t_end));
+        Ok(())
+    }
+}
+
+#[test]
+fn the_run_loop_shows_every_point_to_its_observers_and_stops_at_a_step_boundary() {
+    let loaded = load("passive_v20.toml", &["stop_time=0.05"]);
+    let grid = loaded.scenario.grid();
+    assert_eq!(grid.n_steps, 50);
+    for stop_after in [None, Some(20)] {
+        let mut system = System::build(&loaded.system_spec(), &[]).unwrap();
+        let order = system.gauss_seidel_order();
+        actccs::algorithm::initialize(&mut system, &order, 10).unwrap();
+        let flag = std::sync::atomic::AtomicBool::new(false);
+        let mut log = Log {
+            seen: Vec::new(),
+            start: None,
+            end: None,
+            stop: &flag,
+            stop_after: stop_after.unwrap_or(u64::MAX),
+        };
+        let end = run_loop::run(
+            &mut system,
+            Algorithm::GaussSeidel,
+            &order,
+            &grid,
+            &mut [&mut log],
+            Some(&flag),
+        )
+        .unwrap();
+        let n = stop_after.unwrap_or(grid.n_steps);
+        assert_eq!(log.start, Some(0.0));
+        let want: Vec<(u64, f64)> = (1..=n).map(|k| (k, seconds(k as i64 * 1_000_000))).collect();
+        assert_eq!(log.seen, want, "every completed step once, in order");
+        let word = if stop_after.is_some() { "interrupted" } else { "ok" };
+        assert_eq!(log.end, Some((word.to_string(), n, seconds(n as i64 * 1_000_000))));
+        assert_eq!((end.steps, end.status.word()), (n, word));
+    }
 }

@@ -22,6 +22,7 @@ use std::sync::Mutex;
 
 use actccs::algorithm;
 use actccs::run::{run, RunOptions};
+use actccs::run_loop::{self, Grid, Status};
 use actccs::scenario::{self, Algorithm, Loaded};
 use actccs::system::System;
 
@@ -144,16 +145,15 @@ fn step_allocations(
     let mut system = System::build(&loaded.system_spec(), observed).unwrap();
     let order = system.gauss_seidel_order();
     algorithm::initialize(&mut system, &order, loaded.scenario.init_iterations).unwrap();
-    let (_, h, n) = loaded.scenario.time_grid();
-    assert!(warm_up + steps <= n);
-    for k in 0..warm_up {
-        algorithm::step(&mut system, algorithm, &order, k as i64 * h, h).unwrap();
-    }
-    let (count, ()) = allocations(|| {
-        for k in warm_up..warm_up + steps {
-            algorithm::step(&mut system, algorithm, &order, k as i64 * h, h).unwrap();
-        }
-    });
+    let grid = loaded.scenario.grid();
+    assert!(warm_up + steps <= grid.n_steps);
+    let mut run_steps = |start_ns: i64, n_steps: u64| {
+        let part = Grid { start_ns, step_ns: grid.step_ns, n_steps };
+        let end = run_loop::run(&mut system, algorithm, &order, &part, &mut [], None).unwrap();
+        assert!(matches!(end.status, Status::Completed), "{:?}", end.status);
+    };
+    run_steps(grid.start_ns, warm_up);
+    let (count, ()) = allocations(|| run_steps(grid.time_ns(warm_up), steps));
     count
 }
 

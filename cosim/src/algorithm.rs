@@ -65,6 +65,15 @@ pub fn seconds(ns: i64) -> f64 {
     ns as f64 / 1e9
 }
 
+/// What a completed communication step means for the run.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum StepOutcome {
+    /// Go on to the next step.
+    Continue,
+    /// An FMU asks to end the simulation after this step (its reason).
+    Terminate { reason: String },
+}
+
 /// One communication step from `t_ns` by `h_ns`.
 pub fn step(
     system: &mut System,
@@ -72,7 +81,7 @@ pub fn step(
     order: &[usize],
     t_ns: i64,
     h_ns: i64,
-) -> Result<(), RunError> {
+) -> Result<StepOutcome, RunError> {
     let t = seconds(t_ns);
     let h = seconds(h_ns);
     let fail = |e| RunError::Fmi { time: Some(t), error: e };
@@ -97,7 +106,7 @@ pub fn step(
             }
         }
     }
-    Ok(())
+    Ok(StepOutcome::Continue)
 }
 
 /// fmi2Terminate for every instance (errors are reported, the others still terminate).

@@ -9,6 +9,7 @@ use serde_json::Value;
 
 use crate::algorithm;
 use crate::run::{run, RunOptions};
+use crate::run_loop::{self, Status};
 use crate::scenario::{Algorithm, Loaded};
 use crate::sweep::{self, Base, Sweep, SweepOptions};
 use crate::system::System;
@@ -143,7 +144,7 @@ impl MasterPhases {
     }
 }
 
-/// The master's own loop on the system built from `loaded`.
+/// The run loop without observers on the system built from `loaded`.
 pub fn time_master(loaded: &Loaded, algorithm: Algorithm) -> Result<MasterPhases, String> {
     let s = &loaded.scenario;
     let t0 = Instant::now();
@@ -153,10 +154,11 @@ pub fn time_master(loaded: &Loaded, algorithm: Algorithm) -> Result<MasterPhases
     let c1 = process_cpu();
     algorithm::initialize(&mut system, &order, s.init_iterations).map_err(|e| e.to_string())?;
     let t2 = Instant::now();
-    let (start, h, n) = s.time_grid();
-    for k in 0..n {
-        algorithm::step(&mut system, algorithm, &order, start + k as i64 * h, h)
-            .map_err(|e| e.to_string())?;
+    let grid = s.grid();
+    let end = run_loop::run(&mut system, algorithm, &order, &grid, &mut [], None)
+        .map_err(|e| e.to_string())?;
+    if let Status::Failed(e) = end.status {
+        return Err(e.to_string());
     }
     let t3 = Instant::now();
     let cpu = process_cpu() - c1;
@@ -165,7 +167,7 @@ pub fn time_master(loaded: &Loaded, algorithm: Algorithm) -> Result<MasterPhases
         build: (t1 - t0).as_secs_f64(),
         init: (t2 - t1).as_secs_f64(),
         steps: (t3 - t2).as_secs_f64(),
-        n_steps: n,
+        n_steps: end.steps,
         cpu,
     })
 }

@@ -1,3 +1,8 @@
+//! What watches a run (observers of crate::run_loop) and what they compute.
+pub mod csv_writer;
 pub mod plots;
+pub mod progress;
+pub mod recorder;
+pub mod run_statistics;
 pub mod statistics;
 pub mod weighting;

@@ -229,6 +229,37 @@ pub struct Summary {
     pub dewire: Option<DewireSummary>,
 }
 
+impl Summary {
+    /// The keys of a serialized summary, in field order: the one list that tests, docs and
+    /// readers of `summary.json` go by (a unit test holds it to the serialization).
+    pub const KEYS: &'static [&'static str] = &[
+        "F_contact_mean",
+        "F_contact_std",
+        "F_contact_rms",
+        "F_contact_max",
+        "F_contact_min",
+        "F_contact_stat_max",
+        "F_contact_stat_min",
+        "contact_loss_pct",
+        "n_separations",
+        "gap_max_mm",
+        "t_arcing",
+        "n_arcs",
+        "risk_max",
+        "F_act_min",
+        "F_act_max",
+        "dF_act_dt_max",
+        "v_head_max",
+        "v_act_max",
+        "a2_rms",
+        "a2_rms_wk",
+        "a2_mtvv",
+        "samples",
+        "window_s",
+        "dewire",
+    ];
+}
+
 #[derive(Debug, Clone)]
 struct DewireTracker {
     ev: DewireEvent,
@@ -597,32 +628,7 @@ mod tests {
         let json = serde_json::to_value(&s).unwrap();
         let mut keys: Vec<_> = json.as_object().unwrap().keys().cloned().collect();
         keys.sort();
-        let mut want = vec![
-            "F_contact_mean",
-            "F_contact_std",
-            "F_contact_rms",
-            "F_contact_max",
-            "F_contact_min",
-            "F_contact_stat_max",
-            "F_contact_stat_min",
-            "contact_loss_pct",
-            "n_separations",
-            "gap_max_mm",
-            "t_arcing",
-            "n_arcs",
-            "risk_max",
-            "F_act_min",
-            "F_act_max",
-            "dF_act_dt_max",
-            "v_head_max",
-            "v_act_max",
-            "a2_rms",
-            "a2_rms_wk",
-            "a2_mtvv",
-            "samples",
-            "window_s",
-            "dewire",
-        ];
+        let mut want = Summary::KEYS.to_vec();
         want.sort();
         assert_eq!(keys, want);
         // empty window → nulls, counters 0
