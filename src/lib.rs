@@ -5,7 +5,11 @@
 pub use actccs_cosim::{algorithm, check, error, fmu_cache, import, run_loop, spec, system};
 
 pub mod bench;
+pub mod budget;
+pub mod console;
 pub mod design;
+pub mod files;
+pub mod interrupt;
 pub mod monolithic;
 pub mod observer;
 pub mod report;

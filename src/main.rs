@@ -122,6 +122,15 @@ fn load_any(
 
 fn main() -> ExitCode {
     let cli = Cli::parse();
+    if let Err(e) = actccs::interrupt::install() {
+        eprintln!("warning: SIGINT/SIGTERM handlers not installed ({e}): a signal kills the run");
+    }
+    let code = command(cli);
+    // A command stopped by SIGINT or SIGTERM ends with 128 + the signal, as shells report it.
+    actccs::interrupt::exit_status().map_or(code, ExitCode::from)
+}
+
+fn command(cli: Cli) -> ExitCode {
     let result = match cli.command {
         Command::Sweep(args) => return actccs::sweep::main(args),
         Command::Bench(args) => return actccs::bench::main(&args),
@@ -132,25 +141,33 @@ fn main() -> ExitCode {
             if let Some(a) = algorithm {
                 set.push(format!("algorithm=\"{a}\""));
             }
-            let base = RunOptions { out_dir: PathBuf::new(), quiet, plots: !no_plots, fmus: None };
+            let base = RunOptions {
+                out_dir: PathBuf::new(),
+                quiet,
+                plots: !no_plots,
+                fmus: None,
+                record_all: false,
+            };
             match file {
                 None => {
                     let out = out.unwrap_or_else(|| PathBuf::from("actccs-out"));
                     studies::passive_vs_active(&out, &set, &base).map(|table| {
-                        println!("{table}");
-                        println!("results, summaries and plots in {}/", out.display());
+                        actccs::outln!("{table}");
+                        actccs::outln!("results, summaries and plots in {}/", out.display());
                     })
                 }
                 Some(path) => load_any(&path, &set).and_then(|opened| {
                     let loaded = &opened.0;
-                    let out = out
-                        .unwrap_or_else(|| PathBuf::from("actccs-out").join(&loaded.scenario.name));
+                    let out = out.unwrap_or_else(|| {
+                        let name = actccs::files::folder_name(&loaded.scenario.name);
+                        PathBuf::from("actccs-out").join(name)
+                    });
                     run(loaded, &RunOptions { out_dir: out.clone(), ..base }).map(|o| {
-                        println!(
+                        actccs::outln!(
                             "{}",
                             serde_json::to_string_pretty(&o.summary).unwrap_or_default()
                         );
-                        println!("results, summary and plots in {}/", out.display());
+                        actccs::outln!("results, summary and plots in {}/", out.display());
                     })
                 }),
             }
@@ -158,7 +175,7 @@ fn main() -> ExitCode {
         Command::Monolithic { scenario: file, set, fine_step } => {
             load_any(&file, &set).and_then(|opened| {
                 actccs::monolithic::simulate(&opened.0, fine_step).map(|summary| {
-                    println!("{}", serde_json::to_string_pretty(&summary).unwrap_or_default())
+                    actccs::outln!("{}", serde_json::to_string_pretty(&summary).unwrap_or_default())
                 })
             })
         }
@@ -166,9 +183,9 @@ fn main() -> ExitCode {
             let out = out.unwrap_or_else(|| PathBuf::from("actccs-out").join("design"));
             actccs::design::run(mode, &out, &set, delta, !no_plots).map(|w| {
                 if json {
-                    println!("{}", w.json);
+                    actccs::outln!("{}", w.json);
                 } else {
-                    print!("{}", w.summary);
+                    actccs::out!("{}", w.summary);
                 }
                 for f in &w.files {
                     eprintln!("wrote {}", f.display());
@@ -177,7 +194,8 @@ fn main() -> ExitCode {
         }
         Command::ExportSsp { scenario: file, out, set } => {
             load_any(&file, &set).and_then(|opened| {
-                actccs::ssp::export(&opened.0, &out).map(|()| println!("wrote {}", out.display()))
+                actccs::ssp::export(&opened.0, &out)
+                    .map(|()| actccs::outln!("wrote {}", out.display()))
             })
         }
     };

@@ -5,17 +5,20 @@
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
 
-use serde_json::json;
+use serde_json::{json, Value};
 
 use crate::algorithm;
+use crate::budget;
 use crate::error::RunError;
+use crate::files;
 use crate::fmu_cache::FmuCache;
+use crate::interrupt;
 use crate::observer::csv_writer::CsvWriter;
 use crate::observer::progress::Progress;
 pub use crate::observer::recorder::Recorded;
-use crate::observer::recorder::Recorder;
+use crate::observer::recorder::{Recorder, WHOLE_ROWS};
 use crate::observer::run_statistics::{self, RunStatistics};
-use crate::observer::statistics::{Statistics, StatsConfig, Summary};
+use crate::observer::statistics::{StatsConfig, Summary};
 use crate::report;
 use crate::run_loop::{self, Status};
 use crate::scenario::Loaded;
@@ -32,6 +35,9 @@ pub struct RunOptions {
     /// Where to take unpacked FMUs from (a sweep's, shared by its runs); None: this run
     /// unpacks its own.
     pub fmus: Option<Arc<FmuCache>>,
+    /// Keep every recorded row in [`RunOutcome::recorded`] (validate's measurements); otherwise
+    /// a long run keeps a bounded envelope with every extreme, enough for the figures.
+    pub record_all: bool,
 }
 
 /// What a completed run produced.
@@ -40,6 +46,23 @@ pub struct RunOutcome {
     pub summary: Summary,
     pub recorded: Recorded,
     pub out_dir: PathBuf,
+    /// Why the run has no statistics (its window held no sample), if so: every statistic is
+    /// null in summary.json, and studies must not read the zeros of [`Self::summary`].
+    pub no_statistics: Option<String>,
+}
+
+impl RunOutcome {
+    /// The outcome, or the reason it has no statistics as an error (sweeps and validate count
+    /// such a run as failed).
+    pub fn with_statistics(self) -> Result<RunOutcome, RunError> {
+        match &self.no_statistics {
+            Some(why) => Err(RunError::Scenario {
+                file: self.out_dir.join("summary.json").display().to_string(),
+                message: why.clone(),
+            }),
+            None => Ok(self),
+        }
+    }
 }
 
 /// The catenary monitors recorded by default, beside every connected signal.
@@ -79,8 +102,12 @@ fn csv_columns(loaded: &Loaded) -> Vec<String> {
 }
 
 /// The keys `summary.json` has beside the statistics' ([`Summary::KEYS`]): how the run ended
-/// ("ok", "failed"), the error, the time reached, and the scenario it ran.
+/// ("running" until it ends, then "ok", "terminated", "interrupted", "failed" or
+/// [`EMPTY_WINDOW`]), the error, the time reached, and the scenario it ran.
 pub const RUN_KEYS: &[&str] = &["status", "error", "t_end", "scenario_file", "scenario"];
+
+/// The status of a run whose statistics window holds no sample (every statistic null).
+pub const EMPTY_WINDOW: &str = "empty_window";
 
 /// Writes the summary file, with the scenario and how the run ended.
 pub fn write_summary(
@@ -94,6 +121,11 @@ pub fn write_summary(
     let path = out_dir.join("summary.json");
     let mut value = serde_json::to_value(summary).map_err(|e| RunError::io(&path, e))?;
     if let Some(map) = value.as_object_mut() {
+        if status == EMPTY_WINDOW {
+            for key in Summary::KEYS.iter().filter(|k| !["samples", "window_s"].contains(k)) {
+                map.insert(key.to_string(), Value::Null);
+            }
+        }
         map.insert("status".into(), json!(status));
         map.insert("error".into(), json!(error));
         map.insert("t_end".into(), json!(t_end));
@@ -104,7 +136,7 @@ pub fn write_summary(
         );
     }
     let text = serde_json::to_string_pretty(&value).map_err(|e| RunError::io(&path, e))?;
-    std::fs::write(&path, text + "\n").map_err(|e| RunError::io(&path, e))
+    files::replace(&path, (text + "\n").as_bytes()).map_err(|e| RunError::io(&path, e))
 }
 
 /// Runs one scenario into `opts.out_dir`.
@@ -129,7 +161,11 @@ pub fn run(loaded: &Loaded, opts: &RunOptions) -> Result<RunOutcome, RunError> {
     }
     report::remove_run_figures(&opts.out_dir)?;
     let stats_config = StatsConfig { stats_from: scenario.stats_from, step: scenario.step };
-    let setup = System::build_with(&loaded.system_spec(), &observed, opts.fmus.as_deref())
+    // Until it ends, the summary says the run is under way (a killed run leaves it so).
+    let empty = Summary::empty();
+    write_summary(&opts.out_dir, loaded, &empty, "running", None, scenario.start_time)?;
+    let setup = budget::check(loaded, columns.len(), &opts.out_dir)
+        .and_then(|()| System::build_with(&loaded.system_spec(), &observed, opts.fmus.as_deref()))
         .and_then(|mut system| {
             let order = system.gauss_seidel_order();
             algorithm::initialize(&mut system, &order, scenario.init_iterations)?;
@@ -139,7 +175,6 @@ pub fn run(loaded: &Loaded, opts: &RunOptions) -> Result<RunOutcome, RunError> {
     let (mut system, order) = match setup {
         Ok(ready) => ready,
         Err(e) => {
-            let empty = Statistics::new(stats_config).summary();
             // The setup error is the one to report, even if the summary cannot be written.
             let _ = write_summary(
                 &opts.out_dir,
@@ -159,7 +194,8 @@ pub fn run(loaded: &Loaded, opts: &RunOptions) -> Result<RunOutcome, RunError> {
     let every = scenario.output_every();
     let mut stats = RunStatistics::new(stats_config, vehicle_moves);
     let mut csv = CsvWriter::create(&csv_path, &columns, every)?;
-    let mut recorder = Recorder::new(&columns, every);
+    let whole = if opts.record_all { None } else { Some(WHOLE_ROWS) };
+    let mut recorder = Recorder::new(&columns, every, whole);
     let mut progress = Progress::new(&scenario.name, opts.quiet);
     let end = run_loop::run(
         &mut system,
@@ -167,22 +203,45 @@ pub fn run(loaded: &Loaded, opts: &RunOptions) -> Result<RunOutcome, RunError> {
         &order,
         &scenario.grid(),
         &mut [&mut csv, &mut stats, &mut recorder, &mut progress],
-        None,
+        Some(interrupt::flag()),
     )?;
     let summary = stats.summary();
     let status = end.status.word();
+    // The CSV's last row is the last point the run reached (on_end wrote it if need be).
+    let t_end = if end.status.bus_is_consistent() { csv.last_row_time() } else { end.t_end };
     let failure = match end.status {
         Status::Failed(e) => Some(e.in_scenario(&loaded.file)),
+        Status::Interrupted => Some(RunError::Interrupted { time: t_end }),
         _ => None,
     };
-    let message = failure.as_ref().map(|e| e.to_string());
-    write_summary(&opts.out_dir, loaded, &summary, status, message.as_deref(), end.t_end)?;
+    // Counters of an empty window would read as "no separation, no risk": they are null
+    // instead, and the status says why.
+    let no_statistics = (failure.is_none() && stats.window_is_empty()).then(|| {
+        format!(
+            "the statistics window is empty: no sample with t >= stats_from = {} s (the run ends \
+             at {t_end} s), the wire present and no planned de-wirement under way; every \
+             statistic is null",
+            scenario.stats_from
+        )
+    });
+    let status = if no_statistics.is_some() { EMPTY_WINDOW } else { status };
+    let message = failure.as_ref().map(|e| e.to_string()).or_else(|| no_statistics.clone());
+    write_summary(&opts.out_dir, loaded, &summary, status, message.as_deref(), t_end)?;
     if let Some(e) = failure {
+        // A stopped run's instances are in a valid state: they are told to terminate (a failed
+        // one's may not be, and are only freed).
+        if matches!(e, RunError::Interrupted { .. }) {
+            let _ = algorithm::terminate(&mut system);
+        }
         return Err(e);
     }
     algorithm::terminate(&mut system).map_err(|e| e.in_scenario(&loaded.file))?;
-    let outcome =
-        RunOutcome { summary, recorded: recorder.recorded, out_dir: opts.out_dir.clone() };
+    let outcome = RunOutcome {
+        summary,
+        recorded: recorder.finish(),
+        out_dir: opts.out_dir.clone(),
+        no_statistics,
+    };
     if opts.plots {
         report::plot_run(&outcome, loaded, &mut system)?;
     }

@@ -274,10 +274,7 @@ fn local(name: &[u8]) -> &[u8] {
 pub fn open(path: &Path, overrides: &[String]) -> Result<OpenedSsp, RunError> {
     let file = path.display().to_string();
     let err = |message: String| RunError::Scenario { file: file.clone(), message };
-    let dir = tempfile::Builder::new()
-        .prefix("actccs-ssp-")
-        .tempdir()
-        .map_err(|e| RunError::io(path, e))?;
+    let dir = crate::import::scratch::temp_dir("actccs-ssp-").map_err(|e| RunError::io(path, e))?;
     crate::import::fmu::unzip_into(path, dir.path()).map_err(RunError::Import)?;
     let ssd_path = dir.path().join("SystemStructure.ssd");
     let xml = std::fs::read_to_string(&ssd_path)

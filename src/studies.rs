@@ -45,7 +45,8 @@ pub fn passive_vs_active(
             .collect();
         let loaded = embedded(text, file, &applicable)?;
         let name = loaded.scenario.name.clone();
-        let run_opts = RunOptions { out_dir: out.join(&name), ..opts.clone() };
+        let run_opts =
+            RunOptions { out_dir: out.join(crate::files::folder_name(&name)), ..opts.clone() };
         outcomes.push((name, run(&loaded, &run_opts)?));
     }
     let mut table = String::new();

@@ -291,6 +291,9 @@ fn every_example_runs_and_writes_results_and_summary() {
             out.to_str().unwrap(),
             "--set",
             "stop_time=1",
+            // A window inside the run (the examples' stats_from is later than 1 s).
+            "--set",
+            "stats_from=0.5",
             "--no-plots",
             "--quiet",
         ];
@@ -798,6 +801,8 @@ fn a_setup_failure_replaces_earlier_results() {
         "--no-plots",
         "--set",
         "stop_time=0.5",
+        "--set",
+        "stats_from=0.1",
     ]);
     assert_eq!(summary(&out)["status"], "ok");
     let err = case.run_err(&[

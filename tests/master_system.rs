@@ -22,7 +22,16 @@ fn load(name: &str, overrides: &[&str]) -> Loaded {
 }
 
 fn run_into(loaded: &Loaded, dir: &Path) -> Result<RunOutcome, RunError> {
-    run(loaded, &RunOptions { out_dir: dir.to_path_buf(), quiet: true, plots: false, fmus: None })
+    run(
+        loaded,
+        &RunOptions {
+            out_dir: dir.to_path_buf(),
+            quiet: true,
+            plots: false,
+            fmus: None,
+            record_all: false,
+        },
+    )
 }
 
 fn order_names(system: &System) -> Vec<String> {

@@ -30,8 +30,13 @@ fn compare(file: &str) -> (Summary, Summary) {
     // The requirement is about the default co-simulation: Gauss–Seidel at 1 ms, 30 s.
     assert_eq!((s.algorithm, s.step, s.stop_time), (Algorithm::GaussSeidel, 1e-3, 30.0), "{file}");
     let dir = tempfile::tempdir().unwrap();
-    let options =
-        RunOptions { out_dir: dir.path().to_path_buf(), quiet: true, plots: false, fmus: None };
+    let options = RunOptions {
+        out_dir: dir.path().to_path_buf(),
+        quiet: true,
+        plots: false,
+        fmus: None,
+        record_all: false,
+    };
     let cosim =
         run(&loaded, &options).unwrap_or_else(|e| panic!("{file}: co-simulation: {e}")).summary;
     let mono =

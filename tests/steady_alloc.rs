@@ -205,6 +205,7 @@ fn a_whole_run_allocates_the_same_for_n_and_2n_steps() {
             quiet: true,
             plots: false,
             fmus: None,
+            record_all: false,
         };
         let (n, r) = allocations(|| run(&loaded, &opts).map(|_| ()));
         r.unwrap();

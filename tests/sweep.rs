@@ -233,11 +233,73 @@ fn merge_refuses_incomplete_and_mismatched_shards() {
     let o = actccs(&["sweep", "merge", a.to_str().unwrap(), "--out", out.to_str().unwrap()]);
     assert!(!o.status.success());
     assert!(
-        String::from_utf8_lossy(&o.stderr).contains("catenary.hardware_length=0, the sweep has 15"),
-        "{}",
+        String::from_utf8_lossy(&o.stderr).contains("the seal does not match"),
+        "the sidecar's seal covers the CSV: {}",
         text(&o)
     );
     assert!(!out.join("sweep.csv").exists());
+}
+
+#[test]
+fn merge_refuses_forged_sidecars_and_values_that_are_not_finite() {
+    let tmp = tempfile::tempdir().unwrap();
+    let (a, out) = (tmp.path().join("a"), tmp.path().join("out"));
+    for s in ["1/2", "2/2"] {
+        assert!(sweep(&a, &["--shard", s]).status.success());
+    }
+    let side = a.join("shard-1-of-2.json");
+    let original = std::fs::read_to_string(&side).unwrap();
+    let merge = || actccs(&["sweep", "merge", a.to_str().unwrap(), "--out", out.to_str().unwrap()]);
+    // The unhashed fields of old: a shard count of 0 (was a division by zero), a row count.
+    for (from, to) in [("\"count\": 2", "\"count\": 0"), ("\"rows\": 2", "\"rows\": 1")] {
+        assert!(original.contains(from), "{original}");
+        std::fs::write(&side, original.replacen(from, to, 1)).unwrap();
+        let o = merge();
+        assert!(!o.status.success(), "{from} -> {to}: {}", text(&o));
+        let err = String::from_utf8_lossy(&o.stderr);
+        assert!(!err.contains("panicked"), "{err}");
+        assert!(err.contains("seal") || err.contains("1 <= I <= N"), "{err}");
+    }
+    std::fs::write(&side, &original).unwrap();
+    assert!(merge().status.success(), "the untouched shards merge");
+    // NaN in a value is refused by the reader whatever the seal says.
+    let def: actccs::sweep::output::Sidecar = serde_json::from_str(&original).unwrap();
+    let csv = std::fs::read_to_string(a.join("shard-1-of-2.csv")).unwrap();
+    let mut lines: Vec<String> = csv.lines().map(str::to_string).collect();
+    let mut fields: Vec<String> = lines[1].split(',').map(str::to_string).collect();
+    fields[4] = "NaN".into();
+    lines[1] = fields.join(",");
+    let path = a.join("shard-1-of-2.csv");
+    std::fs::write(&path, lines.join("\n") + "\n").unwrap();
+    let err = actccs::sweep::output::read_csv(&path, &def.definition).unwrap_err();
+    assert!(err.0.contains("is not a finite number"), "{err}");
+}
+
+#[test]
+fn cells_with_an_empty_statistics_window_fail() {
+    let tmp = tempfile::tempdir().unwrap();
+    let out = tmp.path().join("empty");
+    let o = actccs(&[
+        "sweep",
+        "--quiet",
+        "--out",
+        out.to_str().unwrap(),
+        "--axis",
+        "trolleybus.v=14,20",
+        "--set",
+        "stop_time=1",
+        "--set",
+        "stats_from=2",
+    ]);
+    assert!(!o.status.success(), "{}", text(&o));
+    let csv = std::fs::read_to_string(out.join("sweep.csv")).unwrap();
+    let rows: Vec<&str> = csv.lines().skip(1).collect();
+    assert_eq!(rows.len(), 2);
+    for row in rows {
+        assert!(row.contains(",failed,") && row.contains("statistics window is empty"), "{row}");
+    }
+    let md = std::fs::read_to_string(out.join("sweep.md")).unwrap();
+    assert!(!md.contains("agrees with the thesis"), "{md}");
 }
 
 #[test]

@@ -17,6 +17,9 @@ pub enum RunError {
     Io { path: PathBuf, message: String },
     /// A figure could not be drawn (the message names the file).
     Plot(String),
+    /// The run was stopped on request (a signal) at the step boundary `time`; what it wrote up
+    /// to there is complete.
+    Interrupted { time: f64 },
     /// An FMU or import failure during the run of a scenario file.
     InScenario { file: String, error: Box<RunError> },
 }
@@ -30,6 +33,7 @@ impl fmt::Display for RunError {
             RunError::Fmi { time: None, error } => write!(f, "during setup: {error}"),
             RunError::Io { path, message } => write!(f, "{}: {message}", path.display()),
             RunError::Plot(message) => write!(f, "{message}"),
+            RunError::Interrupted { time } => write!(f, "interrupted at t = {time} s"),
             RunError::InScenario { file, error } => write!(f, "{file}: {error}"),
         }
     }

@@ -108,8 +108,13 @@ pub fn scratch(prefix: &str) -> Result<tempfile::TempDir, String> {
 /// summary. (Wall, CPU) seconds of the whole call.
 pub fn time_run(loaded: &Loaded) -> Result<(f64, f64), String> {
     let dir = scratch("actccs-bench-run-")?;
-    let opts =
-        RunOptions { out_dir: dir.path().to_path_buf(), quiet: true, plots: false, fmus: None };
+    let opts = RunOptions {
+        out_dir: dir.path().to_path_buf(),
+        quiet: true,
+        plots: false,
+        fmus: None,
+        record_all: false,
+    };
     let (wall, cpu, _) = timed(|| run(loaded, &opts).map_err(|e| e.to_string()))?;
     Ok((wall, cpu))
 }
@@ -276,7 +281,14 @@ pub fn sweep_times(axes: &[String], stop_time: f64, n: usize) -> Result<SweepTim
     for rep in 0..n.max(1) {
         for jobs in [1usize, 2] {
             let out_dir = tmp.path().join(format!("sweep-{jobs}-{rep}"));
-            let opts = SweepOptions { out_dir, jobs, shard: None, keep_runs: false, quiet: true };
+            let opts = SweepOptions {
+                out_dir,
+                jobs,
+                shard: None,
+                keep_runs: false,
+                quiet: true,
+                resume: false,
+            };
             let (dt, cpu, report) =
                 timed(|| sweep::execute(&sweep, &opts).map_err(|e| e.to_string()))?;
             if !report.failed.is_empty() {

@@ -219,7 +219,7 @@ fn say(json: bool, text: &str) {
     if json {
         eprintln!("{text}");
     } else {
-        println!("{text}");
+        crate::outln!("{text}");
     }
 }
 
@@ -431,9 +431,12 @@ pub fn main(args: &BenchArgs) -> ExitCode {
     let table = report::text(&results);
     if args.json {
         eprint!("{table}");
-        println!("{}", serde_json::to_string_pretty(&report::json(&results)).unwrap_or_default());
+        crate::outln!(
+            "{}",
+            serde_json::to_string_pretty(&report::json(&results)).unwrap_or_default()
+        );
     } else {
-        print!("{table}");
+        crate::out!("{table}");
     }
     let doc = if args.no_doc {
         None

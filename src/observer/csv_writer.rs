@@ -10,7 +10,7 @@ use std::path::{Path, PathBuf};
 use std::time::{Duration, Instant};
 
 use crate::error::RunError;
-use crate::observer::recorder::OutputPoints;
+use crate::observer::recorder::{signals_of, OutputPoints};
 use crate::run_loop::{Grid, Observer, RunEnd};
 use crate::system::{Bus, Signal, System};
 
@@ -86,15 +86,7 @@ impl CsvWriter {
 impl Observer for CsvWriter {
     fn on_start(&mut self, grid: &Grid, system: &System) -> Result<(), RunError> {
         self.points.n_steps = grid.n_steps;
-        self.signals = self
-            .columns
-            .iter()
-            .map(|c| {
-                system.signals.get(c).copied().ok_or_else(|| {
-                    RunError::io(&self.path, format!("column '{c}' is not on the bus"))
-                })
-            })
-            .collect::<Result<_, _>>()?;
+        self.signals = signals_of(&self.columns, system)?;
         self.write_row(0, grid.time(0), &system.bus)?;
         self.flush()
     }

@@ -1,7 +1,9 @@
-//! The recorded series (time and columns at the CSV's output points) as an observer, kept in
-//! memory for the measurements of validate and the figures.
+//! The recorded series (time and columns at the CSV's output points) as an observer, for the
+//! measurements of validate and the figures. Whole, up to a row limit; beyond it (a long run)
+//! an [`Envelope`] that keeps every extreme in bounded memory.
 
 use crate::error::RunError;
+use crate::observer::envelope::{Envelope, MAX_BUCKETS};
 use crate::run_loop::{Grid, Observer, RunEnd};
 use crate::system::{Bus, Signal, System};
 
@@ -43,45 +45,113 @@ impl OutputPoints {
     }
 }
 
+/// The bus signals of `columns`; an error names a column that is not on the bus.
+pub fn signals_of(columns: &[String], system: &System) -> Result<Vec<Signal>, RunError> {
+    columns
+        .iter()
+        .map(|c| {
+            system.signals.get(c).copied().ok_or_else(|| RunError::Scenario {
+                file: String::new(),
+                message: format!("column '{c}' is not on the bus"),
+            })
+        })
+        .collect()
+}
+
+/// Rows recorded whole before a run switches to the envelope: 65 s at the default 1 ms
+/// (about 8 MB for the default columns), so the examples' figures come from every row.
+pub const WHOLE_ROWS: usize = 1 << 16;
+
 /// Records the columns at the output points.
 pub struct Recorder {
     points: OutputPoints,
     signals: Vec<Signal>,
     last_row: u64,
-    pub recorded: Recorded,
+    /// Rows kept whole at most (None: all).
+    limit: Option<usize>,
+    recorded: Recorded,
+    envelope: Option<Envelope>,
+    row: Vec<f64>,
 }
 
 impl Recorder {
-    pub fn new(columns: &[String], every: u64) -> Recorder {
+    /// `limit`: rows kept whole at most before the envelope takes over (None: every row, as
+    /// validate's measurements need).
+    pub fn new(columns: &[String], every: u64, limit: Option<usize>) -> Recorder {
         Recorder {
             points: OutputPoints::new(every),
             signals: Vec::new(),
             last_row: 0,
+            limit,
             recorded: Recorded {
                 names: columns.to_vec(),
                 time: Vec::new(),
                 columns: vec![Vec::new(); columns.len()],
             },
+            envelope: None,
+            row: Vec::with_capacity(columns.len() + 1),
         }
     }
 
+    /// The recorded series: every row, or the envelope's in time order.
+    pub fn finish(self) -> Recorded {
+        let Some(env) = self.envelope else { return self.recorded };
+        let mut rec = self.recorded;
+        rec.time = Vec::with_capacity(env.len());
+        rec.columns = vec![Vec::with_capacity(env.len()); rec.names.len()];
+        for row in env.rows() {
+            rec.time.push(row[0]);
+            for (c, v) in rec.columns.iter_mut().zip(&row[1..]) {
+                c.push(*v);
+            }
+        }
+        rec
+    }
+
     fn push(&mut self, k: u64, t: f64, bus: &Bus) {
+        self.last_row = k;
+        if let Some(env) = &mut self.envelope {
+            self.row.clear();
+            self.row.push(t);
+            self.row.extend(self.signals.iter().map(|s| bus.value(*s)));
+            env.push(&self.row);
+            return;
+        }
         self.recorded.time.push(t);
         for (column, s) in self.recorded.columns.iter_mut().zip(&self.signals) {
             column.push(bus.value(*s));
         }
-        self.last_row = k;
+        if self.limit.is_some_and(|n| self.recorded.time.len() >= n) {
+            self.to_envelope();
+        }
+    }
+
+    /// Moves the whole rows into an envelope whose buckets are as narrow as MAX_BUCKETS / 2
+    /// of them over the rows so far allow.
+    fn to_envelope(&mut self) {
+        let n = self.recorded.time.len();
+        let width = self.signals.len() + 1;
+        let mut env = Envelope::new(width, (2 * n / MAX_BUCKETS).max(1) as u64);
+        let mut row = Vec::with_capacity(width);
+        for i in 0..n {
+            row.clear();
+            row.push(self.recorded.time[i]);
+            row.extend(self.recorded.columns.iter().map(|c| c[i]));
+            env.push(&row);
+        }
+        self.recorded.time = Vec::new();
+        self.recorded.columns.iter_mut().for_each(|c| *c = Vec::new());
+        self.envelope = Some(env);
     }
 }
 
 impl Observer for Recorder {
     fn on_start(&mut self, grid: &Grid, system: &System) -> Result<(), RunError> {
         self.points.n_steps = grid.n_steps;
-        self.signals =
-            self.recorded.names.iter().filter_map(|c| system.signals.get(c)).copied().collect();
-        // Every row the run records (t = start, every `every`-th step, the last), reserved up
+        self.signals = signals_of(&self.recorded.names, system)?;
+        // The rows recorded whole (t = start, every `every`-th step, the last), reserved up
         // front so that recording does not reallocate during the run.
-        let rows = self.points.count();
+        let rows = self.points.count().min(self.limit.unwrap_or(usize::MAX));
         self.recorded.time.reserve(rows);
         for c in &mut self.recorded.columns {
             c.reserve(rows);

@@ -92,6 +92,11 @@ impl RunStatistics {
     pub fn summary(&self) -> Summary {
         self.stats.summary()
     }
+
+    /// The run has the contact statistics (a catenary) but no sample fell in their window.
+    pub fn window_is_empty(&self) -> bool {
+        self.probe.is_some() && self.stats.summary().samples == 0
+    }
 }
 
 impl Observer for RunStatistics {

@@ -230,6 +230,12 @@ pub struct Summary {
 }
 
 impl Summary {
+    /// The summary of a run without samples (before it starts, or when setup fails): it does
+    /// not depend on the configuration, so none is asked for (and no MTVV window allocated).
+    pub fn empty() -> Summary {
+        Statistics::new(StatsConfig { stats_from: 0.0, step: MTVV_TAU }).summary()
+    }
+
     /// The keys of a serialized summary, in field order: the one list that tests, docs and
     /// readers of `summary.json` go by (a unit test holds it to the serialization).
     pub const KEYS: &'static [&'static str] = &[

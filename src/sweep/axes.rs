@@ -171,6 +171,10 @@ pub fn parse_axes_file(text: &str, file: &str) -> Result<Vec<Axis>, String> {
         };
         axes.push(Axis { key, values });
     }
+    // An empty table must not fall back silently to the default map.
+    if axes.is_empty() {
+        return Err(format!("{file}: the [axes] table is empty: give at least one axis"));
+    }
     Ok(axes)
 }
 
@@ -228,6 +232,8 @@ mod tests {
         assert_eq!(axes[2].label(0), "jacobi");
         assert!(parse_axes_file("[axes]\nx = 3\n", "b.toml").is_err());
         assert!(parse_axes_file("[other]\n", "c.toml").is_err());
+        let empty = parse_axes_file("[axes]\n", "d.toml").unwrap_err();
+        assert!(empty.contains("d.toml") && empty.contains("empty"), "{empty}");
     }
 
     #[test]

@@ -5,7 +5,7 @@ use std::path::{Path, PathBuf};
 use std::time::Instant;
 
 use super::output::{read_csv, write_outputs, CellResult, Sidecar};
-use super::{io_error, SweepError, SweepReport};
+use super::{io_error, SweepError, SweepReport, MAX_CELLS};
 
 /// `*` and `?` against a file name.
 fn wildcard(pattern: &[u8], name: &[u8]) -> bool {
@@ -74,6 +74,28 @@ fn read_sidecar(csv: &Path) -> Result<Sidecar, SweepError> {
         return Err(io_error(
             &path,
             "the hash does not match the definition (edited, or written by another version)",
+        ));
+    }
+    // The cell count is the sweep's own limit, before anything is sized by it.
+    if s.n_cells > MAX_CELLS {
+        return Err(io_error(&path, format!("{} cells: more than {MAX_CELLS}", s.n_cells)));
+    }
+    if let Some(shard) = s.shard {
+        if shard.count == 0 || shard.index == 0 || shard.index > shard.count {
+            return Err(io_error(
+                &path,
+                format!("shard {}/{}: expected I/N with 1 <= I <= N", shard.index, shard.count),
+            ));
+        }
+    }
+    let bytes = std::fs::read(csv).map_err(|e| io_error(csv, e))?;
+    if s.seal != s.seal_of(&bytes) {
+        return Err(io_error(
+            &path,
+            format!(
+                "the seal does not match this file and {} (one of them was edited)",
+                csv.display()
+            ),
         ));
     }
     Ok(s)
@@ -204,6 +226,7 @@ pub fn merge(inputs: &[PathBuf], out: &Path) -> Result<SweepReport, SweepError> 
     let note = format!("Merged from {} shards.", shards_seen.len());
     let files = write_outputs(out, def, &results, &note)?;
     Ok(SweepReport {
+        from_journal: 0,
         cells: results.len(),
         failed,
         files,

@@ -5,6 +5,7 @@
 //! hardware L_rh ∈ {0, 1.5, 6.5, 10, 12.5, 15} m. Documented in docs/sweep.md.
 
 pub mod axes;
+pub mod journal;
 pub mod merge;
 pub mod output;
 
@@ -23,11 +24,13 @@ use serde::{Deserialize, Serialize};
 
 use crate::error::RunError;
 use crate::fmu_cache::FmuCache;
+use crate::interrupt;
 use crate::observer::statistics::Summary;
 use crate::run::{run, RunOptions};
 use crate::scenario::{parse, Loaded, ScenarioError};
 
 pub use axes::{cell_coordinates, parse_axes_file, parse_axis, Axis};
+pub use journal::Journal;
 pub use output::{CellResult, Metrics};
 
 /// The default base scenario, compiled in so the default sweep runs from any folder.
@@ -289,6 +292,8 @@ pub struct SweepOptions {
     /// Keep each run's folder (results.csv, summary.json, plots) in out_dir/runs/cell-NNNN.
     pub keep_runs: bool,
     pub quiet: bool,
+    /// Go on from the journal of an interrupted run of the same sweep into the same folder.
+    pub resume: bool,
 }
 
 /// The default number of parallel runs: the machine's available parallelism.
@@ -326,9 +331,7 @@ pub fn run_cell(
         let (out_dir, _temp) = if opts.keep_runs {
             (opts.out_dir.join("runs").join(format!("cell-{index:04}")), None)
         } else {
-            let t = tempfile::Builder::new()
-                .prefix("actccs-sweep-")
-                .tempdir()
+            let t = crate::import::scratch::temp_dir("actccs-sweep-")
                 .map_err(|e| format!("temporary folder: {e}"))?;
             (t.path().to_path_buf(), Some(t))
         };
@@ -337,8 +340,12 @@ pub fn run_cell(
             quiet: true,
             plots: opts.keep_runs,
             fmus: Some(Arc::clone(fmus)),
+            record_all: false,
         };
-        run(&loaded, &run_opts).map(|o| o.summary).map_err(|e| e.to_string())
+        run(&loaded, &run_opts)
+            .and_then(|o| o.with_statistics())
+            .map(|o| o.summary)
+            .map_err(|e| e.to_string())
     };
     match catch_unwind(AssertUnwindSafe(attempt)) {
         Ok(Ok(summary)) => CellResult::ok(index, &summary),
@@ -350,10 +357,13 @@ pub fn run_cell(
 }
 
 /// Runs `cells` on `opts.jobs` threads; results in the order of `cells`, whatever the schedule.
+/// Each finished cell goes to `journal` at once. After a stop request (SIGINT, SIGTERM) no
+/// new cell starts, and the cells it interrupted are left out (a later `--resume` runs them).
 pub fn run_cells(
     sweep: &Sweep,
     cells: &[usize],
     opts: &SweepOptions,
+    journal: Option<&Journal>,
 ) -> Result<Vec<CellResult>, SweepError> {
     let pool = rayon::ThreadPoolBuilder::new()
         .num_threads(opts.jobs.max(1))
@@ -381,7 +391,16 @@ pub fn run_cells(
             .par_iter()
             .with_max_len(1)
             .map(|&i| {
+                if interrupt::requested() {
+                    return Ok(None);
+                }
                 let r = run_cell(sweep, i, opts, &fmus);
+                if !r.ok && interrupt::requested() {
+                    return Ok(None);
+                }
+                if let Some(j) = journal {
+                    j.record(&sweep.definition, &r)?;
+                }
                 if !r.ok {
                     let n = failed.fetch_add(1, Ordering::Relaxed) + 1;
                     bar.set_message(format!("{n} failed"));
@@ -394,18 +413,20 @@ pub fn run_cells(
                     }
                 }
                 bar.inc(1);
-                r
+                Ok(Some(r))
             })
-            .collect::<Vec<_>>()
+            .collect::<Result<Vec<_>, SweepError>>()
     });
     bar.finish_and_clear();
-    Ok(results)
+    Ok(results?.into_iter().flatten().collect())
 }
 
 /// What a sweep or merge wrote.
 #[derive(Debug, Clone)]
 pub struct SweepReport {
     pub cells: usize,
+    /// Cells an earlier, interrupted run had finished (`--resume`), not run again.
+    pub from_journal: usize,
     pub failed: Vec<usize>,
     pub files: Vec<PathBuf>,
     pub seconds: f64,
@@ -415,9 +436,34 @@ pub struct SweepReport {
 pub fn execute(sweep: &Sweep, opts: &SweepOptions) -> Result<SweepReport, SweepError> {
     std::fs::create_dir_all(&opts.out_dir).map_err(|e| io_error(&opts.out_dir, e))?;
     let cells = sweep.cells(opts.shard);
+    let stem = opts.shard.map_or_else(|| "sweep".to_string(), |s| s.file_stem());
+    let (journal, mut results) =
+        Journal::open(&opts.out_dir, &stem, &sweep.definition, opts.resume)?;
+    let wanted: BTreeSet<usize> = cells.iter().copied().collect();
+    if let Some(r) = results.iter().find(|r| !wanted.contains(&r.index)) {
+        return Err(SweepError(format!(
+            "{}: cell {} is not one of this run's cells (another shard's journal?)",
+            journal.path().display(),
+            r.index
+        )));
+    }
+    let finished: BTreeSet<usize> = results.iter().map(|r| r.index).collect();
+    let from_journal = finished.len();
+    let todo: Vec<usize> = cells.iter().copied().filter(|i| !finished.contains(i)).collect();
     let started = Instant::now();
-    let results = run_cells(sweep, &cells, opts)?;
+    results.extend(run_cells(sweep, &todo, opts, Some(&journal))?);
     let seconds = started.elapsed().as_secs_f64();
+    if interrupt::requested() {
+        return Err(SweepError(format!(
+            "interrupted: {} of {} cells finished, kept in {}; run the same command with \
+             --resume to continue",
+            results.len(),
+            cells.len(),
+            journal.path().display()
+        )));
+    }
+    // Cell order, whatever order they finished in (or which run finished them).
+    results.sort_by_key(|r| r.index);
     let failed: Vec<usize> = results.iter().filter(|r| !r.ok).map(|r| r.index).collect();
     let files = match opts.shard {
         Some(shard) => output::write_shard(&opts.out_dir, &sweep.definition, shard, &results)?,
@@ -430,7 +476,8 @@ pub fn execute(sweep: &Sweep, opts: &SweepOptions) -> Result<SweepReport, SweepE
             output::write_outputs(&opts.out_dir, &sweep.definition, &results, &note)?
         }
     };
-    Ok(SweepReport { cells: results.len(), failed, files, seconds })
+    journal.finish()?;
+    Ok(SweepReport { cells: results.len(), from_journal, failed, files, seconds })
 }
 
 /// `actccs sweep` and `actccs sweep merge`.
@@ -474,6 +521,10 @@ pub struct SweepRunArgs {
     /// No progress bar.
     #[arg(long)]
     pub quiet: bool,
+    /// Continue an interrupted sweep into the same --out: the cells its journal
+    /// (DIR/sweep.csv.partial, or shard-I-of-N.csv.partial) holds are not run again.
+    #[arg(long)]
+    pub resume: bool,
 }
 
 #[derive(clap::Subcommand, Debug)]
@@ -516,9 +567,18 @@ fn finish(report: Result<SweepReport, SweepError>, what: &str) -> ExitCode {
     match report {
         Ok(r) => {
             for f in &r.files {
-                println!("wrote {}", f.display());
+                crate::outln!("wrote {}", f.display());
             }
-            println!("{what}: {} cells, {} failed, {:.1} s", r.cells, r.failed.len(), r.seconds);
+            let resumed = match r.from_journal {
+                0 => String::new(),
+                n => format!(" ({n} from the journal)"),
+            };
+            crate::outln!(
+                "{what}: {} cells{resumed}, {} failed, {:.1} s",
+                r.cells,
+                r.failed.len(),
+                r.seconds
+            );
             if r.failed.is_empty() {
                 ExitCode::SUCCESS
             } else {
@@ -555,7 +615,14 @@ pub fn main(args: SweepArgs) -> ExitCode {
                     a.out.clone().unwrap_or_else(|| PathBuf::from("actccs-out").join("sweep"));
                 execute(
                     &sweep,
-                    &SweepOptions { out_dir, jobs, shard, keep_runs: a.keep_runs, quiet: a.quiet },
+                    &SweepOptions {
+                        out_dir,
+                        jobs,
+                        shard,
+                        keep_runs: a.keep_runs,
+                        quiet: a.quiet,
+                        resume: a.resume,
+                    },
                 )
             })();
             finish(report, "sweep")

@@ -103,14 +103,26 @@ pub fn csv_bytes(def: &Definition, results: &[CellResult]) -> Result<Vec<u8>, Sw
     let err = |e: csv::Error| SweepError(format!("CSV: {e}"));
     w.write_record(columns(def)).map_err(err)?;
     for r in results {
-        let coords = cell_coordinates(&def.axes, r.index);
-        let mut row = vec![r.index.to_string()];
-        row.extend(def.axes.iter().zip(&coords).map(|(a, &i)| a.label(i)));
-        row.push(if r.ok { "ok" } else { "failed" }.into());
-        row.extend(r.metric_texts());
-        row.push(r.error.clone());
-        w.write_record(&row).map_err(err)?;
+        w.write_record(row(def, r)).map_err(err)?;
     }
+    w.into_inner().map_err(|e| SweepError(format!("CSV: {e}")))
+}
+
+/// One cell's CSV fields.
+fn row(def: &Definition, r: &CellResult) -> Vec<String> {
+    let coords = cell_coordinates(&def.axes, r.index);
+    let mut row = vec![r.index.to_string()];
+    row.extend(def.axes.iter().zip(&coords).map(|(a, &i)| a.label(i)));
+    row.push(if r.ok { "ok" } else { "failed" }.into());
+    row.extend(r.metric_texts());
+    row.push(r.error.clone());
+    row
+}
+
+/// One cell's CSV line (no header), as [`csv_bytes`] writes it.
+pub fn csv_row_bytes(def: &Definition, r: &CellResult) -> Result<Vec<u8>, SweepError> {
+    let mut w = csv::Writer::from_writer(Vec::new());
+    w.write_record(row(def, r)).map_err(|e| SweepError(format!("CSV: {e}")))?;
     w.into_inner().map_err(|e| SweepError(format!("CSV: {e}")))
 }
 
@@ -160,9 +172,10 @@ pub fn read_csv(path: &Path, def: &Definition) -> Result<Vec<CellResult>, SweepE
             if t.is_empty() {
                 Ok(None)
             } else {
-                t.parse()
-                    .map(Some)
-                    .map_err(|_| bad(format!("{} = '{t}' is not a number", METRICS[k])))
+                match t.parse::<f64>() {
+                    Ok(x) if x.is_finite() => Ok(Some(x)),
+                    _ => Err(bad(format!("{} = '{t}' is not a finite number", METRICS[k]))),
+                }
             }
         };
         let i = |k: usize| -> Result<Option<i64>, SweepError> {
@@ -206,10 +219,23 @@ pub struct Sidecar {
     pub rows: usize,
     pub failed: Vec<usize>,
     pub definition: Definition,
+    /// FNV-1a of this sidecar's other fields (as JSON, `seal` empty) and of the CSV's bytes:
+    /// an edit of either is refused by `merge`.
+    #[serde(default)]
+    pub seal: String,
+}
+
+impl Sidecar {
+    /// The seal of this sidecar with the CSV `csv`.
+    pub fn seal_of(&self, csv: &[u8]) -> String {
+        let unsealed = Sidecar { seal: String::new(), ..self.clone() };
+        let json = serde_json::to_string(&unsealed).unwrap_or_default();
+        super::fnv1a(format!("{json}\n{}", super::fnv1a(csv)).as_bytes())
+    }
 }
 
 fn write(path: PathBuf, bytes: &[u8], files: &mut Vec<PathBuf>) -> Result<(), SweepError> {
-    std::fs::write(&path, bytes).map_err(|e| io_error(&path, e))?;
+    crate::files::replace(&path, bytes).map_err(|e| io_error(&path, e))?;
     files.push(path);
     Ok(())
 }
@@ -218,8 +244,9 @@ fn sidecar(
     def: &Definition,
     shard: Option<Shard>,
     results: &[CellResult],
+    csv: &[u8],
 ) -> Result<Vec<u8>, SweepError> {
-    let s = Sidecar {
+    let mut s = Sidecar {
         format: FORMAT.into(),
         hash: def.hash(),
         n_cells: def.n_cells(),
@@ -227,7 +254,9 @@ fn sidecar(
         rows: results.len(),
         failed: results.iter().filter(|r| !r.ok).map(|r| r.index).collect(),
         definition: def.clone(),
+        seal: String::new(),
     };
+    s.seal = s.seal_of(csv);
     serde_json::to_string_pretty(&s)
         .map(|t| (t + "\n").into_bytes())
         .map_err(|e| SweepError(e.to_string()))
@@ -242,8 +271,13 @@ pub fn write_shard(
 ) -> Result<Vec<PathBuf>, SweepError> {
     let mut files = Vec::new();
     let stem = shard.file_stem();
-    write(dir.join(format!("{stem}.csv")), &csv_bytes(def, results)?, &mut files)?;
-    write(dir.join(format!("{stem}.json")), &sidecar(def, Some(shard), results)?, &mut files)?;
+    let csv = csv_bytes(def, results)?;
+    write(dir.join(format!("{stem}.csv")), &csv, &mut files)?;
+    write(
+        dir.join(format!("{stem}.json")),
+        &sidecar(def, Some(shard), results, &csv)?,
+        &mut files,
+    )?;
     Ok(files)
 }
 
@@ -567,8 +601,9 @@ pub fn write_outputs(
 ) -> Result<Vec<PathBuf>, SweepError> {
     std::fs::create_dir_all(dir).map_err(|e| io_error(dir, e))?;
     let mut files = Vec::new();
-    write(dir.join("sweep.csv"), &csv_bytes(def, results)?, &mut files)?;
-    write(dir.join("sweep.json"), &sidecar(def, None, results)?, &mut files)?;
+    let csv = csv_bytes(def, results)?;
+    write(dir.join("sweep.csv"), &csv, &mut files)?;
+    write(dir.join("sweep.json"), &sidecar(def, None, results, &csv)?, &mut files)?;
     plots(dir, def, results, &mut files)?;
     write(dir.join("sweep.md"), markdown(def, results, note).as_bytes(), &mut files)?;
     Ok(files)

@@ -79,9 +79,9 @@ pub fn main(args: ValidateArgs) -> ExitCode {
     match validate(&args) {
         Ok(v) => {
             for c in &v.checks {
-                println!("{}: {}", if c.pass { "PASS" } else { "FAIL" }, c.name);
+                crate::outln!("{}: {}", if c.pass { "PASS" } else { "FAIL" }, c.name);
             }
-            println!("report: {}", v.report.display());
+            crate::outln!("report: {}", v.report.display());
             if v.passed() {
                 ExitCode::SUCCESS
             } else {

@@ -314,10 +314,10 @@ pub fn run_all(
                 quiet: true,
                 plots: false,
                 fmus: None,
+                record_all: true,
             };
-            let outcome = run(&loaded, &opts).map_err(|e| RunError::Scenario {
-                file: format!("run {}", sp.key),
-                message: e.to_string(),
+            let outcome = run(&loaded, &opts).and_then(|o| o.with_statistics()).map_err(|e| {
+                RunError::Scenario { file: format!("run {}", sp.key), message: e.to_string() }
             })?;
             let n = finished.fetch_add(1, Ordering::Relaxed) + 1;
             if !quiet {

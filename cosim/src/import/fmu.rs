@@ -23,6 +23,8 @@ use super::model_description::ModelDescription;
 
 /// The unzipped content of one FMU may not exceed this (a zip bomb guard).
 pub const MAX_UNPACKED_BYTES: u64 = 2 << 30;
+/// Entries one FMU may have (ours have 6; the Reference FMUs about 20).
+pub const MAX_ENTRIES: usize = 10_000;
 
 // The 34 FMI 2.0 functions and their C signatures are declared once, in `raw.rs`, and so is
 // the fmi2Instantiate call with its logger and allocator callbacks.
@@ -84,9 +86,7 @@ impl Fmu {
     pub fn open(path: &Path) -> Result<Fmu, ImportError> {
         let file = fs::File::open(path)
             .map_err(|source| ImportError::Io { path: path.to_path_buf(), source })?;
-        let dir = tempfile::Builder::new()
-            .prefix("actccs-fmu-")
-            .tempdir()
+        let dir = super::scratch::temp_dir("actccs-fmu-")
             .map_err(|source| ImportError::Io { path: std::env::temp_dir(), source })?;
         unzip(file, path, dir.path(), MAX_UNPACKED_BYTES)?;
 
@@ -384,6 +384,37 @@ fn unzip(file: fs::File, archive: &Path, dest: &Path, max_bytes: u64) -> Result<
     let zip_error = |message: String| ImportError::Zip { path: archive.to_path_buf(), message };
     let mut zip =
         zip::ZipArchive::new(io::BufReader::new(file)).map_err(|e| zip_error(e.to_string()))?;
+    if zip.len() > MAX_ENTRIES {
+        return Err(zip_error(format!(
+            "{} entries, more than {MAX_ENTRIES}: refused as a possible zip bomb",
+            zip.len()
+        )));
+    }
+    // The zip reader keeps one entry per name, so an entry given twice shows as fewer entries
+    // than the central directory lists.
+    if let Some(listed) = central_directory_entries(archive) {
+        if listed != zip.len() as u64 {
+            return Err(zip_error(format!(
+                "the central directory lists {listed} entries but {} distinct names: an entry \
+                 appears twice",
+                zip.len()
+            )));
+        }
+    }
+    // Before anything is written: the declared sizes (then, while writing, the actual ones,
+    // which a forged header can understate).
+    let mut declared: u64 = 0;
+    for i in 0..zip.len() {
+        let entry = zip.by_index_raw(i).map_err(|e| zip_error(e.to_string()))?;
+        declared = declared.saturating_add(entry.size());
+        if declared > max_bytes {
+            return Err(zip_error(format!(
+                "declares more than {max_bytes} bytes (at {}) unpacked: refused as a possible \
+                 zip bomb",
+                entry.name()
+            )));
+        }
+    }
     let mut total: u64 = 0;
     for i in 0..zip.len() {
         let mut entry = zip.by_index(i).map_err(|e| zip_error(e.to_string()))?;
@@ -417,6 +448,22 @@ fn unzip(file: fs::File, archive: &Path, dest: &Path, max_bytes: u64) -> Result<
         }
     }
     Ok(())
+}
+
+/// The entry count of the archive's end-of-central-directory record (the last one in the
+/// file's final 64 KiB + 22 bytes); None where it cannot be read or is a ZIP64 placeholder.
+fn central_directory_entries(archive: &Path) -> Option<u64> {
+    use std::io::{Seek, SeekFrom};
+    let mut f = fs::File::open(archive).ok()?;
+    let len = f.metadata().ok()?.len();
+    let tail = len.min(65_535 + 22);
+    f.seek(SeekFrom::Start(len - tail)).ok()?;
+    let mut buf = vec![0u8; tail as usize];
+    f.read_exact(&mut buf).ok()?;
+    let at = buf.windows(4).rposition(|w| w == [0x50, 0x4b, 0x05, 0x06])?;
+    let record = buf.get(at..at + 22)?;
+    let total = u16::from_le_bytes([record[10], record[11]]);
+    (total != u16::MAX).then_some(u64::from(total))
 }
 
 static NEXT_SLAVE_ID: AtomicU64 = AtomicU64::new(1);
@@ -1005,7 +1052,47 @@ mod tests {
             matches!(&err, ImportError::Zip { message, .. } if message.contains("more than 1000 bytes (at b)")),
             "{err}"
         );
+        assert_eq!(fs::read_dir(&dest).unwrap().count(), 0, "refused before writing");
         assert!(unzip(fs::File::open(&path).unwrap(), &path, &dest, 1200).is_ok());
+    }
+
+    fn zip_of(path: &Path, names: &[String]) {
+        let mut zip = zip::ZipWriter::new(fs::File::create(path).unwrap());
+        for n in names {
+            zip.start_file(n.as_str(), zip::write::SimpleFileOptions::default()).unwrap();
+        }
+        zip.finish().unwrap();
+    }
+
+    #[test]
+    fn too_many_entries_and_duplicate_entries_are_refused() {
+        let tmp = tempfile::tempdir().unwrap();
+        let dest = tmp.path().join("out");
+        fs::create_dir(&dest).unwrap();
+        let many = tmp.path().join("many.zip");
+        zip_of(&many, &(0..=MAX_ENTRIES).map(|i| format!("e{i}")).collect::<Vec<_>>());
+        let err = unzip(fs::File::open(&many).unwrap(), &many, &dest, 1 << 20).unwrap_err();
+        assert!(err.to_string().contains("10001 entries, more than 10000"), "{err}");
+        assert_eq!(fs::read_dir(&dest).unwrap().count(), 0);
+        // Two entries "aa" and "ab", then the second renamed "aa" in place (local header and
+        // central directory): the writer would not make a duplicate itself.
+        let dup = tmp.path().join("dup.zip");
+        zip_of(&dup, &["aa".to_string(), "ab".to_string()]);
+        let bytes = fs::read(&dup).unwrap();
+        let mut patched = bytes.clone();
+        for i in 0..bytes.len() - 1 {
+            if &bytes[i..i + 2] == b"ab" {
+                patched[i + 1] = b'a';
+            }
+        }
+        fs::write(&dup, &patched).unwrap();
+        let err = unzip(fs::File::open(&dup).unwrap(), &dup, &dest, 1 << 20).unwrap_err();
+        assert!(err.to_string().contains("2 entries but 1 distinct names"), "{err}");
+        assert_eq!(fs::read_dir(&dest).unwrap().count(), 0);
+        // The untouched archive passes.
+        let ok = tmp.path().join("ok.zip");
+        zip_of(&ok, &["aa".to_string(), "ab".to_string()]);
+        assert!(unzip(fs::File::open(&ok).unwrap(), &ok, &dest, 1 << 20).is_ok());
     }
 
     #[test]

@@ -15,6 +15,7 @@ pub mod logger;
 pub mod model_description;
 /// Raw FMI calls in any order, for conformance tools (`actccs check`, tests): no guarantees.
 pub mod raw;
+pub mod scratch;
 
 pub use actccs_fmi2::{Causality, Initial, VarType, Variability};
 pub use error::{FmiError, ImportError, Status};
