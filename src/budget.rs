@@ -96,6 +96,8 @@ fn free_disk(dir: &Path) -> Option<u64> {
     }
     // SAFETY: statvfs returned 0, so it filled the structure.
     let st = unsafe { st.assume_init() };
+    // fsblkcnt_t and c_ulong are u64 on Linux but narrower on some other systems.
+    #[allow(clippy::unnecessary_cast)]
     Some((st.f_bavail as u64).saturating_mul(st.f_frsize as u64))
 }
 

@@ -15,6 +15,8 @@ fn example(name: &str) -> String {
 }
 
 /// Runs `actccs run passive_v20 --set stop_time=…` into `out`; (exit code, peak RSS bytes).
+// The child is reaped by wait4 (which also gives its rusage), not by Child::wait.
+#[allow(clippy::zombie_processes)]
 fn peak_rss(stop_time: &str, out: &Path) -> (i32, u64) {
     let child = Command::new(BIN)
         .args(["run", &example("passive_v20.toml"), "--quiet", "--set"])

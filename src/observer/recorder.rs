@@ -122,13 +122,13 @@ impl Recorder {
             column.push(bus.value(*s));
         }
         if self.limit.is_some_and(|n| self.recorded.time.len() >= n) {
-            self.to_envelope();
+            self.switch_to_envelope();
         }
     }
 
     /// Moves the whole rows into an envelope whose buckets are as narrow as MAX_BUCKETS / 2
     /// of them over the rows so far allow.
-    fn to_envelope(&mut self) {
+    fn switch_to_envelope(&mut self) {
         let n = self.recorded.time.len();
         let width = self.signals.len() + 1;
         let mut env = Envelope::new(width, (2 * n / MAX_BUCKETS).max(1) as u64);
