@@ -2,10 +2,14 @@
 //! scenario says, steps them (Gauss–Seidel or Jacobi), and writes results, statistics and plots.
 
 // The general FMI 2.0 co-simulation library, re-exported under the names the studies use.
-pub use actccs_cosim::{algorithm, check, error, fmu_cache, import, spec, system};
+pub use actccs_cosim::{algorithm, check, error, fmu_cache, import, run_loop, spec, system};
 
 pub mod bench;
+pub mod budget;
+pub mod console;
 pub mod design;
+pub mod files;
+pub mod interrupt;
 pub mod monolithic;
 pub mod observer;
 pub mod report;

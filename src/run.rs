@@ -2,22 +2,27 @@
 //! `results.csv`, `summary.json` (docs/model.md §7) and the plots. A failure mid-run still leaves a
 //! valid CSV up to the last completed step and a summary that says why the run stopped.
 
-use std::fs::File;
-use std::io::BufWriter;
 use std::path::{Path, PathBuf};
 use std::sync::Arc;
-use std::time::{Duration, Instant};
 
-use indicatif::{ProgressBar, ProgressDrawTarget, ProgressStyle};
-use serde_json::json;
+use serde_json::{json, Value};
 
-use crate::algorithm::{self, seconds};
+use crate::algorithm;
+use crate::budget;
 use crate::error::RunError;
+use crate::files;
 use crate::fmu_cache::FmuCache;
-use crate::observer::statistics::{Sample, Statistics, StatsConfig, Summary};
+use crate::interrupt;
+use crate::observer::csv_writer::CsvWriter;
+use crate::observer::progress::Progress;
+pub use crate::observer::recorder::Recorded;
+use crate::observer::recorder::{Recorder, WHOLE_ROWS};
+use crate::observer::run_statistics::{self, RunStatistics};
+use crate::observer::statistics::{StatsConfig, Summary};
 use crate::report;
+use crate::run_loop::{self, Status};
 use crate::scenario::Loaded;
-use crate::system::{Signal, System};
+use crate::system::System;
 
 /// How to run.
 #[derive(Debug, Clone)]
@@ -30,20 +35,9 @@ pub struct RunOptions {
     /// Where to take unpacked FMUs from (a sweep's, shared by its runs); None: this run
     /// unpacks its own.
     pub fmus: Option<Arc<FmuCache>>,
-}
-
-/// The recorded series the figures are drawn from (at the CSV's output interval).
-#[derive(Debug, Clone, Default)]
-pub struct Recorded {
-    pub names: Vec<String>,
-    pub time: Vec<f64>,
-    pub columns: Vec<Vec<f64>>,
-}
-
-impl Recorded {
-    pub fn column(&self, name: &str) -> Option<&[f64]> {
-        self.names.iter().position(|n| n == name).map(|i| self.columns[i].as_slice())
-    }
+    /// Keep every recorded row in [`RunOutcome::recorded`] (validate's measurements); otherwise
+    /// a long run keeps a bounded envelope with every extreme, enough for the figures.
+    pub record_all: bool,
 }
 
 /// What a completed run produced.
@@ -52,6 +46,23 @@ pub struct RunOutcome {
     pub summary: Summary,
     pub recorded: Recorded,
     pub out_dir: PathBuf,
+    /// Why the run has no statistics (its window held no sample), if so: every statistic is
+    /// null in summary.json, and studies must not read the zeros of [`Self::summary`].
+    pub no_statistics: Option<String>,
+}
+
+impl RunOutcome {
+    /// The outcome, or the reason it has no statistics as an error (sweeps and validate count
+    /// such a run as failed).
+    pub fn with_statistics(self) -> Result<RunOutcome, RunError> {
+        match &self.no_statistics {
+            Some(why) => Err(RunError::Scenario {
+                file: self.out_dir.join("summary.json").display().to_string(),
+                message: why.clone(),
+            }),
+            None => Ok(self),
+        }
+    }
 }
 
 /// The catenary monitors recorded by default, beside every connected signal.
@@ -66,22 +77,6 @@ const MONITORS: &[&str] = &[
     "t_loss",
     "t_arcing",
     "gap_max",
-];
-
-/// Variables the statistics read at every communication point, when the instance exists.
-const STATS_VARIABLES: &[&str] = &[
-    "catenary.F_contact",
-    "catenary.contact",
-    "catenary.wire_present",
-    "catenary.gap",
-    "catenary.risk",
-    "catenary.dewired",
-    "trolleybus.x",
-    "controller.F_act",
-    "controller.mode",
-    "pantograph.v_head",
-    "pantograph.v_act",
-    "trolleybus.a2",
 ];
 
 /// The CSV columns: the scenario's, or every connected signal and the catenary monitors.
@@ -107,90 +102,33 @@ fn csv_columns(loaded: &Loaded) -> Vec<String> {
     cols
 }
 
-/// Reads the statistics' variables off the bus.
-struct StatsProbe {
-    f_contact: Signal,
-    contact: Signal,
-    wire_present: Signal,
-    gap: Signal,
-    risk: Signal,
-    f_act: Option<Signal>,
-    mode: Option<Signal>,
-    v_head: Option<Signal>,
-    v_act: Option<Signal>,
-    a2: Option<Signal>,
-    x: Option<Signal>,
-    dewired: Option<Signal>,
-}
+/// The keys `summary.json` has beside the statistics' ([`Summary::KEYS`]): how the run ended
+/// ("running" until it ends, then "ok", "terminated", "interrupted", "failed" or
+/// [`EMPTY_WINDOW`]), the error, the time reached, and the scenario it ran.
+pub const RUN_KEYS: &[&str] = &["status", "error", "t_end", "scenario_file", "scenario"];
 
-impl StatsProbe {
-    fn new(system: &System, vehicle_moves: bool) -> Option<StatsProbe> {
-        let get = |n: &str| system.signals.get(n).copied();
-        Some(StatsProbe {
-            f_contact: get("catenary.F_contact")?,
-            contact: get("catenary.contact")?,
-            wire_present: get("catenary.wire_present")?,
-            gap: get("catenary.gap")?,
-            risk: get("catenary.risk")?,
-            f_act: get("controller.F_act"),
-            mode: get("controller.mode"),
-            v_head: get("pantograph.v_head"),
-            v_act: get("pantograph.v_act"),
-            a2: get("trolleybus.a2").filter(|_| vehicle_moves),
-            x: get("trolleybus.x"),
-            dewired: get("catenary.dewired"),
-        })
-    }
-
-    fn sample(&self, t: f64, system: &System) -> Sample {
-        let bus = &system.bus;
-        let opt = |s: Option<Signal>| s.map(|s| bus.value(s));
-        Sample {
-            t,
-            f_contact: bus.value(self.f_contact),
-            contact: bus.value(self.contact) != 0.0,
-            wire_present: bus.value(self.wire_present) != 0.0,
-            gap: bus.value(self.gap),
-            risk: bus.value(self.risk) as i32,
-            f_act: opt(self.f_act),
-            mode: opt(self.mode).map(|m| m as i32),
-            v_head: opt(self.v_head).unwrap_or(0.0),
-            v_act: opt(self.v_act),
-            a2: opt(self.a2),
-            x: opt(self.x).unwrap_or(0.0),
-            dewired: opt(self.dewired).is_some_and(|d| d != 0.0),
-        }
-    }
-}
-
-fn progress_bar(quiet: bool, steps: u64) -> ProgressBar {
-    if quiet {
-        return ProgressBar::hidden();
-    }
-    let bar = ProgressBar::with_draw_target(Some(steps), ProgressDrawTarget::hidden());
-    bar.set_style(
-        ProgressStyle::with_template(
-            "{prefix} [{bar:40}] {percent:>3}% {elapsed_precise} eta {eta}",
-        )
-        .unwrap_or_else(|_| ProgressStyle::default_bar())
-        .progress_chars("=> "),
-    );
-    bar
-}
+/// The status of a run whose statistics window holds no sample (every statistic null).
+pub const EMPTY_WINDOW: &str = "empty_window";
 
 /// Writes the summary file, with the scenario and how the run ended.
 pub fn write_summary(
     out_dir: &Path,
     loaded: &Loaded,
     summary: &Summary,
-    failure: Option<&str>,
+    status: &str,
+    error: Option<&str>,
     t_end: f64,
 ) -> Result<(), RunError> {
     let path = out_dir.join("summary.json");
     let mut value = serde_json::to_value(summary).map_err(|e| RunError::io(&path, e))?;
     if let Some(map) = value.as_object_mut() {
-        map.insert("status".into(), json!(if failure.is_some() { "failed" } else { "ok" }));
-        map.insert("error".into(), json!(failure));
+        if status == EMPTY_WINDOW {
+            for key in Summary::KEYS.iter().filter(|k| !["samples", "window_s"].contains(k)) {
+                map.insert(key.to_string(), Value::Null);
+            }
+        }
+        map.insert("status".into(), json!(status));
+        map.insert("error".into(), json!(error));
         map.insert("t_end".into(), json!(t_end));
         map.insert("scenario_file".into(), json!(loaded.file));
         map.insert(
@@ -199,7 +137,7 @@ pub fn write_summary(
         );
     }
     let text = serde_json::to_string_pretty(&value).map_err(|e| RunError::io(&path, e))?;
-    std::fs::write(&path, text + "\n").map_err(|e| RunError::io(&path, e))
+    files::replace(&path, (text + "\n").as_bytes()).map_err(|e| RunError::io(&path, e))
 }
 
 /// Runs one scenario into `opts.out_dir`.
@@ -208,9 +146,8 @@ pub fn run(loaded: &Loaded, opts: &RunOptions) -> Result<RunOutcome, RunError> {
     std::fs::create_dir_all(&opts.out_dir).map_err(|e| RunError::io(&opts.out_dir, e))?;
     let columns = csv_columns(loaded);
     let mut observed = columns.clone();
-    for v in STATS_VARIABLES {
-        let instance = v.split_once('.').map(|(i, _)| i).unwrap_or_default();
-        if scenario.instances.contains_key(instance) && !observed.iter().any(|o| o == v) {
+    for v in run_statistics::variables(|i| scenario.instances.contains_key(i)) {
+        if !observed.iter().any(|o| o == v) {
             observed.push(v.to_string());
         }
     }
@@ -224,7 +161,12 @@ pub fn run(loaded: &Loaded, opts: &RunOptions) -> Result<RunOutcome, RunError> {
         _ => {}
     }
     report::remove_run_figures(&opts.out_dir)?;
-    let setup = System::build_with(&loaded.system_spec(), &observed, opts.fmus.as_deref())
+    let stats_config = StatsConfig { stats_from: scenario.stats_from, step: scenario.step };
+    // Until it ends, the summary says the run is under way (a killed run leaves it so).
+    let empty = Summary::empty();
+    write_summary(&opts.out_dir, loaded, &empty, "running", None, scenario.start_time)?;
+    let setup = budget::check(loaded, columns.len(), &opts.out_dir)
+        .and_then(|()| System::build_with(&loaded.system_spec(), &observed, opts.fmus.as_deref()))
         .and_then(|mut system| {
             let order = system.gauss_seidel_order();
             algorithm::initialize(&mut system, &order, scenario.init_iterations)?;
@@ -234,16 +176,12 @@ pub fn run(loaded: &Loaded, opts: &RunOptions) -> Result<RunOutcome, RunError> {
     let (mut system, order) = match setup {
         Ok(ready) => ready,
         Err(e) => {
-            let empty = Statistics::new(StatsConfig {
-                stats_from: scenario.stats_from,
-                step: scenario.step,
-            })
-            .summary();
             // The setup error is the one to report, even if the summary cannot be written.
             let _ = write_summary(
                 &opts.out_dir,
                 loaded,
                 &empty,
+                "failed",
                 Some(&e.to_string()),
                 scenario.start_time,
             );
@@ -254,88 +192,57 @@ pub fn run(loaded: &Loaded, opts: &RunOptions) -> Result<RunOutcome, RunError> {
     let vehicle_moves = scenario.instances.get("trolleybus").is_some_and(|t| {
         t.parameters.get("suspension").and_then(toml::Value::as_bool).unwrap_or(true)
     });
-    let probe = StatsProbe::new(&system, vehicle_moves);
-    let mut stats =
-        Statistics::new(StatsConfig { stats_from: scenario.stats_from, step: scenario.step });
-
-    let file = File::create(&csv_path).map_err(|e| RunError::io(&csv_path, e))?;
-    let mut csv = csv::Writer::from_writer(BufWriter::new(file));
-    let header: Vec<&str> =
-        std::iter::once("time").chain(columns.iter().map(String::as_str)).collect();
-    csv.write_record(&header).map_err(|e| RunError::io(&csv_path, e))?;
-    let column_signals: Vec<Signal> = columns.iter().map(|c| system.signals[c]).collect();
-    let (start_ns, step_ns, n_steps) = scenario.time_grid();
     let every = scenario.output_every();
-    // Every row the loop records (t = start, every `every`-th step, the last), reserved up front
-    // so that recording does not reallocate during the run.
-    let rows = 1 + (n_steps / every + 1) as usize;
-    let mut recorded = Recorded {
-        names: columns.clone(),
-        time: Vec::with_capacity(rows),
-        columns: (0..columns.len()).map(|_| Vec::with_capacity(rows)).collect(),
-    };
-    // The row's fields, each formatted into its own reused String: no allocation per row.
-    let mut row: Vec<String> = (0..=columns.len()).map(|_| String::with_capacity(32)).collect();
-    let mut record_row = |t: f64,
-                          system: &System,
-                          csv: &mut csv::Writer<BufWriter<File>>,
-                          recorded: &mut Recorded|
-     -> Result<(), RunError> {
-        use std::fmt::Write as _;
-        row[0].clear();
-        let _ = write!(row[0], "{t}");
-        recorded.time.push(t);
-        for (i, s) in column_signals.iter().enumerate() {
-            let v = system.bus.value(*s);
-            row[i + 1].clear();
-            let _ = write!(row[i + 1], "{v}");
-            recorded.columns[i].push(v);
-        }
-        csv.write_record(&row).map_err(|e| RunError::io(&csv_path, e))
-    };
-
-    record_row(seconds(start_ns), &system, &mut csv, &mut recorded)?;
-    if let Some(p) = &probe {
-        stats.push(&p.sample(seconds(start_ns), &system));
-    }
-    let bar = progress_bar(opts.quiet, n_steps);
-    bar.set_prefix(scenario.name.clone());
-    let started = Instant::now();
-    let mut shown = false;
-    let mut failure: Option<RunError> = None;
-    let mut t_end = seconds(start_ns);
-    for k in 0..n_steps {
-        let t_ns = start_ns + k as i64 * step_ns;
-        if let Err(e) = algorithm::step(&mut system, scenario.algorithm, &order, t_ns, step_ns) {
-            failure = Some(e.in_scenario(&loaded.file));
-            break;
-        }
-        let t = seconds(t_ns + step_ns);
-        t_end = t;
-        if let Some(p) = &probe {
-            stats.push(&p.sample(t, &system));
-        }
-        if (k + 1) % every == 0 || k + 1 == n_steps {
-            record_row(t, &system, &mut csv, &mut recorded)?;
-        }
-        if k % 256 == 0 {
-            if !shown && !opts.quiet && started.elapsed() > Duration::from_secs(1) {
-                bar.set_draw_target(ProgressDrawTarget::stderr());
-                shown = true;
-            }
-            bar.set_position(k);
-        }
-    }
-    bar.finish_and_clear();
-    csv.flush().map_err(|e| RunError::io(&csv_path, e))?;
+    let mut stats = RunStatistics::new(stats_config, vehicle_moves);
+    let mut csv = CsvWriter::create(&csv_path, &columns, every)?;
+    let whole = if opts.record_all { None } else { Some(WHOLE_ROWS) };
+    let mut recorder = Recorder::new(&columns, every, whole);
+    let mut progress = Progress::new(&scenario.name, opts.quiet);
+    let end = run_loop::run(
+        &mut system,
+        scenario.algorithm,
+        &order,
+        &scenario.grid(),
+        &mut [&mut csv, &mut stats, &mut recorder, &mut progress],
+        Some(interrupt::flag()),
+    )?;
     let summary = stats.summary();
-    let message = failure.as_ref().map(|e| e.to_string());
-    write_summary(&opts.out_dir, loaded, &summary, message.as_deref(), t_end)?;
+    let status = end.status.word();
+    // The CSV's last row is the last point the run reached (on_end wrote it if need be).
+    let t_end = if end.status.bus_is_consistent() { csv.last_row_time() } else { end.t_end };
+    let failure = match end.status {
+        Status::Failed(e) => Some(e.in_scenario(&loaded.file)),
+        Status::Interrupted => Some(RunError::Interrupted { time: t_end }),
+        _ => None,
+    };
+    // Counters of an empty window would read as "no separation, no risk": they are null
+    // instead, and the status says why.
+    let no_statistics = (failure.is_none() && stats.window_is_empty()).then(|| {
+        format!(
+            "the statistics window is empty: no sample with t >= stats_from = {} s (the run ends \
+             at {t_end} s), the wire present and no planned de-wirement under way; every \
+             statistic is null",
+            scenario.stats_from
+        )
+    });
+    let status = if no_statistics.is_some() { EMPTY_WINDOW } else { status };
+    let message = failure.as_ref().map(|e| e.to_string()).or_else(|| no_statistics.clone());
+    write_summary(&opts.out_dir, loaded, &summary, status, message.as_deref(), t_end)?;
     if let Some(e) = failure {
+        // A stopped run's instances are in a valid state: they are told to terminate (a failed
+        // one's may not be, and are only freed).
+        if matches!(e, RunError::Interrupted { .. }) {
+            let _ = algorithm::terminate(&mut system);
+        }
         return Err(e);
     }
     algorithm::terminate(&mut system).map_err(|e| e.in_scenario(&loaded.file))?;
-    let outcome = RunOutcome { summary, recorded, out_dir: opts.out_dir.clone() };
+    let outcome = RunOutcome {
+        summary,
+        recorded: recorder.finish(),
+        out_dir: opts.out_dir.clone(),
+        no_statistics,
+    };
     if opts.plots {
         report::plot_run(&outcome, loaded, &mut system)?;
     }

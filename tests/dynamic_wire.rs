@@ -142,8 +142,17 @@ fn passive(wire_model: i32, sets: &[&str], dir: &Path) -> RunOutcome {
     let mut overrides: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
     overrides.push(format!("catenary.wire_model={wire_model}"));
     let loaded = scenario::load(&example, &overrides).unwrap();
-    run(&loaded, &RunOptions { out_dir: dir.to_path_buf(), quiet: true, plots: false, fmus: None })
-        .unwrap()
+    run(
+        &loaded,
+        &RunOptions {
+            out_dir: dir.to_path_buf(),
+            quiet: true,
+            plots: false,
+            fmus: None,
+            record_all: false,
+        },
+    )
+    .unwrap()
 }
 
 #[test]

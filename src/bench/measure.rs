@@ -9,6 +9,7 @@ use serde_json::Value;
 
 use crate::algorithm;
 use crate::run::{run, RunOptions};
+use crate::run_loop::{self, Status};
 use crate::scenario::{Algorithm, Loaded};
 use crate::sweep::{self, Base, Sweep, SweepOptions};
 use crate::system::System;
@@ -107,8 +108,13 @@ pub fn scratch(prefix: &str) -> Result<tempfile::TempDir, String> {
 /// summary. (Wall, CPU) seconds of the whole call.
 pub fn time_run(loaded: &Loaded) -> Result<(f64, f64), String> {
     let dir = scratch("actccs-bench-run-")?;
-    let opts =
-        RunOptions { out_dir: dir.path().to_path_buf(), quiet: true, plots: false, fmus: None };
+    let opts = RunOptions {
+        out_dir: dir.path().to_path_buf(),
+        quiet: true,
+        plots: false,
+        fmus: None,
+        record_all: false,
+    };
     let (wall, cpu, _) = timed(|| run(loaded, &opts).map_err(|e| e.to_string()))?;
     Ok((wall, cpu))
 }
@@ -159,7 +165,7 @@ impl MasterPhases {
     }
 }
 
-/// The master's own loop on the system built from `loaded`.
+/// The run loop without observers on the system built from `loaded`.
 pub fn time_master(loaded: &Loaded, algorithm: Algorithm) -> Result<MasterPhases, String> {
     let s = &loaded.scenario;
     let t0 = Instant::now();
@@ -169,10 +175,11 @@ pub fn time_master(loaded: &Loaded, algorithm: Algorithm) -> Result<MasterPhases
     let c1 = process_cpu();
     algorithm::initialize(&mut system, &order, s.init_iterations).map_err(|e| e.to_string())?;
     let t2 = Instant::now();
-    let (start, h, n) = s.time_grid();
-    for k in 0..n {
-        algorithm::step(&mut system, algorithm, &order, start + k as i64 * h, h)
-            .map_err(|e| e.to_string())?;
+    let grid = s.grid();
+    let end = run_loop::run(&mut system, algorithm, &order, &grid, &mut [], None)
+        .map_err(|e| e.to_string())?;
+    if let Status::Failed(e) = end.status {
+        return Err(e.to_string());
     }
     let t3 = Instant::now();
     let cpu = process_cpu() - c1;
@@ -181,7 +188,7 @@ pub fn time_master(loaded: &Loaded, algorithm: Algorithm) -> Result<MasterPhases
         build: (t1 - t0).as_secs_f64(),
         init: (t2 - t1).as_secs_f64(),
         steps: (t3 - t2).as_secs_f64(),
-        n_steps: n,
+        n_steps: end.steps,
         cpu,
     })
 }
@@ -290,7 +297,14 @@ pub fn sweep_times(axes: &[String], stop_time: f64, n: usize) -> Result<SweepTim
     for rep in 0..n.max(1) {
         for jobs in [1usize, 2] {
             let out_dir = tmp.path().join(format!("sweep-{jobs}-{rep}"));
-            let opts = SweepOptions { out_dir, jobs, shard: None, keep_runs: false, quiet: true };
+            let opts = SweepOptions {
+                out_dir,
+                jobs,
+                shard: None,
+                keep_runs: false,
+                quiet: true,
+                resume: false,
+            };
             let (dt, cpu, report) =
                 timed(|| sweep::execute(&sweep, &opts).map_err(|e| e.to_string()))?;
             if !report.failed.is_empty() {

@@ -247,6 +247,44 @@ pub struct Summary {
     pub dewirements: Vec<Dewirement>,
 }
 
+impl Summary {
+    /// The summary of a run without samples (before it starts, or when setup fails): it does
+    /// not depend on the configuration, so none is asked for (and no MTVV window allocated).
+    pub fn empty() -> Summary {
+        Statistics::new(StatsConfig { stats_from: 0.0, step: MTVV_TAU }).summary()
+    }
+
+    /// The keys of a serialized summary, in field order: the one list that tests, docs and
+    /// readers of `summary.json` go by (a unit test holds it to the serialization).
+    pub const KEYS: &'static [&'static str] = &[
+        "F_contact_mean",
+        "F_contact_std",
+        "F_contact_rms",
+        "F_contact_max",
+        "F_contact_min",
+        "F_contact_stat_max",
+        "F_contact_stat_min",
+        "contact_loss_pct",
+        "n_separations",
+        "gap_max_mm",
+        "t_arcing",
+        "n_arcs",
+        "risk_max",
+        "F_act_min",
+        "F_act_max",
+        "dF_act_dt_max",
+        "v_head_max",
+        "v_act_max",
+        "a2_rms",
+        "a2_rms_wk",
+        "a2_mtvv",
+        "samples",
+        "window_s",
+        "dewire",
+        "dewirements",
+    ];
+}
+
 #[derive(Debug, Clone)]
 struct DewireTracker {
     ev: DewireEvent,
@@ -625,33 +663,7 @@ mod tests {
         let json = serde_json::to_value(&s).unwrap();
         let mut keys: Vec<_> = json.as_object().unwrap().keys().cloned().collect();
         keys.sort();
-        let mut want = vec![
-            "F_contact_mean",
-            "F_contact_std",
-            "F_contact_rms",
-            "F_contact_max",
-            "F_contact_min",
-            "F_contact_stat_max",
-            "F_contact_stat_min",
-            "contact_loss_pct",
-            "n_separations",
-            "gap_max_mm",
-            "t_arcing",
-            "n_arcs",
-            "risk_max",
-            "F_act_min",
-            "F_act_max",
-            "dF_act_dt_max",
-            "v_head_max",
-            "v_act_max",
-            "a2_rms",
-            "a2_rms_wk",
-            "a2_mtvv",
-            "samples",
-            "window_s",
-            "dewire",
-            "dewirements",
-        ];
+        let mut want = Summary::KEYS.to_vec();
         want.sort();
         assert_eq!(keys, want);
         // empty window → nulls, counters 0
