@@ -11,6 +11,7 @@ pub mod observer;
 pub mod report;
 pub mod run;
 pub mod scenario;
+pub mod simulate_cli;
 pub mod ssp;
 pub mod studies;
 pub mod sweep;

@@ -92,6 +92,10 @@ enum Command {
         #[arg(long = "set", value_name = "KEY=VALUE")]
         set: Vec<String>,
     },
+    /// Simulate one FMU on its own (any FMI 2.0 Co-Simulation FMU), as `fmpy simulate` does:
+    /// times from the options or the FMU's DefaultExperiment, inputs from a cross-check style
+    /// CSV, results as DIR/<model>_out.csv in the FMI Cross-Check's CSV format.
+    Simulate(actccs::simulate_cli::SimulateArgs),
     /// Check FMI 2.0 Co-Simulation conformance of .fmu files (ours or any other): the
     /// modelDescription rules, the lifecycle, every illegal call in every state, FMU states.
     /// Exits non-zero if any check fails.
@@ -128,6 +132,7 @@ fn main() -> ExitCode {
         Command::Check(args) => return actccs::check::cli::main(&args),
         Command::CheckChild(args) => return actccs::check::cli::child(&args),
         Command::Validate(args) => return actccs::validate::main(args),
+        Command::Simulate(args) => return actccs::simulate_cli::main(&args),
         Command::Run { scenario: file, out, mut set, algorithm, quiet, no_plots } => {
             if let Some(a) = algorithm {
                 set.push(format!("algorithm=\"{a}\""));

@@ -8,12 +8,12 @@ use std::collections::BTreeMap;
 use std::io::Write as _;
 use std::path::{Path, PathBuf};
 
-use actccs_fmi2::{Causality, VarType};
+use actccs_fmi2::VarType;
 use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
 use quick_xml::Writer;
 
 use crate::error::RunError;
-use crate::import::{Fmu, ImportError};
+use crate::import::{Causality, Fmu, ImportError};
 use crate::scenario::resolve_fmu;
 use crate::scenario::{Algorithm, InstanceSpec, Loaded, Scenario};
 

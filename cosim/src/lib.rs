@@ -7,8 +7,10 @@
 
 pub mod algorithm;
 pub mod check;
+pub mod csv_io;
 pub mod error;
 pub mod fmu_cache;
 pub mod import;
+pub mod simulate;
 pub mod spec;
 pub mod system;

@@ -16,6 +16,24 @@ pub enum StartValue {
     String(String),
 }
 
+impl StartValue {
+    /// A value typed on a command line (`--set NAME=VALUE`): `true`/`false`, an integer, a
+    /// number, else text (surrounding double quotes removed), e.g. an Enumeration item's name.
+    pub fn parse(text: &str) -> StartValue {
+        let t = text.trim();
+        match t {
+            "true" => StartValue::Boolean(true),
+            "false" => StartValue::Boolean(false),
+            _ => t.parse::<i64>().map(StartValue::Integer).unwrap_or_else(|_| {
+                t.parse::<f64>().map(StartValue::Real).unwrap_or_else(|_| {
+                    let unquoted = t.strip_prefix('"').and_then(|u| u.strip_suffix('"'));
+                    StartValue::String(unquoted.unwrap_or(t).to_string())
+                })
+            }),
+        }
+    }
+}
+
 impl fmt::Display for StartValue {
     fn fmt(&self, f: &mut fmt::Formatter<'_>) -> fmt::Result {
         match self {

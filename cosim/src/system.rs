@@ -7,7 +7,9 @@ use std::collections::HashMap;
 use std::path::PathBuf;
 use std::sync::Arc;
 
-use actccs_fmi2::{Causality, VarType};
+use actccs_fmi2::VarType;
+
+use crate::import::Causality;
 
 use crate::error::RunError;
 use crate::fmu_cache::FmuCache;
@@ -27,6 +29,8 @@ pub struct Bus {
     pub reals: Vec<f64>,
     pub integers: Vec<i32>,
     pub booleans: Vec<bool>,
+    /// String signals: recorded, never connected.
+    pub strings: Vec<String>,
 }
 
 impl Bus {
@@ -37,6 +41,19 @@ impl Bus {
             VarType::Integer => f64::from(self.integers[s.index]),
             VarType::Boolean => f64::from(u8::from(self.booleans[s.index])),
             VarType::String => f64::NAN,
+        }
+    }
+
+    /// A signal's value as a CSV field: numbers as [`Bus::value`] prints them (Booleans 0/1,
+    /// the form FMPy and the cross-check CSV use), Strings as their text (the CSV writer quotes).
+    pub fn write_field(&self, s: Signal, out: &mut String) {
+        use std::fmt::Write as _;
+        out.clear();
+        match s.var_type {
+            VarType::String => out.push_str(&self.strings[s.index]),
+            _ => {
+                let _ = write!(out, "{}", self.value(s));
+            }
         }
     }
 }
@@ -54,6 +71,8 @@ struct Transfers {
     boolean_vrs: Vec<u32>,
     boolean_slots: Vec<usize>,
     boolean_buffer: Vec<bool>,
+    string_vrs: Vec<u32>,
+    string_slots: Vec<usize>,
 }
 
 impl Transfers {
@@ -74,7 +93,10 @@ impl Transfers {
                 self.boolean_slots.push(signal.index);
                 self.boolean_buffer.push(false);
             }
-            VarType::String => {}
+            VarType::String => {
+                self.string_vrs.push(vr);
+                self.string_slots.push(signal.index);
+            }
         }
     }
 }
@@ -114,6 +136,12 @@ impl Instance {
             self.slave.get_boolean(&r.boolean_vrs, &mut r.boolean_buffer)?;
             for (slot, v) in r.boolean_slots.iter().zip(&r.boolean_buffer) {
                 bus.booleans[*slot] = *v;
+            }
+        }
+        if !r.string_vrs.is_empty() {
+            let values = self.slave.get_string(&r.string_vrs)?;
+            for (slot, v) in r.string_slots.iter().zip(values) {
+                bus.strings[*slot] = v;
             }
         }
         Ok(())
@@ -178,10 +206,12 @@ fn find_variable<'a>(
     })
 }
 
-/// Converts a start value to the type of `var` and sets it.
+/// Converts a start value to the type of `var` and sets it: an Integer is accepted for a Real,
+/// an item name or value for an Enumeration, 0/1 for a Boolean.
 fn set_start(
     slave: &mut Slave,
     instance: &str,
+    desc: &ModelDescription,
     var: &ScalarVariable,
     value: &StartValue,
     file: &str,
@@ -195,6 +225,19 @@ fn set_start(
         ),
     };
     let vr = [var.value_reference];
+    if let (Some(e), StartValue::String(item)) = (desc.enumeration_of(var), value) {
+        let names: Vec<&str> = e.items.iter().map(|i| i.name.as_str()).collect();
+        let v = e.value_of(item).ok_or_else(|| RunError::Scenario {
+            file: file.to_string(),
+            message: format!(
+                "{instance}.{}: {value} is not an item of Enumeration '{}' ({})",
+                var.name,
+                e.name,
+                names.join(", ")
+            ),
+        })?;
+        return slave.set_integer(&vr, &[v]).map_err(|e| RunError::Fmi { time: None, error: e });
+    }
     let result = match (var.var_type, value) {
         (VarType::Real, StartValue::Real(x)) => slave.set_real(&vr, &[*x]),
         (VarType::Real, StartValue::Integer(i)) => slave.set_real(&vr, &[*i as f64]),
@@ -202,6 +245,7 @@ fn set_start(
             slave.set_integer(&vr, &[i32::try_from(*i).map_err(|_| mismatch())?])
         }
         (VarType::Boolean, StartValue::Boolean(b)) => slave.set_boolean(&vr, &[*b]),
+        (VarType::Boolean, StartValue::Integer(i @ (0 | 1))) => slave.set_boolean(&vr, &[*i == 1]),
         (VarType::String, StartValue::String(text)) => slave.set_string(&vr, &[text.as_str()]),
         _ => return Err(mismatch()),
     };
@@ -254,15 +298,17 @@ impl System {
             for (param, value) in start_values {
                 let var = find_variable(fmu.description(), name, param, file)?;
                 if !matches!(var.causality, Causality::Parameter | Causality::Input) {
+                    let why = if var.causality == Causality::Independent {
+                        "the independent variable (time comes from the master)".to_string()
+                    } else {
+                        format!("causality=\"{}\", not a parameter or input", var.causality.name())
+                    };
                     return Err(RunError::Scenario {
                         file: file.to_string(),
-                        message: format!(
-                            "{name}.{param} is an {:?}, not a parameter or input: it cannot be set",
-                            var.causality
-                        ),
+                        message: format!("{name}.{param} is {why}: it cannot be set"),
                     });
                 }
-                set_start(&mut slave, name, var, value, file)?;
+                set_start(&mut slave, name, fmu.description(), var, value, file)?;
             }
             instances.push(Instance {
                 name: name.clone(),
@@ -303,7 +349,10 @@ impl System {
                     bus.booleans.push(false);
                     bus.booleans.len() - 1
                 }
-                VarType::String => 0,
+                VarType::String => {
+                    bus.strings.push(String::new());
+                    bus.strings.len() - 1
+                }
             };
             Signal { var_type: t, index }
         };
@@ -322,10 +371,16 @@ impl System {
                 message: format!("connection {from} -> {to}: {why}"),
             };
             if fvar.causality != Causality::Output {
-                return Err(refuse(format!("{from} is not an output ({:?})", fvar.causality)));
+                return Err(refuse(format!(
+                    "{from} is not an output (causality=\"{}\")",
+                    fvar.causality.name()
+                )));
             }
             if tvar.causality != Causality::Input {
-                return Err(refuse(format!("{to} is not an input ({:?})", tvar.causality)));
+                return Err(refuse(format!(
+                    "{to} is not an input (causality=\"{}\")",
+                    tvar.causality.name()
+                )));
             }
             if fvar.var_type != tvar.var_type {
                 return Err(refuse(format!(
@@ -375,12 +430,6 @@ impl System {
             let (i, v) = index_of(&instances, name)?;
             let var =
                 find_variable(instances[i].description(), &instances[i].name, &v, file)?.clone();
-            if var.var_type == VarType::String {
-                return Err(RunError::Scenario {
-                    file: file.to_string(),
-                    message: format!("{name}: String variables cannot be recorded"),
-                });
-            }
             let s = new_signal(&mut bus, var.var_type);
             signals.insert(name.clone(), s);
             instances[i].reads.add(var.value_reference, s);

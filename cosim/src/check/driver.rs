@@ -155,7 +155,9 @@ impl<'a> Target<'a> {
         trace("fmi2Instantiate");
         let inst = self
             .raw
-            .instantiate(&format!("check{n}"), &self.guid, &self.resource_uri, false)
+            // Logging on: a FAIL quotes what the FMU says about it (many FMUs, e.g. pythonfmu's,
+            // log nothing with logging off).
+            .instantiate(&format!("check{n}"), &self.guid, &self.resource_uri, true)
             .map_err(|log| {
                 format!("fmi2Instantiate returned NULL: {}", messages(&log.take_all()))
             })?;
@@ -379,7 +381,9 @@ impl<'a> Target<'a> {
         Ok(out)
     }
 
-    /// `n` steps from `time`, the outputs after each.
+    /// `n` steps from `time`, the outputs after each; fewer when the FMU ends the simulation
+    /// (fmi2DoStep returns fmi2Discard and fmi2GetBooleanStatus(fmi2Terminated) is true, FMI
+    /// 2.0 §4.2.3: a legal end, not a failure).
     pub fn steps(
         &self,
         inst: &mut RawInstance<'_>,
@@ -389,8 +393,24 @@ impl<'a> Target<'a> {
         let mut trace_out = Vec::with_capacity(n);
         for k in 0..n {
             let t = *time;
-            self.ok(inst, "fmi2DoStep", |i| i.do_step(t, self.step, false))
-                .map_err(|e| format!("step {} at t = {t}: {e}", k + 1))?;
+            trace("fmi2DoStep");
+            let mark = inst.log().mark();
+            let s = inst.do_step(t, self.step, false);
+            if s == 2 {
+                trace("fmi2GetBooleanStatus");
+                if inst.boolean_status(FMI2_TERMINATED) == (0, true) {
+                    inst.log().take_since(mark);
+                    break;
+                }
+            }
+            if !succeeded(s) {
+                return Err(format!(
+                    "step {} at t = {t}: fmi2DoStep returned {}: {}",
+                    k + 1,
+                    status_name(s),
+                    messages(&inst.log().take_since(mark))
+                ));
+            }
             *time = t + self.step;
             trace_out.push(self.read_outputs(inst)?);
         }

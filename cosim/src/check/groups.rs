@@ -241,10 +241,19 @@ fn lifecycle(t: &Target<'_>, sink: &mut Sink<'_>) {
     begin("lifecycle.run");
     let first = match full_run(t, &mut inst, n) {
         Ok(r) => {
+            let ended = if r.steps.len() < n {
+                format!(
+                    " (the FMU ended the simulation after {} steps: fmi2Discard with \
+                     fmi2Terminated, a legal end)",
+                    r.steps.len()
+                )
+            } else {
+                String::new()
+            };
             sink.put(Finding::pass(
                 "lifecycle.run",
                 format!(
-                    "setup, initialization, {n} steps of {} s reading {} outputs, terminate",
+                    "setup, initialization, {n} steps of {} s reading {} outputs, terminate{ended}",
                     t.step,
                     output_names(t).len()
                 ),
@@ -293,7 +302,8 @@ fn lifecycle(t: &Target<'_>, sink: &mut Sink<'_>) {
                 (t.instance_in(State::StepComplete)?, t.instance_in(State::StepComplete)?);
             let (mut ta, mut tb) = (a.time, b.time);
             let (mut ra, mut rb) = (Vec::new(), Vec::new());
-            for _ in 0..n {
+            // As many steps as the first run made (fewer than n when the FMU ended it).
+            for _ in 0..first.steps.len() {
                 ra.extend(t.steps(&mut a.instance, &mut ta, 1)?);
                 rb.extend(t.steps(&mut b.instance, &mut tb, 1)?);
             }

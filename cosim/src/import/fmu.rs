@@ -12,7 +12,7 @@ use std::sync::Arc;
 
 use actccs_fmi2::ffi::{
     fmi2Boolean, fmi2Byte, fmi2CallbackFunctions, fmi2Component, fmi2FMUstate, fmi2String,
-    FMI2_CO_SIMULATION, FMI2_FALSE, FMI2_TRUE,
+    FMI2_CO_SIMULATION, FMI2_FALSE, FMI2_LAST_SUCCESSFUL_TIME, FMI2_TERMINATED, FMI2_TRUE,
 };
 use libloading::Library;
 use tempfile::TempDir;
@@ -778,11 +778,57 @@ impl Slave {
     }
 
     /// fmi2DoStep with noSetFMUStatePriorToCurrentPoint = fmi2False (the master may roll back).
+    /// fmi2Discard comes back as an error of status Discard: ask [`Slave::terminated`] and
+    /// [`Slave::last_successful_time`] what it means. fmi2Pending (an asynchronous step, which
+    /// this master never asks for: it gives no fmi2StepFinished callback) is refused with a
+    /// message saying so.
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), FmiError> {
         let mark = self.log.mark();
         // SAFETY: a live component of this library; scalar arguments only.
         let raw = unsafe { (self.functions().do_step)(self.component, t, h, FMI2_FALSE) };
-        self.check("fmi2DoStep", mark, raw)
+        let result = self.check("fmi2DoStep", mark, raw);
+        if let Err(mut e) = result {
+            if e.status == Status::Pending {
+                e.messages.push(importer_record(
+                    &self.name,
+                    "fmi2Pending: an asynchronous fmi2DoStep is not supported (this master \
+                     calls fmi2DoStep synchronously and gives no fmi2StepFinished callback)"
+                        .into(),
+                ));
+            }
+            return Err(e);
+        }
+        Ok(())
+    }
+
+    /// fmi2GetBooleanStatus(fmi2Terminated): after fmi2Discard from fmi2DoStep, whether the FMU
+    /// asks to end the simulation (FMI 2.0 §4.2.3).
+    pub fn terminated(&mut self) -> Result<bool, FmiError> {
+        let mark = self.log.mark();
+        let mut value: fmi2Boolean = FMI2_FALSE;
+        // SAFETY: a live component; `value` is a writable fmi2Boolean.
+        let raw = unsafe {
+            (self.functions().get_boolean_status)(self.component, FMI2_TERMINATED, &mut value)
+        };
+        self.check("fmi2GetBooleanStatus", mark, raw)?;
+        Ok(value != FMI2_FALSE)
+    }
+
+    /// fmi2GetRealStatus(fmi2LastSuccessfulTime): after fmi2Discard, the time up to which the
+    /// FMU computed.
+    pub fn last_successful_time(&mut self) -> Result<f64, FmiError> {
+        let mark = self.log.mark();
+        let mut value = f64::NAN;
+        // SAFETY: a live component; `value` is a writable fmi2Real.
+        let raw = unsafe {
+            (self.functions().get_real_status)(
+                self.component,
+                FMI2_LAST_SUCCESSFUL_TIME,
+                &mut value,
+            )
+        };
+        self.check("fmi2GetRealStatus", mark, raw)?;
+        Ok(value)
     }
 
     fn require_state_support(

@@ -16,10 +16,11 @@ pub mod model_description;
 /// Raw FMI calls in any order, for conformance tools (`actccs check`, tests): no guarantees.
 pub mod raw;
 
-pub use actccs_fmi2::{Causality, Initial, VarType, Variability};
+pub use actccs_fmi2::{Initial, VarType, Variability};
 pub use error::{FmiError, ImportError, Status};
 pub use fmu::{Fmu, FmuState, Slave};
 pub use logger::LogRecord;
 pub use model_description::{
-    CoSimulation, DefaultExperiment, ModelDescription, ScalarVariable, Unknown,
+    Causality, CoSimulation, DefaultExperiment, EnumerationItem, EnumerationType, ModelDescription,
+    ScalarVariable, Unknown,
 };

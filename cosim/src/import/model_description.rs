@@ -8,12 +8,63 @@
 use std::collections::HashSet;
 use std::path::{Path, PathBuf};
 
-use actccs_fmi2::{Causality, Initial, VarType, Variability};
+use actccs_fmi2::{Initial, VarType, Variability};
 use quick_xml::events::Event;
 use quick_xml::Reader;
 use serde::Deserialize;
 
 use super::error::ImportError;
+
+/// FMI 2.0 causality as an importer sees it: the export layer's five and `independent` (the
+/// variable time; never settable, its value comes from the master).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
+pub enum Causality {
+    Parameter,
+    CalculatedParameter,
+    Input,
+    Output,
+    Local,
+    Independent,
+}
+
+impl Causality {
+    /// The attribute value, e.g. `calculatedParameter`.
+    pub fn name(self) -> &'static str {
+        match self {
+            Causality::Parameter => "parameter",
+            Causality::CalculatedParameter => "calculatedParameter",
+            Causality::Input => "input",
+            Causality::Output => "output",
+            Causality::Local => "local",
+            Causality::Independent => "independent",
+        }
+    }
+}
+
+/// A TypeDefinitions/SimpleType with an Enumeration: its items in document order.
+#[derive(Debug, Clone, PartialEq)]
+pub struct EnumerationType {
+    pub name: String,
+    pub items: Vec<EnumerationItem>,
+}
+
+#[derive(Debug, Clone, PartialEq)]
+pub struct EnumerationItem {
+    pub name: String,
+    pub value: i32,
+}
+
+impl EnumerationType {
+    /// The value of the item `name`.
+    pub fn value_of(&self, name: &str) -> Option<i32> {
+        self.items.iter().find(|i| i.name == name).map(|i| i.value)
+    }
+
+    /// The name of the item with `value`.
+    pub fn name_of(&self, value: i32) -> Option<&str> {
+        self.items.iter().find(|i| i.value == value).map(|i| i.name.as_str())
+    }
+}
 
 #[derive(Debug, Clone, PartialEq)]
 pub struct ModelDescription {
@@ -23,6 +74,8 @@ pub struct ModelDescription {
     pub description: Option<String>,
     pub co_simulation: CoSimulation,
     pub default_experiment: Option<DefaultExperiment>,
+    /// TypeDefinitions that are Enumerations (the only ones the master needs: item names).
+    pub enumerations: Vec<EnumerationType>,
     /// The names of LogCategories/Category, in document order.
     pub log_categories: Vec<String>,
     /// ModelVariables/ScalarVariable in document order: `variables[i]` has index i + 1.
@@ -53,13 +106,16 @@ pub struct ScalarVariable {
     pub name: String,
     pub value_reference: u32,
     pub description: Option<String>,
-    /// Default `local` (FMI 2.0). `independent` is rejected: [`Causality`] has no such variant.
+    /// Default `local` (FMI 2.0).
     pub causality: Causality,
     /// Default `continuous` (FMI 2.0).
     pub variability: Variability,
     pub initial: Option<Initial>,
     /// `Enumeration` variables are [`VarType::Integer`] (they are accessed with fmi2Get/SetInteger).
     pub var_type: VarType,
+    /// For an `<Enumeration>` variable, its declaredType (a name in
+    /// [`ModelDescription::enumerations`]).
+    pub enumeration: Option<String>,
     /// The `start` attribute as written in the XML.
     pub start: Option<String>,
     pub unit: Option<String>,
@@ -96,6 +152,13 @@ impl ModelDescription {
 
     pub fn variable(&self, name: &str) -> Option<&ScalarVariable> {
         self.variables.iter().find(|v| v.name == name)
+    }
+
+    /// The items of an Enumeration variable's type; None for other variables.
+    pub fn enumeration_of(&self, var: &ScalarVariable) -> Option<&EnumerationType> {
+        let name = var.enumeration.as_deref()?;
+        // The declaredType was checked against TypeDefinitions in parse.
+        self.enumerations.iter().find(|e| e.name == name)
     }
 
     /// The variables the output `var_name` depends on directly (ModelStructure/Outputs).
@@ -227,6 +290,8 @@ struct RawModelDescription {
     co_simulation: Option<RawCoSimulation>,
     #[serde(rename = "DefaultExperiment", default)]
     default_experiment: Option<RawDefaultExperiment>,
+    #[serde(rename = "TypeDefinitions", default)]
+    type_definitions: Option<RawTypeDefinitions>,
     #[serde(rename = "LogCategories", default)]
     log_categories: Option<RawLogCategories>,
     #[serde(rename = "ModelVariables", default)]
@@ -259,6 +324,34 @@ struct RawDefaultExperiment {
     step_size: Option<String>,
     #[serde(rename = "@tolerance", default)]
     tolerance: Option<String>,
+}
+
+#[derive(Deserialize)]
+struct RawTypeDefinitions {
+    #[serde(rename = "SimpleType", default)]
+    types: Vec<RawSimpleType>,
+}
+
+#[derive(Deserialize)]
+struct RawSimpleType {
+    #[serde(rename = "@name", default)]
+    name: Option<String>,
+    #[serde(rename = "Enumeration", default)]
+    enumeration: Option<RawEnumeration>,
+}
+
+#[derive(Deserialize)]
+struct RawEnumeration {
+    #[serde(rename = "Item", default)]
+    items: Vec<RawItem>,
+}
+
+#[derive(Deserialize)]
+struct RawItem {
+    #[serde(rename = "@name", default)]
+    name: Option<String>,
+    #[serde(rename = "@value", default)]
+    value: Option<String>,
 }
 
 #[derive(Deserialize)]
@@ -315,6 +408,8 @@ struct RawType {
     min: Option<String>,
     #[serde(rename = "@max", default)]
     max: Option<String>,
+    #[serde(rename = "@declaredType", default)]
+    declared_type: Option<String>,
 }
 
 #[derive(Deserialize)]
@@ -393,6 +488,7 @@ fn convert(raw: RawModelDescription, path: &Path) -> Result<ModelDescription, Im
             tolerance: c.real("DefaultExperiment", "tolerance", d.tolerance)?,
         }),
     };
+    let enumerations = c.enumerations(raw.type_definitions)?;
     let log_categories = raw
         .log_categories
         .map(|l| l.categories)
@@ -415,6 +511,14 @@ fn convert(raw: RawModelDescription, path: &Path) -> Result<ModelDescription, Im
                 "two variables are named '{}' (FMI 2.0 requires unique names)",
                 variable.name
             )));
+        }
+        if let Some(t) = &variable.enumeration {
+            if !enumerations.iter().any(|e| &e.name == t) {
+                return Err(c.error(format!(
+                    "variable '{}': declaredType=\"{t}\" is not an Enumeration of TypeDefinitions",
+                    variable.name
+                )));
+            }
         }
         variables.push(variable);
     }
@@ -443,6 +547,7 @@ fn convert(raw: RawModelDescription, path: &Path) -> Result<ModelDescription, Im
         description: raw.description,
         co_simulation,
         default_experiment,
+        enumerations,
         log_categories,
         variables,
         outputs,
@@ -511,11 +616,7 @@ impl Converter {
             Some("calculatedParameter") => Causality::CalculatedParameter,
             Some("input") => Causality::Input,
             Some("output") => Causality::Output,
-            Some("independent") => {
-                return Err(self.error(format!(
-                    "{context}: causality=\"independent\" is not supported by this importer"
-                )))
-            }
+            Some("independent") => Causality::Independent,
             Some(other) => {
                 return Err(self.error(format!("{context}: unknown causality=\"{other}\"")))
             }
@@ -539,6 +640,7 @@ impl Converter {
                 return Err(self.error(format!("{context}: unknown initial=\"{other}\"")))
             }
         };
+        let is_enumeration = v.enumeration.is_some();
         let mut types = [
             (VarType::Real, v.real),
             (VarType::Integer, v.integer),
@@ -556,7 +658,15 @@ impl Converter {
         if types.next().is_some() {
             return Err(self.error(format!("{context} has more than one type element")));
         }
+        let enumeration = if is_enumeration {
+            Some(ty.declared_type.clone().ok_or_else(|| {
+                self.error(format!("{context}: <Enumeration> has no declaredType"))
+            })?)
+        } else {
+            None
+        };
         Ok(ScalarVariable {
+            enumeration,
             min: self.real(&context, "min", ty.min)?,
             max: self.real(&context, "max", ty.max)?,
             name,
@@ -569,6 +679,36 @@ impl Converter {
             start: ty.start,
             unit: ty.unit,
         })
+    }
+
+    fn enumerations(
+        &self,
+        raw: Option<RawTypeDefinitions>,
+    ) -> Result<Vec<EnumerationType>, ImportError> {
+        let mut out = Vec::new();
+        for t in raw.map(|t| t.types).unwrap_or_default() {
+            let Some(e) = t.enumeration else { continue };
+            let name =
+                t.name.ok_or_else(|| self.error("TypeDefinitions: a SimpleType has no name"))?;
+            let items = e
+                .items
+                .into_iter()
+                .map(|item| {
+                    let item_name = item.name.ok_or_else(|| {
+                        self.error(format!("TypeDefinitions '{name}': an Item has no name"))
+                    })?;
+                    let raw_value = item.value.unwrap_or_default();
+                    let value = raw_value.trim().parse::<i32>().map_err(|_| {
+                        self.error(format!(
+                            "TypeDefinitions '{name}': Item '{item_name}' value=\"{raw_value}\" is not an integer"
+                        ))
+                    })?;
+                    Ok(EnumerationItem { name: item_name, value })
+                })
+                .collect::<Result<Vec<_>, ImportError>>()?;
+            out.push(EnumerationType { name, items });
+        }
+        Ok(out)
     }
 
     fn unknowns(

@@ -622,6 +622,14 @@ impl RawInstance<'_> {
         }
     }
 
+    /// fmi2GetBooleanStatus of `kind`: the status and the value.
+    pub fn boolean_status(&self, kind: fmi2StatusKind) -> (RawStatus, bool) {
+        let mut v = 0;
+        // SAFETY: `v` is a writable fmi2Boolean.
+        let s = unsafe { (self.functions().get_boolean_status)(self.component, kind, &mut v) };
+        (s, v != 0)
+    }
+
     pub fn cancel_step(&self) -> RawStatus {
         // SAFETY: see above.
         unsafe { (self.functions().cancel_step)(self.component) }

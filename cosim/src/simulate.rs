@@ -1,0 +1,295 @@
+//! One FMU on its own, as `fmpy simulate` and the FMI Cross-Check's `fmusim` run it: times from
+//! the options or the FMU's DefaultExperiment, inputs from a cross-check `_in.csv` (Reals
+//! interpolated, other types held), every output (or the chosen ones) recorded at every output
+//! interval, the last step shortened to end at the stop time where the FMU can vary its step.
+//! An FMU that asks to end (fmi2Discard with fmi2Terminated) ends the run normally.
+
+use std::collections::BTreeMap;
+use std::path::{Path, PathBuf};
+
+use actccs_fmi2::{VarType, Variability};
+
+use crate::algorithm::{self, Termination};
+use crate::csv_io::InputTable;
+use crate::error::RunError;
+use crate::import::{Causality, Fmu, LogRecord, ModelDescription};
+use crate::spec::{InstanceSpec, StartValue, SystemSpec};
+use crate::system::{Signal, System};
+
+/// What to run; `None` takes the DefaultExperiment's value (FMPy's defaults where it has none:
+/// start 0, stop start + 1, step (stop - start) / 500).
+#[derive(Debug, Clone, Default)]
+pub struct SimulateOptions {
+    pub start_time: Option<f64>,
+    pub stop_time: Option<f64>,
+    pub step: Option<f64>,
+    /// A multiple of the step; default: every step.
+    pub output_interval: Option<f64>,
+    /// Start values by variable name.
+    pub start_values: BTreeMap<String, StartValue>,
+    pub input: Option<PathBuf>,
+    /// Variables to record; empty: every output.
+    pub outputs: Vec<String>,
+}
+
+/// How the run ended.
+#[derive(Debug, Clone, PartialEq)]
+pub enum Ending {
+    Completed,
+    Terminated(Termination),
+}
+
+/// The recorded run.
+#[derive(Debug, Clone)]
+pub struct Simulation {
+    pub model_name: String,
+    /// The recorded variables (CSV columns after `time`).
+    pub names: Vec<String>,
+    /// `(time, fields)`: the fields as [`crate::system::Bus::write_field`] writes them.
+    pub rows: Vec<(f64, Vec<String>)>,
+    pub ending: Ending,
+    pub start_time: f64,
+    pub stop_time: f64,
+    pub step: f64,
+    /// What the FMU logged during calls that succeeded.
+    pub log: Vec<LogRecord>,
+}
+
+/// The times of a run: (start, stop, step), from the options, else the DefaultExperiment.
+pub fn experiment_times(
+    md: &ModelDescription,
+    start: Option<f64>,
+    stop: Option<f64>,
+    step: Option<f64>,
+) -> (f64, f64, f64) {
+    let de = md.default_experiment.as_ref();
+    let start = start.or(de.and_then(|d| d.start_time)).unwrap_or(0.0);
+    let stop = stop.or(de.and_then(|d| d.stop_time)).unwrap_or(start + 1.0);
+    let step = step.or(de.and_then(|d| d.step_size)).unwrap_or((stop - start) / 500.0);
+    (start, stop, step)
+}
+
+/// The value of an input column at a time, in the variable's type.
+struct InputColumn {
+    column: usize,
+    vr: u32,
+    var_type: VarType,
+    interpolate: bool,
+}
+
+fn set_inputs(
+    system: &mut System,
+    table: &InputTable,
+    inputs: &[InputColumn],
+    t: f64,
+) -> Result<(), RunError> {
+    let slave = &mut system.instances[0].slave;
+    for i in inputs {
+        let v = table.value(i.column, t, i.interpolate);
+        let vr = [i.vr];
+        let result = match i.var_type {
+            VarType::Real => slave.set_real(&vr, &[v]),
+            VarType::Integer => slave.set_integer(&vr, &[v.round() as i32]),
+            VarType::Boolean => slave.set_boolean(&vr, &[v != 0.0]),
+            VarType::String => Ok(()),
+        };
+        result.map_err(|e| RunError::Fmi { time: Some(t), error: e })?;
+    }
+    Ok(())
+}
+
+/// The inputs of `table`, each checked to be an input of the FMU that a CSV can carry.
+fn input_columns(
+    md: &ModelDescription,
+    table: &InputTable,
+    file: &str,
+) -> Result<Vec<InputColumn>, RunError> {
+    let refuse = |message: String| RunError::Scenario { file: file.to_string(), message };
+    table
+        .names
+        .iter()
+        .enumerate()
+        .map(|(column, name)| {
+            let var = md.variable(name).ok_or_else(|| {
+                refuse(format!("column '{name}': {} has no such variable", md.model_name))
+            })?;
+            if var.causality != Causality::Input || var.var_type == VarType::String {
+                return Err(refuse(format!(
+                    "column '{name}': a {} {}, not a Real, Integer or Boolean input",
+                    var.causality.name(),
+                    var.var_type.name()
+                )));
+            }
+            Ok(InputColumn {
+                column,
+                vr: var.value_reference,
+                var_type: var.var_type,
+                interpolate: var.var_type == VarType::Real
+                    && var.variability == Variability::Continuous,
+            })
+        })
+        .collect()
+}
+
+/// Runs `fmu` alone. An error before the first step leaves nothing; a failing step returns the
+/// error with the rows so far in [`SimulateFailure::partial`].
+pub fn simulate(fmu: &Path, opts: &SimulateOptions) -> Result<Simulation, SimulateFailure> {
+    let file = fmu.display().to_string();
+    let opened = Fmu::open(fmu).map_err(|e| SimulateFailure::early(RunError::Import(e)))?;
+    let md = opened.description().clone();
+    drop(opened);
+    let (start, stop, step) = experiment_times(&md, opts.start_time, opts.stop_time, opts.step);
+    let refuse = |message: String| {
+        SimulateFailure::early(RunError::Scenario { file: file.clone(), message })
+    };
+    let grid = algorithm::CommunicationGrid::new(
+        start,
+        stop,
+        step,
+        md.co_simulation.can_handle_variable_communication_step_size,
+    )
+    .map_err(refuse)?;
+    let every = match opts.output_interval {
+        None => 1,
+        Some(dt) => {
+            let ratio = dt / step;
+            if !(dt.is_finite() && ratio >= 1.0 - 1e-9 && (ratio - ratio.round()).abs() < 1e-6) {
+                return Err(refuse(format!(
+                    "output interval {dt}: must be a positive multiple of the step {step}"
+                )));
+            }
+            ratio.round() as u64
+        }
+    };
+    let table =
+        opts.input.as_deref().map(InputTable::read).transpose().map_err(SimulateFailure::early)?;
+    let inputs = match &table {
+        Some(t) => input_columns(&md, t, &file).map_err(SimulateFailure::early)?,
+        None => Vec::new(),
+    };
+    let names: Vec<String> = if opts.outputs.is_empty() {
+        md.variables
+            .iter()
+            .filter(|v| v.causality == Causality::Output)
+            .map(|v| v.name.clone())
+            .collect()
+    } else {
+        opts.outputs.clone()
+    };
+    let instance = md.model_name.clone();
+    let mut start_values = opts.start_values.clone();
+    if let Some(t) = &table {
+        // The inputs' values at the start time are their start values (set before
+        // initialization, as FMPy does).
+        for i in &inputs {
+            let v = t.value(i.column, start, i.interpolate);
+            let value = match i.var_type {
+                VarType::Real => StartValue::Real(v),
+                VarType::Integer => StartValue::Integer(v.round() as i64),
+                _ => StartValue::Boolean(v != 0.0),
+            };
+            start_values.insert(t.names[i.column].clone(), value);
+        }
+    }
+    let spec = SystemSpec {
+        file: file.clone(),
+        start_time: start,
+        stop_time: stop,
+        instances: vec![InstanceSpec {
+            name: instance.clone(),
+            fmu: fmu.to_path_buf(),
+            not_found_hint: String::new(),
+            start_values,
+        }],
+        connections: Vec::new(),
+    };
+    let observed: Vec<String> = names.iter().map(|n| format!("{instance}.{n}")).collect();
+    let mut system = System::build(&spec, &observed).map_err(SimulateFailure::early)?;
+    algorithm::initialize(&mut system, &[0], 1).map_err(SimulateFailure::early)?;
+    let signals: Vec<Signal> = observed.iter().map(|n| system.signals[n]).collect();
+    let mut sim = Simulation {
+        model_name: md.model_name.clone(),
+        names,
+        rows: Vec::new(),
+        ending: Ending::Completed,
+        start_time: start,
+        stop_time: stop,
+        step,
+        log: Vec::new(),
+    };
+    let record = |system: &System, t: f64, rows: &mut Vec<(f64, Vec<String>)>| {
+        let fields = signals
+            .iter()
+            .map(|&s| {
+                let mut field = String::new();
+                system.bus.write_field(s, &mut field);
+                field
+            })
+            .collect();
+        rows.push((t, fields));
+    };
+    let fail = |sim: Simulation, system: &mut System, error: RunError| {
+        let mut sim = sim;
+        sim.log = system.instances[0].slave.take_log();
+        SimulateFailure { error, partial: Some(sim) }
+    };
+    record(&system, start, &mut sim.rows);
+    let n = grid.n_steps();
+    for k in 0..n {
+        let (t_ns, h_ns) = grid.step(k);
+        let t = algorithm::seconds(t_ns);
+        if let Some(table) = &table {
+            if let Err(e) = set_inputs(&mut system, table, &inputs, t) {
+                return Err(fail(sim, &mut system, e));
+            }
+        }
+        let inst = &mut system.instances[0];
+        if let Err(e) = inst.slave.do_step(t, algorithm::seconds(h_ns)) {
+            match algorithm::termination(inst, t, e) {
+                Ok(end) => {
+                    // The outputs are valid at the last successful time: its row ends the CSV.
+                    if let Err(e) = inst.read_outputs(&mut system.bus) {
+                        return Err(fail(
+                            sim,
+                            &mut system,
+                            RunError::Fmi { time: Some(t), error: e },
+                        ));
+                    }
+                    if sim.rows.last().is_some_and(|(last, _)| *last >= end.time) {
+                        sim.rows.pop();
+                    }
+                    record(&system, end.time, &mut sim.rows);
+                    sim.ending = Ending::Terminated(end);
+                    break;
+                }
+                Err(e) => return Err(fail(sim, &mut system, e)),
+            }
+        }
+        let t_next = algorithm::seconds(t_ns + h_ns);
+        if let Err(e) = system.instances[0].read_outputs(&mut system.bus) {
+            return Err(fail(sim, &mut system, RunError::Fmi { time: Some(t_next), error: e }));
+        }
+        if (k + 1) % every == 0 || k + 1 == n {
+            record(&system, t_next, &mut sim.rows);
+        }
+    }
+    if let Err(e) = algorithm::terminate(&mut system) {
+        return Err(fail(sim, &mut system, e));
+    }
+    sim.log = system.instances[0].slave.take_log();
+    Ok(sim)
+}
+
+/// A failed [`simulate`]: the error, and what was recorded before it (None when the run did
+/// not start).
+#[derive(Debug)]
+pub struct SimulateFailure {
+    pub error: RunError,
+    pub partial: Option<Simulation>,
+}
+
+impl SimulateFailure {
+    fn early(error: RunError) -> SimulateFailure {
+        SimulateFailure { error, partial: None }
+    }
+}
