@@ -1,0 +1,129 @@
+"""FMUs no one here wrote: pythonfmu's (tests/fixtures/pythonfmu, built at test time) through
+`actccs simulate`, `actccs check` and `actccs run`, with the values FMPy gives.
+
+pythonfmu's runtime expects libpython in the host process (its Linux build does not link it):
+the Rust host `actccs` gets the interpreter's libpython with LD_PRELOAD, as any non-Python
+importer must.
+"""
+
+import csv
+import os
+import subprocess
+import sys
+import sysconfig
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from fmu_helpers import REPO_ROOT
+
+FIXTURES = REPO_ROOT / "tests" / "fixtures" / "pythonfmu"
+REL = 1e-9
+
+
+@pytest.fixture(scope="session")
+def third_party(tmp_path_factory):
+    out = tmp_path_factory.mktemp("pythonfmu")
+    subprocess.run([sys.executable, str(FIXTURES / "build.py"), str(out)], check=True,
+                   stdout=subprocess.DEVNULL)
+    return {p.stem: p for p in out.glob("*.fmu")}
+
+
+@pytest.fixture(scope="session")
+def host_env():
+    lib = Path(sysconfig.get_config_var("LIBDIR")) / sysconfig.get_config_var("LDLIBRARY")
+    assert lib.is_file(), f"no shared libpython at {lib}: pythonfmu FMUs cannot run in a Rust host"
+    env = dict(os.environ)
+    env["LD_PRELOAD"] = str(lib)
+    return env
+
+
+def actccs(bin, env, *args, expect=0):
+    r = subprocess.run([str(bin), *map(str, args)], env=env, capture_output=True, text=True,
+                       timeout=300)
+    assert r.returncode == expect, f"exit {r.returncode}\n{r.stdout}\n{r.stderr}"
+    return r
+
+
+def read_rows(path):
+    with open(path, newline="") as f:
+        rows = list(csv.reader(f))
+    return rows[0], rows[1:]
+
+
+def close(a, b):
+    return abs(a - b) <= REL * max(abs(a), abs(b), 1e-300) or a == b
+
+
+def test_simulate_every_type_matches_fmpy(third_party, actccs_bin, host_env, tmp_path):
+    from fmpy import simulate_fmu
+
+    fmu = third_party["Signals"]
+    inp = tmp_path / "in.csv"
+    inp.write_text("time,u\n0,1\n0.5,-1\n1,3\n")
+    label = 'a, "quoted" label'
+    out = tmp_path / "out"
+    actccs(actccs_bin, host_env, "simulate", fmu, "--input", inp, "--set", "mode=Square",
+           "--set", f"label={label}", "--set", "offset=3", "--out", out)
+    header, rows = read_rows(out / "Signals_out.csv")
+    assert header == ["time", "y", "count", "positive", "status", "mode_out"]
+    # The String output, quoted in the CSV, read back intact.
+    assert rows[0][4] == f"{label} ready" and rows[-1][4] == f"{label}, step 13"
+    # The Enumeration set by item name: Square is 2.
+    assert {r[5] for r in rows} == {"2"}
+
+    signal = np.genfromtxt(inp, delimiter=",", names=True)
+    ref = simulate_fmu(str(fmu), start_values={"mode": 2, "label": label, "offset": 3},
+                       input=signal, output=["y", "count", "positive", "mode_out"])
+    # FMPy accumulates its time (0.30000000000000004); ours is an integer-ns grid: common
+    # points are the times equal to 1 ns.
+    ours = {round(float(r[0]), 9): r for r in rows}
+    common = [row for row in ref if round(float(row["time"]), 9) in ours]
+    assert len(common) == len(rows) == 11
+    for row in common:
+        mine = ours[round(float(row["time"]), 9)]
+        assert close(float(mine[1]), float(row["y"])), (mine, row)
+        assert int(mine[2]) == int(row["count"])
+        assert int(mine[3]) == int(row["positive"])
+    # The Square mode really squared the input (a value we compute, not FMPy's): y = 2 ∫ u² dt
+    # with Euler steps of 0.1 on u interpolated at the step starts.
+    t = np.arange(10) * 0.1
+    u = np.interp(t, signal["time"], signal["u"])
+    assert close(float(rows[-1][1]), float(np.sum(2.0 * u * u * 0.1)))
+
+
+def test_simulate_ends_normally_when_the_fmu_terminates(third_party, actccs_bin, host_env,
+                                                      tmp_path):
+    from fmpy import simulate_fmu
+
+    fmu = third_party["Stopper"]
+    r = actccs(actccs_bin, host_env, "simulate", fmu, "--out", tmp_path)
+    assert "terminated by instance 'Stopper' at t = 0.45" in r.stdout, r.stdout
+    header, rows = read_rows(tmp_path / "Stopper_out.csv")
+    # The last row is at the last successful time, with the FMU's outputs after the refused step.
+    assert float(rows[-1][0]) == pytest.approx(0.45) and rows[-1][4] == "1"
+    assert all(float(a[0]) < float(b[0]) for a, b in zip(rows, rows[1:]))
+    ref = simulate_fmu(str(fmu), output=["h", "v"])
+    last = {}
+    for row in ref:  # FMPy writes the final time twice; the later row is the final state.
+        last[round(float(row["time"]), 9)] = row
+    for r in rows:
+        row = last[round(float(r[0]), 9)]
+        assert close(float(r[1]), float(row["h"])) and close(float(r[2]), float(row["v"]))
+    # The closed form the FMU computes: h = 1 - g t²/2.
+    t = float(rows[-1][0])
+    assert close(float(rows[-1][1]), 1.0 - 0.5 * 9.81 * t * t)
+
+
+def test_check_passes_the_lifecycle_of_a_terminating_fmu(third_party, actccs_bin, host_env,
+                                                        tmp_path):
+    report_path = tmp_path / "Stopper.md"
+    actccs(actccs_bin, host_env, "check", third_party["Stopper"], "--report", report_path,
+           expect=1)
+    report = report_path.read_text()
+    run = next(l for l in report.splitlines() if l.startswith("| lifecycle.run "))
+    assert "| pass |" in run and "fmi2Terminated" in run, run
+    # The FAILs that remain are pythonfmu's: it accepts calls FMI 2.0 does not allow in a state.
+    fails = [l for l in report.splitlines() if "| fail |" in l]
+    assert fails and all(l.startswith("| illegal.") for l in fails), fails
