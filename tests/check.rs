@@ -275,3 +275,76 @@ fn a_crashing_fmu_is_a_finding_not_a_crash_of_the_checker() {
     );
     assert_eq!(report.get("fmustate.get-set").unwrap().outcome, Outcome::Skip);
 }
+
+#[test]
+fn usage_errors_exit_2_not_as_a_failing_fmu() {
+    let fmu = fmu_path("Pantograph");
+    for args in [
+        &["--set", "nope"][..],
+        &["--set", "K_wire=abc"],
+        &["--set", "nope=1"],
+        &["--timeout", "0"],
+    ] {
+        let out = std::process::Command::new(env!("CARGO_BIN_EXE_actccs"))
+            .arg("check")
+            .arg(&fmu)
+            .args(args)
+            .output()
+            .unwrap();
+        let stderr = String::from_utf8_lossy(&out.stderr);
+        assert_eq!(out.status.code(), Some(2), "{args:?}: {stderr}");
+        assert!(stderr.contains("error: --"), "{args:?}: {stderr}");
+        // Nothing was checked: no FAIL lines.
+        assert!(!String::from_utf8_lossy(&out.stdout).contains("FAIL"), "{args:?}");
+    }
+}
+
+/// A modelDescription of `n` variables (half parameters, half outputs) in an FMU with no binary.
+fn large_description(dir: &Path, n: usize) -> PathBuf {
+    use std::fmt::Write as _;
+    let mut xml = String::from(
+        "<?xml version=\"1.0\" encoding=\"UTF-8\"?>\n<fmiModelDescription fmiVersion=\"2.0\" modelName=\"Big\" guid=\"{b}\">\n  <CoSimulation modelIdentifier=\"Big\"/>\n  <ModelVariables>\n",
+    );
+    for i in 0..n {
+        if i % 2 == 0 {
+            let _ = writeln!(xml, "    <ScalarVariable name=\"p{i}\" valueReference=\"{i}\" causality=\"parameter\" variability=\"fixed\">\n      <Real start=\"1\"/>\n    </ScalarVariable>");
+        } else {
+            let _ = writeln!(xml, "    <ScalarVariable name=\"y{i}\" valueReference=\"{i}\" causality=\"output\">\n      <Real/>\n    </ScalarVariable>");
+        }
+    }
+    xml.push_str("  </ModelVariables>\n  <ModelStructure>\n    <Outputs>\n");
+    for i in (1..n).step_by(2) {
+        let _ = writeln!(xml, "      <Unknown index=\"{}\" dependencies=\"\"/>", i + 1);
+    }
+    xml.push_str("    </Outputs>\n    <InitialUnknowns>\n");
+    for i in (1..n).step_by(2) {
+        let _ = writeln!(xml, "      <Unknown index=\"{}\" dependencies=\"\"/>", i + 1);
+    }
+    xml.push_str("    </InitialUnknowns>\n  </ModelStructure>\n</fmiModelDescription>\n");
+    let path = dir.join("Big.fmu");
+    let mut zip = zip::ZipWriter::new(std::fs::File::create(&path).unwrap());
+    zip.start_file("modelDescription.xml", zip::write::SimpleFileOptions::default()).unwrap();
+    zip.write_all(xml.as_bytes()).unwrap();
+    zip.finish().unwrap();
+    path
+}
+
+#[test]
+fn a_large_model_description_checks_in_linear_time() {
+    // 100,000 variables: the rules and line numbers are one pass each (measured: 200,000
+    // variables, 36 MB, in about 6 s on the 2-core CI machine; counting lines from the start
+    // for every element took minutes for 20,000).
+    let dir = tempfile::tempdir().unwrap();
+    let fmu = large_description(dir.path(), 100_000);
+    let started = std::time::Instant::now();
+    let report = check(&fmu, &options(&[]));
+    let elapsed = started.elapsed();
+    // The rules ran (only the missing binary fails) and took seconds, not minutes.
+    assert_eq!(
+        failed_ids(&report),
+        BTreeSet::from(["binary.present".to_string()]),
+        "{}",
+        report.markdown()
+    );
+    assert!(elapsed < Duration::from_secs(60), "{elapsed:?}");
+}

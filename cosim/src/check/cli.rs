@@ -27,10 +27,54 @@ pub struct CheckArgs {
     pub timeout: u64,
 }
 
+/// A `--set NAME=VALUE` that cannot apply to `fmu` (no such variable, a value that does not
+/// parse as its type): a usage error, not a finding about the FMU. An FMU whose
+/// modelDescription cannot be read is left to the checker to report.
+fn start_value_error(fmu: &std::path::Path, set: &[String]) -> Option<String> {
+    use std::io::Read as _;
+    let mut text = String::new();
+    zip::ZipArchive::new(std::fs::File::open(fmu).ok()?)
+        .ok()?
+        .by_name("modelDescription.xml")
+        .ok()?
+        .read_to_string(&mut text)
+        .ok()?;
+    let md = super::xml::parse(&text).ok()?;
+    for sv in set {
+        let Some((name, value)) = sv.split_once('=') else {
+            return Some(format!("--set {sv}: expected NAME=VALUE"));
+        };
+        let (name, value) = (name.trim(), value.trim());
+        let Some(v) = md.variables.iter().find(|v| v.name() == name) else {
+            return Some(format!("--set {sv}: {} has no variable named '{name}'", fmu.display()));
+        };
+        let fits = match v.kind() {
+            "Real" => value.parse::<f64>().is_ok(),
+            "Integer" | "Enumeration" => value.parse::<i32>().is_ok(),
+            "Boolean" => matches!(value, "true" | "false" | "1" | "0"),
+            _ => true,
+        };
+        if !fits {
+            return Some(format!("--set {sv}: '{value}' is not a valid {} for {name}", v.kind()));
+        }
+    }
+    None
+}
+
 pub fn main(args: &CheckArgs) -> ExitCode {
     if args.report.is_some() && args.fmus.len() > 1 {
         eprintln!("error: --report takes one FMU; with several, each report goes to ./actccs-out/check/<model>.md");
         return ExitCode::from(2);
+    }
+    if args.timeout == 0 {
+        eprintln!("error: --timeout 0: a check group needs at least 1 s");
+        return ExitCode::from(2);
+    }
+    for fmu in &args.fmus {
+        if let Some(e) = start_value_error(fmu, &args.set) {
+            eprintln!("error: {e}");
+            return ExitCode::from(2);
+        }
     }
     let options = Options {
         timeout: std::time::Duration::from_secs(args.timeout),

@@ -131,6 +131,33 @@ fn line_of(xml: &str, pos: usize) -> usize {
     1 + xml.as_bytes()[..pos.min(xml.len())].iter().filter(|&&b| b == b'\n').count()
 }
 
+/// Line numbers of increasing positions, counting each byte once: the whole document costs
+/// one pass (counting from the start for every element was quadratic: minutes for 20,000
+/// variables).
+struct Lines<'a> {
+    xml: &'a [u8],
+    pos: usize,
+    line: usize,
+}
+
+impl<'a> Lines<'a> {
+    fn new(xml: &'a str) -> Self {
+        Lines { xml: xml.as_bytes(), pos: 0, line: 1 }
+    }
+
+    fn at(&mut self, pos: usize) -> usize {
+        let pos = pos.min(self.xml.len());
+        if pos < self.pos {
+            // Not expected (the reader only moves forward): count from the start.
+            self.pos = 0;
+            self.line = 1;
+        }
+        self.line += self.xml[self.pos..pos].iter().filter(|&&b| b == b'\n').count();
+        self.pos = pos;
+        self.line
+    }
+}
+
 fn element(e: &BytesStart<'_>, line: usize, reader: &Reader<&[u8]>) -> Result<Element, String> {
     let mut attrs = Attrs::new();
     for a in e.attributes() {
@@ -152,6 +179,7 @@ pub fn parse(xml: &str) -> Result<Md, String> {
     let mut reader = Reader::from_str(xml);
     let mut md = Md::default();
     let mut path: Vec<String> = Vec::new();
+    let mut lines = Lines::new(xml);
     loop {
         let pos = reader.buffer_position() as usize;
         let event = reader
@@ -168,7 +196,7 @@ pub fn parse(xml: &str) -> Result<Md, String> {
             _ => continue,
         };
         let name = String::from_utf8_lossy(e.name().as_ref()).into_owned();
-        let line = line_of(xml, pos);
+        let line = lines.at(pos);
         let el = element(&e, line, &reader)?;
         let parent: Vec<&str> = path.iter().map(String::as_str).collect();
         match (parent.as_slice(), name.as_str()) {
