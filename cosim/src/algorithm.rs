@@ -136,6 +136,15 @@ impl CommunicationGrid {
     }
 }
 
+/// What a completed communication step means for the run.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub enum StepOutcome {
+    /// Go on to the next step.
+    Continue,
+    /// An FMU asks to end the simulation after this step (its reason).
+    Terminate { reason: String },
+}
+
 /// One communication step from `t_ns` by `h_ns`.
 pub fn step(
     system: &mut System,
@@ -143,7 +152,7 @@ pub fn step(
     order: &[usize],
     t_ns: i64,
     h_ns: i64,
-) -> Result<(), RunError> {
+) -> Result<StepOutcome, RunError> {
     let t = seconds(t_ns);
     let h = seconds(h_ns);
     let fail = |e| RunError::Fmi { time: Some(t), error: e };
@@ -168,7 +177,7 @@ pub fn step(
             }
         }
     }
-    Ok(())
+    Ok(StepOutcome::Continue)
 }
 
 /// An FMU that ended the simulation by fmi2Discard with fmi2Terminated = true (FMI 2.0 §4.2.3).
