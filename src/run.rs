@@ -10,6 +10,7 @@ use serde_json::json;
 use crate::algorithm;
 use crate::error::RunError;
 use crate::fmu_cache::FmuCache;
+use crate::import::LogRecord;
 use crate::observer::csv_writer::CsvWriter;
 use crate::observer::progress::Progress;
 pub use crate::observer::recorder::Recorded;
@@ -17,7 +18,7 @@ use crate::observer::recorder::Recorder;
 use crate::observer::run_statistics::{self, RunStatistics};
 use crate::observer::statistics::{Statistics, StatsConfig, Summary};
 use crate::report;
-use crate::run_loop::{self, Status};
+use crate::run_loop::{self, Grid, Status};
 use crate::scenario::Loaded;
 use crate::system::System;
 
@@ -79,8 +80,53 @@ fn csv_columns(loaded: &Loaded) -> Vec<String> {
 }
 
 /// The keys `summary.json` has beside the statistics' ([`Summary::KEYS`]): how the run ended
-/// ("ok", "failed"), the error, the time reached, and the scenario it ran.
-pub const RUN_KEYS: &[&str] = &["status", "error", "t_end", "scenario_file", "scenario"];
+/// ("ok", "terminated", "failed"), the error, the time reached, which FMU ended the run (null
+/// unless terminated), what the FMUs logged in calls that succeeded (at most [`MAX_LOG`]
+/// records), and the scenario it ran.
+pub const RUN_KEYS: &[&str] =
+    &["status", "error", "t_end", "terminated", "fmu_log", "scenario_file", "scenario"];
+
+/// At most this many FMU log records go into summary.json (and this many characters of each).
+pub const MAX_LOG: usize = 100;
+const MAX_LOG_CHARS: usize = 2000;
+
+/// How the run ended, beyond its status word.
+#[derive(Debug, Default)]
+pub struct Ending<'a> {
+    pub error: Option<&'a str>,
+    pub terminated: Option<&'a crate::algorithm::Termination>,
+    pub log: &'a [LogRecord],
+}
+
+/// The log records as summary.json lists them (the first [`MAX_LOG`], each message cut at
+/// [`MAX_LOG_CHARS`] characters).
+fn log_json(log: &[LogRecord]) -> serde_json::Value {
+    let records: Vec<_> = log
+        .iter()
+        .take(MAX_LOG)
+        .map(|r| {
+            let mut message: String = r.message.chars().take(MAX_LOG_CHARS).collect();
+            if message.len() < r.message.len() {
+                message.push_str(" [...]");
+            }
+            json!({"instance": r.instance, "status": r.status.name(), "category": r.category,
+                   "message": message})
+        })
+        .collect();
+    json!(records)
+}
+
+/// Every instance's log of calls that succeeded, printed on stderr unless `quiet`.
+fn drain_log(system: &mut System, quiet: bool) -> Vec<LogRecord> {
+    let log: Vec<LogRecord> =
+        system.instances.iter_mut().flat_map(|i| i.slave.take_log()).collect();
+    if !quiet {
+        for r in &log {
+            eprintln!("[{}] {} {}: {}", r.instance, r.status.name(), r.category, r.message);
+        }
+    }
+    log
+}
 
 /// Writes the summary file, with the scenario and how the run ended.
 pub fn write_summary(
@@ -88,15 +134,23 @@ pub fn write_summary(
     loaded: &Loaded,
     summary: &Summary,
     status: &str,
-    error: Option<&str>,
+    ending: &Ending<'_>,
     t_end: f64,
 ) -> Result<(), RunError> {
+    let error = ending.error;
     let path = out_dir.join("summary.json");
     let mut value = serde_json::to_value(summary).map_err(|e| RunError::io(&path, e))?;
     if let Some(map) = value.as_object_mut() {
         map.insert("status".into(), json!(status));
         map.insert("error".into(), json!(error));
         map.insert("t_end".into(), json!(t_end));
+        map.insert(
+            "terminated".into(),
+            json!(ending.terminated.map(|t| json!({
+                "instance": t.instance, "time": t.time, "message": t.message
+            }))),
+        );
+        map.insert("fmu_log".into(), log_json(ending.log));
         map.insert("scenario_file".into(), json!(loaded.file));
         map.insert(
             "scenario".into(),
@@ -131,12 +185,20 @@ pub fn run(loaded: &Loaded, opts: &RunOptions) -> Result<RunOutcome, RunError> {
     let stats_config = StatsConfig { stats_from: scenario.stats_from, step: scenario.step };
     let setup = System::build_with(&loaded.system_spec(), &observed, opts.fmus.as_deref())
         .and_then(|mut system| {
+            // The last step is shortened where every FMU can vary its step, else a run that
+            // is not a whole number of steps is refused here, before initialization.
+            let can_vary = system
+                .instances
+                .iter()
+                .all(|i| i.description().co_simulation.can_handle_variable_communication_step_size);
+            let grid = Grid::new(scenario.start_time, scenario.stop_time, scenario.step, can_vary)
+                .map_err(|message| RunError::Scenario { file: loaded.file.clone(), message })?;
             let order = system.gauss_seidel_order();
             algorithm::initialize(&mut system, &order, scenario.init_iterations)?;
-            Ok((system, order))
+            Ok((system, order, grid))
         })
         .map_err(|e| e.in_scenario(&loaded.file));
-    let (mut system, order) = match setup {
+    let (mut system, order, grid) = match setup {
         Ok(ready) => ready,
         Err(e) => {
             let empty = Statistics::new(stats_config).summary();
@@ -146,7 +208,7 @@ pub fn run(loaded: &Loaded, opts: &RunOptions) -> Result<RunOutcome, RunError> {
                 loaded,
                 &empty,
                 "failed",
-                Some(&e.to_string()),
+                &Ending { error: Some(&e.to_string()), ..Ending::default() },
                 scenario.start_time,
             );
             return Err(e);
@@ -165,22 +227,40 @@ pub fn run(loaded: &Loaded, opts: &RunOptions) -> Result<RunOutcome, RunError> {
         &mut system,
         scenario.algorithm,
         &order,
-        &scenario.grid(),
+        &grid,
         &mut [&mut csv, &mut stats, &mut recorder, &mut progress],
         None,
     )?;
     let summary = stats.summary();
     let status = end.status.word();
-    let failure = match end.status {
-        Status::Failed(e) => Some(e.in_scenario(&loaded.file)),
-        _ => None,
+    let (failure, terminated) = match end.status {
+        Status::Failed(e) => (Some(e.in_scenario(&loaded.file)), None),
+        Status::Terminated { by, .. } => (None, by),
+        _ => (None, None),
     };
+    if failure.is_none() {
+        // fmi2Terminate also after an FMU ended the run: FMI 2.0 §4.2.3 expects it.
+        if let Err(e) = algorithm::terminate(&mut system) {
+            let log = drain_log(&mut system, opts.quiet);
+            let message = e.to_string();
+            let ending =
+                Ending { error: Some(&message), terminated: terminated.as_ref(), log: &log };
+            write_summary(&opts.out_dir, loaded, &summary, "failed", &ending, end.t_end)?;
+            return Err(e.in_scenario(&loaded.file));
+        }
+    }
+    if let Some(t) = &terminated {
+        if !opts.quiet {
+            eprintln!("{}: {}", loaded.file, t.describe());
+        }
+    }
+    let log = drain_log(&mut system, opts.quiet);
     let message = failure.as_ref().map(|e| e.to_string());
-    write_summary(&opts.out_dir, loaded, &summary, status, message.as_deref(), end.t_end)?;
+    let ending = Ending { error: message.as_deref(), terminated: terminated.as_ref(), log: &log };
+    write_summary(&opts.out_dir, loaded, &summary, status, &ending, end.t_end)?;
     if let Some(e) = failure {
         return Err(e);
     }
-    algorithm::terminate(&mut system).map_err(|e| e.in_scenario(&loaded.file))?;
     let outcome =
         RunOutcome { summary, recorded: recorder.recorded, out_dir: opts.out_dir.clone() };
     if opts.plots {

@@ -346,7 +346,7 @@ impl Scenario {
     /// The communication points of the run loop.
     pub fn grid(&self) -> Grid {
         let (start_ns, step_ns, n_steps) = self.time_grid();
-        Grid { start_ns, step_ns, n_steps }
+        Grid::whole(start_ns, step_ns, n_steps)
     }
 
     /// Every how many steps a CSV row is written.

@@ -100,6 +100,7 @@ pub fn export(loaded: &Loaded, out: &Path) -> Result<(), RunError> {
     }
     let connections = s.all_connections();
     let xml = (|| -> std::io::Result<Vec<u8>> {
+        let mut enumerations: Vec<crate::import::EnumerationType> = Vec::new();
         let mut w = Writer::new_with_indent(Vec::new(), b' ', 2);
         w.write_event(Event::Decl(BytesDecl::new("1.0", Some("UTF-8"), None)))?;
         start(
@@ -138,8 +139,20 @@ pub fn export(loaded: &Loaded, out: &Path) -> Result<(), RunError> {
                 };
                 if connected || params.contains_key(&v.name) {
                     start(&mut w, "ssd:Connector", &[("name", &v.name), ("kind", kind)])?;
-                    empty(&mut w, &format!("ssc:{}", type_element(v.var_type)), &[])?;
+                    match &v.enumeration {
+                        // SSP 1.0: an Enumeration connector names its ssd:Enumerations entry.
+                        Some(e) => empty(&mut w, "ssc:Enumeration", &[("name", e)])?,
+                        None => empty(&mut w, &format!("ssc:{}", type_element(v.var_type)), &[])?,
+                    }
                     end(&mut w, "ssd:Connector")?;
+                    if let Some(e) = v.enumeration.as_ref().and_then(|_| desc.enumeration_of(v)) {
+                        if !enumerations
+                            .iter()
+                            .any(|x: &crate::import::EnumerationType| x.name == e.name)
+                        {
+                            enumerations.push(e.clone());
+                        }
+                    }
                 }
             }
             end(&mut w, "ssd:Connectors")?;
@@ -151,13 +164,27 @@ pub fn export(loaded: &Loaded, out: &Path) -> Result<(), RunError> {
                 start(&mut w, "ssv:Parameters", &[])?;
                 for (pname, value) in params {
                     let Some(var) = desc.variable(pname) else { continue };
-                    let Some(text) = value_text(value, var.var_type) else { continue };
+                    // An Enumeration's value is its item's name (SSP 1.0 ssv:Enumeration).
+                    let (element, text) = match desc.enumeration_of(var) {
+                        Some(e) => {
+                            let name = match value {
+                                toml::Value::String(item) => Some(item.clone()),
+                                toml::Value::Integer(i) => i32::try_from(*i)
+                                    .ok()
+                                    .and_then(|i| e.name_of(i))
+                                    .map(str::to_string),
+                                _ => None,
+                            };
+                            let Some(name) = name else { continue };
+                            ("Enumeration", name)
+                        }
+                        None => {
+                            let Some(text) = value_text(value, var.var_type) else { continue };
+                            (type_element(var.var_type), text)
+                        }
+                    };
                     start(&mut w, "ssv:Parameter", &[("name", pname)])?;
-                    empty(
-                        &mut w,
-                        &format!("ssv:{}", type_element(var.var_type)),
-                        &[("value", &text)],
-                    )?;
+                    empty(&mut w, &format!("ssv:{element}"), &[("value", &text)])?;
                     end(&mut w, "ssv:Parameter")?;
                 }
                 end(&mut w, "ssv:Parameters")?;
@@ -186,6 +213,18 @@ pub fn export(loaded: &Loaded, out: &Path) -> Result<(), RunError> {
         }
         end(&mut w, "ssd:Connections")?;
         end(&mut w, "ssd:System")?;
+        if !enumerations.is_empty() {
+            start(&mut w, "ssd:Enumerations", &[])?;
+            for e in &enumerations {
+                start(&mut w, "ssc:Enumeration", &[("name", &e.name)])?;
+                for item in &e.items {
+                    let value = item.value.to_string();
+                    empty(&mut w, "ssc:Item", &[("name", &item.name), ("value", &value)])?;
+                }
+                end(&mut w, "ssc:Enumeration")?;
+            }
+            end(&mut w, "ssd:Enumerations")?;
+        }
         let (t0, t1, step) =
             (format!("{:?}", s.start_time), format!("{:?}", s.stop_time), format!("{:?}", s.step));
         start(&mut w, "ssd:DefaultExperiment", &[("startTime", &t0), ("stopTime", &t1)])?;
@@ -355,7 +394,9 @@ pub fn open(path: &Path, overrides: &[String]) -> Result<OpenedSsp, RunError> {
                 }
             }
             b"Parameter" => parameter = attr(&e, "name"),
-            t @ (b"Real" | b"Integer" | b"Boolean" | b"String") if parameter.is_some() => {
+            t @ (b"Real" | b"Integer" | b"Boolean" | b"String" | b"Enumeration")
+                if parameter.is_some() =>
+            {
                 let (Some(c), Some(p)) = (&component, &parameter) else { continue };
                 let raw = attr(&e, "value").ok_or_else(|| err(format!("{c}.{p}: no value")))?;
                 let value = match t {

@@ -148,7 +148,7 @@ fn step_allocations(
     let grid = loaded.scenario.grid();
     assert!(warm_up + steps <= grid.n_steps);
     let mut run_steps = |start_ns: i64, n_steps: u64| {
-        let part = Grid { start_ns, step_ns: grid.step_ns, n_steps };
+        let part = Grid::whole(start_ns, grid.step_ns, n_steps);
         let end = run_loop::run(&mut system, algorithm, &order, &part, &mut [], None).unwrap();
         assert!(matches!(end.status, Status::Completed), "{:?}", end.status);
     };

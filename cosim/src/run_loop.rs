@@ -11,22 +11,73 @@
 
 use std::sync::atomic::{AtomicBool, Ordering};
 
-use crate::algorithm::{self, seconds, Algorithm, StepOutcome};
+use crate::algorithm::{self, seconds, Algorithm, StepOutcome, Termination};
 use crate::error::RunError;
 use crate::system::{Bus, System};
 
-/// The communication points: `start_ns + k·step_ns` for k = 0..=n_steps.
+/// The largest |time| (s) the integer-nanosecond clock holds, with margin: i64::MAX ns is
+/// 9.22e9 s (292 years).
+pub const MAX_CLOCK_SECONDS: f64 = 9.2e9;
+
+/// The communication points of a run on the integer-nanosecond clock: steps of `step_ns` from
+/// `start_ns`, the last of them `last_ns` long when the run is not a whole
+/// number of steps (so the master never steps past the stop time it gave
+/// fmi2SetupExperiment, as FMPy does).
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub struct Grid {
     pub start_ns: i64,
     pub step_ns: i64,
+    /// Steps in all, the shortened last one included.
     pub n_steps: u64,
+    /// The last, shorter step; 0 when the run is a whole number of steps.
+    pub last_ns: i64,
 }
 
 impl Grid {
-    /// Communication point `k` (integer nanoseconds).
+    /// The grid from `start` to `stop` by `step` (s). A remainder shorter than the step needs
+    /// FMUs that can vary their step (`can_vary`: all of them declare
+    /// canHandleVariableCommunicationStepSize); otherwise it is refused with the reason.
+    pub fn new(start: f64, stop: f64, step: f64, can_vary: bool) -> Result<Self, String> {
+        for (name, t) in [("start time", start), ("stop time", stop)] {
+            if !(t.is_finite() && t.abs() <= MAX_CLOCK_SECONDS) {
+                return Err(format!(
+                    "{name} {t} s is outside the master's clock (integer nanoseconds, |t| <= {MAX_CLOCK_SECONDS:e} s)"
+                ));
+            }
+        }
+        let (start_ns, stop_ns) = ((start * 1e9).round() as i64, (stop * 1e9).round() as i64);
+        let step_ns = (step * 1e9).round() as i64;
+        if !(step.is_finite() && step_ns >= 1) {
+            return Err(format!("step {step} s: must be at least 1 ns"));
+        }
+        if stop_ns <= start_ns {
+            return Err(format!("stop time {stop} s must be after start time {start} s"));
+        }
+        let span = stop_ns - start_ns;
+        let (n_full, last_ns) = ((span / step_ns) as u64, span % step_ns);
+        let n_steps = n_full + u64::from(last_ns != 0);
+        if last_ns != 0 && !can_vary {
+            return Err(format!(
+                "the run from {start} s to {stop} s is not a whole number of steps of {step} s, \
+                 and not every FMU declares canHandleVariableCommunicationStepSize=\"true\": \
+                 the last step cannot be shortened (choose a stop time on the step grid)"
+            ));
+        }
+        Ok(Grid { start_ns, step_ns, n_steps, last_ns })
+    }
+
+    /// A grid of `n_steps` whole steps.
+    pub fn whole(start_ns: i64, step_ns: i64, n_steps: u64) -> Self {
+        Grid { start_ns, step_ns, n_steps, last_ns: 0 }
+    }
+
+    /// Communication point `k` (ns), k = 0..=n_steps.
     pub fn time_ns(&self, k: u64) -> i64 {
-        self.start_ns + k as i64 * self.step_ns
+        if self.last_ns != 0 && k == self.n_steps {
+            self.start_ns + (k - 1) as i64 * self.step_ns + self.last_ns
+        } else {
+            self.start_ns + k as i64 * self.step_ns
+        }
     }
 
     /// Communication point `k` in seconds.
@@ -34,9 +85,10 @@ impl Grid {
         seconds(self.time_ns(k))
     }
 
-    /// The step from communication point `k` to `k + 1`: (t_ns, h_ns).
+    /// The step from point `k`: (t_ns, h_ns).
     pub fn step(&self, k: u64) -> (i64, i64) {
-        (self.time_ns(k), self.step_ns)
+        let t = self.time_ns(k);
+        (t, self.time_ns(k + 1) - t)
     }
 }
 
@@ -45,9 +97,9 @@ impl Grid {
 pub enum Status {
     /// Every step of the grid done.
     Completed,
-    /// An FMU ended the simulation early (its reason); the bus holds the outputs of the last
-    /// completed step.
-    Terminated { reason: String },
+    /// An FMU ended the simulation early (its reason; `by`: the FMU that ended it by
+    /// fmi2Discard with fmi2Terminated); the bus holds the outputs of the last completed step.
+    Terminated { reason: String, by: Option<Termination> },
     /// Stopped at a step boundary because the stop flag was set.
     Interrupted,
     /// An FMU call or an observer failed; the bus may be half-updated by the failed step.
@@ -121,6 +173,12 @@ pub fn run(
             }
             let (t_ns, h_ns) = grid.step(k);
             let outcome = match algorithm::step(system, algorithm, order, t_ns, h_ns) {
+                Ok(StepOutcome::Terminated(by)) => {
+                    // The step did not complete: the run ends at its start, which every
+                    // observer has seen (the FMU's last successful time, for an FMU that
+                    // refuses the whole step).
+                    break 'run (k, Status::Terminated { reason: by.describe(), by: Some(by) });
+                }
                 Ok(outcome) => outcome,
                 Err(e) => break 'run (k, Status::Failed(e)),
             };
@@ -133,7 +191,7 @@ pub fn run(
                 }
             }
             if let StepOutcome::Terminate { reason } = outcome {
-                break 'run (k + 1, Status::Terminated { reason });
+                break 'run (k + 1, Status::Terminated { reason, by: None });
             }
         }
         (grid.n_steps, Status::Completed)
@@ -147,4 +205,25 @@ pub fn run(
         }
     }
     first_error.map_or(Ok(end), Err)
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    #[test]
+    fn grid_shortens_the_last_step_or_refuses() {
+        let g = Grid::new(0.0, 1.0, 0.3, true).unwrap();
+        assert_eq!((g.n_steps, g.last_ns), (4, 100_000_000));
+        assert_eq!(g.step(3), (900_000_000, 100_000_000));
+        assert_eq!(g.time_ns(4), 1_000_000_000);
+        let e = Grid::new(0.0, 1.0, 0.3, false).unwrap_err();
+        assert!(e.contains("canHandleVariableCommunicationStepSize"), "{e}");
+        let g = Grid::new(0.0, 30.0, 1e-3, false).unwrap();
+        assert_eq!((g.n_steps, g.last_ns), (30_000, 0));
+        let e = Grid::new(0.0, 1e10, 1.0, true).unwrap_err();
+        assert!(e.contains("outside the master's clock"), "{e}");
+        assert!(Grid::new(0.0, f64::INFINITY, 1.0, true).is_err());
+        assert!(Grid::new(1.0, 1.0, 0.1, true).is_err());
+    }
 }

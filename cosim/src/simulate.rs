@@ -142,7 +142,7 @@ pub fn simulate(fmu: &Path, opts: &SimulateOptions) -> Result<Simulation, Simula
     let refuse = |message: String| {
         SimulateFailure::early(RunError::Scenario { file: file.clone(), message })
     };
-    let grid = algorithm::CommunicationGrid::new(
+    let grid = crate::run_loop::Grid::new(
         start,
         stop,
         step,
@@ -234,7 +234,7 @@ pub fn simulate(fmu: &Path, opts: &SimulateOptions) -> Result<Simulation, Simula
         SimulateFailure { error, partial: Some(sim) }
     };
     record(&system, start, &mut sim.rows);
-    let n = grid.n_steps();
+    let n = grid.n_steps;
     for k in 0..n {
         let (t_ns, h_ns) = grid.step(k);
         let t = algorithm::seconds(t_ns);

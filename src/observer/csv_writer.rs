@@ -65,8 +65,8 @@ impl CsvWriter {
         self.row[0].clear();
         let _ = write!(self.row[0], "{t}");
         for (i, s) in self.signals.iter().enumerate() {
-            self.row[i + 1].clear();
-            let _ = write!(self.row[i + 1], "{}", bus.value(*s));
+            // Numbers as before; a String column as its text (the writer quotes it).
+            bus.write_field(*s, &mut self.row[i + 1]);
         }
         self.csv.write_record(&self.row).map_err(|e| RunError::io(&self.path, e))?;
         self.last_row = Some(k);

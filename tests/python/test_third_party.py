@@ -127,3 +127,53 @@ def test_check_passes_the_lifecycle_of_a_terminating_fmu(third_party, actccs_bin
     # The FAILs that remain are pythonfmu's: it accepts calls FMI 2.0 does not allow in a state.
     fails = [l for l in report.splitlines() if "| fail |" in l]
     assert fails and all(l.startswith("| illegal.") for l in fails), fails
+
+
+SCENARIO = """
+name = "mixed"
+stop_time = 1.0
+step = 0.01
+algorithm = "jacobi"
+outputs = ["trolleybus.x", "signals.y", "signals.status", "signals.mode_out", "stopper.h",
+           "stopper.landed"]
+connections = [["trolleybus.x", "signals.u"]]
+[instances.trolleybus]
+fmu = "HalfTrolleybus"
+parameters = {{ suspension = false }}
+[instances.signals]
+fmu = "{signals}"
+parameters = {{ mode = "Linear", label = "with, comma", gain = 3.0 }}
+[instances.stopper]
+fmu = "{stopper}"
+"""
+
+
+def test_run_couples_ours_with_third_party_fmus_and_ends_when_one_terminates(
+        third_party, actccs_bin, host_env, tmp_path):
+    import json
+
+    scenario = tmp_path / "mixed.toml"
+    scenario.write_text(SCENARIO.format(signals=third_party["Signals"],
+                                        stopper=third_party["Stopper"]))
+    out = tmp_path / "out"
+    r = actccs(actccs_bin, host_env, "run", scenario, "--out", out, "--no-plots")
+    assert "instance 'stopper' ended the simulation" in r.stderr, r.stderr
+    summary = json.loads((out / "summary.json").read_text())
+    assert summary["status"] == "terminated" and summary["error"] is None
+    assert summary["terminated"]["instance"] == "stopper"
+    assert summary["t_end"] == pytest.approx(0.45) == summary["terminated"]["time"]
+    header, rows = read_rows(out / "results.csv")
+    assert header[0] == "time" and float(rows[-1][0]) == pytest.approx(0.45)
+    col = {name: i for i, name in enumerate(header)}
+    # Jacobi: signals integrates the trolleybus position of the step's start with Euler,
+    # y(k+1) = y(k) + gain * x(k) * h (the Linear item, set by name).
+    for a, b in zip(rows, rows[1:]):
+        expected = float(a[col["signals.y"]]) + 3.0 * float(a[col["trolleybus.x"]]) * 0.01
+        assert close(float(b[col["signals.y"]]), expected), (a, b)
+    assert {r[col["signals.mode_out"]] for r in rows} == {"1"}
+    # count starts at the offset parameter (10) and goes up by one per step.
+    assert rows[-1][col["signals.status"]] == f"with, comma, step {10 + len(rows) - 1}"
+    # The stopper's closed form up to its last successful time.
+    for r in rows:
+        t = float(r[0])
+        assert close(float(r[col["stopper.h"]]), 1.0 - 0.5 * 9.81 * t * t)

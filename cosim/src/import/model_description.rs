@@ -768,7 +768,8 @@ mod tests {
     #[test]
     fn defaults_when_attributes_are_missing() {
         let md = parse(&wrap(
-            r#"<ModelVariables>
+            r#"<TypeDefinitions><SimpleType name="T"><Enumeration><Item name="One" value="1"/><Item name="Two" value="2"/></Enumeration></SimpleType></TypeDefinitions>
+  <ModelVariables>
     <ScalarVariable name="a" valueReference="7"><Real/></ScalarVariable>
     <ScalarVariable name="b" valueReference="8" causality="output" variability="discrete" initial="exact"><Integer start="3" min="0" max="9"/></ScalarVariable>
     <ScalarVariable name="c" valueReference="9" causality="parameter" variability="fixed"><Boolean start="true"/></ScalarVariable>
@@ -809,7 +810,18 @@ mod tests {
         assert_eq!((b.start.as_deref(), b.min, b.max), (Some("3"), Some(0.0), Some(9.0)));
         assert_eq!(md.variable("c").unwrap().var_type, VarType::Boolean);
         assert_eq!(md.variable("d").unwrap().start.as_deref(), Some("x & y"));
-        assert_eq!(md.variable("e").unwrap().var_type, VarType::Integer);
+        let e = md.variable("e").unwrap();
+        assert_eq!(e.var_type, VarType::Integer);
+        let t = md.enumeration_of(e).unwrap();
+        assert_eq!(
+            (t.value_of("Two"), t.name_of(1), t.value_of("Three")),
+            (Some(2), Some("One"), None)
+        );
+        // An Enumeration whose declaredType is not defined is refused.
+        assert!(parse(&wrap(r#"<ModelVariables><ScalarVariable name="e" valueReference="1"><Enumeration declaredType="U"/></ScalarVariable></ModelVariables>"#)).is_err());
+        // The independent variable is accepted.
+        let md = parse(&wrap(r#"<ModelVariables><ScalarVariable name="time" valueReference="0" causality="independent"><Real/></ScalarVariable></ModelVariables>"#)).unwrap();
+        assert_eq!(md.variables[0].causality, Causality::Independent);
         assert!(md.variable("zz").is_none());
     }
 
