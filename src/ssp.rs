@@ -67,6 +67,29 @@ fn value_text(value: &toml::Value, t: VarType) -> Option<String> {
     }
 }
 
+/// A parameter's SSV element and value text: an Enumeration's is its item's name (SSP 1.0
+/// ssv:Enumeration; given by name or value in the scenario), others as [`value_text`]. None:
+/// the value does not fit the variable.
+fn parameter_value(
+    desc: &crate::import::ModelDescription,
+    var: &crate::import::ScalarVariable,
+    value: &toml::Value,
+) -> Option<(&'static str, String)> {
+    match desc.enumeration_of(var) {
+        Some(e) => {
+            let name = match value {
+                toml::Value::String(item) => e.value_of(item).map(|_| item.clone()),
+                toml::Value::Integer(i) => {
+                    i32::try_from(*i).ok().and_then(|i| e.name_of(i)).map(str::to_string)
+                }
+                _ => None,
+            };
+            name.map(|n| ("Enumeration", n))
+        }
+        None => value_text(value, var.var_type).map(|t| (type_element(var.var_type), t)),
+    }
+}
+
 /// Writes `out` (a .ssp zip) for the scenario.
 pub fn export(loaded: &Loaded, out: &Path) -> Result<(), RunError> {
     let s = &loaded.scenario;
@@ -90,7 +113,7 @@ pub fn export(loaded: &Loaded, out: &Path) -> Result<(), RunError> {
                     fmu.description().co_simulation.model_identifier
                 ))
             })?;
-            if value_text(value, var.var_type).is_none() {
+            if parameter_value(fmu.description(), var, value).is_none() {
                 return Err(scenario_error(format!(
                     "{name}.{pname} is {}; {value} does not fit",
                     var.var_type.name()
@@ -164,24 +187,8 @@ pub fn export(loaded: &Loaded, out: &Path) -> Result<(), RunError> {
                 start(&mut w, "ssv:Parameters", &[])?;
                 for (pname, value) in params {
                     let Some(var) = desc.variable(pname) else { continue };
-                    // An Enumeration's value is its item's name (SSP 1.0 ssv:Enumeration).
-                    let (element, text) = match desc.enumeration_of(var) {
-                        Some(e) => {
-                            let name = match value {
-                                toml::Value::String(item) => Some(item.clone()),
-                                toml::Value::Integer(i) => i32::try_from(*i)
-                                    .ok()
-                                    .and_then(|i| e.name_of(i))
-                                    .map(str::to_string),
-                                _ => None,
-                            };
-                            let Some(name) = name else { continue };
-                            ("Enumeration", name)
-                        }
-                        None => {
-                            let Some(text) = value_text(value, var.var_type) else { continue };
-                            (type_element(var.var_type), text)
-                        }
+                    let Some((element, text)) = parameter_value(desc, var, value) else {
+                        continue;
                     };
                     start(&mut w, "ssv:Parameter", &[("name", pname)])?;
                     empty(&mut w, &format!("ssv:{element}"), &[("value", &text)])?;

@@ -231,7 +231,7 @@ pub fn simulate(fmu: &Path, opts: &SimulateOptions) -> Result<Simulation, Simula
     let fail = |sim: Simulation, system: &mut System, error: RunError| {
         let mut sim = sim;
         sim.log = system.instances[0].slave.take_log();
-        SimulateFailure { error, partial: Some(sim) }
+        SimulateFailure { error, partial: Some(Box::new(sim)) }
     };
     record(&system, start, &mut sim.rows);
     let n = grid.n_steps;
@@ -285,7 +285,7 @@ pub fn simulate(fmu: &Path, opts: &SimulateOptions) -> Result<Simulation, Simula
 #[derive(Debug)]
 pub struct SimulateFailure {
     pub error: RunError,
-    pub partial: Option<Simulation>,
+    pub partial: Option<Box<Simulation>>,
 }
 
 impl SimulateFailure {
