@@ -177,3 +177,20 @@ def test_run_couples_ours_with_third_party_fmus_and_ends_when_one_terminates(
     for r in rows:
         t = float(r[0])
         assert close(float(r[col["stopper.h"]]), 1.0 - 0.5 * 9.81 * t * t)
+
+
+def test_export_ssp_writes_enumerations_and_runs_back_the_same(third_party, actccs_bin,
+                                                               host_env, tmp_path):
+    import zipfile
+
+    scenario = tmp_path / "mixed.toml"
+    scenario.write_text(SCENARIO.format(signals=third_party["Signals"],
+                                        stopper=third_party["Stopper"]))
+    ssp = tmp_path / "mixed.ssp"
+    actccs(actccs_bin, host_env, "export-ssp", scenario, ssp)
+    ssd = zipfile.ZipFile(ssp).read("SystemStructure.ssd").decode()
+    assert '<ssc:Enumeration name="Mode"/>' in ssd and '<ssv:Enumeration value="Linear"/>' in ssd
+    assert '<ssc:Item name="Square" value="2"/>' in ssd
+    for src, out in [(scenario, tmp_path / "a"), (ssp, tmp_path / "b")]:
+        actccs(actccs_bin, host_env, "run", src, "--out", out, "--no-plots", "--quiet")
+    assert (tmp_path / "a" / "results.csv").read_text() == (tmp_path / "b" / "results.csv").read_text()
