@@ -12,6 +12,7 @@ use crate::budget;
 use crate::error::RunError;
 use crate::files;
 use crate::fmu_cache::FmuCache;
+use crate::import::LogRecord;
 use crate::interrupt;
 use crate::observer::csv_writer::CsvWriter;
 use crate::observer::progress::Progress;
@@ -20,7 +21,7 @@ use crate::observer::recorder::{Recorder, WHOLE_ROWS};
 use crate::observer::run_statistics::{self, RunStatistics};
 use crate::observer::statistics::{StatsConfig, Summary};
 use crate::report;
-use crate::run_loop::{self, Status};
+use crate::run_loop::{self, Grid, Status};
 use crate::scenario::Loaded;
 use crate::system::System;
 
@@ -104,8 +105,53 @@ fn csv_columns(loaded: &Loaded) -> Vec<String> {
 
 /// The keys `summary.json` has beside the statistics' ([`Summary::KEYS`]): how the run ended
 /// ("running" until it ends, then "ok", "terminated", "interrupted", "failed" or
-/// [`EMPTY_WINDOW`]), the error, the time reached, and the scenario it ran.
-pub const RUN_KEYS: &[&str] = &["status", "error", "t_end", "scenario_file", "scenario"];
+/// [`EMPTY_WINDOW`]), the error, the time reached, which FMU ended the run (null
+/// unless terminated), what the FMUs logged in calls that succeeded (at most [`MAX_LOG`]
+/// records), and the scenario it ran.
+pub const RUN_KEYS: &[&str] =
+    &["status", "error", "t_end", "terminated", "fmu_log", "scenario_file", "scenario"];
+
+/// At most this many FMU log records go into summary.json (and this many characters of each).
+pub const MAX_LOG: usize = 100;
+const MAX_LOG_CHARS: usize = 2000;
+
+/// How the run ended, beyond its status word.
+#[derive(Debug, Default)]
+pub struct Ending<'a> {
+    pub error: Option<&'a str>,
+    pub terminated: Option<&'a crate::algorithm::Termination>,
+    pub log: &'a [LogRecord],
+}
+
+/// The log records as summary.json lists them (the first [`MAX_LOG`], each message cut at
+/// [`MAX_LOG_CHARS`] characters).
+fn log_json(log: &[LogRecord]) -> serde_json::Value {
+    let records: Vec<_> = log
+        .iter()
+        .take(MAX_LOG)
+        .map(|r| {
+            let mut message: String = r.message.chars().take(MAX_LOG_CHARS).collect();
+            if message.len() < r.message.len() {
+                message.push_str(" [...]");
+            }
+            json!({"instance": r.instance, "status": r.status.name(), "category": r.category,
+                   "message": message})
+        })
+        .collect();
+    json!(records)
+}
+
+/// Every instance's log of calls that succeeded, printed on stderr unless `quiet`.
+fn drain_log(system: &mut System, quiet: bool) -> Vec<LogRecord> {
+    let log: Vec<LogRecord> =
+        system.instances.iter_mut().flat_map(|i| i.slave.take_log()).collect();
+    if !quiet {
+        for r in &log {
+            eprintln!("[{}] {} {}: {}", r.instance, r.status.name(), r.category, r.message);
+        }
+    }
+    log
+}
 
 /// The status of a run whose statistics window holds no sample (every statistic null).
 pub const EMPTY_WINDOW: &str = "empty_window";
@@ -116,9 +162,10 @@ pub fn write_summary(
     loaded: &Loaded,
     summary: &Summary,
     status: &str,
-    error: Option<&str>,
+    ending: &Ending<'_>,
     t_end: f64,
 ) -> Result<(), RunError> {
+    let error = ending.error;
     let path = out_dir.join("summary.json");
     let mut value = serde_json::to_value(summary).map_err(|e| RunError::io(&path, e))?;
     if let Some(map) = value.as_object_mut() {
@@ -130,6 +177,13 @@ pub fn write_summary(
         map.insert("status".into(), json!(status));
         map.insert("error".into(), json!(error));
         map.insert("t_end".into(), json!(t_end));
+        map.insert(
+            "terminated".into(),
+            json!(ending.terminated.map(|t| json!({
+                "instance": t.instance, "time": t.time, "message": t.message
+            }))),
+        );
+        map.insert("fmu_log".into(), log_json(ending.log));
         map.insert("scenario_file".into(), json!(loaded.file));
         map.insert(
             "scenario".into(),
@@ -164,16 +218,31 @@ pub fn run(loaded: &Loaded, opts: &RunOptions) -> Result<RunOutcome, RunError> {
     let stats_config = StatsConfig { stats_from: scenario.stats_from, step: scenario.step };
     // Until it ends, the summary says the run is under way (a killed run leaves it so).
     let empty = Summary::empty();
-    write_summary(&opts.out_dir, loaded, &empty, "running", None, scenario.start_time)?;
+    write_summary(
+        &opts.out_dir,
+        loaded,
+        &empty,
+        "running",
+        &Ending::default(),
+        scenario.start_time,
+    )?;
     let setup = budget::check(loaded, columns.len(), &opts.out_dir)
         .and_then(|()| System::build_with(&loaded.system_spec(), &observed, opts.fmus.as_deref()))
         .and_then(|mut system| {
+            // The last step is shortened where every FMU can vary its step, else a run that
+            // is not a whole number of steps is refused here, before initialization.
+            let can_vary = system
+                .instances
+                .iter()
+                .all(|i| i.description().co_simulation.can_handle_variable_communication_step_size);
+            let grid = Grid::new(scenario.start_time, scenario.stop_time, scenario.step, can_vary)
+                .map_err(|message| RunError::Scenario { file: loaded.file.clone(), message })?;
             let order = system.gauss_seidel_order();
             algorithm::initialize(&mut system, &order, scenario.init_iterations)?;
-            Ok((system, order))
+            Ok((system, order, grid))
         })
         .map_err(|e| e.in_scenario(&loaded.file));
-    let (mut system, order) = match setup {
+    let (mut system, order, grid) = match setup {
         Ok(ready) => ready,
         Err(e) => {
             // The setup error is the one to report, even if the summary cannot be written.
@@ -182,7 +251,7 @@ pub fn run(loaded: &Loaded, opts: &RunOptions) -> Result<RunOutcome, RunError> {
                 loaded,
                 &empty,
                 "failed",
-                Some(&e.to_string()),
+                &Ending { error: Some(&e.to_string()), ..Ending::default() },
                 scenario.start_time,
             );
             return Err(e);
@@ -202,7 +271,7 @@ pub fn run(loaded: &Loaded, opts: &RunOptions) -> Result<RunOutcome, RunError> {
         &mut system,
         scenario.algorithm,
         &order,
-        &scenario.grid(),
+        &grid,
         &mut [&mut csv, &mut stats, &mut recorder, &mut progress],
         Some(interrupt::flag()),
     )?;
@@ -210,10 +279,11 @@ pub fn run(loaded: &Loaded, opts: &RunOptions) -> Result<RunOutcome, RunError> {
     let status = end.status.word();
     // The CSV's last row is the last point the run reached (on_end wrote it if need be).
     let t_end = if end.status.bus_is_consistent() { csv.last_row_time() } else { end.t_end };
-    let failure = match end.status {
-        Status::Failed(e) => Some(e.in_scenario(&loaded.file)),
-        Status::Interrupted => Some(RunError::Interrupted { time: t_end }),
-        _ => None,
+    let (failure, terminated) = match end.status {
+        Status::Failed(e) => (Some(e.in_scenario(&loaded.file)), None),
+        Status::Interrupted => (Some(RunError::Interrupted { time: t_end }), None),
+        Status::Terminated { by, .. } => (None, by),
+        Status::Completed => (None, None),
     };
     // Counters of an empty window would read as "no separation, no risk": they are null
     // instead, and the status says why.
@@ -226,8 +296,26 @@ pub fn run(loaded: &Loaded, opts: &RunOptions) -> Result<RunOutcome, RunError> {
         )
     });
     let status = if no_statistics.is_some() { EMPTY_WINDOW } else { status };
+    if failure.is_none() {
+        // fmi2Terminate also after an FMU ended the run: FMI 2.0 §4.2.3 expects it.
+        if let Err(e) = algorithm::terminate(&mut system) {
+            let log = drain_log(&mut system, opts.quiet);
+            let message = e.to_string();
+            let ending =
+                Ending { error: Some(&message), terminated: terminated.as_ref(), log: &log };
+            write_summary(&opts.out_dir, loaded, &summary, "failed", &ending, t_end)?;
+            return Err(e.in_scenario(&loaded.file));
+        }
+    }
+    if let Some(t) = &terminated {
+        if !opts.quiet {
+            eprintln!("{}: {}", loaded.file, t.describe());
+        }
+    }
+    let log = drain_log(&mut system, opts.quiet);
     let message = failure.as_ref().map(|e| e.to_string()).or_else(|| no_statistics.clone());
-    write_summary(&opts.out_dir, loaded, &summary, status, message.as_deref(), t_end)?;
+    let ending = Ending { error: message.as_deref(), terminated: terminated.as_ref(), log: &log };
+    write_summary(&opts.out_dir, loaded, &summary, status, &ending, t_end)?;
     if let Some(e) = failure {
         // A stopped run's instances are in a valid state: they are told to terminate (a failed
         // one's may not be, and are only freed).
@@ -236,7 +324,6 @@ pub fn run(loaded: &Loaded, opts: &RunOptions) -> Result<RunOutcome, RunError> {
         }
         return Err(e);
     }
-    algorithm::terminate(&mut system).map_err(|e| e.in_scenario(&loaded.file))?;
     let outcome = RunOutcome {
         summary,
         recorded: recorder.finish(),

@@ -6,7 +6,8 @@ use std::fmt;
 use serde::{Deserialize, Serialize};
 
 use crate::error::RunError;
-use crate::system::System;
+use crate::import::{FmiError, Status};
+use crate::system::{Instance, System};
 
 /// The co-simulation algorithm.
 #[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize, clap::ValueEnum)]
@@ -66,12 +67,15 @@ pub fn seconds(ns: i64) -> f64 {
 }
 
 /// What a completed communication step means for the run.
-#[derive(Debug, Clone, PartialEq, Eq)]
+#[derive(Debug, Clone, PartialEq)]
 pub enum StepOutcome {
     /// Go on to the next step.
     Continue,
     /// An FMU asks to end the simulation after this step (its reason).
     Terminate { reason: String },
+    /// An FMU ended the simulation within this step (fmi2Discard with fmi2Terminated): the
+    /// step is not complete; the run ends at its start.
+    Terminated(Termination),
 }
 
 /// One communication step from `t_ns` by `h_ns`.
@@ -90,7 +94,9 @@ pub fn step(
             for &i in order {
                 let inst = &mut system.instances[i];
                 inst.write_inputs(&system.bus).map_err(fail)?;
-                inst.slave.do_step(t, h).map_err(fail)?;
+                if let Err(e) = inst.slave.do_step(t, h) {
+                    return termination(inst, t, e).map(StepOutcome::Terminated);
+                }
                 inst.read_outputs(&mut system.bus).map_err(fail)?;
             }
         }
@@ -99,7 +105,10 @@ pub fn step(
                 system.instances[i].write_inputs(&system.bus).map_err(fail)?;
             }
             for &i in order {
-                system.instances[i].slave.do_step(t, h).map_err(fail)?;
+                let inst = &mut system.instances[i];
+                if let Err(e) = inst.slave.do_step(t, h) {
+                    return termination(inst, t, e).map(StepOutcome::Terminated);
+                }
             }
             for &i in order {
                 system.instances[i].read_outputs(&mut system.bus).map_err(fail)?;
@@ -107,6 +116,52 @@ pub fn step(
         }
     }
     Ok(StepOutcome::Continue)
+}
+
+/// An FMU that ended the simulation by fmi2Discard with fmi2Terminated = true (FMI 2.0 §4.2.3).
+#[derive(Debug, Clone, PartialEq)]
+pub struct Termination {
+    pub instance: String,
+    /// fmi2LastSuccessfulTime: the FMU's outputs are valid at this time.
+    pub time: f64,
+    /// What the FMU logged during the step.
+    pub message: String,
+}
+
+impl Termination {
+    /// A sentence for summaries and the terminal.
+    pub fn describe(&self) -> String {
+        let mut s = format!(
+            "instance '{}' ended the simulation (fmi2Discard with fmi2Terminated) at t = {} s",
+            self.instance, self.time
+        );
+        if !self.message.is_empty() {
+            s.push_str(": ");
+            s.push_str(&self.message);
+        }
+        s
+    }
+}
+
+/// What an fmi2Discard from `inst`'s fmi2DoStep at `t` means: `Ok` when the FMU asks to end
+/// the simulation (fmi2GetBooleanStatus(fmi2Terminated)); then its last successful time
+/// (fmi2GetRealStatus(fmi2LastSuccessfulTime), the step's start `t` when the FMU cannot say).
+/// A discard without termination (or any other failure) is the error to report: this master
+/// does not retry a step with a smaller one.
+pub fn termination(inst: &mut Instance, t: f64, error: FmiError) -> Result<Termination, RunError> {
+    if error.status != Status::Discard {
+        return Err(RunError::Fmi { time: Some(t), error });
+    }
+    match inst.slave.terminated() {
+        Ok(true) => {
+            let time =
+                inst.slave.last_successful_time().ok().filter(|x| x.is_finite()).unwrap_or(t);
+            let message =
+                error.messages.iter().map(|m| m.message.as_str()).collect::<Vec<_>>().join("; ");
+            Ok(Termination { instance: inst.name.clone(), time, message })
+        }
+        _ => Err(RunError::Fmi { time: Some(t), error }),
+    }
 }
 
 /// fmi2Terminate for every instance (errors are reported, the others still terminate).

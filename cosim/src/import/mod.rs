@@ -17,10 +17,11 @@ pub mod model_description;
 pub mod raw;
 pub mod scratch;
 
-pub use actccs_fmi2::{Causality, Initial, VarType, Variability};
+pub use actccs_fmi2::{Initial, VarType, Variability};
 pub use error::{FmiError, ImportError, Status};
 pub use fmu::{Fmu, FmuState, Slave};
 pub use logger::LogRecord;
 pub use model_description::{
-    CoSimulation, DefaultExperiment, ModelDescription, ScalarVariable, Unknown,
+    Causality, CoSimulation, DefaultExperiment, EnumerationItem, EnumerationType, ModelDescription,
+    ScalarVariable, Unknown,
 };
