@@ -23,20 +23,12 @@ fn failed_ids(report: &Report) -> BTreeSet<String> {
     report.failures().iter().map(|f| f.id.clone()).collect()
 }
 
-/// The start values our FMUs need to run alone: the pantograph's static initialization needs
-/// a wire (init_static = true and K_wire = 0 by default).
-fn start_values(id: &str) -> &'static [&'static str] {
-    if id == "Pantograph" {
-        &["K_wire=2000"]
-    } else {
-        &[]
-    }
-}
-
 #[test]
+/// With their own defaults, the Pantograph included (its inputs start as a static wire at a
+/// support, issue 13), no --set needed.
 fn our_four_fmus_pass_every_check() {
     for id in ["Catenary", "Pantograph", "HalfTrolleybus", "PAIController"] {
-        let report = check(&fmu_path(id), &options(start_values(id)));
+        let report = check(&fmu_path(id), &options(&[]));
         assert!(report.passed(), "{id}:\n{}", report.markdown());
         assert_eq!(report.count(Outcome::Skip), 0, "{id}:\n{}", report.markdown());
         // Every group ran: the state checks including the Error state, and FMU states.
@@ -53,19 +45,6 @@ fn our_four_fmus_pass_every_check() {
         assert_eq!(report.model, id);
         assert!(report.markdown().lines().filter(|l| l.starts_with("| ")).count() > 35);
     }
-}
-
-#[test]
-fn the_pantograph_alone_fails_to_initialize_without_a_wire() {
-    // Documented behaviour (docs/model-notes.md): the checker reports it, --set fixes it.
-    let report = check(&fmu_path("Pantograph"), &options(&[]));
-    let run = report.get("lifecycle.run").unwrap();
-    assert_eq!(run.outcome, Outcome::Fail);
-    assert!(
-        report.get("illegal.StepComplete").unwrap().detail.contains("init_static needs a wire"),
-        "{}",
-        report.markdown()
-    );
 }
 
 /// Copies `fmu` to `dir/name` with `edit` applied to modelDescription.xml.
@@ -103,8 +82,8 @@ fn break_description(xml: String) -> String {
     );
     replace_once(
         xml,
-        r#"<Real unit="kg/m" min="0.0" start="0.95"/>"#,
-        r#"<Real unit="furlong" min="0.0" start="0.95"/>"#,
+        r#"<Real unit="kg/m" min="1e-300" start="0.95"/>"#,
+        r#"<Real unit="furlong" min="1e-300" start="0.95"/>"#,
     )
 }
 

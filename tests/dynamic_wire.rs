@@ -32,6 +32,8 @@ fn start(fmu: &Fmu, name: &str, x: f64, f_static: f64) -> Slave {
     let mut s = fmu.instantiate(name, false).unwrap();
     s.setup_experiment(0.0, None).unwrap();
     s.set_integer(&[vr(fmu, "wire_model")], &[1]).unwrap();
+    // Point supports (no fillet, docs/model.md E13): the closed forms' string.
+    s.set_real(&[vr(fmu, "support_width")], &[0.0]).unwrap();
     let zc = SAG * x.rem_euclid(L) * (x.rem_euclid(L) - L);
     s.set_real(&[vr(fmu, "x"), vr(fmu, "z_head"), vr(fmu, "F_static")], &[x, zc, f_static])
         .unwrap();
@@ -141,6 +143,8 @@ fn passive(wire_model: i32, sets: &[&str], dir: &Path) -> RunOutcome {
     let example = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples/passive_v1.toml");
     let mut overrides: Vec<String> = sets.iter().map(|s| s.to_string()).collect();
     overrides.push(format!("catenary.wire_model={wire_model}"));
+    // Both wires with point supports: the dynamic string has no fillet of its own.
+    overrides.push("catenary.support_width=0".to_string());
     let loaded = scenario::load(&example, &overrides).unwrap();
     run(
         &loaded,

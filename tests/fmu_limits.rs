@@ -152,8 +152,9 @@ fn every_single_byte_forgery_of_a_state_is_refused_or_runs_without_a_panic() {
 /// its given displacements, init_static = false: there is no wire to rest on here.)
 /// The relations between parameters the FMUs check at initialization (docs/fmi.md), as their
 /// messages say them: one parameter alone at a bound may break them.
-const CROSS_PARAMETER: [&str; 6] = [
+const CROSS_PARAMETER: [&str; 7] = [
     "must be <= k_max",                 // Catenary: k_min <= k_max
+    "must be < span_length",            // Catenary: the support fillet within a span
     "must be <= L_pb",                  // Pantograph: d_kp, d_bp, d_ap on the boom
     "must be > H_pt",                   // Pantograph: H_lst above the pivot
     "must be > H_lst",                  // Pantograph: H_cw above the lowest head position

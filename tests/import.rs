@@ -44,8 +44,8 @@ fn description_xml(id: &str) -> Vec<u8> {
 fn opens_our_four_fmus_and_parses_their_descriptions() {
     // (identifier, variables, known variable, its vr, causality, unit)
     let cases = [
-        ("Catenary", 35, "Z_wire", 20, Causality::Output, Some("m")),
-        ("Pantograph", 44, "m3", 0, Causality::Parameter, Some("kg")),
+        ("Catenary", 54, "Z_wire", 22, Causality::Output, Some("m")),
+        ("Pantograph", 45, "m3", 0, Causality::Parameter, Some("kg")),
         ("HalfTrolleybus", 41, "x", 29, Causality::Output, Some("m")),
         ("PAIController", 30, "F_act", 25, Causality::Output, Some("N")),
     ];
@@ -96,7 +96,8 @@ fn opens_our_four_fmus_and_parses_their_descriptions() {
         (VarType::Boolean, Variability::Discrete)
     );
     assert_eq!(md.variable("tension").unwrap().start.as_deref(), Some("10000.0"));
-    assert_eq!(md.variable("span_length").unwrap().min, Some(0.0));
+    // "> 0" declared as an inclusive minimum (docs/fmi.md: actccs_fmi2::POSITIVE_MIN).
+    assert_eq!(md.variable("span_length").unwrap().min, Some(1e-300));
 }
 
 #[test]
@@ -298,6 +299,8 @@ fn a_slave_can_move_to_another_thread_and_outlive_its_fmu() {
     let fmu = open("Catenary");
     let z_wire = vr(&fmu, "Z_wire");
     let mut slave = fmu.instantiate("mover", false).unwrap();
+    // A point support (no fillet, docs/model.md E13), where the sag's closed form holds.
+    slave.set_real(&[vr(&fmu, "support_width")], &[0.0]).unwrap();
     assert_send(&slave);
     let dir = fmu.path().to_path_buf();
     drop(fmu);

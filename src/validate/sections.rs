@@ -646,7 +646,8 @@ pub fn bounces(ctx: &Ctx) -> Res<Table> {
         .text("e42.e_kv", &format!("E10, {kc_note}: restitution e = exp(−ζπ/√(1−ζ²))"), "", Some(c.e_kv), "c_w sets the loss (E10)");
     // With the 89 N uplift (docs/model.md E12) the head separates neither at 20 m/s with 15 m of
     // hardware nor at 21 m/s: the bounces are measured where it does, at 22 m/s.
-    for (key, label) in [(runs::S4_V22, "22 m/s")] {
+    {
+        let (key, label) = (runs::S4_V22, "22 m/s");
         let d = ctx.run(key)?;
         let span = measure::span_params(&d.loaded);
         let from = d.loaded.scenario.stats_from;

@@ -3,6 +3,7 @@
 
 use actccs_fmi2::{declare_variables, Context, Model, ModelError, ModelInfo, StepError, Variable};
 use actccs_fmu_glue::lookup;
+use actccs_model::integrator::substeps;
 use actccs_model::pantograph::{
     outputs, rests_on_end_stop, step, Derived, PantographInputs, PantographOutputs,
     PantographParams, PantographStart, PantographState,
@@ -181,12 +182,14 @@ impl Model for PantographFmu {
         let derived =
             self.derived.ok_or_else(|| ModelError::new("stepping before initialization"))?;
         let u = inputs(ctx);
-        // A step that would leave the boom's range (docs/model.md §4.2) or the work bound is
-        // refused with the state unchanged (fmi2Discard: a shorter step may be taken).
+        // A step beyond the work bound changes nothing and may be retried shorter
+        // (fmi2Discard); a step that would leave the boom's range (docs/model.md §4.2) is an
+        // error (fmi2Error), the state left as it was.
+        if h > 0.0 && h.is_finite() && self.solver_step > 0.0 && self.solver_step.is_finite() {
+            substeps(h, self.solver_step).map_err(StepError::refused)?;
+        }
         step(&self.params, &derived, &u, &mut self.state, h, self.solver_step).map_err(|e| {
-            StepError::refused(ModelError::new(format!(
-                "{e} after the step from t = {time} by {h}"
-            )))
+            StepError::Failed(ModelError::new(format!("{e} after the step from t = {time} by {h}")))
         })?;
         self.publish(ctx, &u, &derived);
         Ok(())

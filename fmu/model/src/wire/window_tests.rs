@@ -3,8 +3,9 @@
 use super::window::{Head, Window, WireParams};
 use crate::catenary::{ContactModel, Line, SpanParams};
 
+/// A line with point supports (no fillet, docs/model.md E13): the closed forms' string.
 fn line(json: &str) -> Line {
-    Line::parse(json, SpanParams::default()).unwrap()
+    Line::parse(json, SpanParams { support_width: 0.0, ..SpanParams::default() }).unwrap()
 }
 
 fn window(line: &Line, x: f64) -> Window {
@@ -60,18 +61,22 @@ fn a_slow_head_on_the_static_profile_feels_its_static_uplift() {
 
 #[test]
 fn the_uplift_under_the_head_is_the_quasi_static_deflection() {
+    // Mid-span of the third span: spans on both sides, as on the periodic line of the closed
+    // form (the line's first support, at x = 0, has string on one side only).
     let l = line("");
-    let mut w = window(&l, 15.0);
-    for _ in 0..3000 {
-        ride(&l, &mut w, 15.0, 0.0, 100.0);
+    let mut w = window(&l, 75.0);
+    // The wire starts straight and rings about its loaded shape: with 2 % damping its first
+    // mode (1.7 Hz) decays as e^(-0.22 t), so 30 s leave 0.2 % of the first swing.
+    for _ in 0..30_000 {
+        ride(&l, &mut w, 75.0, 0.0, 100.0);
     }
     // Mid-span of the periodic line: L/(4T) + 1/(k_s + k_max), k_s from k_max (support.rs).
     let k_s = super::support::support_spring(30.0 / 1.0e4, 3000.0);
     let expected = 100.0 * (30.0 / 4.0e4 + 1.0 / (k_s + 3000.0));
-    assert!((w.displacement_at(15.0) / expected - 1.0).abs() < 0.01, "{}", w.displacement_at(15.0));
-    let (xs, up) = w.support_uplift(14.0).unwrap();
-    assert!(xs == 0.0 || xs == 30.0);
-    assert!(up > 0.0 && up < w.displacement_at(15.0));
+    assert!((w.displacement_at(75.0) / expected - 1.0).abs() < 0.01, "{}", w.displacement_at(75.0));
+    let (xs, up) = w.support_uplift(74.0).unwrap();
+    assert!(xs == 60.0 || xs == 90.0, "{xs}");
+    assert!(up > 0.0 && up < w.displacement_at(75.0));
 }
 
 #[test]
