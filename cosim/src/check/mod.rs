@@ -370,6 +370,22 @@ fn relabel(mut report: Report) -> Report {
     report
 }
 
+/// The platforms an FMU has binaries for, each named once, as the binary's FAIL lists them: a
+/// zip lists the folder `binaries/linux64/` and each file in it as entries of their own.
+fn platforms_packaged(entries: &[String]) -> String {
+    let platforms: std::collections::BTreeSet<&str> = entries
+        .iter()
+        .filter_map(|e| e.strip_prefix("binaries/"))
+        .filter_map(|e| e.split('/').next())
+        .filter(|platform| !platform.is_empty())
+        .collect();
+    if platforms.is_empty() {
+        "it has no binaries".to_string()
+    } else {
+        format!("binaries for: {}", platforms.into_iter().collect::<Vec<_>>().join(", "))
+    }
+}
+
 /// The binary's presence and the dynamic groups.
 fn dynamic(
     fmu: &Path,
@@ -395,14 +411,9 @@ fn dynamic(
     if unpacked.library_path().is_some_and(|p| p.is_file()) {
         report.findings.push(Finding::pass("binary.present", relative));
     } else {
-        let platforms: Vec<&str> = entries
-            .iter()
-            .filter_map(|e| e.strip_prefix("binaries/"))
-            .filter_map(|e| e.split('/').next())
-            .collect();
         report.findings.push(Finding::fail(
             "binary.present",
-            format!("{relative} is not in the FMU (binaries for: {})", platforms.join(", ")),
+            format!("{relative} is not in the FMU ({})", platforms_packaged(entries)),
         ));
         skip_dynamic(&mut report, &format!("no {platform_dir} binary"));
         return report;
@@ -632,5 +643,33 @@ mod side_by_side_tests {
         assert_eq!(squares, items.iter().map(|i| i * i).collect::<Vec<_>>());
         assert_eq!(calls.into_inner(), items.len());
         assert!(side_by_side(&[] as &[u64], |&i| i).is_empty());
+    }
+}
+
+#[cfg(test)]
+mod platforms_packaged_tests {
+    use super::platforms_packaged;
+
+    fn entries(names: &[&str]) -> Vec<String> {
+        names.iter().map(|n| n.to_string()).collect()
+    }
+
+    #[test]
+    fn each_platform_is_named_once_and_folder_entries_add_no_empty_name() {
+        let listed = entries(&[
+            "modelDescription.xml",
+            "binaries/",
+            "binaries/linux64/",
+            "binaries/linux64/M.so",
+            "binaries/win64/M.dll",
+            "binaries/linux64/libextra.so",
+        ]);
+        assert_eq!(platforms_packaged(&listed), "binaries for: linux64, win64");
+    }
+
+    #[test]
+    fn an_fmu_without_binaries_says_so() {
+        assert_eq!(platforms_packaged(&entries(&["modelDescription.xml"])), "it has no binaries");
+        assert_eq!(platforms_packaged(&entries(&["binaries/"])), "it has no binaries");
     }
 }
