@@ -8,14 +8,14 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 
 use crate::ffi::*;
 use crate::fmu_state::Snapshot;
-use crate::instance::{guid_of, Instance, Standard};
-use crate::lifecycle::{allowed, allowed3, LifeState};
+use crate::instance::{guid_of, Instance, Interface, Standard};
+use crate::lifecycle::{allowed, allowed3, allowed_me, allowed_me_only, LifeState};
 use crate::logger::{log_to, Callback, Logger};
 use crate::model::{Model, StepError};
 use crate::uri::resource_path;
 use crate::values::Value;
 use crate::variables::{LogCategory, SetPhase, VarType, Variable};
-use actccs_fmi2_spec::{Function, Function3};
+use actccs_fmi2_spec::{Function, Function3, MeFunction};
 
 /// "2.0", for fmi2GetVersion.
 pub fn version() -> *const c_char {
@@ -31,6 +31,8 @@ pub fn types_platform() -> *const c_char {
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub(crate) enum Call {
     Fmi2(Function),
+    /// An FMI 2.0 Model Exchange function (crate::me).
+    Me(MeFunction),
     Fmi3(Function3),
     /// An FMI 3.0 function without a row (clocks, Model Exchange): allowed by state in every
     /// state but Fatal, and refused by capability.
@@ -40,16 +42,19 @@ pub(crate) enum Call {
 impl Call {
     fn standard(self) -> Standard {
         match self {
-            Call::Fmi2(_) => Standard::Fmi2,
+            Call::Fmi2(_) | Call::Me(_) => Standard::Fmi2,
             Call::Fmi3(_) | Call::Fmi3Unlisted => Standard::Fmi3,
         }
     }
 
-    fn allowed_in(self, state: LifeState) -> bool {
-        match self {
-            Call::Fmi2(f) => allowed(f, state),
-            Call::Fmi3(f) => allowed3(f, state),
-            Call::Fmi3Unlisted => state != LifeState::Fatal,
+    fn allowed_in(self, state: LifeState, interface: Interface) -> bool {
+        match (self, interface) {
+            (Call::Fmi2(f), Interface::CoSimulation) => allowed(f, state),
+            (Call::Fmi2(f), Interface::ModelExchange) => allowed_me(f, state),
+            (Call::Me(f), Interface::ModelExchange) => allowed_me_only(f, state),
+            (Call::Me(_), Interface::CoSimulation) => false,
+            (Call::Fmi3(f), _) => allowed3(f, state),
+            (Call::Fmi3Unlisted, _) => state != LifeState::Fatal,
         }
     }
 }
@@ -57,8 +62,32 @@ impl Call {
 /// The name of `state` in the standard of `call`: FMI 3.0's StepMode is FMI 2.0's StepComplete.
 fn state_name(call: Call, state: LifeState) -> &'static str {
     match call {
-        Call::Fmi2(_) => state.name(),
-        Call::Fmi3(_) | Call::Fmi3Unlisted => state.spec3().name(),
+        Call::Fmi2(_) | Call::Me(_) => state.name(),
+        Call::Fmi3(_) | Call::Fmi3Unlisted => state.name3(),
+    }
+}
+
+/// Why `call` is refused whatever the state, if it is: a Model Exchange function on a
+/// Co-Simulation instance or the reverse.
+fn interface_mismatch(call: Call, interface: Interface) -> Option<&'static str> {
+    match (call, interface) {
+        (Call::Me(_), Interface::CoSimulation) => {
+            Some("a Model Exchange function, and this instance is a Co-Simulation one")
+        }
+        (Call::Fmi2(f), Interface::ModelExchange)
+            if f == Function::DoStep
+                || f == Function::CancelStep
+                || f == Function::SetRealInputDerivatives
+                || f == Function::GetRealOutputDerivatives
+                || f == Function::GetStatus
+                || f == Function::GetRealStatus
+                || f == Function::GetIntegerStatus
+                || f == Function::GetBooleanStatus
+                || f == Function::GetStringStatus =>
+        {
+            Some("a Co-Simulation function, and this instance is a Model Exchange one")
+        }
+        _ => None,
     }
 }
 
@@ -108,7 +137,11 @@ pub(crate) unsafe fn enter<M: Model>(
         let Some(instance) = (unsafe { Instance::<M>::from_ptr(c, standard) }) else {
             return fmi2Error;
         };
-        if !call.allowed_in(instance.state) {
+        if !call.allowed_in(instance.state, instance.interface) {
+            if let Some(message) = interface_mismatch(call, instance.interface) {
+                instance.logger.error(&format!("{function}: {message}"));
+                return fmi2Error;
+            }
             instance.logger.error(&format!(
                 "{function}: illegal call in state {}",
                 state_name(call, instance.state)
@@ -234,12 +267,7 @@ pub unsafe fn instantiate<M: Model>(
         let callback = Callback::Fmi2(functions.logger, functions.component_environment);
         // SAFETY: the string arguments are NULL or NUL-terminated (contract).
         let name = unsafe { string_arg(instance_name) }.map(CStr::to_owned).unwrap_or_default();
-        let interface_error = (fmu_type != fmi2CoSimulation).then(|| {
-            format!(
-                "fmuType = {fmu_type}: {} is a Co-Simulation FMU only (fmi2CoSimulation = 1)",
-                M::INFO.identifier
-            )
-        });
+        let (interface, interface_error) = crate::me::interface_of::<M>(fmu_type);
         // SAFETY: the string arguments are NULL or NUL-terminated (contract).
         let args = unsafe {
             Instantiation {
@@ -255,6 +283,7 @@ pub unsafe fn instantiate<M: Model>(
         let resources = |uri: &str| resource_path(uri);
         match args.new_instance::<M>(
             Standard::Fmi2,
+            interface,
             callback,
             name,
             logging_on != fmi2False,
@@ -286,6 +315,7 @@ impl Instantiation<'_> {
     pub(crate) fn new_instance<M: Model>(
         &self,
         standard: Standard,
+        interface: Interface,
         callback: Callback,
         name: CString,
         logging_on: bool,
@@ -333,7 +363,7 @@ impl Instantiation<'_> {
                 }
             },
         };
-        let instance = Box::new(Instance::<M>::new(standard, logger, resource_dir));
+        let instance = Box::new(Instance::<M>::new(standard, interface, logger, resource_dir));
         instance.logger.event(&format!("{function}: {} instance created", M::INFO.identifier));
         Ok(instance)
     }
@@ -536,7 +566,10 @@ pub(crate) fn finish_initialization<M: Model>(
 ) -> fmi2Status {
     match instance.initialize(true) {
         Ok(()) => {
-            instance.state = LifeState::StepComplete;
+            instance.state = match instance.interface {
+                Interface::CoSimulation => LifeState::StepComplete,
+                Interface::ModelExchange => LifeState::EventMode,
+            };
             fmi2OK
         }
         Err(message) => fail(instance, function, &message),
@@ -656,7 +689,7 @@ pub(crate) fn refresh_initial_values<M: Model>(
             ));
         }
     }
-    None
+    crate::me::refresh(instance, function)
 }
 
 /// Reads values: `read` turns the stored value into the C value. Nothing is written to `value`
@@ -809,6 +842,7 @@ pub(crate) unsafe fn write_values<M: Model, T: Copy>(
     if phase != SetPhase::Stepping {
         instance.init_dirty = true;
     }
+    instance.me_dirty = true;
     fmi2OK
 }
 
@@ -1130,6 +1164,9 @@ pub(crate) unsafe fn set_fmu_state_as<M: Model>(
             let Some(snapshot) = own_snapshot(instance, state).cloned() else {
                 return refuse(instance, function, "FMUstate is not a live state of this instance");
             };
+            if let Some(message) = snapshot.misfit(instance.interface) {
+                return refuse(instance, function, &message);
+            }
             snapshot.restore(instance);
             fmi2OK
         })

@@ -13,6 +13,9 @@ macro_rules! export_fmu {
     ($model:ty) => {
         // The FMI 3.0 functions too: one binary for both archives (crate::fmi3).
         $crate::export_fmi3_functions!($model);
+        // And FMI 2.0's Model Exchange functions (crate::me): an FMU without a Model Exchange
+        // side refuses fmi2ModelExchange at fmi2Instantiate, so they are never reached there.
+        $crate::export_me_functions!($model);
 
         mod fmi2_exports {
             #![allow(non_snake_case, clippy::missing_safety_doc)]

@@ -9,7 +9,7 @@
 use serde::{Deserialize, Serialize};
 
 use crate::guid::fnv1a;
-use crate::instance::{guid_of, Instance};
+use crate::instance::{guid_of, Instance, Interface};
 use crate::lifecycle::LifeState;
 use crate::model::Model;
 use crate::values::Values;
@@ -51,6 +51,25 @@ impl<M: Model> Snapshot<M> {
         instance.stop_time = self.stop_time;
         instance.state = LifeState::ALL[usize::from(self.state)];
         instance.init_dirty = self.init_dirty;
+        instance.me_dirty = true;
+    }
+
+    /// Why this state cannot be set into an instance of `interface`, if it cannot: a
+    /// deserialized state may come from an instance of the other interface, whose modes this
+    /// one does not have (the modes both have fit either).
+    pub(crate) fn misfit(&self, interface: Interface) -> Option<String> {
+        let state = LifeState::ALL[usize::from(self.state)];
+        let fits = match interface {
+            Interface::CoSimulation => state.spec().is_some(),
+            Interface::ModelExchange => state.me_spec().is_some(),
+        };
+        (!fits).then(|| {
+            format!(
+                "the FMU state is in {}, a state of the other interface than this instance's ({:?})",
+                state.name(),
+                interface
+            )
+        })
     }
 
     pub(crate) fn to_bytes(&self) -> Result<Vec<u8>, String> {

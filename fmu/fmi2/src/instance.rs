@@ -20,6 +20,15 @@ pub enum Standard {
     Fmi3,
 }
 
+/// Which of FMI 2.0's two interfaces an instance was made for (fmi2Instantiate's fmuType):
+/// it picks the state table its calls are checked against, and what fmi2ExitInitializationMode
+/// leads to.
+#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+pub enum Interface {
+    CoSimulation,
+    ModelExchange,
+}
+
 /// `repr(C)` so that `magic` is the first word: [`Instance::from_ptr`] reads only that word of a
 /// pointer before trusting it (Rust's default layout may move the field anywhere).
 #[repr(C)]
@@ -50,6 +59,14 @@ pub struct Instance<M: Model> {
     /// FMI 3.0 variable of that reference spans (1, an array's length, or 0 for a row inside an
     /// array, which is no FMI 3.0 variable): `crate::fmi3::layout`.
     pub(crate) extents: Vec<u32>,
+    pub(crate) interface: Interface,
+    /// Model Exchange: a state, an input or the time changed since [`Model::me_evaluate`] last
+    /// ran, so outputs, derivatives and indicators must be computed again before one is read.
+    pub(crate) me_dirty: bool,
+    /// Model Exchange: the event indicators of the last [`Model::me_evaluate`].
+    pub(crate) indicators: Vec<f64>,
+    /// Model Exchange: the table rows of each (state, derivative) of [`crate::MeInfo::states`].
+    pub(crate) me_rows: Vec<(usize, usize)>,
 }
 
 /// The magic number of instances of `M` made by `standard`'s functions.
@@ -69,6 +86,7 @@ pub fn guid_of<M: Model>() -> String {
 impl<M: Model> Instance<M> {
     pub(crate) fn new(
         standard: Standard,
+        interface: Interface,
         logger: Logger,
         resource_dir: Option<PathBuf>,
     ) -> Instance<M> {
@@ -99,6 +117,10 @@ impl<M: Model> Instance<M> {
                 Standard::Fmi2 => Vec::new(),
                 Standard::Fmi3 => crate::fmi3::layout::extents(M::VARIABLES, M::ARRAYS),
             },
+            interface,
+            me_dirty: true,
+            indicators: vec![0.0; M::MODEL_EXCHANGE.map_or(0, |me| me.event_indicators)],
+            me_rows: crate::me::state_rows::<M>(),
         }
     }
 
@@ -141,6 +163,7 @@ impl<M: Model> Instance<M> {
         let mut ctx = Context { values: &mut self.values, logger: &self.logger };
         self.model.initialize(&mut ctx, last).map_err(|e| e.to_string())?;
         self.init_dirty = false;
+        self.me_dirty = true;
         self.check_outputs(|| "initialization".to_string())
     }
 
@@ -150,6 +173,28 @@ impl<M: Model> Instance<M> {
         self.model.do_step(&mut ctx, time, h)?;
         self.check_outputs(|| format!("the step from t = {time} by {h}"))
             .map_err(|message| StepError::Failed(ModelError::new(message)))
+    }
+
+    /// Model Exchange: computes outputs, derivatives and event indicators at the current time,
+    /// states and inputs ([`Model::me_evaluate`]) and checks what it produced.
+    pub(crate) fn evaluate_me(&mut self) -> Result<(), String> {
+        let mut ctx = Context { values: &mut self.values, logger: &self.logger };
+        self.model
+            .me_evaluate(&mut ctx, self.time, &mut self.indicators)
+            .map_err(|e| e.to_string())?;
+        let time = self.time;
+        self.check_outputs(|| format!("the evaluation at t = {time}"))?;
+        if let Some(z) = self.indicators.iter().find(|z| !z.is_finite()) {
+            return Err(format!("an event indicator is {z} at t = {time}"));
+        }
+        self.me_dirty = false;
+        Ok(())
+    }
+
+    /// Model Exchange: the event update at the current time ([`Model::me_event_update`]).
+    pub(crate) fn update_events(&mut self) -> Result<crate::model::EventUpdate, String> {
+        let mut ctx = Context { values: &mut self.values, logger: &self.logger };
+        self.model.me_event_update(&mut ctx, self.time).map_err(|e| e.to_string())
     }
 
     /// A non-finite output is an error, never a silent NaN handed to the importer. `when` is
@@ -180,6 +225,7 @@ impl<M: Model> Instance<M> {
         self.stop_time = None;
         self.last_step_status = fmi2OK;
         self.init_dirty = true;
+        self.me_dirty = true;
     }
 }
 

@@ -19,6 +19,10 @@ pub mod guid;
 pub mod instance;
 pub mod lifecycle;
 pub mod logger;
+/// The FMI 2.0 Model Exchange functions behind [`export_me_functions!`] (hidden like `api`).
+#[doc(hidden)]
+pub mod me;
+pub mod me_export;
 pub mod model;
 pub mod names;
 pub mod uri;
@@ -32,7 +36,8 @@ pub use actccs_fmi_sys::fmi3 as ffi3;
 pub use export::EXPORTED_FUNCTIONS;
 pub use fmi3::EXPORTED_FUNCTIONS3;
 pub use instance::{guid_of, Standard};
-pub use model::{Context, Model, ModelError, StepError};
+pub use me_export::EXPORTED_ME_FUNCTIONS;
+pub use model::{Context, EventUpdate, MeInfo, Model, ModelError, StepError};
 pub use names::FmiName;
 pub use values::{Value, Values};
 pub use variables::{

@@ -1,11 +1,14 @@
-//! The export layer's side of the FMI 2.0 Co-Simulation state machine (FMI 2.0.4 §4.2.4): the
-//! states an instance of ours can be in. Which call is allowed in which state is the standard's table in `actccs-fmi2-spec`, the same one the checker uses;
-//! every exported function asks [`allowed`] before it does anything.
+//! The export layer's side of the FMI 2.0 state machines (FMI 2.0.4 §4.2.4 for Co-Simulation,
+//! §3.2.3 for Model Exchange): the states an instance of ours can be in. Which call is allowed
+//! in which state is the standard's table in `actccs-fmi2-spec`, the same one the checker uses;
+//! every exported function asks [`allowed`] (or [`allowed_me`]) before it does anything.
 
-use actccs_fmi2_spec::{Function, Function3, State, State3};
+use actccs_fmi2_spec::{Function, Function3, MeFunction, MeState, State, State3};
 
 /// The state of one instance. `StepInProgress` and `StepCanceled` never occur: fmi2DoStep is
-/// synchronous here (canRunAsynchronuously = false).
+/// synchronous here (canRunAsynchronuously = false). `StepComplete` and `StepFailed` are
+/// Co-Simulation states, `EventMode` and `ContinuousTimeMode` Model Exchange ones; the others
+/// both interfaces have.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 pub enum LifeState {
     Instantiated,
@@ -15,11 +18,14 @@ pub enum LifeState {
     Terminated,
     Error,
     Fatal,
+    EventMode,
+    ContinuousTimeMode,
 }
 
 impl LifeState {
-    /// The states in a fixed order: an FMU state stores the index (fmu_state.rs).
-    pub const ALL: [LifeState; 7] = [
+    /// The states in a fixed order: an FMU state stores the index (fmu_state.rs), so new
+    /// states are appended (a Co-Simulation FMU state's bytes stay what they were).
+    pub const ALL: [LifeState; 9] = [
         LifeState::Instantiated,
         LifeState::InitializationMode,
         LifeState::StepComplete,
@@ -27,53 +33,95 @@ impl LifeState {
         LifeState::Terminated,
         LifeState::Error,
         LifeState::Fatal,
+        LifeState::EventMode,
+        LifeState::ContinuousTimeMode,
     ];
 
-    /// The standard's state this is.
-    pub fn spec(self) -> State {
+    /// The standard's Co-Simulation state this is; `None` for a Model Exchange mode.
+    pub fn spec(self) -> Option<State> {
         match self {
-            LifeState::Instantiated => State::Instantiated,
-            LifeState::InitializationMode => State::InitializationMode,
-            LifeState::StepComplete => State::StepComplete,
-            LifeState::StepFailed => State::StepFailed,
-            LifeState::Terminated => State::Terminated,
-            LifeState::Error => State::Error,
-            LifeState::Fatal => State::Fatal,
+            LifeState::Instantiated => Some(State::Instantiated),
+            LifeState::InitializationMode => Some(State::InitializationMode),
+            LifeState::StepComplete => Some(State::StepComplete),
+            LifeState::StepFailed => Some(State::StepFailed),
+            LifeState::Terminated => Some(State::Terminated),
+            LifeState::Error => Some(State::Error),
+            LifeState::Fatal => Some(State::Fatal),
+            LifeState::EventMode | LifeState::ContinuousTimeMode => None,
         }
     }
 
-    /// The standard's name, e.g. "StepComplete".
+    /// The standard's Model Exchange state this is; `None` for a Co-Simulation one.
+    pub fn me_spec(self) -> Option<MeState> {
+        match self {
+            LifeState::Instantiated => Some(MeState::Instantiated),
+            LifeState::InitializationMode => Some(MeState::InitializationMode),
+            LifeState::EventMode => Some(MeState::EventMode),
+            LifeState::ContinuousTimeMode => Some(MeState::ContinuousTimeMode),
+            LifeState::Terminated => Some(MeState::Terminated),
+            LifeState::Error => Some(MeState::Error),
+            LifeState::Fatal => Some(MeState::Fatal),
+            LifeState::StepComplete | LifeState::StepFailed => None,
+        }
+    }
+
+    /// The standard's name, e.g. "StepComplete" or "ContinuousTimeMode".
     pub fn name(self) -> &'static str {
-        self.spec().name()
+        match (self.spec(), self.me_spec()) {
+            (Some(s), _) => s.name(),
+            (None, Some(s)) => s.name(),
+            (None, None) => unreachable!("every state is of one interface or both"),
+        }
     }
 
     /// The FMI 3.0 state this is, for an instance of fmi3InstantiateCoSimulation: FMI 2.0's
-    /// StepComplete is FMI 3.0's Step Mode (StepFailed never occurs, see [`LifeState`]).
-    pub fn spec3(self) -> State3 {
+    /// StepComplete is FMI 3.0's Step Mode (StepFailed never occurs, see [`LifeState`]). The
+    /// Model Exchange modes do not occur in an FMI 3.0 instance (FMI 3.0 is Co-Simulation only
+    /// here): `None`.
+    pub fn spec3(self) -> Option<State3> {
         match self {
-            LifeState::Instantiated => State3::Instantiated,
-            LifeState::InitializationMode => State3::InitializationMode,
-            LifeState::StepComplete | LifeState::StepFailed => State3::StepMode,
-            LifeState::Terminated => State3::Terminated,
-            LifeState::Error => State3::Error,
-            LifeState::Fatal => State3::Fatal,
+            LifeState::Instantiated => Some(State3::Instantiated),
+            LifeState::InitializationMode => Some(State3::InitializationMode),
+            LifeState::StepComplete | LifeState::StepFailed => Some(State3::StepMode),
+            LifeState::Terminated => Some(State3::Terminated),
+            LifeState::Error => Some(State3::Error),
+            LifeState::Fatal => Some(State3::Fatal),
+            LifeState::EventMode | LifeState::ContinuousTimeMode => None,
         }
+    }
+
+    /// The FMI 3.0 name of the state (the FMI 2.0 name where FMI 3.0 has none).
+    pub fn name3(self) -> &'static str {
+        self.spec3().map_or(self.name(), State3::name)
     }
 }
 
-/// Whether `function` is allowed in `state`: the standard's table (`actccs-fmi2-spec`, the one
-/// the checker tests FMUs against), with one deliberate exception: fmi2FreeInstance is honoured
-/// also after fmi2Fatal, because the memory is ours to give back.
+/// Whether `function` is allowed in `state` of a Co-Simulation instance: the standard's table
+/// (`actccs-fmi2-spec`, the one the checker tests FMUs against), with one deliberate exception:
+/// fmi2FreeInstance is honoured also after fmi2Fatal, because the memory is ours to give back.
 #[inline]
 pub fn allowed(function: Function, state: LifeState) -> bool {
-    function == Function::FreeInstance || function.allowed_in(state.spec())
+    function == Function::FreeInstance || state.spec().is_some_and(|s| function.allowed_in(s))
+}
+
+/// [`allowed`] for a common function in `state` of a Model Exchange instance (FMI 2.0
+/// §3.2.3), with the same exception for fmi2FreeInstance.
+#[inline]
+pub fn allowed_me(function: Function, state: LifeState) -> bool {
+    function == Function::FreeInstance || state.me_spec().is_some_and(|s| function.allowed_in_me(s))
+}
+
+/// Whether a Model Exchange function is allowed in `state` of a Model Exchange instance.
+#[inline]
+pub fn allowed_me_only(function: MeFunction, state: LifeState) -> bool {
+    state.me_spec().is_some_and(|s| function.allowed_in(s))
 }
 
 /// [`allowed`] for an FMI 3.0 call: the table of `actccs-fmi2-spec`'s `fmi3_state`, with the
 /// same exception for fmi3FreeInstance after fmi3Fatal.
 #[inline]
 pub fn allowed3(function: Function3, state: LifeState) -> bool {
-    function == Function3::FreeInstance || function.allowed_in(state.spec3())
+    function == Function3::FreeInstance || state.spec3().is_some_and(|s| function.allowed_in(s))
 }
 
 #[cfg(test)]

@@ -34,6 +34,63 @@ pub trait Model: Default + Clone + Serialize + DeserializeOwned + 'static {
     /// forgery), so whatever `initialize` validated must be validated again here, and anything
     /// derived from it must match what it derives.
     fn check_restored(&self) -> Result<(), ModelError>;
+
+    /// The FMU's Model Exchange side, or `None` (the default) for a Co-Simulation-only FMU:
+    /// its modelDescription.xml then has no `<ModelExchange>` and fmi2Instantiate refuses
+    /// fmi2ModelExchange. With `Some`, the model implements [`Model::me_evaluate`] (and
+    /// [`Model::me_event_update`] if it has discrete states or time events); `do_step` and its
+    /// fixed-step integrator stay what the Co-Simulation side runs.
+    const MODEL_EXCHANGE: Option<MeInfo> = None;
+
+    /// Model Exchange: the model at `time` with the continuous states as the variables of
+    /// [`MeInfo::states`] hold them and the inputs in `ctx`. Writes every output and every
+    /// derivative variable of [`MeInfo::states`] into `ctx`, and the event indicators into
+    /// `indicators` ([`MeInfo::event_indicators`] of them). It may not change the model's
+    /// discrete state: between events that is frozen (FMI 2.0 §3.1); it changes only in
+    /// [`Model::me_event_update`].
+    fn me_evaluate(
+        &mut self,
+        _ctx: &mut Context<'_>,
+        _time: f64,
+        _indicators: &mut [f64],
+    ) -> Result<(), ModelError> {
+        Err(ModelError::new(format!("{} has no Model Exchange side", Self::INFO.identifier)))
+    }
+
+    /// Model Exchange, in Event Mode (fmi2NewDiscreteStates) after [`Model::me_evaluate`] at
+    /// the event: updates the discrete state (e.g. which side of a switch the model is on) and
+    /// says when the next time event is. The default: no discrete state, no time event.
+    fn me_event_update(
+        &mut self,
+        _ctx: &mut Context<'_>,
+        _time: f64,
+    ) -> Result<EventUpdate, ModelError> {
+        Ok(EventUpdate::default())
+    }
+}
+
+/// What a Model Exchange FMU declares beside its variables.
+#[derive(Debug, Clone, Copy)]
+pub struct MeInfo {
+    /// The continuous states, in the order of the state vector: (state variable, its
+    /// derivative variable), by name in [`Model::VARIABLES`]; both Real and continuous.
+    pub states: &'static [(&'static str, &'static str)],
+    /// The number of event indicators [`Model::me_evaluate`] writes.
+    pub event_indicators: usize,
+    /// The nominal value of each state, in the same order (fmi2GetNominalsOfContinuousStates):
+    /// its magnitude, for the importer's absolute tolerance.
+    pub nominals: &'static [f64],
+}
+
+/// The outcome of [`Model::me_event_update`].
+#[derive(Debug, Clone, Copy, Default, PartialEq)]
+pub struct EventUpdate {
+    /// The model changed a continuous state at the event (valuesOfContinuousStatesChanged).
+    pub states_changed: bool,
+    /// Another round of fmi2NewDiscreteStates is needed at the same time instant.
+    pub again: bool,
+    /// The next time event, if any.
+    pub next_time: Option<f64>,
 }
 
 /// Why a model cannot initialize, step or take a restored state: a message that names the

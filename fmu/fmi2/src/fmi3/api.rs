@@ -109,7 +109,14 @@ pub unsafe fn instantiate_co_simulation<M: Model>(
                     .map(|s| s.to_string_lossy().into_owned()),
             }
         };
-        match args.new_instance::<M>(Standard::Fmi3, callback, name, logging_on, resource_folder) {
+        match args.new_instance::<M>(
+            Standard::Fmi3,
+            crate::instance::Interface::CoSimulation,
+            callback,
+            name,
+            logging_on,
+            resource_folder,
+        ) {
             Ok(instance) => Box::into_raw(instance) as fmi3Instance,
             Err(()) => std::ptr::null_mut(),
         }
