@@ -129,6 +129,15 @@ impl Variable {
         v
     }
 
+    /// A continuous Real local variable, calculated by the FMU: visible to the importer but no
+    /// output (e.g. a state derivative of Model Exchange that is not an output itself).
+    pub const fn local(name: &'static str) -> Self {
+        let mut v =
+            Variable::new(name, Causality::Local, Variability::Continuous, Start::Real(None));
+        v.initial = Some(Initial::Calculated);
+        v
+    }
+
     /// A discrete Integer output.
     pub const fn integer_output(name: &'static str) -> Self {
         let mut v =

@@ -49,7 +49,14 @@ pub(crate) fn close(w: &mut Xml, name: &str) -> std::io::Result<()> {
     w.write_event(Event::End(BytesEnd::new(name)))
 }
 
-fn variable(w: &mut Xml, vr: usize, v: &Variable) -> std::io::Result<()> {
+/// `derivative_of`: the 1-based index of the state this variable is the derivative of (Model
+/// Exchange), written as the Real's `derivative` attribute.
+fn variable(
+    w: &mut Xml,
+    vr: usize,
+    v: &Variable,
+    derivative_of: Option<usize>,
+) -> std::io::Result<()> {
     let mut attrs = vec![("name", v.name.to_string()), ("valueReference", vr.to_string())];
     if !v.description.is_empty() {
         attrs.push(("description", v.description.to_string()));
@@ -77,6 +84,9 @@ fn variable(w: &mut Xml, vr: usize, v: &Variable) -> std::io::Result<()> {
             }
             if let Some(s) = start {
                 type_attrs.push(("start", real(s)));
+            }
+            if let Some(state) = derivative_of {
+                type_attrs.push(("derivative", state.to_string()));
             }
             "Real"
         }
@@ -131,6 +141,52 @@ pub(crate) fn co_simulation(info: &actccs_fmi2::ModelInfo) -> Vec<(&'static str,
         ("canSerializeFMUstate", "true".into()),
         ("providesDirectionalDerivative", "false".into()),
     ]
+}
+
+/// The attributes of the ModelExchange element (FMI 2.0 §3.3). fmi2CompletedIntegratorStep
+/// does nothing (no step events), so the importer need not call it.
+pub(crate) fn model_exchange(info: &actccs_fmi2::ModelInfo) -> Vec<(&'static str, String)> {
+    vec![
+        ("modelIdentifier", info.identifier.into()),
+        ("needsExecutionTool", "false".into()),
+        ("completedIntegratorStepNotNeeded", "true".into()),
+        ("canBeInstantiatedOnlyOncePerProcess", "false".into()),
+        ("canNotUseMemoryManagementFunctions", "true".into()),
+        ("canGetAndSetFMUstate", "true".into()),
+        ("canSerializeFMUstate", "true".into()),
+        ("providesDirectionalDerivative", "false".into()),
+    ]
+}
+
+/// The 1-based ModelVariables indices of `me`'s (state, derivative) pairs, or the name that
+/// is missing or no continuous Real.
+pub(crate) fn me_structure(
+    me: &actccs_fmi2::MeInfo,
+    table: &[Variable],
+) -> Result<Vec<(usize, usize)>, String> {
+    let index = |name: &str| {
+        table
+            .iter()
+            .position(|v| {
+                v.name == name
+                    && v.var_type() == actccs_fmi2::VarType::Real
+                    && v.variability == actccs_fmi2::Variability::Continuous
+            })
+            .map(|i| i + 1)
+            .ok_or_else(|| {
+                format!(
+                    "Model Exchange state or derivative {name:?} is no continuous Real variable"
+                )
+            })
+    };
+    if me.nominals.len() != me.states.len() {
+        return Err(format!(
+            "{} nominals for {} Model Exchange states",
+            me.nominals.len(),
+            me.states.len()
+        ));
+    }
+    me.states.iter().map(|(x, dx)| Ok((index(x)?, index(dx)?))).collect()
 }
 
 /// The elements between CoSimulation and ModelVariables, which FMI 2.0 and FMI 3.0 spell
@@ -213,16 +269,27 @@ pub fn model_description<M: Model>() -> Result<String, String> {
 fn write<M: Model>() -> std::io::Result<String> {
     let info = M::INFO;
     let table = M::VARIABLES;
+    let me = M::MODEL_EXCHANGE;
+    let structure = match &me {
+        Some(me) => me_structure(me, table)
+            .map_err(|e| std::io::Error::new(std::io::ErrorKind::InvalidData, e))?,
+        None => Vec::new(),
+    };
     let mut w = document()?;
     let mut root = root_attributes::<M>("2.0", "guid");
-    root.push(("numberOfEventIndicators", "0".into()));
+    let indicators = me.map_or(0, |me| me.event_indicators);
+    root.push(("numberOfEventIndicators", indicators.to_string()));
     open(&mut w, "fmiModelDescription", &root)?;
+    if me.is_some() {
+        empty(&mut w, "ModelExchange", &model_exchange(&info))?;
+    }
     empty(&mut w, "CoSimulation", &co_simulation(&info))?;
     units_categories_experiment(&mut w, &info, table)?;
 
     open(&mut w, "ModelVariables", &[])?;
     for (vr, v) in table.iter().enumerate() {
-        variable(&mut w, vr, v)?;
+        let derivative_of = structure.iter().find(|(_, dx)| *dx == vr + 1).map(|(x, _)| *x);
+        variable(&mut w, vr, v, derivative_of)?;
     }
     close(&mut w, "ModelVariables")?;
 
@@ -245,14 +312,31 @@ fn write<M: Model>() -> std::io::Result<String> {
         }
         close(&mut w, "Outputs")?;
     }
-    // Outputs and calculated parameters computed at initialization; they may depend on every
-    // parameter and input, so no dependency list is given (FMI 2.0: "depends on all knowns").
-    let initial_unknowns: Vec<_> =
-        table.iter().enumerate().filter(|(_, v)| is_initial_unknown(v)).collect();
+    // Model Exchange: the state derivatives, in the order of the state vector; each may
+    // depend on every state and input (no dependency list).
+    if !structure.is_empty() {
+        open(&mut w, "Derivatives", &[])?;
+        for (_, dx) in &structure {
+            empty(&mut w, "Unknown", &[("index", dx.to_string())])?;
+        }
+        close(&mut w, "Derivatives")?;
+    }
+    // Outputs and calculated parameters computed at initialization, and with Model Exchange
+    // the states and derivatives too (FMI 2.0 §3.3.1); they may depend on every parameter and
+    // input, so no dependency list is given (FMI 2.0: "depends on all knowns").
+    let mut initial_unknowns: Vec<usize> = table
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| is_initial_unknown(v))
+        .map(|(i, _)| i + 1)
+        .chain(structure.iter().flat_map(|(x, dx)| [*x, *dx]))
+        .collect();
+    initial_unknowns.sort_unstable();
+    initial_unknowns.dedup();
     if !initial_unknowns.is_empty() {
         open(&mut w, "InitialUnknowns", &[])?;
-        for (i, _) in initial_unknowns {
-            empty(&mut w, "Unknown", &[("index", (i + 1).to_string())])?;
+        for i in initial_unknowns {
+            empty(&mut w, "Unknown", &[("index", i.to_string())])?;
         }
         close(&mut w, "InitialUnknowns")?;
     }

@@ -394,6 +394,21 @@ fn stop_force(p: &PantographParams, d: &Derived, height: f64, speed: f64) -> f64
     }
 }
 
+/// The event indicators of the stops (Model Exchange, docs/model.md §4.6): each changes sign
+/// where [`stop_force`] switches law, so that an importer's solver stops there instead of
+/// stepping over the kink: [H_od − h_head, h_head − H_lst, H_od − h_tip, h_tip − H_lst], all
+/// positive while head and tip are between the stops. The clip of the damper inside a stop
+/// (the `min`/`max` of [`stop_force`]) is continuous in the state and has no indicator.
+pub fn stop_indicators(
+    p: &PantographParams,
+    d: &Derived,
+    u: &PantographInputs,
+    s: &PantographState,
+) -> [f64; 4] {
+    let g = geometry(p, d, u, s);
+    [d.h_od - g.h_head, g.h_head - p.h_lst, d.h_od - g.h_tip, g.h_tip - p.h_lst]
+}
+
 /// How the roof drives the boom (§4.3): the boom tip relative to where the body holds the
 /// spring's anchor, its rate, and the pivot's inertial force on the boom (in the tip units of
 /// m3·z̈3).
@@ -690,6 +705,8 @@ pub struct PantographOutputs {
     pub a_head: f64,
     pub z_boom: f64,
     pub v_boom: f64,
+    /// Boom tip acceleration z̈3 (m/s²): the derivative of v_boom (Model Exchange).
+    pub a_boom: f64,
     /// Absolute head height (m).
     pub h_head: f64,
     /// Lift angle (rad).
@@ -726,13 +743,14 @@ pub fn outputs(
     s: &PantographState,
 ) -> PantographOutputs {
     let g = geometry(p, d, u, s);
-    let (_, a4) = accelerations(p, d, u, s, &g);
+    let (a3, a4) = accelerations(p, d, u, s, &g);
     PantographOutputs {
         z_head: s.z4,
         v_head: s.v4,
         a_head: a4,
         z_boom: s.z3,
         v_boom: s.v3,
+        a_boom: a3,
         h_head: g.h_head,
         theta: g.sin_theta.clamp(-1.0, 1.0).asin(),
         f_static: g.f_static,

@@ -1,12 +1,14 @@
 //! The Pantograph FMU (docs/model.md §4): a solo boom with a sprung head, its static uplift
 //! (E3.2.18), end stop, actuator input and static initialization under the wire.
 
-use actccs_fmi2::{declare_variables, Context, Model, ModelError, ModelInfo, StepError, Variable};
+use actccs_fmi2::{
+    declare_variables, Context, MeInfo, Model, ModelError, ModelInfo, StepError, Variable,
+};
 use actccs_fmu_glue::{lookup, parameters};
 use actccs_model::integrator::{substeps, SolverParams};
 use actccs_model::pantograph::{
-    outputs, rests_on_end_stop, step, Derived, PantographInputs, PantographOutputs,
-    PantographParams, PantographStart, PantographState,
+    check_range, outputs, rests_on_end_stop, step, stop_indicators, Derived, PantographInputs,
+    PantographOutputs, PantographParams, PantographStart, PantographState,
 };
 use serde::{Deserialize, Serialize};
 
@@ -51,6 +53,7 @@ declare_variables! {
         FStatic = Variable::output("F_static").unit("N").depends_on(&["h_wire", "K_wire"]).describe("Static uplift at the current wire point (E3.2.18 with E3)"),
         FBase = Variable::output("F_base").unit("N").depends_on(&["z_base", "v_base", "beta_base", "w_base", "h_wire", "Z_wire", "K_wire"]).describe("Force of the pantograph on the roof"),
         VAct = Variable::output("v_act").unit("m/s").depends_on(&["v_base", "w_base", "h_wire", "Z_wire", "K_wire"]).describe("Actuator stroke speed"),
+        ABoom = Variable::local("a_boom").unit("m/s2").describe("Boom tip acceleration (the derivative of v_boom for Model Exchange)"),
     }
 }
 
@@ -91,6 +94,7 @@ actccs_fmu_glue::output_copy! {
             Var::AHead => a_head,
             Var::ZBoom => z_boom,
             Var::VBoom => v_boom,
+            Var::ABoom => a_boom,
             Var::HHead => h_head,
             Var::Theta => theta,
             Var::FStatic => f_static,
@@ -166,6 +170,44 @@ impl Model for PantographFmu {
                 "its derived geometry does not follow from its parameters",
             ));
         }
+        Ok(())
+    }
+
+    /// The four states of §4.3 and the end stop and roof rest of head and tip as indicators
+    /// (docs/model.md §4.6).
+    const MODEL_EXCHANGE: Option<MeInfo> = Some(MeInfo {
+        states: &[
+            ("z_boom", "v_boom"),
+            ("v_boom", "a_boom"),
+            ("z_head", "v_head"),
+            ("v_head", "a_head"),
+        ],
+        event_indicators: 4,
+        // Displacements of a few decimetres, speeds of about 1 m/s (docs/model.md §4.6).
+        nominals: &[1.0, 1.0, 1.0, 1.0],
+    });
+
+    fn me_evaluate(
+        &mut self,
+        ctx: &mut Context<'_>,
+        _time: f64,
+        indicators: &mut [f64],
+    ) -> Result<(), ModelError> {
+        let derived =
+            self.derived.ok_or_else(|| ModelError::new("evaluating before initialization"))?;
+        let u = inputs(ctx);
+        let v = &ctx.values;
+        self.state = PantographState {
+            z3: v.real(Var::ZBoom),
+            v3: v.real(Var::VBoom),
+            z4: v.real(Var::ZHead),
+            v4: v.real(Var::VHead),
+        };
+        // The boom's range as in do_step (docs/model.md §4.2): the importer's solver tried a
+        // state the model does not cover, and a smaller step may not.
+        check_range(&self.params, &derived, &u, &self.state)?;
+        self.publish(ctx, &u, &derived);
+        indicators.copy_from_slice(&stop_indicators(&self.params, &derived, &u, &self.state));
         Ok(())
     }
 
