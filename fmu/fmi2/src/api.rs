@@ -766,6 +766,7 @@ fn value_count(needed: usize, given: usize) -> String {
 unsafe fn set_values<M: Model, T: Copy>(
     c: fmi2Component,
     function: &'static str,
+    row: Function,
     var_type: VarType,
     vr: *const fmi2ValueReference,
     nvr: usize,
@@ -774,8 +775,9 @@ unsafe fn set_values<M: Model, T: Copy>(
 ) -> fmi2Status {
     // SAFETY: `c`, `vr` and `value` are valid as this function's contract requires.
     unsafe {
-        // The four setters share one row of the state table (lifecycle's tests check it).
-        with_instance::<M>(c, function, Function::SetReal, |instance| {
+        // Each setter asks its own row: the four share one in Co-Simulation (lifecycle's tests
+        // check it), but not in Model Exchange, where only Reals may be set between events.
+        with_instance::<M>(c, function, row, |instance| {
             let Some(refs) = References::new(vr, nvr).filter(|_| nvr == 0 || !value.is_null())
             else {
                 return refuse(instance, function, "vr and value must not be NULL when nvr > 0");
@@ -984,12 +986,19 @@ pub unsafe fn set_real<M: Model>(
 ) -> fmi2Status {
     // SAFETY: `c`, `vr` and `value` are valid as this function's contract requires.
     unsafe {
-        set_values::<M, fmi2Real>(c, "fmi2SetReal", VarType::Real, vr, nvr, value, |var, v| {
-            match var.check_real(v) {
+        set_values::<M, fmi2Real>(
+            c,
+            "fmi2SetReal",
+            Function::SetReal,
+            VarType::Real,
+            vr,
+            nvr,
+            value,
+            |var, v| match var.check_real(v) {
                 None => Ok(Value::Real(v)),
                 Some(message) => Err(message),
-            }
-        })
+            },
+        )
     }
 }
 
@@ -1008,6 +1017,7 @@ pub unsafe fn set_integer<M: Model>(
         set_values::<M, fmi2Integer>(
             c,
             "fmi2SetInteger",
+            Function::SetInteger,
             VarType::Integer,
             vr,
             nvr,
@@ -1035,6 +1045,7 @@ pub unsafe fn set_boolean<M: Model>(
         set_values::<M, fmi2Boolean>(
             c,
             "fmi2SetBoolean",
+            Function::SetBoolean,
             VarType::Boolean,
             vr,
             nvr,
@@ -1059,6 +1070,7 @@ pub unsafe fn set_string<M: Model>(
         set_values::<M, fmi2String>(
             c,
             "fmi2SetString",
+            Function::SetString,
             VarType::String,
             vr,
             nvr,
