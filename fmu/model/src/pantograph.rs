@@ -394,7 +394,7 @@ fn stop_force(p: &PantographParams, d: &Derived, height: f64, speed: f64) -> f64
     }
 }
 
-/// The event indicators of the stops (Model Exchange, docs/model.md §4.6): each changes sign
+/// The event indicators of the stops (Model Exchange, docs/model.md §4.5): each changes sign
 /// where [`stop_force`] switches law, so that an importer's solver stops there instead of
 /// stepping over the kink: [H_od − h_head, h_head − H_lst, H_od − h_tip, h_tip − H_lst], all
 /// positive while head and tip are between the stops. The clip of the damper inside a stop

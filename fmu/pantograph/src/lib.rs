@@ -174,7 +174,7 @@ impl Model for PantographFmu {
     }
 
     /// The four states of §4.3 and the end stop and roof rest of head and tip as indicators
-    /// (docs/model.md §4.6).
+    /// (docs/model.md §4.5).
     const MODEL_EXCHANGE: Option<MeInfo> = Some(MeInfo {
         states: &[
             ("z_boom", "v_boom"),
@@ -183,7 +183,7 @@ impl Model for PantographFmu {
             ("v_head", "a_head"),
         ],
         event_indicators: 4,
-        // Displacements of a few decimetres, speeds of about 1 m/s (docs/model.md §4.6).
+        // Displacements of a few decimetres, speeds of about 1 m/s (docs/model.md §4.5).
         nominals: &[1.0, 1.0, 1.0, 1.0],
     });
 
