@@ -765,7 +765,6 @@ fn value_count(needed: usize, given: usize) -> String {
 /// `c` as for [`with_instance`]; `vr` and `value` must be NULL or point to `nvr` elements.
 unsafe fn set_values<M: Model, T: Copy>(
     c: fmi2Component,
-    function: &'static str,
     row: Function,
     var_type: VarType,
     vr: *const fmi2ValueReference,
@@ -773,6 +772,7 @@ unsafe fn set_values<M: Model, T: Copy>(
     value: *const T,
     convert: impl Fn(&Variable, T) -> Result<Value, String>,
 ) -> fmi2Status {
+    let function = row.name();
     // SAFETY: `c`, `vr` and `value` are valid as this function's contract requires.
     unsafe {
         // Each setter asks its own row: the four share one in Co-Simulation (lifecycle's tests
@@ -986,19 +986,12 @@ pub unsafe fn set_real<M: Model>(
 ) -> fmi2Status {
     // SAFETY: `c`, `vr` and `value` are valid as this function's contract requires.
     unsafe {
-        set_values::<M, fmi2Real>(
-            c,
-            "fmi2SetReal",
-            Function::SetReal,
-            VarType::Real,
-            vr,
-            nvr,
-            value,
-            |var, v| match var.check_real(v) {
+        set_values::<M, fmi2Real>(c, Function::SetReal, VarType::Real, vr, nvr, value, |var, v| {
+            match var.check_real(v) {
                 None => Ok(Value::Real(v)),
                 Some(message) => Err(message),
-            },
-        )
+            }
+        })
     }
 }
 
@@ -1016,7 +1009,6 @@ pub unsafe fn set_integer<M: Model>(
     unsafe {
         set_values::<M, fmi2Integer>(
             c,
-            "fmi2SetInteger",
             Function::SetInteger,
             VarType::Integer,
             vr,
@@ -1044,7 +1036,6 @@ pub unsafe fn set_boolean<M: Model>(
     unsafe {
         set_values::<M, fmi2Boolean>(
             c,
-            "fmi2SetBoolean",
             Function::SetBoolean,
             VarType::Boolean,
             vr,
@@ -1069,7 +1060,6 @@ pub unsafe fn set_string<M: Model>(
     unsafe {
         set_values::<M, fmi2String>(
             c,
-            "fmi2SetString",
             Function::SetString,
             VarType::String,
             vr,
