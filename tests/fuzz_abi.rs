@@ -271,6 +271,10 @@ struct Fuzzer<'a> {
     forged_calls: u64,
     /// Running the seed corpus (its values are used as written).
     in_corpus: bool,
+    /// The FMU declares <ModelExchange>: fmi2Instantiate accepts fmuType 0 too. This fuzzer
+    /// drives the Co-Simulation state machine, so such an instance is freed at once (the
+    /// Model Exchange one is fmu/fmi2/tests/me_state_machine.rs's).
+    model_exchange: bool,
 }
 
 const SPECIAL_REALS: [f64; 18] = [
@@ -677,6 +681,12 @@ impl<'a> Fuzzer<'a> {
                     &self.target.resource_uri,
                     self.rng.random(),
                 ) {
+                    Ok(inst) if fmu_type == 0 && self.model_exchange => {
+                        if name.is_empty() || !guid_ok {
+                            self.fail(format!("fmi2Instantiate accepted name {:?}, fmuType 0, guid ok {guid_ok}", &name[..name.len().min(10)]));
+                        }
+                        drop(inst);
+                    }
                     Ok(inst) => {
                         if name.is_empty() || fmu_type != 1 || !guid_ok {
                             self.fail(format!("fmi2Instantiate accepted name {:?}, fmuType {fmu_type}, guid ok {guid_ok}", &name[..name.len().min(10)]));
@@ -694,7 +704,8 @@ impl<'a> Fuzzer<'a> {
                         });
                     }
                     Err(log) => {
-                        if !name.is_empty() && fmu_type == 1 && guid_ok {
+                        let valid = fmu_type == 1 || (fmu_type == 0 && self.model_exchange);
+                        if !name.is_empty() && valid && guid_ok {
                             self.fail(format!(
                                 "fmi2Instantiate refused valid arguments: {:?}",
                                 log.take_all()
@@ -1235,6 +1246,7 @@ fn random_call_sequences_never_crash_and_follow_the_state_machine() {
             statuses: [0; 5],
             forged_calls: 0,
             in_corpus: true,
+            model_exchange: unpacked.md.model_exchange.is_some(),
         };
         // The seed corpus: each file on fresh instances.
         for file in &corpus {

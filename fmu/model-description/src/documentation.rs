@@ -197,6 +197,29 @@ impl Page {
             .collect();
         self.table("capabilities", &["flag", "value"], &rows);
 
+        // The Model Exchange side (FMI 2.0 only): its flags, states and event indicators.
+        if let (Standard::Fmi2, Some(me)) = (standard, M::MODEL_EXCHANGE) {
+            self.block("h2", "Model Exchange");
+            let mut rows: Vec<_> = crate::model_exchange(&info)
+                .into_iter()
+                .filter(|(name, _)| *name != "modelIdentifier")
+                .map(|(name, value)| {
+                    vec![format!("<code>{name}</code>"), escape(&value).into_owned()]
+                })
+                .collect();
+            let states: Vec<String> = me
+                .states
+                .iter()
+                .map(|(x, dx)| format!("<code>{x}</code> (d/dt: <code>{dx}</code>)"))
+                .collect();
+            rows.push(vec!["continuous states".into(), states.join(", ")]);
+            rows.push(vec![
+                "<code>numberOfEventIndicators</code>".into(),
+                me.event_indicators.to_string(),
+            ]);
+            self.table("model-exchange", &["flag", "value"], &rows);
+        }
+
         self.block("h2", "Log categories");
         let rows: Vec<_> = LogCategory::ALL
             .iter()
