@@ -683,7 +683,10 @@ impl<'a> Fuzzer<'a> {
                 ) {
                     Ok(inst) if fmu_type == 0 && self.model_exchange => {
                         if name.is_empty() || !guid_ok {
-                            self.fail(format!("fmi2Instantiate accepted name {:?}, fmuType 0, guid ok {guid_ok}", &name[..name.len().min(10)]));
+                            self.fail(format!(
+                                "fmi2Instantiate accepted name {:?}, fmuType 0, guid ok {guid_ok}",
+                                &name[..name.len().min(10)]
+                            ));
                         }
                         drop(inst);
                     }
