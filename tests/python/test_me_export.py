@@ -195,3 +195,27 @@ def test_actccs_model_exchange_matches_cvode(pantograph_runs, actccs_bin, tmp_pa
     ev_a, ev_b = event_times(ours), event_times(r["me"])
     assert len(ev_a) == len(ev_b) == 4, f"{ev_a} vs {ev_b}"
     assert np.max(np.abs(ev_a - ev_b)) <= EVENT_TIME
+
+
+def test_pantograph_with_an_input_step_matches_co_simulation():
+    """F_act steps from 0 to 200 N at 0.5 s (a repeated time in FMPy's input table: an input
+    event for Model Exchange, the new value from that communication point on for
+    Co-Simulation): the head rises under the wire of the start values, away from the stops, so
+    both sides are smooth between the steps' switch and must agree within 1e-6 of the states'
+    magnitude with CS at solver_step 1e-5 (measured 1.7e-9)."""
+    path = str(fmu_file("Pantograph"))
+    states = CASES["Pantograph"]["states"]
+    signal = np.array([(0.0, 0.0), (0.5, 0.0), (0.5, 200.0), (2.0, 200.0)],
+                      dtype=[("time", float), ("F_act", float)])
+    me = simulate_fmu(path, fmi_type="ModelExchange", solver="CVode", input=signal, stop_time=2.0,
+                      output_interval=STEP, relative_tolerance=RTOL, output=states)
+    cs = simulate_fmu(path, fmi_type="CoSimulation", input=signal, stop_time=2.0,
+                      output_interval=STEP, start_values={"solver_step": 1e-5}, output=states)
+    assert list(event_times(me)) == [0.5], "the input event, and no stop reached"
+    _, a = on_grid(me, states, 2.0)
+    _, b = on_grid(cs, states, 2.0)
+    for n in states:
+        scale = np.max(np.abs(b[n]))
+        assert scale > 1e-3, f"{n} moves: max |{n}| = {scale}"
+        worst = np.max(np.abs(a[n] - b[n]))
+        assert worst <= REL * scale, f"{n}: ME and CS differ by {worst} (scale {scale})"
