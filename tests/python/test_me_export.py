@@ -42,7 +42,7 @@ EVENT_TIME = 1e-6
 #: stop time. The others are Co-Simulation only (docs/model.md says why).
 CASES = {
     "Pantograph": {
-        "states": ["z_boom", "v_boom", "z_head", "v_head"],
+        "states": ["z_head", "v_head", "z_boom", "v_boom"],
         "start": {"init_static": False, "K_wire": 0.0, "F_applied": 0.0},
         "stop": 2.5,
     },

@@ -73,7 +73,9 @@ pub trait Model: Default + Clone + Serialize + DeserializeOwned + 'static {
 #[derive(Debug, Clone, Copy)]
 pub struct MeInfo {
     /// The continuous states, in the order of the state vector: (state variable, its
-    /// derivative variable), by name in [`Model::VARIABLES`]; both Real and continuous.
+    /// derivative variable), by name in [`Model::VARIABLES`]; both Real and continuous, and
+    /// the derivatives in table order (`<Derivatives>` lists them by ascending index; the
+    /// modelDescription writer refuses another order).
     pub states: &'static [(&'static str, &'static str)],
     /// The number of event indicators [`Model::me_evaluate`] writes.
     pub event_indicators: usize,

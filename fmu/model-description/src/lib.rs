@@ -186,7 +186,21 @@ pub(crate) fn me_structure(
             me.states.len()
         ));
     }
-    me.states.iter().map(|(x, dx)| Ok((index(x)?, index(dx)?))).collect()
+    let pairs: Vec<(usize, usize)> = me
+        .states
+        .iter()
+        .map(|(x, dx)| Ok((index(x)?, index(dx)?)))
+        .collect::<Result<_, String>>()?;
+    // <Derivatives> lists its Unknowns by ascending index (as every ModelStructure list), and
+    // its order is the state vector's: so the states must be declared in that order.
+    if let Some(w) = pairs.windows(2).find(|w| w[0].1 >= w[1].1) {
+        return Err(format!(
+            "Model Exchange states must be in the table order of their derivatives: {:?} comes after {:?}",
+            table[w[1].1 - 1].name,
+            table[w[0].1 - 1].name
+        ));
+    }
+    Ok(pairs)
 }
 
 /// The elements between CoSimulation and ModelVariables, which FMI 2.0 and FMI 3.0 spell
@@ -423,5 +437,44 @@ pub fn main_for<M: Model>(about: &About) -> std::process::ExitCode {
             eprintln!("error: cannot write the output: {e}");
             std::process::ExitCode::FAILURE
         }
+    }
+}
+
+#[cfg(test)]
+mod me_structure_tests {
+    use super::me_structure;
+    use actccs_fmi2::{MeInfo, Variable};
+
+    const TABLE: &[Variable] = &[
+        Variable::parameter("k", 1.0),
+        Variable::output("x"),
+        Variable::output("v"),
+        Variable::local("a"),
+        Variable::integer_output("n"),
+    ];
+
+    fn info(states: &'static [(&'static str, &'static str)], nominals: &'static [f64]) -> MeInfo {
+        MeInfo { states, event_indicators: 0, nominals }
+    }
+
+    #[test]
+    fn the_pairs_are_1_based_indices_in_state_order() {
+        let me = info(&[("x", "v"), ("v", "a")], &[1.0, 1.0]);
+        assert_eq!(me_structure(&me, TABLE), Ok(vec![(2, 3), (3, 4)]));
+    }
+
+    #[test]
+    fn a_wrong_declaration_is_refused_by_name() {
+        let out_of_order = info(&[("v", "a"), ("x", "v")], &[1.0, 1.0]);
+        let e = me_structure(&out_of_order, TABLE).unwrap_err();
+        assert!(e.contains("\"v\" comes after \"a\""), "{e}");
+        let unknown = info(&[("x", "w")], &[1.0]);
+        assert!(me_structure(&unknown, TABLE).unwrap_err().contains("\"w\""));
+        let not_real = info(&[("x", "n")], &[1.0]);
+        assert!(me_structure(&not_real, TABLE)
+            .unwrap_err()
+            .contains("\"n\" is no continuous Real"));
+        let nominals = info(&[("x", "v")], &[]);
+        assert!(me_structure(&nominals, TABLE).unwrap_err().contains("0 nominals for 1"));
     }
 }

@@ -176,11 +176,13 @@ impl Model for PantographFmu {
     /// The four states of §4.3 and the end stop and roof rest of head and tip as indicators
     /// (docs/model.md §4.5).
     const MODEL_EXCHANGE: Option<MeInfo> = Some(MeInfo {
+        // In the order of their derivatives in the table (a_boom is its last row), as the
+        // ModelStructure lists them.
         states: &[
-            ("z_boom", "v_boom"),
-            ("v_boom", "a_boom"),
             ("z_head", "v_head"),
             ("v_head", "a_head"),
+            ("z_boom", "v_boom"),
+            ("v_boom", "a_boom"),
         ],
         event_indicators: 4,
         // Displacements of a few decimetres, speeds of about 1 m/s (docs/model.md §4.5).
