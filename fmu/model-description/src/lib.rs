@@ -49,7 +49,14 @@ pub(crate) fn close(w: &mut Xml, name: &str) -> std::io::Result<()> {
     w.write_event(Event::End(BytesEnd::new(name)))
 }
 
-fn variable(w: &mut Xml, vr: usize, v: &Variable) -> std::io::Result<()> {
+/// `derivative_of`: the 1-based index of the state this variable is the derivative of (Model
+/// Exchange), written as the Real's `derivative` attribute.
+fn variable(
+    w: &mut Xml,
+    vr: usize,
+    v: &Variable,
+    derivative_of: Option<usize>,
+) -> std::io::Result<()> {
     let mut attrs = vec![("name", v.name.to_string()), ("valueReference", vr.to_string())];
     if !v.description.is_empty() {
         attrs.push(("description", v.description.to_string()));
@@ -77,6 +84,9 @@ fn variable(w: &mut Xml, vr: usize, v: &Variable) -> std::io::Result<()> {
             }
             if let Some(s) = start {
                 type_attrs.push(("start", real(s)));
+            }
+            if let Some(state) = derivative_of {
+                type_attrs.push(("derivative", state.to_string()));
             }
             "Real"
         }
@@ -131,6 +141,66 @@ pub(crate) fn co_simulation(info: &actccs_fmi2::ModelInfo) -> Vec<(&'static str,
         ("canSerializeFMUstate", "true".into()),
         ("providesDirectionalDerivative", "false".into()),
     ]
+}
+
+/// The attributes of the ModelExchange element (FMI 2.0 §3.3). fmi2CompletedIntegratorStep
+/// does nothing (no step events), so the importer need not call it.
+pub(crate) fn model_exchange(info: &actccs_fmi2::ModelInfo) -> Vec<(&'static str, String)> {
+    vec![
+        ("modelIdentifier", info.identifier.into()),
+        ("needsExecutionTool", "false".into()),
+        ("completedIntegratorStepNotNeeded", "true".into()),
+        ("canBeInstantiatedOnlyOncePerProcess", "false".into()),
+        ("canNotUseMemoryManagementFunctions", "true".into()),
+        ("canGetAndSetFMUstate", "true".into()),
+        ("canSerializeFMUstate", "true".into()),
+        ("providesDirectionalDerivative", "false".into()),
+    ]
+}
+
+/// The 1-based ModelVariables indices of `me`'s (state, derivative) pairs, or the name that
+/// is missing or no continuous Real.
+pub(crate) fn me_structure(
+    me: &actccs_fmi2::MeInfo,
+    table: &[Variable],
+) -> Result<Vec<(usize, usize)>, String> {
+    let index = |name: &str| {
+        table
+            .iter()
+            .position(|v| {
+                v.name == name
+                    && v.var_type() == actccs_fmi2::VarType::Real
+                    && v.variability == actccs_fmi2::Variability::Continuous
+            })
+            .map(|i| i + 1)
+            .ok_or_else(|| {
+                format!(
+                    "Model Exchange state or derivative {name:?} is no continuous Real variable"
+                )
+            })
+    };
+    if me.nominals.len() != me.states.len() {
+        return Err(format!(
+            "{} nominals for {} Model Exchange states",
+            me.nominals.len(),
+            me.states.len()
+        ));
+    }
+    let pairs: Vec<(usize, usize)> = me
+        .states
+        .iter()
+        .map(|(x, dx)| Ok((index(x)?, index(dx)?)))
+        .collect::<Result<_, String>>()?;
+    // <Derivatives> lists its Unknowns by ascending index (as every ModelStructure list), and
+    // its order is the state vector's: so the states must be declared in that order.
+    if let Some(w) = pairs.windows(2).find(|w| w[0].1 >= w[1].1) {
+        return Err(format!(
+            "Model Exchange states must be in the table order of their derivatives: {:?} comes after {:?}",
+            table[w[1].1 - 1].name,
+            table[w[0].1 - 1].name
+        ));
+    }
+    Ok(pairs)
 }
 
 /// The elements between CoSimulation and ModelVariables, which FMI 2.0 and FMI 3.0 spell
@@ -213,16 +283,27 @@ pub fn model_description<M: Model>() -> Result<String, String> {
 fn write<M: Model>() -> std::io::Result<String> {
     let info = M::INFO;
     let table = M::VARIABLES;
+    let me = M::MODEL_EXCHANGE;
+    let structure = match &me {
+        Some(me) => me_structure(me, table)
+            .map_err(|e| std::io::Error::new(std::io::ErrorKind::InvalidData, e))?,
+        None => Vec::new(),
+    };
     let mut w = document()?;
     let mut root = root_attributes::<M>("2.0", "guid");
-    root.push(("numberOfEventIndicators", "0".into()));
+    let indicators = me.map_or(0, |me| me.event_indicators);
+    root.push(("numberOfEventIndicators", indicators.to_string()));
     open(&mut w, "fmiModelDescription", &root)?;
+    if me.is_some() {
+        empty(&mut w, "ModelExchange", &model_exchange(&info))?;
+    }
     empty(&mut w, "CoSimulation", &co_simulation(&info))?;
     units_categories_experiment(&mut w, &info, table)?;
 
     open(&mut w, "ModelVariables", &[])?;
     for (vr, v) in table.iter().enumerate() {
-        variable(&mut w, vr, v)?;
+        let derivative_of = structure.iter().find(|(_, dx)| *dx == vr + 1).map(|(x, _)| *x);
+        variable(&mut w, vr, v, derivative_of)?;
     }
     close(&mut w, "ModelVariables")?;
 
@@ -245,14 +326,31 @@ fn write<M: Model>() -> std::io::Result<String> {
         }
         close(&mut w, "Outputs")?;
     }
-    // Outputs and calculated parameters computed at initialization; they may depend on every
-    // parameter and input, so no dependency list is given (FMI 2.0: "depends on all knowns").
-    let initial_unknowns: Vec<_> =
-        table.iter().enumerate().filter(|(_, v)| is_initial_unknown(v)).collect();
+    // Model Exchange: the state derivatives, in the order of the state vector; each may
+    // depend on every state and input (no dependency list).
+    if !structure.is_empty() {
+        open(&mut w, "Derivatives", &[])?;
+        for (_, dx) in &structure {
+            empty(&mut w, "Unknown", &[("index", dx.to_string())])?;
+        }
+        close(&mut w, "Derivatives")?;
+    }
+    // Outputs and calculated parameters computed at initialization, and with Model Exchange
+    // the states and derivatives too (FMI 2.0 §3.3.1); they may depend on every parameter and
+    // input, so no dependency list is given (FMI 2.0: "depends on all knowns").
+    let mut initial_unknowns: Vec<usize> = table
+        .iter()
+        .enumerate()
+        .filter(|(_, v)| is_initial_unknown(v))
+        .map(|(i, _)| i + 1)
+        .chain(structure.iter().flat_map(|(x, dx)| [*x, *dx]))
+        .collect();
+    initial_unknowns.sort_unstable();
+    initial_unknowns.dedup();
     if !initial_unknowns.is_empty() {
         open(&mut w, "InitialUnknowns", &[])?;
-        for (i, _) in initial_unknowns {
-            empty(&mut w, "Unknown", &[("index", (i + 1).to_string())])?;
+        for i in initial_unknowns {
+            empty(&mut w, "Unknown", &[("index", i.to_string())])?;
         }
         close(&mut w, "InitialUnknowns")?;
     }
@@ -339,5 +437,44 @@ pub fn main_for<M: Model>(about: &About) -> std::process::ExitCode {
             eprintln!("error: cannot write the output: {e}");
             std::process::ExitCode::FAILURE
         }
+    }
+}
+
+#[cfg(test)]
+mod me_structure_tests {
+    use super::me_structure;
+    use actccs_fmi2::{MeInfo, Variable};
+
+    const TABLE: &[Variable] = &[
+        Variable::parameter("k", 1.0),
+        Variable::output("x"),
+        Variable::output("v"),
+        Variable::local("a"),
+        Variable::integer_output("n"),
+    ];
+
+    fn info(states: &'static [(&'static str, &'static str)], nominals: &'static [f64]) -> MeInfo {
+        MeInfo { states, event_indicators: 0, nominals }
+    }
+
+    #[test]
+    fn the_pairs_are_1_based_indices_in_state_order() {
+        let me = info(&[("x", "v"), ("v", "a")], &[1.0, 1.0]);
+        assert_eq!(me_structure(&me, TABLE), Ok(vec![(2, 3), (3, 4)]));
+    }
+
+    #[test]
+    fn a_wrong_declaration_is_refused_by_name() {
+        let out_of_order = info(&[("v", "a"), ("x", "v")], &[1.0, 1.0]);
+        let e = me_structure(&out_of_order, TABLE).unwrap_err();
+        assert!(e.contains("\"v\" comes after \"a\""), "{e}");
+        let unknown = info(&[("x", "w")], &[1.0]);
+        assert!(me_structure(&unknown, TABLE).unwrap_err().contains("\"w\""));
+        let not_real = info(&[("x", "n")], &[1.0]);
+        assert!(me_structure(&not_real, TABLE)
+            .unwrap_err()
+            .contains("\"n\" is no continuous Real"));
+        let nominals = info(&[("x", "v")], &[]);
+        assert!(me_structure(&nominals, TABLE).unwrap_err().contains("0 nominals for 1"));
     }
 }
