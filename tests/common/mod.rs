@@ -100,3 +100,37 @@ pub fn c_fmu_with(
     w.finish().unwrap();
     fmu
 }
+
+/// An FMI 3.0 FMU of another exporter, built at test time: `tests/fixtures/<source>` compiled
+/// against the FMI 3.0 headers (fmi-sys/headers/fmi3) with the system C compiler as
+/// `binaries/<FMI 3.0 platform>/<identifier>.so`, and `xml` as its modelDescription.xml.
+#[allow(dead_code)]
+pub fn c_fmu3(dir: &Path, source: &str, identifier: &str, xml: &str) -> PathBuf {
+    use std::io::Write;
+    let root = Path::new(env!("CARGO_MANIFEST_DIR"));
+    let so = dir.join(format!("{identifier}.so"));
+    let cc = std::env::var("CC").unwrap_or_else(|_| "cc".into());
+    let built = std::process::Command::new(&cc)
+        .args(["-shared", "-fPIC", "-O0", "-I"])
+        .arg(root.join("fmi-sys/headers/fmi3"))
+        .arg("-o")
+        .arg(&so)
+        .arg(root.join("tests/fixtures").join(source))
+        .status();
+    match built {
+        Ok(s) if s.success() => {}
+        other => panic!("building {source} with {cc} failed: {other:?}"),
+    }
+    let fmu = dir.join(format!("{identifier}.fmu"));
+    let mut w = zip::ZipWriter::new(std::fs::File::create(&fmu).unwrap());
+    w.start_file("modelDescription.xml", zip::write::SimpleFileOptions::default()).unwrap();
+    w.write_all(xml.as_bytes()).unwrap();
+    w.start_file(
+        format!("binaries/{}/{identifier}.so", actccs::import::fmi3::fmu::platform().0),
+        zip::write::SimpleFileOptions::default(),
+    )
+    .unwrap();
+    w.write_all(&std::fs::read(&so).unwrap()).unwrap();
+    w.finish().unwrap();
+    fmu
+}

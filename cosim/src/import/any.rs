@@ -139,6 +139,18 @@ both! {
     fn last_successful_time(&mut self) -> Result<f64, FmiError>;
     fn take_log(&mut self) -> Vec<LogRecord>;
     fn set_call_logger(&mut self, logger: Option<CallLogger>) -> ();
+    /// fmi2GetFMUstate / fmi3GetFMUState into a new state of this instance.
+    fn get_fmu_state(&mut self) -> Result<FmuState, FmiError>;
+    /// fmi2GetFMUstate / fmi3GetFMUState into an existing state of this instance.
+    fn update_fmu_state(&mut self, state: &mut FmuState) -> Result<(), FmiError>;
+    /// fmi2SetFMUstate / fmi3SetFMUState.
+    fn set_fmu_state(&mut self, state: &FmuState) -> Result<(), FmiError>;
+    /// fmi2FreeFMUstate / fmi3FreeFMUState (a failure goes to the instance's log).
+    fn free_fmu_state(&mut self, state: FmuState) -> ();
+    /// fmi2/fmi3 SerializedFMUStateSize and SerializeFMUState.
+    fn serialize_fmu_state(&mut self, state: &FmuState) -> Result<Vec<u8>, FmiError>;
+    /// fmi2DeSerializeFMUstate / fmi3DeserializeFMUState into a new state of this instance.
+    fn deserialize_fmu_state(&mut self, bytes: &[u8]) -> Result<FmuState, FmiError>;
 }
 
 impl AnySlave {
@@ -149,52 +161,6 @@ impl AnySlave {
         }
     }
 
-    /// The FMI 3.0 refusal of what only the FMI 2.0 instance has here (FMU states).
-    fn fmi3_refuses(&self, function: &'static str) -> FmiError {
-        FmiError {
-            instance: self.name().to_string(),
-            function,
-            status: super::error::Status::Error,
-            messages: vec![super::fmu::importer_record(
-                self.name(),
-                "FMU states of FMI 3.0 instances are not supported by this importer yet".into(),
-                None,
-            )],
-        }
-    }
-
-    /// fmi2GetFMUstate into a new state (FMI 3.0: refused, not supported yet).
-    pub fn get_fmu_state(&mut self) -> Result<FmuState, FmiError> {
-        match self {
-            AnySlave::Fmi2(s) => s.get_fmu_state(),
-            AnySlave::Fmi3(_) => Err(self.fmi3_refuses("fmi3GetFMUState")),
-        }
-    }
-
-    /// fmi2GetFMUstate into an existing state of this instance.
-    pub fn update_fmu_state(&mut self, state: &mut FmuState) -> Result<(), FmiError> {
-        match self {
-            AnySlave::Fmi2(s) => s.update_fmu_state(state),
-            AnySlave::Fmi3(_) => Err(self.fmi3_refuses("fmi3GetFMUState")),
-        }
-    }
-
-    /// fmi2SetFMUstate.
-    pub fn set_fmu_state(&mut self, state: &FmuState) -> Result<(), FmiError> {
-        match self {
-            AnySlave::Fmi2(s) => s.set_fmu_state(state),
-            AnySlave::Fmi3(_) => Err(self.fmi3_refuses("fmi3SetFMUState")),
-        }
-    }
-
-    /// fmi2FreeFMUstate (an FMI 3.0 instance never made one).
-    pub fn free_fmu_state(&mut self, state: FmuState) {
-        if let AnySlave::Fmi2(s) = self {
-            s.free_fmu_state(state)
-        }
-    }
-
-    /// The FMI 2.0 instance (None for FMI 3.0): for what only FMI 2.0 has here (FMU states).
     /// Whether this is an FMI 2.0 Model Exchange instance (integrated by the importer).
     pub fn is_model_exchange(&self) -> bool {
         matches!(self, AnySlave::Fmi2(s) if s.is_model_exchange())
@@ -229,6 +195,7 @@ impl AnySlave {
         }
     }
 
+    /// The FMI 2.0 instance (None for FMI 3.0): for what only FMI 2.0 has here (Model Exchange).
     pub fn fmi2(&mut self) -> Option<&mut Slave> {
         match self {
             AnySlave::Fmi2(s) => Some(s),

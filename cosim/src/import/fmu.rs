@@ -6,7 +6,7 @@ use std::fs;
 use std::io::{self, Read};
 use std::path::{Path, PathBuf};
 use std::ptr;
-use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Arc;
 
 use actccs_fmi_sys::fmi2::{
@@ -17,6 +17,8 @@ use tempfile::TempDir;
 
 use super::call_args::CallArgs;
 use super::error::{FmiError, ImportError, Status};
+pub use super::fmu_state::FmuState;
+use super::fmu_state::StateBook;
 use super::logger::{LogRecord, LogSink};
 use super::model_description::{FmiType, ModelDescription};
 use crate::model_exchange::unit::Unit as ModelExchangeUnit;
@@ -297,9 +299,8 @@ impl Fmu {
             raw,
             _live: live,
             name: instance_name.to_string(),
-            id: NEXT_SLAVE_ID.fetch_add(1, Ordering::Relaxed),
             int_buffer: Vec::new(),
-            states: Vec::new(),
+            states: StateBook::default(),
             call_logger: None,
             model_exchange,
         })
@@ -532,21 +533,6 @@ fn central_directory_entries(archive: &Path) -> Option<u64> {
     (total != u16::MAX).then_some(u64::from(total))
 }
 
-static NEXT_SLAVE_ID: AtomicU64 = AtomicU64::new(1);
-
-/// An FMU state saved with [`Slave::get_fmu_state`] or [`Slave::deserialize_fmu_state`]. It
-/// belongs to the Slave that made it and can only be used with that Slave: free it with
-/// [`Slave::free_fmu_state`]; states still alive when the Slave drops are freed then.
-#[derive(Debug)]
-pub struct FmuState {
-    ptr: fmi2FMUstate,
-    owner: u64,
-}
-
-// SAFETY: the pointer is an opaque handle, only ever passed back to its owning Slave (checked
-// by `owner`), which is itself Send; FmuState never dereferences it.
-unsafe impl Send for FmuState {}
-
 /// One instance of an FMU. Every FMI function is a method; fmi2OK and fmi2Warning are Ok (the
 /// messages stay in the log until [`Slave::take_log`]), fmi2Discard, fmi2Error, fmi2Fatal and
 /// fmi2Pending are an [`FmiError`] with the messages logged during that call.
@@ -561,10 +547,9 @@ pub struct Slave {
     raw: RawComponent<Arc<Binary>>,
     _live: LiveInstance,
     name: String,
-    id: u64,
     int_buffer: Vec<fmi2Boolean>,
     /// States made by this Slave and not yet freed.
-    states: Vec<fmi2FMUstate>,
+    states: StateBook,
     /// Told of every FMI call once set ([`Slave::set_call_logger`]).
     call_logger: Option<CallLogger>,
     /// For a Model Exchange instance: the importer's integrator, which makes fmi2DoStep of it
@@ -924,14 +909,7 @@ impl Slave {
     }
 
     fn require_owner(&self, function: &'static str, state: &FmuState) -> Result<(), FmiError> {
-        if state.owner == self.id && self.states.contains(&state.ptr) {
-            Ok(())
-        } else {
-            Err(self.refuse(
-                function,
-                "the FMU state belongs to another instance (or was freed)".into(),
-            ))
-        }
+        self.states.check(state).map_err(|why| self.refuse(function, why))
     }
 
     fn new_state(
@@ -939,13 +917,7 @@ impl Slave {
         ptr: fmi2FMUstate,
         function: &'static str,
     ) -> Result<FmuState, FmiError> {
-        if ptr.is_null() {
-            return Err(
-                self.refuse(function, format!("{function} succeeded but returned no state"))
-            );
-        }
-        self.states.push(ptr);
-        Ok(FmuState { ptr, owner: self.id })
+        self.states.add(ptr, function).map_err(|why| self.refuse(function, why))
     }
 
     /// fmi2GetFMUstate into a new state.
@@ -965,17 +937,12 @@ impl Slave {
     pub fn update_fmu_state(&mut self, state: &mut FmuState) -> Result<(), FmiError> {
         const F: &str = "fmi2GetFMUstate";
         self.require_owner(F, state)?;
-        let mut ptr = state.ptr;
+        let mut ptr = state.ptr();
         let mark = self.log().mark();
         // SAFETY: `ptr` is a live state of this instance (require_owner).
         let raw = unsafe { self.raw.get_fmu_state(&mut ptr) };
         self.check(F, mark, raw, || CallArgs::FmuState { state: ptr as usize })?;
-        if ptr != state.ptr {
-            if let Some(slot) = self.states.iter_mut().find(|p| **p == state.ptr) {
-                *slot = ptr;
-            }
-            state.ptr = ptr;
-        }
+        self.states.moved(state, ptr);
         Ok(())
     }
 
@@ -983,9 +950,9 @@ impl Slave {
     pub fn set_fmu_state(&mut self, state: &FmuState) -> Result<(), FmiError> {
         const F: &str = "fmi2SetFMUstate";
         self.require_owner(F, state)?;
-        let args = || CallArgs::FmuState { state: state.ptr as usize };
+        let args = || CallArgs::FmuState { state: state.ptr() as usize };
         // SAFETY: `state.ptr` is a live state of this instance (require_owner).
-        self.call(F, |r| unsafe { r.set_fmu_state(state.ptr) }, args)
+        self.call(F, |r| unsafe { r.set_fmu_state(state.ptr()) }, args)
     }
 
     /// fmi2FreeFMUstate. A state of another Slave is left alone; a failure (or that) is
@@ -996,9 +963,9 @@ impl Slave {
             e.messages.into_iter().for_each(|m| self.log().push(m));
             return;
         }
-        self.states.retain(|p| *p != state.ptr);
-        let mut ptr = state.ptr;
-        let args = || CallArgs::FmuState { state: state.ptr as usize };
+        self.states.remove(&state);
+        let mut ptr = state.ptr();
+        let args = || CallArgs::FmuState { state: state.ptr() as usize };
         // SAFETY: `ptr` is a live state of this instance (require_owner); it is forgotten by
         // the Slave before the call and never used again.
         if let Err(e) = self.call(F, |r| unsafe { r.free_fmu_state(&mut ptr) }, args) {
@@ -1017,8 +984,8 @@ impl Slave {
         self.require_owner("fmi2SerializeFMUstate", state)?;
         let mark = self.log().mark();
         // SAFETY: `state.ptr` is a live state of this instance (require_owner).
-        let (raw, size) = unsafe { self.raw.serialized_fmu_state_size(state.ptr) };
-        let args = || CallArgs::Serialize { state: state.ptr as usize, size };
+        let (raw, size) = unsafe { self.raw.serialized_fmu_state_size(state.ptr()) };
+        let args = || CallArgs::Serialize { state: state.ptr() as usize, size };
         self.check(SIZE, mark, raw, args)?;
         if size > MAX_SERIALIZED_STATE {
             return Err(self.refuse(
@@ -1027,10 +994,10 @@ impl Slave {
             ));
         }
         let mut bytes = vec![0u8; size];
-        let args = || CallArgs::Serialize { state: state.ptr as usize, size };
+        let args = || CallArgs::Serialize { state: state.ptr() as usize, size };
         let serialize = |r: &RawComponent<Arc<Binary>>| {
             // SAFETY: as above; `bytes` has the size the FMU asked for.
-            unsafe { r.serialize_fmu_state_into(state.ptr, &mut bytes) }
+            unsafe { r.serialize_fmu_state_into(state.ptr(), &mut bytes) }
         };
         self.call("fmi2SerializeFMUstate", serialize, args)?;
         Ok(bytes)
@@ -1062,7 +1029,7 @@ fn instance<'a>() -> CallArgs<'a> {
 
 impl Drop for Slave {
     fn drop(&mut self) {
-        for mut state in self.states.drain(..) {
+        for mut state in self.states.drain() {
             // SAFETY: a live state of this live instance, freed once and not used again.
             unsafe { self.raw.free_fmu_state(&mut state) };
         }

@@ -16,6 +16,7 @@ pub mod call_args;
 pub mod error;
 pub mod fmi3;
 pub mod fmu;
+pub mod fmu_state;
 pub mod libpython;
 pub mod logger;
 pub mod model_description;

@@ -24,6 +24,8 @@ pub(crate) struct Binary3 {
     pub token: CString,
     pub resource_path: CString,
     pub only_once: bool,
+    pub can_get_and_set_fmu_state: bool,
+    pub can_serialize_fmu_state: bool,
     pub live_instances: AtomicUsize,
     /// The view's value references: `elements[vr]`.
     pub elements: Vec<Element>,
@@ -134,6 +136,8 @@ impl Fmu3 {
                 .map_err(|_| nul("instantiationToken"))?,
             resource_path: CString::new(resources).map_err(|_| nul("the resource path"))?,
             only_once: cs.can_be_instantiated_only_once_per_process,
+            can_get_and_set_fmu_state: cs.can_get_and_set_fmu_state,
+            can_serialize_fmu_state: cs.can_serialize_fmu_state,
             live_instances: AtomicUsize::new(0),
             elements: view.elements,
             _dir: dir,

@@ -11,16 +11,19 @@
 use std::collections::HashMap;
 use std::ffi::CString;
 use std::ptr;
-use std::sync::atomic::{AtomicU64, AtomicUsize, Ordering};
+use std::sync::atomic::{AtomicUsize, Ordering};
 use std::sync::Arc;
 
 use actccs_fmi_sys::fmi3::*;
+
+mod fmu_state;
 
 use super::fmu::{Binary3, Fmu3};
 use super::model_description::Fmi3Type;
 use super::raw::{environment_ptr, log_message, status, Environment};
 use crate::import::error::{FmiError, Status};
 use crate::import::fmu::{importer_record, CallLogger, CallRecord};
+use crate::import::fmu_state::StateBook;
 use crate::import::logger::{LogRecord, LogSink};
 
 /// The largest integer an f64 holds exactly with all below it: Int64/UInt64 values beyond are
@@ -48,8 +51,6 @@ struct Plan {
     direct_float64: bool,
 }
 
-static NEXT_ID: AtomicU64 = AtomicU64::new(1);
-
 /// One FMI 3.0 instance; freed on drop.
 pub struct Slave3 {
     instance: fmi3Instance,
@@ -63,7 +64,8 @@ pub struct Slave3 {
     /// From the last fmi3DoStep: terminateSimulation and lastSuccessfulTime.
     terminate_requested: bool,
     last_successful_time: f64,
-    _id: u64,
+    /// FMU states made by this instance and not yet freed ([`fmu_state`]).
+    states: StateBook,
 }
 
 // SAFETY: FMI 3.0 lets an instance be called from any thread as long as calls are not
@@ -158,7 +160,7 @@ impl Fmu3 {
             stop_time: None,
             terminate_requested: false,
             last_successful_time: f64::NAN,
-            _id: NEXT_ID.fetch_add(1, Ordering::Relaxed),
+            states: StateBook::default(),
         })
     }
 }
@@ -887,6 +889,7 @@ fn set_name(t: Fmi3Type) -> &'static str {
 
 impl Drop for Slave3 {
     fn drop(&mut self) {
+        self.free_live_states();
         // SAFETY: the instance is live and not used after this; the environment it logs to is
         // a field dropped only after this returns.
         unsafe { (self.binary.loaded.functions.free_instance)(self.instance) };
