@@ -13,8 +13,7 @@ use quick_xml::events::{BytesDecl, BytesEnd, BytesStart, Event};
 use quick_xml::Writer;
 
 use crate::error::RunError;
-use crate::import::{Causality, Fmu, ImportError};
-use crate::scenario::resolve_fmu;
+use crate::import::{read_description, Causality, ImportError, ModelDescription};
 use crate::scenario::{Algorithm, InstanceSpec, Loaded, Scenario};
 
 const SSD: &str = "http://ssp-standard.org/SSP1/SystemStructureDescription";
@@ -96,24 +95,26 @@ pub fn export(loaded: &Loaded, out: &Path) -> Result<(), RunError> {
     let file = loaded.file.as_str();
     let scenario_error = |message: String| RunError::Scenario { file: file.to_string(), message };
     // Open each FMU once to know its identifier and variables.
-    let mut fmus: BTreeMap<String, (PathBuf, Fmu)> = BTreeMap::new();
+    // Read each FMU's description once (FMI 3.0's in its version-neutral view): its identifier
+    // and variables.
+    let mut fmus: BTreeMap<String, (PathBuf, ModelDescription)> = BTreeMap::new();
     for (name, spec) in &s.instances {
-        let path = resolve_fmu(&spec.fmu, &loaded.base_dir);
-        let fmu = Fmu::open(&path).map_err(RunError::Import)?;
-        fmus.insert(name.clone(), (path, fmu));
+        let path = loaded.fmu_file(&spec.fmu);
+        let md = read_description(&path).map_err(RunError::Import)?;
+        fmus.insert(name.clone(), (path, md));
     }
     // Every parameter must reach the SSD: one that names no variable or whose value does not fit
     // its type would otherwise be dropped without a word, and the package would run differently
     // from the scenario (which refuses it).
-    for (name, (_, fmu)) in &fmus {
+    for (name, (_, desc)) in &fmus {
         for (pname, value) in &s.instances[name].parameters {
-            let var = fmu.description().variable(pname).ok_or_else(|| {
+            let var = desc.variable(pname).ok_or_else(|| {
                 scenario_error(format!(
                     "instance '{name}' ({}) has no variable '{pname}'",
-                    fmu.description().co_simulation.model_identifier
+                    desc.co_simulation.model_identifier
                 ))
             })?;
-            if parameter_value(fmu.description(), var, value).is_none() {
+            if parameter_value(desc, var, value).is_none() {
                 return Err(scenario_error(format!(
                     "{name}.{pname} is {}; {value} does not fit",
                     var.var_type.name()
@@ -140,8 +141,7 @@ pub fn export(loaded: &Loaded, out: &Path) -> Result<(), RunError> {
         )?;
         start(&mut w, "ssd:System", &[("name", &s.name), ("description", &s.description)])?;
         start(&mut w, "ssd:Elements", &[])?;
-        for (name, (_, fmu)) in &fmus {
-            let desc = fmu.description();
+        for (name, (_, desc)) in &fmus {
             let source = format!("resources/{}.fmu", desc.co_simulation.model_identifier);
             start(
                 &mut w,
@@ -280,8 +280,8 @@ pub fn export(loaded: &Loaded, out: &Path) -> Result<(), RunError> {
         zip.start_file("SystemStructure.ssd", options).map_err(|e| e.to_string())?;
         zip.write_all(&xml).map_err(|e| e.to_string())?;
         let mut added: Vec<String> = Vec::new();
-        for (path, fmu) in fmus.values() {
-            let id = &fmu.description().co_simulation.model_identifier;
+        for (path, desc) in fmus.values() {
+            let id = &desc.co_simulation.model_identifier;
             if added.contains(id) {
                 continue;
             }

@@ -191,10 +191,16 @@ pub enum StepOutcome {
     Terminated(Termination),
 }
 
-/// An FMU that ended the simulation by fmi2Discard with fmi2Terminated = true (FMI 2.0 §4.2.3).
+/// An FMU that ended the simulation: fmi2Discard with fmi2Terminated = true (FMI 2.0 §4.2.3),
+/// fmi3DoStep's terminateSimulation (FMI 3.0 §4.2.1), or a Model Exchange FMU's
+/// terminateSimulation.
 #[derive(Debug, Clone, PartialEq)]
 pub struct Termination {
     pub instance: String,
+    /// How it ended, in its standard's words ([`AnySlave::termination_cause`]).
+    ///
+    /// [`AnySlave::termination_cause`]: crate::import::AnySlave::termination_cause
+    pub cause: String,
     /// fmi2LastSuccessfulTime: the FMU's outputs are valid at this time.
     pub time: f64,
     /// What the FMU logged during the step.
@@ -205,8 +211,8 @@ impl Termination {
     /// A sentence for summaries and the terminal.
     pub fn describe(&self) -> String {
         let mut s = format!(
-            "instance '{}' ended the simulation (fmi2Discard with fmi2Terminated) at t = {} s",
-            self.instance, self.time
+            "instance '{}' ended the simulation ({}) at t = {} s",
+            self.instance, self.cause, self.time
         );
         if !self.message.is_empty() {
             s.push_str(": ");
@@ -231,7 +237,8 @@ pub fn termination(inst: &mut Instance, t: f64, error: FmiError) -> Result<Termi
                 inst.slave.last_successful_time().ok().filter(|x| x.is_finite()).unwrap_or(t);
             let message =
                 error.messages.iter().map(|m| m.message.as_str()).collect::<Vec<_>>().join("; ");
-            Ok(Termination { instance: inst.name.clone(), time, message })
+            let cause = inst.slave.termination_cause();
+            Ok(Termination { instance: inst.name.clone(), cause, time, message })
         }
         _ => Err(RunError::Fmi { time: Some(t), error }),
     }

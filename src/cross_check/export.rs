@@ -1,6 +1,8 @@
 //! `actccs cross-check export DIR`: our four FMUs as an FMI Cross-Check vendor tree,
 //! `DIR/fmus/2.0/cs/linux64/ACTCCS/<version>/<Model>/` with the `.fmu`, `_ref.opt`, `_in.csv`,
-//! `_ref.csv` and `README.md`.
+//! `_ref.csv` and `README.md`; with `--fmi-version 3`, our FMI 3.0 FMUs (target/fmu3) in
+//! `DIR/fmus/3.0/cs/x86_64-linux/ACTCCS/...`, the coupled run made with them
+//! (`fmi_version = 3`).
 //!
 //! The input signals are what each FMU really receives in the coupled system: the default
 //! study's active run (examples/active_v20.toml: the trolleybus at 20 m/s, the Catenary's
@@ -16,12 +18,12 @@ use std::path::{Path, PathBuf};
 use actccs_cosim::cross_check::import::simulate_options;
 use actccs_cosim::cross_check::layout::{self, RefOpt};
 use actccs_cosim::csv_io;
-use actccs_cosim::import::{Causality, Fmu};
+use actccs_cosim::import::{read_description, Causality};
 use actccs_cosim::simulate::simulate;
 
 use crate::error::RunError;
 use crate::run::{run, Recorded, RunOptions};
-use crate::scenario::{resolve_fmu, Loaded};
+use crate::scenario::Loaded;
 use crate::studies::{embedded, ACTIVE_V20};
 
 /// Our tool's ID in the cross-check's tools table.
@@ -76,9 +78,12 @@ pub struct Exported {
 }
 
 /// The coupled run whose signals drive the exported FMUs, every connection's source recorded.
-fn coupled_run(work: &Path) -> Result<(Loaded, Recorded), RunError> {
-    let mut loaded =
-        embedded(ACTIVE_V20, "examples/active_v20.toml", &[format!("stop_time={STOP_TIME}")])?;
+fn coupled_run(work: &Path, fmi_version: u8) -> Result<(Loaded, Recorded), RunError> {
+    let mut loaded = embedded(
+        ACTIVE_V20,
+        "examples/active_v20.toml",
+        &[format!("stop_time={STOP_TIME}"), format!("fmi_version={fmi_version}")],
+    )?;
     let mut sources: Vec<String> = Vec::new();
     for (from, _) in loaded.scenario.all_connections() {
         if !sources.contains(&from) {
@@ -125,10 +130,10 @@ fn input_signals<'r>(
     instance: &str,
     fmu: &Path,
 ) -> Result<Vec<(String, InputSignal<'r>)>, RunError> {
-    let opened = Fmu::open(fmu).map_err(RunError::Import)?;
+    let md = read_description(fmu).map_err(RunError::Import)?;
     let connections = loaded.scenario.all_connections();
     let mut out = Vec::new();
-    for var in opened.description().variables.iter().filter(|v| v.causality == Causality::Input) {
+    for var in md.variables.iter().filter(|v| v.causality == Causality::Input) {
         let to = format!("{instance}.{}", var.name);
         let from = connections.iter().find(|(_, t)| *t == to).map(|(f, _)| f);
         let signal = match from.and_then(|f| recorded.column(f)) {
@@ -155,10 +160,11 @@ fn io(path: &Path) -> impl Fn(std::io::Error) -> RunError + '_ {
     move |e| RunError::io(path, e)
 }
 
-/// Writes the vendor tree under `root`; fails naming any file over the rules' size limits.
-pub fn export(root: &Path) -> Result<Vec<Exported>, RunError> {
+/// Writes the vendor tree of our FMUs of FMI `fmi_version` (2 or 3) under `root`; fails naming
+/// any file over the rules' size limits.
+pub fn export(root: &Path, fmi_version: u8) -> Result<Vec<Exported>, RunError> {
     let work = tempfile::tempdir().map_err(|e| RunError::io(std::env::temp_dir(), e))?;
-    let (loaded, recorded) = coupled_run(work.path())?;
+    let (loaded, recorded) = coupled_run(work.path(), fmi_version)?;
     let version = env!("CARGO_PKG_VERSION");
     let opt = RefOpt { start_time: 0.0, stop_time: STOP_TIME, step_size: STEP, rel_tol: REL_TOL };
     let mut exported = Vec::new();
@@ -172,10 +178,10 @@ pub fn export(root: &Path) -> Result<Vec<Exported>, RunError> {
                 file: loaded.file.clone(),
                 message: format!("instance '{instance}': {model} is not one of our FMUs"),
             })?;
-        let dir = layout::fmu_dir(root, TOOL_ID, version, &model);
+        let dir = layout::fmu_dir(root, layout::variant(fmi_version), TOOL_ID, version, &model);
         std::fs::create_dir_all(&dir).map_err(io(&dir))?;
         let fmu = dir.join(format!("{model}.fmu"));
-        let source = resolve_fmu(&spec.fmu, &loaded.base_dir);
+        let source = loaded.fmu_file(&spec.fmu);
         std::fs::copy(&source, &fmu).map_err(io(&source))?;
         std::fs::write(dir.join(format!("{model}_ref.opt")), opt.to_text()).map_err(io(&dir))?;
         let signals = input_signals(&loaded, &recorded, instance, &fmu)?;
@@ -194,7 +200,7 @@ pub fn export(root: &Path) -> Result<Vec<Exported>, RunError> {
         let sim =
             simulate(&fmu, &simulate_options(&opt, input, outputs.clone())).map_err(|f| f.error)?;
         csv_io::write(&dir.join(format!("{model}_ref.csv")), &sim.names, &sim.rows)?;
-        let readme = readme(&model, instance, &inputs, &outputs, &opt);
+        let readme = readme(&model, instance, &inputs, &outputs, &opt, fmi_version);
         std::fs::write(dir.join("README.md"), readme).map_err(io(&dir))?;
         exported.push(Exported { model, dir, inputs, outputs, rows: sim.rows.len() });
     }
@@ -209,14 +215,21 @@ pub fn export(root: &Path) -> Result<Vec<Exported>, RunError> {
 }
 
 /// What a test FMU's README says: the model, where its inputs come from, how the reference was
-/// computed and how to reproduce it.
+/// computed and how to reproduce it, in the words of FMI `fmi_version`.
 fn readme(
     model: &str,
     instance: &str,
     inputs: &[String],
     outputs: &[String],
     opt: &RefOpt,
+    fmi_version: u8,
 ) -> String {
+    // libcosim imports FMI 2.0 only (docs/fmi.md).
+    let (standard, do_step, runners) = if fmi_version == 3 {
+        ("FMI 3.0", "fmi3DoStep", "FMPy")
+    } else {
+        ("FMI 2.0", "fmi2DoStep", "FMPy and libcosim")
+    };
     let version = env!("CARGO_PKG_VERSION");
     let input_text = if inputs.is_empty() {
         "The FMU has no inputs.".to_string()
@@ -236,7 +249,7 @@ fn readme(
         if inputs.is_empty() { String::new() } else { format!(" --input {model}_in.csv") };
     format!(
         "# {model} (ACTCCS {version})\n\n\
-         One of the four FMI 2.0 Co-Simulation FMUs of the ACTCCS suite, the trolleybus \
+         One of the four {standard} Co-Simulation FMUs of the ACTCCS suite, the trolleybus \
          current-collection system of the PhD thesis *Active Control of Trolleybus Current \
          Collection System*. `documentation/index.html` inside the FMU describes the model, \
          every variable and its equations.\n\n\
@@ -247,8 +260,8 @@ fn readme(
          with its own start values:\n\n\
          ```\nactccs simulate {model}.fmu --start-time {start} --stop-time {stop} --step {step}{input_arg} \\\n    --outputs {list}\n```\n\n\
          The FMU integrates with fixed-step RK4 at its `solver_step` parameter (0.1 ms) inside \
-         every fmi2DoStep: `RelTol` in `{model}_ref.opt` is not used by it. The FMU passes FMPy's \
-         validator and `actccs check` (FMI 2.0 conformance), and runs in FMPy and libcosim.\n\n\
+         every {do_step}: `RelTol` in `{model}_ref.opt` is not used by it. The FMU passes FMPy's \
+         validator and `actccs check` ({standard} conformance), and runs in {runners}.\n\n\
          ## Contact\n\nThe ACTCCS FMU suite's repository (README.md, docs/fmi.md).\n",
         outputs = outputs.iter().map(|o| format!("`{o}`")).collect::<Vec<_>>().join(", "),
         start = opt.start_time,

@@ -23,10 +23,15 @@ pub struct CrossCheckArgs {
 #[derive(clap::Subcommand, Debug)]
 pub enum Action {
     /// Write our four FMUs as a cross-check vendor tree: DIR/fmus/2.0/cs/linux64/ACTCCS/<version>/
-    /// <Model>/ with the .fmu, _ref.opt, _in.csv, _ref.csv (computed by our master) and README.md.
+    /// <Model>/ with the .fmu, _ref.opt, _in.csv, _ref.csv (computed by our master) and README.md
+    /// (--fmi-version 3: our FMI 3.0 FMUs in DIR/fmus/3.0/cs/x86_64-linux/ACTCCS/...).
     Export {
         /// The vendor tree's root (created; its fmus/ subtree is written).
         dir: PathBuf,
+        /// Which of our FMUs: 2 (target/fmu) or 3 (target/fmu3, the scenario key
+        /// `fmi_version = 3`).
+        #[arg(long, default_value_t = 2, value_parser = clap::value_parser!(u8).range(2..=3))]
+        fmi_version: u8,
     },
     /// Run every FMI 2.0 CS linux64 and FMI 3.0 CS x86_64-linux test FMU of a cross-check tree (TREE/fmus/...), compare
     /// with its _ref.csv by the cross-check's band rule, write OUT/results/2.0/cs/linux64/
@@ -44,14 +49,14 @@ pub enum Action {
 /// The folder the command writes (its lock is taken before anything runs).
 pub fn out_dir(args: &CrossCheckArgs) -> PathBuf {
     match &args.action {
-        Action::Export { dir } => dir.clone(),
+        Action::Export { dir, .. } => dir.clone(),
         Action::Run { tree, out } => out.clone().unwrap_or_else(|| tree.clone()),
     }
 }
 
 pub fn main(args: &CrossCheckArgs) -> ExitCode {
     match &args.action {
-        Action::Export { dir } => match export::export(dir) {
+        Action::Export { dir, fmi_version } => match export::export(dir, *fmi_version) {
             Ok(models) => {
                 for m in &models {
                     println!(

@@ -531,6 +531,13 @@ impl Loaded {
         Ok(loaded)
     }
 
+    /// The .fmu file an instance's `fmu` names for this scenario's `fmi_version` (ours from
+    /// target/fmu3 for 3): what `run` opens, and so what `export-ssp`, `cross-check export`,
+    /// a sweep's checks and the parameter-name check read.
+    pub fn fmu_file(&self, spec: &str) -> PathBuf {
+        resolve_fmu_version(spec, &self.base_dir, self.scenario.fmi_version)
+    }
+
     /// The system this scenario describes, for the general co-simulation library: FMU files
     /// resolved, the standard connections of model.md §2 expanded.
     pub fn system_spec(&self) -> SystemSpec {
@@ -540,7 +547,7 @@ impl Loaded {
             .iter()
             .map(|(name, i)| spec::InstanceSpec {
                 name: name.clone(),
-                fmu: resolve_fmu_version(&i.fmu, &self.base_dir, s.fmi_version),
+                fmu: self.fmu_file(&i.fmu),
                 not_found_hint: if !names::is_identifier(&i.fmu) {
                     String::new()
                 } else {

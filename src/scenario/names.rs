@@ -6,11 +6,10 @@
 
 use std::collections::BTreeMap;
 
-use actccs_cosim::import::ModelDescription;
 use serde::Deserialize;
 use toml::Spanned;
 
-use super::{line_column, resolve_fmu, Loaded, ScenarioError};
+use super::{line_column, Loaded, ScenarioError};
 use crate::suggest::did_you_mean;
 
 /// The model identifiers of the FMUs we ship (built into target/fmu/ by `cargo build`).
@@ -46,7 +45,7 @@ pub fn check(loaded: &Loaded, text: &str) -> Result<(), ScenarioError> {
     };
     for (name, spec) in &loaded.scenario.instances {
         let here = positions.instances.get(name);
-        let path = resolve_fmu(&spec.fmu, &loaded.base_dir);
+        let path = loaded.fmu_file(&spec.fmu);
         if is_identifier(&spec.fmu) && !OUR_FMUS.contains(&spec.fmu.as_str()) && !path.exists() {
             let span = here.and_then(|h| h.fmu.as_ref()).map(Spanned::span);
             return Err(at(
@@ -61,7 +60,7 @@ pub fn check(loaded: &Loaded, text: &str) -> Result<(), ScenarioError> {
                 ),
             ));
         }
-        let Ok(md) = ModelDescription::read(&path) else { continue };
+        let Ok(md) = crate::import::read_description(&path) else { continue };
         for parameter in spec.parameters.keys() {
             if md.variable(parameter).is_some() {
                 continue;

@@ -233,14 +233,13 @@ impl Sweep {
                             known.join(", ")
                         )));
                     };
-                    let path = crate::scenario::resolve_fmu(&spec.fmu, &loaded.base_dir);
-                    let fmu = crate::import::Fmu::open(&path)
+                    let path = loaded.fmu_file(&spec.fmu);
+                    let md = crate::import::read_description(&path)
                         .map_err(|e| SweepError(format!("axis '{}': {e}", axis.key)))?;
-                    if fmu.description().variable(parameter).is_none() {
+                    if md.variable(parameter).is_none() {
                         return Err(SweepError(format!(
                             "axis '{}': instance '{instance}' ({}) has no variable '{parameter}'",
-                            axis.key,
-                            fmu.description().co_simulation.model_identifier
+                            axis.key, md.co_simulation.model_identifier
                         )));
                     }
                 }

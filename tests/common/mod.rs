@@ -106,6 +106,18 @@ pub fn c_fmu_with(
 /// `binaries/<FMI 3.0 platform>/<identifier>.so`, and `xml` as its modelDescription.xml.
 #[allow(dead_code)]
 pub fn c_fmu3(dir: &Path, source: &str, identifier: &str, xml: &str) -> PathBuf {
+    c_fmu3_with(dir, source, identifier, xml, &[])
+}
+
+/// [`c_fmu3`] with extra compiler flags (`-DNAME=value`).
+#[allow(dead_code)]
+pub fn c_fmu3_with(
+    dir: &Path,
+    source: &str,
+    identifier: &str,
+    xml: &str,
+    flags: &[&str],
+) -> PathBuf {
     use std::io::Write;
     let root = Path::new(env!("CARGO_MANIFEST_DIR"));
     let so = dir.join(format!("{identifier}.so"));
@@ -113,6 +125,7 @@ pub fn c_fmu3(dir: &Path, source: &str, identifier: &str, xml: &str) -> PathBuf 
     let built = std::process::Command::new(&cc)
         .args(["-shared", "-fPIC", "-O0", "-I"])
         .arg(root.join("fmi-sys/headers/fmi3"))
+        .args(flags)
         .arg("-o")
         .arg(&so)
         .arg(root.join("tests/fixtures").join(source))

@@ -7,7 +7,7 @@
 
 use std::path::{Path, PathBuf};
 
-/// The variant our exported FMUs take part in: FMI 2.0 Co-Simulation on 64-bit Linux.
+/// The FMI 2.0 variant: Co-Simulation on 64-bit Linux (our FMI 3.0 FMUs: [`IMPORTED`]'s second).
 pub const FMI_VERSION: &str = "2.0";
 pub const FMI_TYPE: &str = "cs";
 pub const PLATFORM: &str = "linux64";
@@ -107,12 +107,28 @@ impl TestFmu {
     }
 }
 
-/// The folder of one test FMU of `tool` in a tree rooted at `root`.
-pub fn fmu_dir(root: &Path, tool: &str, tool_version: &str, model: &str) -> PathBuf {
+/// The (FMI version, type, platform) folders of a test FMU of FMI `fmi_version` (2 or 3).
+pub fn variant(fmi_version: u8) -> (&'static str, &'static str, &'static str) {
+    if fmi_version == 3 {
+        IMPORTED[1]
+    } else {
+        IMPORTED[0]
+    }
+}
+
+/// The folder of one test FMU of `tool` in a tree rooted at `root`, in the folders of
+/// `variant` ([`variant`]).
+pub fn fmu_dir(
+    root: &Path,
+    (fmi_version, fmi_type, platform): (&str, &str, &str),
+    tool: &str,
+    tool_version: &str,
+    model: &str,
+) -> PathBuf {
     root.join("fmus")
-        .join(FMI_VERSION)
-        .join(FMI_TYPE)
-        .join(PLATFORM)
+        .join(fmi_version)
+        .join(fmi_type)
+        .join(platform)
         .join(tool)
         .join(tool_version)
         .join(model)
@@ -226,11 +242,11 @@ mod tests {
     #[test]
     fn finds_test_fmus_of_every_tool_and_the_result_folder() {
         let root = tempfile::tempdir().unwrap();
-        let a = fmu_dir(root.path(), "ToolA", "1.0", "M");
+        let a = fmu_dir(root.path(), variant(2), "ToolA", "1.0", "M");
         std::fs::create_dir_all(&a).unwrap();
         std::fs::write(a.join("M.fmu"), b"x").unwrap();
         // A folder without its .fmu is no test FMU; another platform is not ours.
-        std::fs::create_dir_all(fmu_dir(root.path(), "ToolB", "2", "N")).unwrap();
+        std::fs::create_dir_all(fmu_dir(root.path(), variant(2), "ToolB", "2", "N")).unwrap();
         let win = root.path().join("fmus/2.0/cs/win64/ToolC/1/W");
         std::fs::create_dir_all(&win).unwrap();
         std::fs::write(win.join("W.fmu"), b"x").unwrap();

@@ -161,6 +161,16 @@ impl AnySlave {
         }
     }
 
+    /// How the last step ended the simulation, in the instance's standard's words: "fmi2Discard
+    /// with fmi2Terminated", or "fmi3DoStep returned fmi3OK with terminateSimulation = true"
+    /// (or fmi3Discard, the status it returned).
+    pub fn termination_cause(&self) -> String {
+        match self {
+            AnySlave::Fmi2(_) => "fmi2Discard with fmi2Terminated".into(),
+            AnySlave::Fmi3(s) => s.termination_cause(),
+        }
+    }
+
     /// Whether this is an FMI 2.0 Model Exchange instance (integrated by the importer).
     pub fn is_model_exchange(&self) -> bool {
         matches!(self, AnySlave::Fmi2(s) if s.is_model_exchange())

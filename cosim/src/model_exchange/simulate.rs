@@ -103,6 +103,7 @@ pub fn run(
 fn terminated(instance: String, time: f64) -> Ending {
     Ending::Terminated(Termination {
         instance,
+        cause: "terminateSimulation".into(),
         time,
         message: "the Model Exchange FMU asked to end the simulation (terminateSimulation)".into(),
     })

@@ -64,6 +64,8 @@ pub struct Slave3 {
     /// From the last fmi3DoStep: terminateSimulation and lastSuccessfulTime.
     terminate_requested: bool,
     last_successful_time: f64,
+    /// The status the last fmi3DoStep returned (what [`Slave3::termination_cause`] names).
+    last_step_status: Status,
     /// FMU states made by this instance and not yet freed ([`fmu_state`]).
     states: StateBook,
 }
@@ -160,6 +162,7 @@ impl Fmu3 {
             stop_time: None,
             terminate_requested: false,
             last_successful_time: f64::NAN,
+            last_step_status: Status::Ok,
             states: StateBook::default(),
         })
     }
@@ -322,6 +325,7 @@ impl Slave3 {
         };
         self.terminate_requested = terminate != 0;
         self.last_successful_time = last;
+        self.last_step_status = status(raw);
         let result = self.check(F, mark, raw);
         match result {
             Ok(()) if self.terminate_requested => {
@@ -348,6 +352,13 @@ impl Slave3 {
             }
             Err(e) => Err(e),
         }
+    }
+
+    /// How the last fmi3DoStep ended the simulation: its status, in FMI 3.0's name, with
+    /// terminateSimulation.
+    pub fn termination_cause(&self) -> String {
+        let status = self.last_step_status.name().replacen("fmi2", "fmi3", 1);
+        format!("fmi3DoStep returned {status} with terminateSimulation = true")
     }
 
     /// terminateSimulation of the last fmi3DoStep.
