@@ -100,15 +100,19 @@ impl Slave3 {
     /// recorded in this instance's log rather than returned.
     pub fn free_fmu_state(&mut self, state: FmuState) {
         const F: &str = "fmi3FreeFMUState";
-        let freed = self.require_owner(F, &state).and_then(|()| {
-            self.states.remove(&state);
-            let f = self.state_function(F, self.binary.loaded.functions.free_fmu_state)?;
-            let mut ptr = state.ptr();
-            // SAFETY: a live instance; `ptr` was a live state of it (require_owner), forgotten
-            // by the book before the call and never used again.
-            self.call(F, |i| unsafe { f(i, &mut ptr) })
-        });
-        if let Err(e) = freed {
+        let refused = self
+            .require_owner(F, &state)
+            .and_then(|()| self.state_function(F, self.binary.loaded.functions.free_fmu_state));
+        let f = match refused {
+            Ok(f) => f,
+            Err(e) => return e.messages.into_iter().for_each(|m| self.log().push(m)),
+        };
+        self.states.remove(&state);
+        let mut ptr = state.ptr();
+        // SAFETY: a live instance; `ptr` was a live state of it (require_owner), forgotten by
+        // the book before the call and never used again.
+        if let Err(e) = self.call(F, |i| unsafe { f(i, &mut ptr) }) {
+            // Put the messages back, with a note of which call failed.
             let note = importer_record(self.name(), e.to_string(), self.log().time());
             e.messages.into_iter().for_each(|m| self.log().push(m));
             self.log().push(note);
