@@ -110,6 +110,63 @@ pub trait Driver {
     unsafe fn deserialize(inst: &Self::Instance, bytes: &[u8], state: &mut FmuState) -> RawStatus;
 }
 
+/// The [`Driver`] methods that only forward to the instance (its log, its FMU-state calls):
+/// the FMI 2.0 `RawInstance` and the FMI 3.0 `Instance3` have them under the same names, so
+/// both drivers' impls take them from here, written once.
+macro_rules! forward_to_instance {
+    ($instance:ty) => {
+        fn logged_since(inst: &$instance, mark: u64) -> bool {
+            !inst.log().take_since(mark).is_empty()
+        }
+
+        fn log_mark(inst: &$instance) -> u64 {
+            inst.log().mark()
+        }
+
+        unsafe fn get_state(
+            inst: &$instance,
+            state: &mut $crate::check::drive::FmuState,
+        ) -> $crate::import::raw::RawStatus {
+            // SAFETY: the caller's contract (NULL or a live state of this instance).
+            unsafe { inst.get_fmu_state(state) }
+        }
+
+        unsafe fn set_state(
+            inst: &$instance,
+            state: $crate::check::drive::FmuState,
+        ) -> $crate::import::raw::RawStatus {
+            // SAFETY: the caller's contract.
+            unsafe { inst.set_fmu_state(state) }
+        }
+
+        unsafe fn free_state(
+            inst: &$instance,
+            state: &mut $crate::check::drive::FmuState,
+        ) -> $crate::import::raw::RawStatus {
+            // SAFETY: the caller's contract.
+            unsafe { inst.free_fmu_state(state) }
+        }
+
+        unsafe fn serialize(
+            inst: &$instance,
+            state: $crate::check::drive::FmuState,
+        ) -> ($crate::import::raw::RawStatus, Vec<u8>) {
+            // SAFETY: the caller's contract.
+            unsafe { inst.serialize_fmu_state(state) }
+        }
+
+        unsafe fn deserialize(
+            inst: &$instance,
+            bytes: &[u8],
+            state: &mut $crate::check::drive::FmuState,
+        ) -> $crate::import::raw::RawStatus {
+            // SAFETY: the caller's contract; `bytes` is a live slice.
+            unsafe { inst.deserialize_fmu_state(bytes, state) }
+        }
+    };
+}
+pub(crate) use forward_to_instance;
+
 /// How one standard takes a step for [`steps`].
 pub struct Stepper<'f, I> {
     /// "fmi2DoStep" or "fmi3DoStep".

@@ -855,36 +855,5 @@ impl<'a> Driver for Target<'a> {
         Target::invoke(self, slot, f, state, time)
     }
 
-    fn logged_since(inst: &RawInstance<'a>, mark: u64) -> bool {
-        !inst.log().take_since(mark).is_empty()
-    }
-
-    fn log_mark(inst: &RawInstance<'a>) -> u64 {
-        inst.log().mark()
-    }
-
-    unsafe fn get_state(inst: &RawInstance<'a>, state: &mut FmuState) -> RawStatus {
-        // SAFETY: the caller's contract (NULL or a live state of this instance).
-        unsafe { inst.get_fmu_state(state) }
-    }
-
-    unsafe fn set_state(inst: &RawInstance<'a>, state: FmuState) -> RawStatus {
-        // SAFETY: the caller's contract.
-        unsafe { inst.set_fmu_state(state) }
-    }
-
-    unsafe fn free_state(inst: &RawInstance<'a>, state: &mut FmuState) -> RawStatus {
-        // SAFETY: the caller's contract.
-        unsafe { inst.free_fmu_state(state) }
-    }
-
-    unsafe fn serialize(inst: &RawInstance<'a>, state: FmuState) -> (RawStatus, Vec<u8>) {
-        // SAFETY: the caller's contract.
-        unsafe { inst.serialize_fmu_state(state) }
-    }
-
-    unsafe fn deserialize(inst: &RawInstance<'a>, bytes: &[u8], state: &mut FmuState) -> RawStatus {
-        // SAFETY: the caller's contract; `bytes` is a live slice.
-        unsafe { inst.deserialize_fmu_state(bytes, state) }
-    }
+    crate::check::drive::forward_to_instance!(RawInstance<'a>);
 }

@@ -608,38 +608,7 @@ impl<'a> Driver for Target3<'a> {
         }
     }
 
-    fn logged_since(inst: &Instance3<'a>, mark: u64) -> bool {
-        !inst.log().take_since(mark).is_empty()
-    }
-
-    fn log_mark(inst: &Instance3<'a>) -> u64 {
-        inst.log().mark()
-    }
-
-    unsafe fn get_state(inst: &Instance3<'a>, state: &mut FmuState) -> RawStatus {
-        // SAFETY: the caller's contract (NULL or a live state of this instance).
-        unsafe { inst.get_fmu_state(state) }
-    }
-
-    unsafe fn set_state(inst: &Instance3<'a>, state: FmuState) -> RawStatus {
-        // SAFETY: the caller's contract.
-        unsafe { inst.set_fmu_state(state) }
-    }
-
-    unsafe fn free_state(inst: &Instance3<'a>, state: &mut FmuState) -> RawStatus {
-        // SAFETY: the caller's contract.
-        unsafe { inst.free_fmu_state(state) }
-    }
-
-    unsafe fn serialize(inst: &Instance3<'a>, state: FmuState) -> (RawStatus, Vec<u8>) {
-        // SAFETY: the caller's contract.
-        unsafe { inst.serialize_fmu_state(state) }
-    }
-
-    unsafe fn deserialize(inst: &Instance3<'a>, bytes: &[u8], state: &mut FmuState) -> RawStatus {
-        // SAFETY: the caller's contract; `bytes` is a live slice.
-        unsafe { inst.deserialize_fmu_state(bytes, state) }
-    }
+    crate::check::drive::forward_to_instance!(Instance3<'a>);
 }
 
 /// An FMU-state function called on a state the instance just made (freed afterwards): its
