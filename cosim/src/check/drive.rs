@@ -75,8 +75,9 @@ pub trait Driver {
     /// The outputs' names, in the order [`Driver::steps`] reads them.
     fn output_names(&self) -> Vec<String>;
 
-    /// The functions not allowed in `state` (fmi*FreeInstance left out: it ends the instance).
-    fn illegal_in(state: Self::State) -> Vec<Self::Function>;
+    /// The functions not allowed in `state` for this FMU as the checker instantiates it
+    /// (fmi*FreeInstance left out: it ends the instance).
+    fn illegal_in(&self, state: Self::State) -> Vec<Self::Function>;
     /// Why [`Driver::has_arguments`] leaves a function out (the report's words).
     const NOT_CALLED: &'static str = "no variable to pass (nvr = 0)";
     /// Whether `f` can be called in `state` with at least one variable (never nvr = 0).

@@ -11,7 +11,7 @@ use actccs_fmi_sys::fmi2::{
     fmi2DoStepStatus, fmi2FMUstate, fmi2LastSuccessfulTime, fmi2PendingStatus, fmi2Terminated,
 };
 
-use super::drive::{Driver, FmuState, Run};
+use super::drive::{Driver, Run};
 use super::table::{Function, State};
 use super::xml::Md;
 use crate::import::raw::{RawFmu, RawInstance, RawStatus};
@@ -837,7 +837,7 @@ impl<'a> Driver for Target<'a> {
         Target::output_names(self)
     }
 
-    fn illegal_in(state: State) -> Vec<Function> {
+    fn illegal_in(&self, state: State) -> Vec<Function> {
         Function::illegal_in(state).filter(|f| *f != Function::FreeInstance).collect()
     }
 

@@ -386,7 +386,7 @@ fn illegal<D: Driver>(t: &D, state: D::State, sink: &mut Sink<'_>) {
     let mut bad = Vec::new();
     let mut how = String::new();
     let (functions, not_called): (Vec<D::Function>, Vec<D::Function>) =
-        D::illegal_in(state).into_iter().partition(|f| t.has_arguments(*f, state));
+        t.illegal_in(state).into_iter().partition(|f| t.has_arguments(*f, state));
     let error = D::ERROR;
     for f in &functions {
         let driven = match t.instance_in(state) {

@@ -347,6 +347,28 @@ impl<'a> Target3<'a> {
     }
 }
 
+impl Target3<'_> {
+    /// Whether FMI 3.0 allows `f` in `state` for this FMU as the checker instantiates it: the
+    /// state table (`Function3::allowed_in`) and the two rules about more than the state
+    /// (actccs-fmi2-spec's fmi3_state.rs), quoted in sections.rs ("illegal").
+    fn allowed(&self, f: Function3, state: State3) -> bool {
+        let structural = |tunable: bool| {
+            self.vars.iter().any(|v| {
+                v.causality == "structuralParameter" && (!tunable || v.variability == "tunable")
+            })
+        };
+        f.allowed_in(state)
+            && match f {
+                // The checker instantiates with eventModeUsed = fmi3False.
+                Function3::EnterEventMode => false,
+                // Configuration Mode from Instantiated is for changing structural parameters;
+                // Reconfiguration Mode (from Step or Event Mode) needs tunable ones.
+                Function3::EnterConfigurationMode => structural(state != State3::Instantiated),
+                _ => true,
+            }
+    }
+}
+
 impl<'a> Driver for Target3<'a> {
     type Instance = Instance3<'a>;
     type State = State3;
@@ -516,10 +538,10 @@ impl<'a> Driver for Target3<'a> {
         names
     }
 
-    fn illegal_in(state: State3) -> Vec<Function3> {
+    fn illegal_in(&self, state: State3) -> Vec<Function3> {
         Function3::ALL
             .into_iter()
-            .filter(|f| *f != Function3::FreeInstance && !f.allowed_in(state))
+            .filter(|f| *f != Function3::FreeInstance && !self.allowed(*f, state))
             .collect()
     }
 

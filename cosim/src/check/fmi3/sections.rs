@@ -68,7 +68,14 @@ pub fn section(id: &str) -> &'static str {
             "illegal" => {
                 "FMI 3.0 §4.2 State Machine for Co-Simulation; §2.2.3: \"When detecting illegal \
                  arguments or a function call not allowed in the current state according to the \
-                 respective state machine, the FMU must return fmi3Error\""
+                 respective state machine, the FMU must return fmi3Error\"; §2.3.1 \
+                 (fmi3InstantiateCoSimulation, which the checker calls with eventModeUsed = \
+                 fmi3False): \"If eventModeUsed == fmi3True the importer can handle events, \
+                 otherwise fmi3EnterEventMode must not be called\"; fmi3EnterConfigurationMode: \
+                 \"If the importer needs to change structural parameters, it must move the FMU \
+                 into Configuration Mode\" (from Instantiated: only for an FMU with structural \
+                 parameters), and from Step Mode it \"must not be called if the FMU contains no \
+                 tunable structural parameters\""
             }
             "lifecycle" => "FMI 3.0 §4.2 State Machine for Co-Simulation",
             "fmustate" => "FMI 3.0 §2.2 Getting and Setting the Complete FMU State",
