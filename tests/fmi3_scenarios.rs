@@ -34,7 +34,7 @@ fn fmi_version_of(bytes: &[u8]) -> String {
 fn an_ssp_exported_with_fmi_version_3_packs_our_fmi3_fmus_and_runs_as_its_scenario() {
     let case = Case::new("actccs-fmi3-ssp-");
     let toml = example("active_v20.toml");
-    let sets = ["--set", "fmi_version=3", "--set", "stop_time=0.3"];
+    let sets = ["--set", "fmi_version=3", "--set", "stop_time=0.3", "--set", "stats_from=0"];
     let ssp = case.path("active3.ssp");
     ok(&case.run(&[&["export-ssp", &toml, ssp.to_str().unwrap()][..], &sets].concat()));
 
@@ -145,7 +145,9 @@ fn a_sweep_and_a_run_check_parameters_against_the_fmi3_fmus() {
             "--set",
             version,
             "--set",
-            "stop_time=0.01",
+            "stop_time=0.2",
+            "--set",
+            "stats_from=0",
             "--axis",
             "catenary.span_length=30,31",
         ])
@@ -196,8 +198,7 @@ fn a_run_ended_by_fmi3_terminate_simulation_says_so_in_fmi3_words() {
         ),
     );
     let out = case.path("out").display().to_string();
-    let (stdout, stderr) =
-        ok(&case.run(&["run", &scenario, "--out", &out, "--quiet", "--no-plots"]));
+    let (stdout, stderr) = ok(&case.run(&["run", &scenario, "--out", &out, "--no-plots"]));
     let text = format!("{stdout}{stderr}");
     assert!(
         text.contains(
@@ -209,4 +210,5 @@ fn a_run_ended_by_fmi3_terminate_simulation_says_so_in_fmi3_words() {
     assert!(!text.contains("fmi2"), "{text}");
     let summary = case.summary("out");
     assert_eq!(summary["status"], "terminated", "{summary}");
+    assert_eq!(summary["terminated"]["time"], 0.35, "{summary}");
 }
