@@ -11,7 +11,7 @@ use actccs_fmi_sys::fmi2::{
     fmi2DoStepStatus, fmi2FMUstate, fmi2LastSuccessfulTime, fmi2PendingStatus, fmi2Terminated,
 };
 
-use super::drive::{Driver, FmuState, Run};
+use super::drive::{Driver, Run};
 use super::table::{Function, State};
 use super::xml::Md;
 use crate::import::raw::{RawFmu, RawInstance, RawStatus};
@@ -837,7 +837,7 @@ impl<'a> Driver for Target<'a> {
         Target::output_names(self)
     }
 
-    fn illegal_in(state: State) -> Vec<Function> {
+    fn illegal_in(&self, state: State) -> Vec<Function> {
         Function::illegal_in(state).filter(|f| *f != Function::FreeInstance).collect()
     }
 
@@ -855,36 +855,5 @@ impl<'a> Driver for Target<'a> {
         Target::invoke(self, slot, f, state, time)
     }
 
-    fn logged_since(inst: &RawInstance<'a>, mark: u64) -> bool {
-        !inst.log().take_since(mark).is_empty()
-    }
-
-    fn log_mark(inst: &RawInstance<'a>) -> u64 {
-        inst.log().mark()
-    }
-
-    unsafe fn get_state(inst: &RawInstance<'a>, state: &mut FmuState) -> RawStatus {
-        // SAFETY: the caller's contract (NULL or a live state of this instance).
-        unsafe { inst.get_fmu_state(state) }
-    }
-
-    unsafe fn set_state(inst: &RawInstance<'a>, state: FmuState) -> RawStatus {
-        // SAFETY: the caller's contract.
-        unsafe { inst.set_fmu_state(state) }
-    }
-
-    unsafe fn free_state(inst: &RawInstance<'a>, state: &mut FmuState) -> RawStatus {
-        // SAFETY: the caller's contract.
-        unsafe { inst.free_fmu_state(state) }
-    }
-
-    unsafe fn serialize(inst: &RawInstance<'a>, state: FmuState) -> (RawStatus, Vec<u8>) {
-        // SAFETY: the caller's contract.
-        unsafe { inst.serialize_fmu_state(state) }
-    }
-
-    unsafe fn deserialize(inst: &RawInstance<'a>, bytes: &[u8], state: &mut FmuState) -> RawStatus {
-        // SAFETY: the caller's contract; `bytes` is a live slice.
-        unsafe { inst.deserialize_fmu_state(bytes, state) }
-    }
+    crate::check::drive::forward_to_instance!(RawInstance<'a>);
 }
