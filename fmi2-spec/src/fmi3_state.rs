@@ -126,7 +126,8 @@ impl Function3 {
         all
     };
 
-    /// Whether FMI 3.0 allows the call in `state`.
+    /// Whether FMI 3.0 allows the call in `state` (inlined, as FMI 2.0's `Function::allowed_in`).
+    #[inline]
     pub fn allowed_in(self, state: State3) -> bool {
         TABLE[self as usize].1.as_bytes()[state as usize] == b'x'
     }

@@ -178,7 +178,9 @@ impl Function {
         }
     }
 
-    /// Whether FMI 2.0 §4.2.4 allows the call in `state`.
+    /// Whether FMI 2.0 §4.2.4 allows the call in `state`. Inlined into the FMUs' entry points,
+    /// where the function is a constant and the row is found at compile time.
+    #[inline]
     pub fn allowed_in(self, state: State) -> bool {
         // TABLE is in enum order (a test checks it): the row is at the function's index, found
         // without a search (every FMI call of our FMUs asks this).

@@ -45,6 +45,7 @@ impl Call {
         }
     }
 
+    #[inline]
     fn allowed_in(self, state: LifeState) -> bool {
         match self {
             Call::Fmi2(f) => allowed(f, state),
@@ -79,6 +80,7 @@ fn panic_message(payload: &(dyn std::any::Any + Send)) -> String {
 /// same time (FMI 2.0 §2.1.5: an instance is used by one thread at a time). A foreign or freed
 /// instance whose first word happens not to be our magic number is refused; anything else (a
 /// dangling pointer into unmapped memory) is undefined behaviour, as for any C function.
+#[inline(always)]
 unsafe fn with_instance<M: Model>(
     c: fmi2Component,
     function: &'static str,
@@ -95,6 +97,10 @@ unsafe fn with_instance<M: Model>(
 ///
 /// # Safety
 /// As for [`with_instance`], with fmi3InstantiateCoSimulation for an FMI 3.0 call.
+///
+/// Inlined into each entry point, so that `call` is a constant there: the state check becomes
+/// one load of the state table's row, and the magic number of the standard a constant.
+#[inline(always)]
 pub(crate) unsafe fn enter<M: Model>(
     c: *mut std::ffi::c_void,
     function: &'static str,
@@ -643,20 +649,33 @@ impl RowList for References {
 }
 
 /// Computes the initial values first when the importer reads in initialization mode after a set.
+/// Inlined into the getters: while stepping it is one comparison.
+#[inline]
 pub(crate) fn refresh_initial_values<M: Model>(
     instance: &mut Instance<M>,
     function: &str,
 ) -> Option<fmi2Status> {
     if instance.state == LifeState::InitializationMode && instance.init_dirty {
-        if let Err(message) = instance.initialize(false) {
-            return Some(refuse(
-                instance,
-                function,
-                &format!("cannot compute the initial values: {message}"),
-            ));
-        }
+        compute_initial_values(instance, function)
+    } else {
+        None
     }
-    None
+}
+
+/// The initialization that [`refresh_initial_values`] runs, out of the getters' line.
+#[inline(never)]
+fn compute_initial_values<M: Model>(
+    instance: &mut Instance<M>,
+    function: &str,
+) -> Option<fmi2Status> {
+    match instance.initialize(false) {
+        Ok(()) => None,
+        Err(message) => Some(refuse(
+            instance,
+            function,
+            &format!("cannot compute the initial values: {message}"),
+        )),
+    }
 }
 
 /// Reads values: `read` turns the stored value into the C value. Nothing is written to `value`

@@ -59,6 +59,7 @@ impl Logger {
         }
     }
 
+    #[inline]
     pub fn is_enabled(&self, category: LogCategory) -> bool {
         self.enabled & category.bit() != 0
     }

@@ -278,21 +278,38 @@ impl Variable {
     }
 
     /// Checks a Real value against the declared bounds; `None` when it is acceptable.
+    /// Inlined into every setter: the acceptance is a few comparisons, and the message is built
+    /// out of line only for a refused value.
+    #[inline]
     pub fn check_real(&self, value: f64) -> Option<String> {
+        let within = value.is_finite()
+            && self.min.is_none_or(|min| value >= min)
+            && self.max.is_none_or(|max| value <= max);
+        if within {
+            None
+        } else {
+            Some(self.real_refusal(value))
+        }
+    }
+
+    /// Why [`Variable::check_real`] refuses `value`.
+    #[cold]
+    #[inline(never)]
+    fn real_refusal(&self, value: f64) -> String {
         if !value.is_finite() {
-            return Some(format!("{} = {}: must be finite", self.name, readable(value)));
+            return format!("{} = {}: must be finite", self.name, readable(value));
         }
         if let Some(min) = self.min {
             if value < min {
-                return Some(format!("{} = {}: must be >= {min:?}", self.name, readable(value)));
+                return format!("{} = {}: must be >= {min:?}", self.name, readable(value));
             }
         }
         if let Some(max) = self.max {
             if value > max {
-                return Some(format!("{} = {}: must be <= {max:?}", self.name, readable(value)));
+                return format!("{} = {}: must be <= {max:?}", self.name, readable(value));
             }
         }
-        None
+        unreachable!("{} = {value} is within its bounds", self.name)
     }
 
     /// Checks an Integer value against the declared bounds.

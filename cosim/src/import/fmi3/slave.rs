@@ -43,9 +43,43 @@ struct Group {
 #[derive(Debug, Clone)]
 struct Plan {
     groups: Vec<Group>,
-    /// The batch is Float64 scalars only, each once: fmi3Get/SetFloat64 take the caller's
-    /// value references and buffer as they are (the master's every-step path: no copies).
-    direct_float64: bool,
+    /// The batch is scalars of this one type only, each once, in the caller's order: the FMI
+    /// 3.0 call takes the caller's value references (and, where the types agree, its buffer) as
+    /// they are — the master's every-step path, without copies or allocation.
+    direct: Option<Fmi3Type>,
+}
+
+/// The plans of an instance's batches, by their value references. A master uses a handful of
+/// batches per instance and asks for one several times per communication step, so the first
+/// few are found by comparing the references (a few words) instead of hashing them; the index
+/// takes over beyond, for an importer that asks for many distinct batches.
+#[derive(Debug, Default)]
+struct Plans {
+    list: Vec<(Vec<u32>, Plan)>,
+    index: HashMap<Vec<u32>, usize>,
+}
+
+impl Plans {
+    /// Batches looked up by comparison rather than by hash.
+    const SCANNED: usize = 8;
+
+    fn find(&self, vrs: &[u32]) -> Option<usize> {
+        if self.list.len() <= Self::SCANNED {
+            self.list.iter().position(|(key, _)| key.as_slice() == vrs)
+        } else {
+            self.index.get(vrs).copied()
+        }
+    }
+
+    fn insert(&mut self, vrs: &[u32], plan: Plan) -> usize {
+        self.list.push((vrs.to_vec(), plan));
+        self.index.insert(vrs.to_vec(), self.list.len() - 1);
+        self.list.len() - 1
+    }
+
+    fn get(&self, i: usize) -> &Plan {
+        &self.list[i].1
+    }
 }
 
 static NEXT_ID: AtomicU64 = AtomicU64::new(1);
@@ -56,7 +90,9 @@ pub struct Slave3 {
     /// Boxed: its address is the instanceEnvironment given to the FMU.
     env: Box<Environment>,
     binary: Arc<Binary3>,
-    plans: HashMap<Vec<u32>, Arc<Plan>>,
+    plans: Plans,
+    /// Reused for fmi3GetBoolean's bytes (read as bytes: any value the FMU writes is defined).
+    boolean_bytes: Vec<u8>,
     call_logger: Option<CallLogger>,
     start_time: f64,
     stop_time: Option<f64>,
@@ -152,7 +188,8 @@ impl Fmu3 {
             instance,
             env,
             binary: Arc::clone(binary),
-            plans: HashMap::new(),
+            plans: Plans::default(),
+            boolean_bytes: Vec::new(),
             call_logger: None,
             start_time: 0.0,
             stop_time: None,
@@ -362,10 +399,10 @@ impl Slave3 {
         self.log().take_all()
     }
 
-    /// The plan of a batch (made once per distinct batch).
-    fn plan(&mut self, function: &'static str, vrs: &[u32]) -> Result<Arc<Plan>, FmiError> {
-        if let Some(p) = self.plans.get(vrs) {
-            return Ok(Arc::clone(p));
+    /// The plan of a batch (made once per distinct batch), as its place in `self.plans`.
+    fn plan(&mut self, function: &'static str, vrs: &[u32]) -> Result<usize, FmiError> {
+        if let Some(i) = self.plans.find(vrs) {
+            return Ok(i);
         }
         let elements = &self.binary.elements;
         let mut groups: Vec<Group> = Vec::new();
@@ -405,13 +442,16 @@ impl Slave3 {
             g.map.iter().for_each(|&(_, at)| covered[at] = true);
             g.complete = covered.iter().all(|c| *c);
         }
-        let direct_float64 = matches!(groups.as_slice(), [g] if g.var_type == Fmi3Type::Float64
-            && g.n_values == vrs.len()
-            && g.vrs.as_slice() == vrs
-            && g.map.iter().all(|&(k, at)| k == at));
-        let plan = Arc::new(Plan { groups, direct_float64 });
-        self.plans.insert(vrs.to_vec(), Arc::clone(&plan));
-        Ok(plan)
+        let direct = match groups.as_slice() {
+            [g] if g.n_values == vrs.len()
+                && g.vrs.as_slice() == vrs
+                && g.map.iter().all(|&(k, at)| k == at) =>
+            {
+                Some(g.var_type)
+            }
+            _ => None,
+        };
+        Ok(self.plans.insert(vrs, Plan { groups, direct }))
     }
 
     /// The values of a numeric group as f64 (exact: integers beyond 2^53 are an error).
@@ -555,8 +595,9 @@ impl Slave3 {
             vrs.len(),
             out.len()
         );
-        let plan = self.plan(function, vrs)?;
-        if plan.direct_float64 {
+        let i = self.plan(function, vrs)?;
+        let plan = self.plans.get(i);
+        if plan.direct == Some(Fmi3Type::Float64) {
             let mark = self.log().mark();
             let f = self.binary.loaded.functions.get_float64;
             // SAFETY: a live instance; `vrs` are Float64 scalars (the plan checked them against
@@ -587,8 +628,9 @@ impl Slave3 {
             vrs.len(),
             values.len()
         );
-        let plan = self.plan(function, vrs)?;
-        if plan.direct_float64 {
+        let i = self.plan(function, vrs)?;
+        let plan = self.plans.get(i);
+        if plan.direct == Some(Fmi3Type::Float64) {
             let mark = self.log().mark();
             let f = self.binary.loaded.functions.set_float64;
             // SAFETY: a live instance; `vrs` are Float64 scalars (the plan checked them against
@@ -617,6 +659,18 @@ impl Slave3 {
     }
 
     pub fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Result<(), FmiError> {
+        const F: &str = "fmi3GetInt32";
+        let i = self.plan(F, vrs)?;
+        let plan = self.plans.get(i);
+        if plan.direct == Some(Fmi3Type::Int32) && vrs.len() == out.len() {
+            let mark = self.log().mark();
+            let f = self.binary.loaded.functions.get_int32;
+            // SAFETY: a live instance; `vrs` are Int32 scalars (the plan checked them against the
+            // description) and `out` holds one writable fmi3Int32 (i32) for each.
+            let raw =
+                unsafe { f(self.instance, vrs.as_ptr(), vrs.len(), out.as_mut_ptr(), out.len()) };
+            return self.check(F, mark, raw);
+        }
         let mut wide = vec![0.0; vrs.len()];
         self.get_f64("fmi3GetInt32", vrs, &mut wide)?;
         for (o, (w, vr)) in out.iter_mut().zip(wide.iter().zip(vrs)) {
@@ -635,6 +689,19 @@ impl Slave3 {
     }
 
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), FmiError> {
+        const F: &str = "fmi3SetInt32";
+        let i = self.plan(F, vrs)?;
+        let plan = self.plans.get(i);
+        if plan.direct == Some(Fmi3Type::Int32) && vrs.len() == values.len() {
+            let mark = self.log().mark();
+            let f = self.binary.loaded.functions.set_int32;
+            // SAFETY: a live instance; `vrs` are Int32 scalars (the plan checked them against the
+            // description) and `values` holds one fmi3Int32 (i32) for each.
+            let raw = unsafe {
+                f(self.instance, vrs.as_ptr(), vrs.len(), values.as_ptr(), values.len())
+            };
+            return self.check(F, mark, raw);
+        }
         let wide: Vec<f64> = values.iter().map(|&v| f64::from(v)).collect();
         self.set_f64("fmi3SetInt32", vrs, &wide)
     }
@@ -648,7 +715,32 @@ impl Slave3 {
             vrs.len(),
             out.len()
         );
-        let plan = self.plan(F, vrs)?;
+        let i = self.plan(F, vrs)?;
+        let plan = self.plans.get(i);
+        if plan.direct == Some(Fmi3Type::Boolean) {
+            let mut bytes = std::mem::take(&mut self.boolean_bytes);
+            bytes.clear();
+            bytes.resize(vrs.len(), 0);
+            let f = self.binary.loaded.functions.get_boolean;
+            let mark = self.log().mark();
+            // SAFETY: a live instance; `vrs` are Boolean scalars (the plan checked them) and
+            // `bytes` holds one writable byte, C bool's size, for each; read back as bytes.
+            let raw = unsafe {
+                f(
+                    self.instance,
+                    vrs.as_ptr(),
+                    vrs.len(),
+                    bytes.as_mut_ptr() as *mut fmi3Boolean,
+                    bytes.len(),
+                )
+            };
+            let result = self.check(F, mark, raw);
+            if result.is_ok() {
+                out.iter_mut().zip(&bytes).for_each(|(o, &b)| *o = b != 0);
+            }
+            self.boolean_bytes = bytes;
+            return result;
+        }
         for g in &plan.groups {
             let values = self.get_bytes(g)?;
             for &(k, at) in &g.map {
@@ -686,7 +778,18 @@ impl Slave3 {
             vrs.len(),
             values.len()
         );
-        let plan = self.plan(F, vrs)?;
+        let i = self.plan(F, vrs)?;
+        let plan = self.plans.get(i);
+        if plan.direct == Some(Fmi3Type::Boolean) {
+            let f = self.binary.loaded.functions.set_boolean;
+            let mark = self.log().mark();
+            // SAFETY: a live instance; `vrs` are Boolean scalars (the plan checked them) and
+            // `values` holds one Rust bool (C bool's size and values) for each.
+            let raw = unsafe {
+                f(self.instance, vrs.as_ptr(), vrs.len(), values.as_ptr(), values.len())
+            };
+            return self.check(F, mark, raw);
+        }
         for g in &plan.groups {
             let mut all: Vec<bool> = if g.complete {
                 vec![false; g.n_values]
@@ -757,7 +860,8 @@ impl Slave3 {
     }
 
     pub fn get_string(&mut self, vrs: &[u32]) -> Result<Vec<String>, FmiError> {
-        let plan = self.plan("fmi3GetString", vrs)?;
+        let i = self.plan("fmi3GetString", vrs)?;
+        let plan = self.plans.get(i);
         let mut out = vec![String::new(); vrs.len()];
         for g in &plan.groups {
             let values = self.get_texts(g)?;
@@ -778,7 +882,8 @@ impl Slave3 {
             vrs.len(),
             values.len()
         );
-        let plan = self.plan("fmi3SetString", vrs)?;
+        let i = self.plan("fmi3SetString", vrs)?;
+        let plan = self.plans.get(i);
         for g in &plan.groups {
             let mut all =
                 if g.complete { vec![String::new(); g.n_values] } else { self.get_texts(g)? };

@@ -137,6 +137,15 @@ impl RowList for References3<'_> {
     fn check<M: Model>(&self, expected: VarType) -> Result<usize, String> {
         let mut n = 0usize;
         for i in 0..self.nvr {
+            // The every-step case first, without the wording of the checks below: a scalar of
+            // our table (extent 1, so neither time, an array nor a row inside one) of the type.
+            let row = self.get(i) as usize;
+            if let (Some(var), Some(1)) = (M::VARIABLES.get(row), self.extents.get(row)) {
+                if var.var_type() == expected {
+                    n += 1;
+                    continue;
+                }
+            }
             if self.setting && self.get(i) as usize == M::VARIABLES.len() {
                 return Err(format!(
                     "value reference {} is time, the independent variable: it is set by \
