@@ -697,9 +697,8 @@ impl Slave3 {
             let f = self.binary.loaded.functions.set_int32;
             // SAFETY: a live instance; `vrs` are Int32 scalars (the plan checked them against the
             // description) and `values` holds one fmi3Int32 (i32) for each.
-            let raw = unsafe {
-                f(self.instance, vrs.as_ptr(), vrs.len(), values.as_ptr(), values.len())
-            };
+            let raw =
+                unsafe { f(self.instance, vrs.as_ptr(), vrs.len(), values.as_ptr(), values.len()) };
             return self.check(F, mark, raw);
         }
         let wide: Vec<f64> = values.iter().map(|&v| f64::from(v)).collect();
@@ -785,9 +784,8 @@ impl Slave3 {
             let mark = self.log().mark();
             // SAFETY: a live instance; `vrs` are Boolean scalars (the plan checked them) and
             // `values` holds one Rust bool (C bool's size and values) for each.
-            let raw = unsafe {
-                f(self.instance, vrs.as_ptr(), vrs.len(), values.as_ptr(), values.len())
-            };
+            let raw =
+                unsafe { f(self.instance, vrs.as_ptr(), vrs.len(), values.as_ptr(), values.len()) };
             return self.check(F, mark, raw);
         }
         for g in &plan.groups {
