@@ -50,25 +50,37 @@ struct Plan {
 }
 
 /// The plans of an instance's batches, by their value references. A master uses a handful of
-/// batches per instance and asks for one several times per communication step, so the first
-/// few are found by comparing the references (a few words) instead of hashing them; the index
-/// takes over beyond, for an importer that asks for many distinct batches.
+/// batches per instance and asks for one several times per communication step, in the same
+/// order every step, so the plan after the last one found is tried first, then the first few
+/// are found by comparing the references (a few words) instead of hashing them; the index takes
+/// over beyond, for an importer that asks for many distinct batches.
 #[derive(Debug, Default)]
 struct Plans {
     list: Vec<(Vec<u32>, Plan)>,
     index: HashMap<Vec<u32>, usize>,
+    /// The plan after the one found last: the next one a master cycling through its batches
+    /// asks for.
+    hint: usize,
 }
 
 impl Plans {
     /// Batches looked up by comparison rather than by hash.
     const SCANNED: usize = 8;
 
-    fn find(&self, vrs: &[u32]) -> Option<usize> {
-        if self.list.len() <= Self::SCANNED {
-            self.list.iter().position(|(key, _)| key.as_slice() == vrs)
-        } else {
-            self.index.get(vrs).copied()
+    fn find(&mut self, vrs: &[u32]) -> Option<usize> {
+        // Element by element: a batch is a few references, shorter than a call to memcmp.
+        let same = |key: &[u32]| key.len() == vrs.len() && key.iter().zip(vrs).all(|(a, b)| a == b);
+        let found = match self.list.get(self.hint) {
+            Some((key, _)) if same(key) => Some(self.hint),
+            _ if self.list.len() <= Self::SCANNED => {
+                self.list.iter().position(|(key, _)| same(key))
+            }
+            _ => self.index.get(vrs).copied(),
+        };
+        if let Some(i) = found {
+            self.hint = if i + 1 == self.list.len() { 0 } else { i + 1 };
         }
+        found
     }
 
     fn insert(&mut self, vrs: &[u32], plan: Plan) -> usize {
@@ -1000,6 +1012,39 @@ impl Drop for Slave3 {
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    /// A plan whose batch has `vrs` (one Float64 group, told apart by its references).
+    fn plan_of(vrs: &[u32]) -> Plan {
+        let group = Group {
+            var_type: Fmi3Type::Float64,
+            vrs: vrs.to_vec(),
+            n_values: vrs.len(),
+            map: (0..vrs.len()).map(|k| (k, k)).collect(),
+            complete: true,
+        };
+        Plan { groups: vec![group], direct: Some(Fmi3Type::Float64) }
+    }
+
+    #[test]
+    fn plans_are_found_by_their_references_in_any_order_and_beyond_the_scanned_few() {
+        let batches: Vec<Vec<u32>> = (0..20u32).map(|i| vec![i, i + 1, 7]).collect();
+        for count in [1, 3, Plans::SCANNED, Plans::SCANNED + 1, batches.len()] {
+            let mut plans = Plans::default();
+            for b in &batches[..count] {
+                assert_eq!(plans.find(b), None);
+                plans.insert(b, plan_of(b));
+            }
+            // Cyclic (the hint's case), reversed, repeated and a prefix of a batch, which is
+            // another batch.
+            let order = (0..count).chain((0..count).rev()).chain([0, 0, count - 1]);
+            for k in order {
+                let i = plans.find(&batches[k]).expect("a known batch");
+                assert_eq!(plans.get(i).groups[0].vrs, batches[k], "{count} plans, batch {k}");
+            }
+            assert_eq!(plans.find(&batches[0][..2]), None);
+            assert_eq!(plans.find(&[99]), None);
+        }
+    }
 
     #[test]
     fn binary_values_travel_as_hexadecimal() {

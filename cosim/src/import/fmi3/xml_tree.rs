@@ -50,6 +50,7 @@ pub fn parse(xml: &str) -> Result<Node, SyntaxError> {
         SyntaxError { line, column, message }
     };
     let mut reader = Reader::from_str(xml);
+    let mut lines = Lines::default();
     let mut open: Vec<Node> = Vec::new();
     let mut root: Option<Node> = None;
     loop {
@@ -58,7 +59,7 @@ pub fn parse(xml: &str) -> Result<Node, SyntaxError> {
             reader.read_event().map_err(|e| error(reader.error_position(), e.to_string()))?;
         match event {
             Event::Start(ref e) | Event::Empty(ref e) => {
-                let node = element(e, &reader, line_column(xml, start as usize).0)
+                let node = element(e, &reader, lines.at(xml, start as usize))
                     .map_err(|m| error(start, m))?;
                 if open.is_empty() && root.is_some() {
                     return Err(error(
@@ -98,6 +99,34 @@ pub fn parse(xml: &str) -> Result<Node, SyntaxError> {
     root.ok_or_else(|| error(0, "no root element (empty document?)".into()))
 }
 
+/// The line of a position, counted on from the previous position asked for: the elements come
+/// in document order, so the document is scanned once (`line_column` from its start for every
+/// element was quadratic: a third of opening an FMI 3.0 FMU).
+#[derive(Debug)]
+struct Lines {
+    pos: usize,
+    line: usize,
+}
+
+impl Default for Lines {
+    fn default() -> Self {
+        Lines { pos: 0, line: 1 }
+    }
+}
+
+impl Lines {
+    /// `line_column(xml, pos).0`.
+    fn at(&mut self, xml: &str, pos: usize) -> usize {
+        let pos = pos.min(xml.len());
+        if pos < self.pos {
+            *self = Lines::default();
+        }
+        self.line += xml.as_bytes()[self.pos..pos].iter().filter(|&&b| b == b'\n').count();
+        self.pos = pos;
+        self.line
+    }
+}
+
 fn attach(open: &mut [Node], root: &mut Option<Node>, node: Node) {
     match open.last_mut() {
         Some(parent) => parent.children.push(node),
@@ -123,6 +152,15 @@ fn element(e: &BytesStart<'_>, reader: &Reader<&[u8]>, line: usize) -> Result<No
 #[cfg(test)]
 mod tests {
     use super::*;
+
+    #[test]
+    fn lines_counted_on_equal_lines_counted_from_the_start() {
+        let xml = "<a>\n\n <b/>\n<c>\u{e9}\n</c></a>\n";
+        let mut lines = Lines::default();
+        for pos in (0..=xml.len() + 2).chain([3, 0, 9]) {
+            assert_eq!(lines.at(xml, pos), line_column(xml, pos).0, "position {pos}");
+        }
+    }
 
     #[test]
     fn a_tree_with_attributes_children_and_lines() {

@@ -161,10 +161,39 @@ impl RowList for References3<'_> {
     }
 
     fn rows(&self) -> impl Iterator<Item = usize> + '_ {
-        (0..self.nvr).flat_map(|i| {
-            let row = self.get(i) as usize;
-            row..row + self.extents[row] as usize
-        })
+        Rows3 { refs: self, next: 0, row: 0, end: 0 }
+    }
+}
+
+/// The rows of [`References3`], each reference's `extent` rows in turn: `flat_map` over ranges,
+/// written out, since a batch of scalars (every exchange of a step) then costs one reference
+/// read per row and no nested iterator state.
+struct Rows3<'r, 'a> {
+    refs: &'r References3<'a>,
+    /// The next reference to read.
+    next: usize,
+    /// The rows of the current reference still to hand out.
+    row: usize,
+    end: usize,
+}
+
+impl Iterator for Rows3<'_, '_> {
+    type Item = usize;
+
+    #[inline]
+    fn next(&mut self) -> Option<usize> {
+        if self.row < self.end {
+            self.row += 1;
+            return Some(self.row - 1);
+        }
+        if self.next == self.refs.nvr {
+            return None;
+        }
+        let row = self.refs.get(self.next) as usize;
+        self.next += 1;
+        self.row = row + 1;
+        self.end = row + self.refs.extents[row] as usize;
+        Some(row)
     }
 }
 
