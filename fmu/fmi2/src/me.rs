@@ -59,6 +59,7 @@ pub(crate) fn state_rows<M: Model>() -> Vec<(usize, usize)> {
 /// indicators again if time, states or inputs changed. `Some(status)` when that failed:
 /// fmi2Discard, nothing changed (FMI 2.0 §3.2.2 lets the getters of Model Exchange discard, so
 /// that the solver retries with a smaller step).
+#[inline]
 pub(crate) fn refresh<M: Model>(instance: &mut Instance<M>, function: &str) -> Option<fmi2Status> {
     let evaluates = matches!(
         instance.state,
