@@ -8,6 +8,7 @@
 //!   `initial` values each allows.
 //! * [`state`]: the Co-Simulation state machine (§4.2.4): which function is allowed in which
 //!   state.
+//! * [`me_state`]: the Model Exchange state machine (§3.2.3) the same way.
 //! * [`fmi3_state`]: the FMI 3.0 Co-Simulation state machine (§4.2) the same way, for the FMI 3.0
 //!   export of the same FMUs.
 //!
@@ -16,10 +17,12 @@
 
 pub mod combinations;
 pub mod fmi3_state;
+pub mod me_state;
 pub mod names;
 pub mod state;
 
 pub use combinations::{combination, Case};
 pub use fmi3_state::{Function3, State3};
+pub use me_state::{MeFunction, MeState};
 pub use names::{status_name, Causality, FmiName, Initial, VarType, Variability};
 pub use state::{Function, State};
