@@ -7,6 +7,7 @@ use std::process::ExitCode;
 use clap::Args;
 
 use actccs_cosim::check::{check, default_report_path, groups, xml, Options, Outcome};
+use actccs_cosim::import::FmiType;
 
 #[derive(Debug, Args)]
 pub struct CheckArgs {
@@ -30,6 +31,10 @@ pub struct CheckArgs {
     /// Warnings (strictness points FMPy and the published tools accept) fail the check too.
     #[arg(long)]
     pub strict: bool,
+    /// The interface to check: co-simulation or model-exchange; default: every interface the
+    /// FMU declares (an FMI 2.0 FMU with both gets both checked).
+    #[arg(long = "fmi-type", value_name = "TYPE")]
+    pub fmi_type: Option<String>,
 }
 
 /// A `--set NAME=VALUE` that cannot apply to `fmu` (no such variable, a value that does not
@@ -82,9 +87,18 @@ pub fn main(args: &CheckArgs) -> ExitCode {
             return ExitCode::from(2);
         }
     }
+    let fmi_type = match args.fmi_type.as_deref().map(|t| (t, FmiType::from_name(t))) {
+        None => None,
+        Some((_, Some(t))) => Some(t),
+        Some((other, None)) => {
+            eprintln!("error: --fmi-type {other}: expected co-simulation or model-exchange");
+            return ExitCode::from(2);
+        }
+    };
     let options = Options {
         timeout: std::time::Duration::from_secs(args.timeout),
         start_values: args.set.clone(),
+        fmi_type,
         ..Options::default()
     };
     let mut all_passed = true;

@@ -29,7 +29,7 @@ pub type FmuState = *mut c_void;
 pub trait Driver {
     type Instance;
     /// The state machine's states (FMI 2.0 §4.2.4, FMI 3.0 §4.2).
-    type State: Copy + PartialEq;
+    type State: Copy + PartialEq + 'static;
     /// The functions whose legality depends on the state.
     type Function: Copy + PartialEq;
 
@@ -38,11 +38,13 @@ pub trait Driver {
     /// The state after an error (FMI 2.0 and FMI 3.0 alike: Error).
     const ERROR: Self::State;
     /// The states an instance is freed in by lifecycle.free.
-    const FREED_IN: [Self::State; 4];
+    const FREED_IN: &'static [Self::State];
     /// The states the illegal calls are tried in (their groups are named after them).
-    const TESTED: [Self::State; 5];
+    const TESTED: &'static [Self::State];
     /// "fmi2" or "fmi3", the prefix of the standard's function names.
     const PREFIX: &'static str;
+    /// The interface the driver drives, for the findings' words.
+    const INTERFACE: &'static str = "Co-Simulation";
 
     fn state_name(state: Self::State) -> &'static str;
     fn function_name(f: Self::Function) -> &'static str;

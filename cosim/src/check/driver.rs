@@ -705,11 +705,11 @@ pub fn experiment(md: &Md) -> (f64, Option<f64>, f64) {
 }
 
 /// The declared max (`sign` > 0) or min of `v`, if it declares one that is finite.
-fn declared_bound(v: &Var, sign: f64) -> Option<f64> {
+pub(crate) fn declared_bound(v: &Var, sign: f64) -> Option<f64> {
     if sign > 0.0 { v.max } else { v.min }.filter(|b| b.is_finite())
 }
 
-fn bound_name(sign: f64) -> &'static str {
+pub(crate) fn bound_name(sign: f64) -> &'static str {
     if sign > 0.0 {
         "max"
     } else {
@@ -718,7 +718,7 @@ fn bound_name(sign: f64) -> &'static str {
 }
 
 /// `name = value, …` of the values the checker chose.
-fn chosen_values(vars: &[(&Var, f64)]) -> String {
+pub(crate) fn chosen_values(vars: &[(&Var, f64)]) -> String {
     vars.iter().map(|(v, b)| format!("{} = {b:e}", v.name)).collect::<Vec<_>>().join(", ")
 }
 
@@ -762,9 +762,9 @@ impl<'a> Driver for Target<'a> {
 
     const STEPPING: State = State::StepComplete;
     const ERROR: State = State::Error;
-    const FREED_IN: [State; 4] =
-        [State::Instantiated, State::InitializationMode, State::StepComplete, State::Terminated];
-    const TESTED: [State; 5] = super::table::TESTED;
+    const FREED_IN: &'static [State] =
+        &[State::Instantiated, State::InitializationMode, State::StepComplete, State::Terminated];
+    const TESTED: &'static [State] = &super::table::TESTED;
     const PREFIX: &'static str = "fmi2";
 
     fn state_name(state: State) -> &'static str {

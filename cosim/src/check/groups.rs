@@ -28,6 +28,9 @@ pub fn all_of(fmi3: bool) -> Vec<String> {
 
 /// The check ids a group reports, in order.
 pub fn planned(group: &str) -> Vec<String> {
+    if let Some(me) = group.strip_prefix(super::me::GROUP_PREFIX) {
+        return super::me::planned(me);
+    }
     let ids: &[&str] = match group {
         "binary" => &["binary.symbols", "binary.version"],
         "lifecycle" => &[
@@ -54,30 +57,34 @@ pub fn planned(group: &str) -> Vec<String> {
     ids.iter().map(|s| s.to_string()).collect()
 }
 
-/// Announces the check about to run (the parent attributes a crash to it).
-fn begin(id: &str) {
-    trace(&format!("BEGIN {id}"));
-}
-
 /// Emits a finding, and in a child prints it for the parent.
 pub struct Sink<'e> {
     pub emit: &'e mut dyn FnMut(Finding),
-    /// The ids emitted so far.
+    /// The ids emitted so far (without the prefix).
     pub emitted: Vec<String>,
+    /// Put before every id emitted and announced: "me." for the Model Exchange checks of an
+    /// FMU that may also be checked as Co-Simulation with the same groups.
+    pub prefix: &'static str,
 }
 
 impl<'e> Sink<'e> {
     pub fn new(emit: &'e mut dyn FnMut(Finding)) -> Sink<'e> {
-        Sink { emit, emitted: Vec::new() }
+        Sink { emit, emitted: Vec::new(), prefix: "" }
     }
 
-    fn put(&mut self, f: Finding) {
+    pub(crate) fn put(&mut self, mut f: Finding) {
         self.emitted.push(f.id.clone());
+        f.id = format!("{}{}", self.prefix, f.id);
         (self.emit)(f)
     }
 
+    /// Announces the check about to run (the parent attributes a crash to it).
+    pub(crate) fn begin(&self, id: &str) {
+        trace(&format!("BEGIN {}{id}", self.prefix));
+    }
+
     /// After an unexpected error: fail the first of `ids` not reported yet, skip the others.
-    fn fail_rest(&mut self, ids: &[&str], error: &str) {
+    pub(crate) fn fail_rest(&mut self, ids: &[&str], error: &str) {
         let mut first = true;
         for id in ids {
             if self.emitted.iter().any(|e| e == id) {
@@ -92,7 +99,7 @@ impl<'e> Sink<'e> {
         }
     }
 
-    fn skip_rest(&mut self, ids: &[&str], reason: &str) {
+    pub(crate) fn skip_rest(&mut self, ids: &[&str], reason: &str) {
         for id in ids {
             self.put(Finding::skip(id, reason));
         }
@@ -107,6 +114,10 @@ fn unreachable(state: &str, error: &str) -> String {
 
 /// Runs one group against an unpacked FMU of either standard.
 pub fn run(group: &str, unpacked: &super::Unpacked, start_values: &[String], sink: &mut Sink<'_>) {
+    if let Some(me) = group.strip_prefix(super::me::GROUP_PREFIX) {
+        super::me::run(me, unpacked, start_values, sink);
+        return;
+    }
     let md = &unpacked.md;
     if md.is_fmi3() {
         let library = unpacked.load3();
@@ -134,14 +145,14 @@ pub fn run(group: &str, unpacked: &super::Unpacked, start_values: &[String], sin
 /// Every instance is freed and every finding printed: what follows is the library's own
 /// teardown (its destructors run on unloading or, for a library that cannot be unloaded, at the
 /// process's exit), which the parent tells apart from an FMI call.
-fn torn_down<L>(library: L) {
+pub(crate) fn torn_down<L>(library: L) {
     trace(TEARDOWN);
     drop(library);
 }
 
 /// Runs one group with a driver, or the reason there is none. `version` is what the library
 /// says of its version (FMI 2.0: and types platform); `functions` how many it exports.
-fn run_with<D: Driver>(
+pub(crate) fn run_with<D: Driver>(
     group: &str,
     target: Result<D, &RawLoadError>,
     version: Result<(String, String), &RawLoadError>,
@@ -163,7 +174,7 @@ fn run_with<D: Driver>(
         (_, Ok(t)) => t,
     };
     if group == "binary" {
-        binary(D::PREFIX, version.unwrap_or_default(), functions, sink);
+        binary::<D>(version.unwrap_or_default(), functions, sink);
         return;
     }
     // Only the lifecycle group reports a failing instantiation; the others skip.
@@ -198,16 +209,18 @@ fn run_with<D: Driver>(
 }
 
 /// binary.symbols and binary.version.
-fn binary(prefix: &str, version: (String, String), functions: usize, sink: &mut Sink<'_>) {
+fn binary<D: Driver>(version: (String, String), functions: usize, sink: &mut Sink<'_>) {
+    let prefix = D::PREFIX;
     let fmi3 = prefix == "fmi3";
     sink.put(Finding::pass(
         "binary.symbols",
         format!(
-            "loads and exports all {functions} FMI {} Co-Simulation functions",
-            if fmi3 { "3.0" } else { "2.0" }
+            "loads and exports all {functions} FMI {} {} functions",
+            if fmi3 { "3.0" } else { "2.0" },
+            D::INTERFACE
         ),
     ));
-    begin("binary.version");
+    sink.begin("binary.version");
     trace(&format!("{prefix}GetVersion"));
     let (version, platform) = version;
     let ok =
@@ -253,7 +266,7 @@ fn first_difference<D: Driver>(
 fn lifecycle<D: Driver>(t: &D, sink: &mut Sink<'_>) {
     let rest =
         ["lifecycle.run", "lifecycle.reset-repeat", "lifecycle.two-instances", "lifecycle.free"];
-    begin("lifecycle.instantiate");
+    sink.begin("lifecycle.instantiate");
     let mut inst = match t.instantiate() {
         Ok(i) => {
             sink.put(Finding::pass(
@@ -276,7 +289,7 @@ fn lifecycle<D: Driver>(t: &D, sink: &mut Sink<'_>) {
         }
     };
     let n = t.run_length(50);
-    begin("lifecycle.run");
+    sink.begin("lifecycle.run");
     let first = match t.full_run(&mut inst, n) {
         Ok(r) => {
             let ended = if r.steps.len() < n {
@@ -303,7 +316,7 @@ fn lifecycle<D: Driver>(t: &D, sink: &mut Sink<'_>) {
             return;
         }
     };
-    begin("lifecycle.reset-repeat");
+    sink.begin("lifecycle.reset-repeat");
     let s = t.reset(&inst);
     // A reset restores the modelDescription's start values: set ours again.
     let again = if succeeded(s) {
@@ -329,7 +342,7 @@ fn lifecycle<D: Driver>(t: &D, sink: &mut Sink<'_>) {
         }
     }
     drop(inst);
-    begin("lifecycle.two-instances");
+    sink.begin("lifecycle.two-instances");
     if t.only_once() {
         sink.put(Finding::skip("lifecycle.two-instances", "canBeInstantiatedOnlyOncePerProcess"));
     } else {
@@ -354,10 +367,10 @@ fn lifecycle<D: Driver>(t: &D, sink: &mut Sink<'_>) {
             Err(e) => sink.put(Finding::fail("lifecycle.two-instances", e)),
         }
     }
-    begin("lifecycle.free");
+    sink.begin("lifecycle.free");
     let mut freed = Vec::new();
     let mut not_reached = Vec::new();
-    for state in D::FREED_IN {
+    for &state in D::FREED_IN {
         match t.instance_in(state) {
             Ok(d) => {
                 trace(&format!("{}FreeInstance", D::PREFIX));
@@ -379,7 +392,7 @@ fn lifecycle<D: Driver>(t: &D, sink: &mut Sink<'_>) {
 
 fn illegal<D: Driver>(t: &D, state: D::State, sink: &mut Sink<'_>) {
     let id = format!("illegal.{}", D::state_name(state));
-    begin(&id);
+    sink.begin(&id);
     let mut refused = 0;
     let mut with_error = 0;
     let mut logged = 0;
@@ -471,7 +484,7 @@ fn fmu_state<D: Driver>(t: &D, sink: &mut Sink<'_>) {
         sink.skip_rest(&ids, &format!("{} is false", flag::<D>("canGetAndSetFMU")));
         return;
     }
-    begin(ids[0]);
+    sink.begin(ids[0]);
     let mut d = match t.instance_in(D::STEPPING) {
         Ok(d) => d,
         Err(e) => {
@@ -522,7 +535,7 @@ fn fmu_state<D: Driver>(t: &D, sink: &mut Sink<'_>) {
             sink.skip_rest(&ids[1..], &format!("{} is false", flag::<D>("canSerializeFMU")));
             return Ok(());
         }
-        begin(ids[1]);
+        sink.begin(ids[1]);
         trace(&format!("{}SerializeFMUstate", D::PREFIX));
         // SAFETY: only NULL or FMU states this instance returned and has not freed are passed; the
         // byte slices are live.
@@ -573,7 +586,7 @@ fn fmu_state<D: Driver>(t: &D, sink: &mut Sink<'_>) {
                 )),
             }
         }
-        begin(ids[2]);
+        sink.begin(ids[2]);
         let other = (|| -> Result<Option<String>, String> {
             let mut e = t.instance_in(D::STEPPING)?;
             let mut s3: FmuState = std::ptr::null_mut();
@@ -612,7 +625,7 @@ fn fmu_state<D: Driver>(t: &D, sink: &mut Sink<'_>) {
             Ok(Some(diff)) => sink.put(Finding::fail(ids[2], diff)),
             Err(e) => sink.put(Finding::fail(ids[2], e)),
         }
-        begin(ids[3]);
+        sink.begin(ids[3]);
         let len = bytes.len();
         let mut accepted = Vec::new();
         let cuts: Vec<usize> =
@@ -641,7 +654,7 @@ fn fmu_state<D: Driver>(t: &D, sink: &mut Sink<'_>) {
                 format!("accepted blobs truncated to {} of {len} bytes", accepted.join(", ")),
             ));
         }
-        begin(ids[4]);
+        sink.begin(ids[4]);
         let mut accepted = 0;
         let positions: Vec<usize> = [0, len / 4, len / 2, 3 * len / 4, len.saturating_sub(1)]
             .into_iter()

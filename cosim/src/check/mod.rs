@@ -17,6 +17,7 @@ pub mod child_trace;
 pub mod drive;
 pub mod driver;
 pub mod fmi3;
+pub mod me;
 pub mod groups;
 pub mod rules;
 pub mod sections;
@@ -103,6 +104,9 @@ pub struct Options {
     pub timeout: Duration,
     /// NAME=VALUE start values applied after every fmi2Instantiate of the dynamic checks.
     pub start_values: Vec<String>,
+    /// The interface to check an FMI 2.0 FMU as; `None`: every interface it declares
+    /// (Co-Simulation and Model Exchange).
+    pub fmi_type: Option<crate::import::FmiType>,
 }
 
 impl Default for Options {
@@ -111,6 +115,7 @@ impl Default for Options {
             child_exe: std::env::current_exe().ok(),
             timeout: Duration::from_secs(120),
             start_values: Vec::new(),
+            fmi_type: None,
         }
     }
 }
@@ -125,6 +130,10 @@ pub struct Report {
     /// "FMI 2.0" or "FMI 3.0": the standard the FMU declares and is checked against.
     #[serde(default)]
     pub standard: String,
+    /// The interfaces checked: "Co-Simulation", "Model Exchange" or both ("Co-Simulation and
+    /// Model Exchange"; the Model Exchange findings' ids start with "me.").
+    #[serde(default)]
+    pub interfaces: String,
     /// The start values the dynamic checks set (`--set`).
     pub start_values: Vec<String>,
     pub findings: Vec<Finding>,
@@ -156,7 +165,9 @@ impl Report {
     /// One Markdown line per check.
     pub fn markdown(&self) -> String {
         let mut s = String::new();
-        let _ = writeln!(s, "# {} Co-Simulation conformance: {}\n", self.standard, self.model);
+        let interfaces =
+            if self.interfaces.is_empty() { "Co-Simulation" } else { self.interfaces.as_str() };
+        let _ = writeln!(s, "# {} {interfaces} conformance: {}\n", self.standard, self.model);
         let _ = writeln!(s, "- FMU: `{}`", self.fmu);
         let _ = writeln!(s, "- GUID: `{}`; platform {}", self.guid, self.platform);
         if !self.start_values.is_empty() {
@@ -263,6 +274,7 @@ fn check_archive(fmu: &Path, options: &Options) -> Report {
         guid: String::new(),
         platform: platform_dir.to_string(),
         standard: standard.into(),
+        interfaces: String::new(),
         start_values: options.start_values.clone(),
         findings: Vec::new(),
     };
@@ -319,8 +331,10 @@ fn check_archive(fmu: &Path, options: &Options) -> Report {
         Ok(u) => u,
         Err(e) => {
             report.findings.push(Finding::fail("md.xml", e));
+            let groups = groups::all_of(report.standard == "FMI 3.0");
             skip_dynamic(
                 &mut report,
+                &groups,
                 "the FMU cannot be unpacked or its modelDescription.xml read",
             );
             return report;
@@ -338,7 +352,76 @@ fn check_archive(fmu: &Path, options: &Options) -> Report {
     } else {
         report.findings.extend(rules::check(md));
     }
-    dynamic(fmu, &unpacked, &entries, report, options)
+    let interfaces = Interfaces::of(md, options.fmi_type);
+    report.interfaces = interfaces.names();
+    if let Some(problem) = interfaces.problem(md, options.fmi_type) {
+        report.findings.push(Finding::fail("fmi-type", problem));
+    }
+    if interfaces.model_exchange {
+        report.findings.extend(me::description_findings(md));
+    }
+    dynamic(fmu, &unpacked, &entries, report, options, &interfaces)
+}
+
+/// Which interfaces of an FMU the checks cover: those it declares, or the one `--fmi-type`
+/// chose (FMI 3.0: Co-Simulation, the only one the checker knows for it).
+pub struct Interfaces {
+    pub co_simulation: bool,
+    pub model_exchange: bool,
+}
+
+impl Interfaces {
+    pub fn of(md: &xml::Md, chosen: Option<crate::import::FmiType>) -> Interfaces {
+        use crate::import::FmiType;
+        if md.is_fmi3() {
+            return Interfaces { co_simulation: true, model_exchange: false };
+        }
+        let wants = |t: FmiType| chosen.is_none_or(|c| c == t);
+        let me = md.model_exchange.is_some() && wants(FmiType::ModelExchange);
+        // An FMU that declares neither is checked (and fails) as Co-Simulation.
+        let cs = (md.co_simulation.is_some() || md.model_exchange.is_none())
+            && wants(FmiType::CoSimulation);
+        Interfaces { co_simulation: cs, model_exchange: me }
+    }
+
+    fn names(&self) -> String {
+        match (self.co_simulation, self.model_exchange) {
+            (true, true) => "Co-Simulation and Model Exchange",
+            (false, true) => "Model Exchange",
+            _ => "Co-Simulation",
+        }
+        .into()
+    }
+
+    /// The interface `--fmi-type` chose, when the FMU does not declare it.
+    fn problem(&self, md: &xml::Md, chosen: Option<crate::import::FmiType>) -> Option<String> {
+        let chosen = chosen?;
+        let (declared, element) = match chosen {
+            crate::import::FmiType::CoSimulation => (md.co_simulation.is_some(), "CoSimulation"),
+            crate::import::FmiType::ModelExchange => {
+                (md.model_exchange.is_some() && !md.is_fmi3(), "ModelExchange")
+            }
+        };
+        (!declared).then(|| {
+            format!(
+                "--fmi-type {}: the FMU declares no <{element}> the checker can check{}",
+                chosen.name(),
+                if md.is_fmi3() { " (FMI 3.0: Co-Simulation only)" } else { "" }
+            )
+        })
+    }
+
+    /// The dynamic groups, in report order.
+    pub fn groups(&self, fmi3: bool) -> Vec<String> {
+        let mut g = Vec::new();
+        if self.co_simulation {
+            g.extend(groups::all_of(fmi3));
+        }
+        if self.model_exchange {
+            g.extend(me::groups());
+        }
+        g
+    }
 }
 
 /// The binaries/ folder and library suffix of this platform: FMI 2.0's (linux64) or FMI 3.0's
@@ -351,20 +434,23 @@ fn binaries_platform(fmi3: bool) -> (&'static str, &'static str) {
     }
 }
 
-/// Every dynamic check of the report's standard, skipped for `reason`.
-fn skip_dynamic(report: &mut Report, reason: &str) {
-    for g in groups::all_of(report.standard == "FMI 3.0") {
-        for id in groups::planned(&g) {
+/// Every dynamic check of `groups`, skipped for `reason`.
+fn skip_dynamic(report: &mut Report, groups: &[String], reason: &str) {
+    for g in groups {
+        for id in groups::planned(g) {
             report.findings.push(Finding::skip(&id, reason));
         }
     }
 }
 
-/// For an FMI 3.0 FMU every finding quotes FMI 3.0's section (the ids are shared).
+/// For an FMI 3.0 FMU every finding quotes FMI 3.0's section (the ids are shared); the
+/// Model Exchange findings quote the Model Exchange sections.
 fn relabel(mut report: Report) -> Report {
-    if report.standard == "FMI 3.0" {
-        for f in &mut report.findings {
+    for f in &mut report.findings {
+        if report.standard == "FMI 3.0" {
             f.section = fmi3::sections::section(&f.id).into();
+        } else if f.id.starts_with(me::ID_PREFIX) {
+            f.section = me::sections::section(&f.id).into();
         }
     }
     report
@@ -377,34 +463,48 @@ fn dynamic(
     entries: &[String],
     mut report: Report,
     options: &Options,
+    interfaces: &Interfaces,
 ) -> Report {
     let md = &unpacked.md;
     let fmi3 = md.is_fmi3();
     let (platform_dir, suffix) = binaries_platform(fmi3);
 
-    // The binary.
-    let Some(id) = md.model_identifier() else {
-        report.findings.push(Finding::fail(
-            "binary.present",
-            "no CoSimulation modelIdentifier: the binary cannot be named",
-        ));
-        skip_dynamic(&mut report, "no modelIdentifier");
-        return report;
+    // The binary of each interface checked.
+    let mut groups = Vec::new();
+    let mut check_binary = |report: &mut Report, id: &str, relative: Option<String>, g: Vec<String>| {
+        let Some(relative) = relative else {
+            let element = if id.starts_with(me::ID_PREFIX) { "ModelExchange" } else { "CoSimulation" };
+            report.findings.push(Finding::fail(
+                id,
+                format!("no {element} modelIdentifier: the binary cannot be named"),
+            ));
+            skip_dynamic(report, &g, "no modelIdentifier");
+            return;
+        };
+        if unpacked.path().join(&relative).is_file() {
+            report.findings.push(Finding::pass(id, relative));
+            groups.extend(g);
+        } else {
+            let platforms: Vec<&str> = entries
+                .iter()
+                .filter_map(|e| e.strip_prefix("binaries/"))
+                .filter_map(|e| e.split('/').next())
+                .collect();
+            report.findings.push(Finding::fail(
+                id,
+                format!("{relative} is not in the FMU (binaries for: {})", platforms.join(", ")),
+            ));
+            skip_dynamic(report, &g, &format!("no {platform_dir} binary"));
+        }
     };
-    let relative = format!("binaries/{platform_dir}/{id}{suffix}");
-    if unpacked.library_path().is_some_and(|p| p.is_file()) {
-        report.findings.push(Finding::pass("binary.present", relative));
-    } else {
-        let platforms: Vec<&str> = entries
-            .iter()
-            .filter_map(|e| e.strip_prefix("binaries/"))
-            .filter_map(|e| e.split('/').next())
-            .collect();
-        report.findings.push(Finding::fail(
-            "binary.present",
-            format!("{relative} is not in the FMU (binaries for: {})", platforms.join(", ")),
-        ));
-        skip_dynamic(&mut report, &format!("no {platform_dir} binary"));
+    if interfaces.co_simulation {
+        let relative = md.model_identifier().map(|id| format!("binaries/{platform_dir}/{id}{suffix}"));
+        check_binary(&mut report, "binary.present", relative, groups::all_of(fmi3));
+    }
+    if interfaces.model_exchange {
+        check_binary(&mut report, "me.binary.present", me::library_relative(md), me::groups());
+    }
+    if groups.is_empty() {
         return report;
     }
 
@@ -413,14 +513,14 @@ fn dynamic(
     // where every child starts an interpreter (pythonfmu). The report keeps the groups' order.
     if let Some(exe) = &options.child_exe {
         let standard = report.standard.clone();
-        let found = side_by_side(&groups::all_of(fmi3), |group| {
+        let found = side_by_side(&groups, |group| {
             run_child(exe, fmu, group, options, &standard)
         });
         report.findings.extend(found.into_iter().flatten());
         return report;
     }
     // In this process (no protection against a crashing FMU), one group after the other.
-    for group in groups::all_of(fmi3) {
+    for group in groups {
         let mut push = |f: Finding| report.findings.push(f);
         let mut sink = groups::Sink::new(&mut push);
         groups::run(&group, unpacked, &options.start_values, &mut sink);

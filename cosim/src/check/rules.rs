@@ -300,12 +300,16 @@ pub(crate) fn interface_problems(md: &Md) -> Vec<String> {
         }
     }
     match &md.co_simulation {
+        // A Model Exchange FMU: its element is checked by the Model Exchange rules
+        // (check/me/rules.rs, FMI 2.0; FMI 3.0 Model Exchange is not checked).
+        None if md.model_exchange.is_some() && !md.is_fmi3() => {}
         None if md.model_exchange.is_some() => p.push(
-            "no <CoSimulation> element: checking Model Exchange FMUs (their state machine and \
-             event iteration) is not supported yet; `actccs simulate` integrates them"
+            "no <CoSimulation> element: checking FMI 3.0 Model Exchange FMUs is not supported \
+             yet"
                 .into(),
         ),
-        None => p.push("no <CoSimulation> element: not a Co-Simulation FMU".into()),
+        None => p.push("no <CoSimulation> or <ModelExchange> element: neither a \
+             Co-Simulation nor a Model Exchange FMU".into()),
         Some(cs) => {
             match cs.get("modelIdentifier") {
                 Some(id) if is_c_identifier(id) => {}

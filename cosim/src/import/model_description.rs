@@ -91,6 +91,15 @@ impl FmiType {
             FmiType::ModelExchange => "model-exchange",
         }
     }
+
+    /// From the command line's or a scenario's name (also the standard's element names).
+    pub fn from_name(name: &str) -> Option<FmiType> {
+        match name {
+            "co-simulation" | "CoSimulation" => Some(FmiType::CoSimulation),
+            "model-exchange" | "ModelExchange" => Some(FmiType::ModelExchange),
+            _ => None,
+        }
+    }
 }
 
 impl ModelDescription {

@@ -354,9 +354,9 @@ impl<'a> Driver for Target3<'a> {
 
     const STEPPING: State3 = State3::StepMode;
     const ERROR: State3 = State3::Error;
-    const FREED_IN: [State3; 4] =
-        [State3::Instantiated, State3::InitializationMode, State3::StepMode, State3::Terminated];
-    const TESTED: [State3; 5] = TESTED;
+    const FREED_IN: &'static [State3] =
+        &[State3::Instantiated, State3::InitializationMode, State3::StepMode, State3::Terminated];
+    const TESTED: &'static [State3] = &TESTED;
     const PREFIX: &'static str = "fmi3";
     const NOT_CALLED: &'static str = "no variable to pass (nvr = 0) or a capability the FMU \
          does not declare (providesDirectionalDerivatives, providesAdjointDerivatives, \
