@@ -16,6 +16,7 @@ fn options(start_values: &[&str]) -> Options {
         child_exe: Some(PathBuf::from(env!("CARGO_BIN_EXE_actccs"))),
         timeout: Duration::from_secs(60),
         start_values: start_values.iter().map(|s| s.to_string()).collect(),
+        fmi_type: None,
     }
 }
 

@@ -37,6 +37,7 @@ fn options(timeout: u64) -> Options {
         child_exe: Some(PathBuf::from(env!("CARGO_BIN_EXE_actccs"))),
         timeout: Duration::from_secs(timeout),
         start_values: Vec::new(),
+        fmi_type: None,
     }
 }
 

@@ -17,8 +17,8 @@ pub mod child_trace;
 pub mod drive;
 pub mod driver;
 pub mod fmi3;
-pub mod me;
 pub mod groups;
+pub mod me;
 pub mod rules;
 pub mod sections;
 pub mod table;
@@ -471,9 +471,13 @@ fn dynamic(
 
     // The binary of each interface checked.
     let mut groups = Vec::new();
-    let mut check_binary = |report: &mut Report, id: &str, relative: Option<String>, g: Vec<String>| {
+    let mut check_binary = |report: &mut Report,
+                            id: &str,
+                            relative: Option<String>,
+                            g: Vec<String>| {
         let Some(relative) = relative else {
-            let element = if id.starts_with(me::ID_PREFIX) { "ModelExchange" } else { "CoSimulation" };
+            let element =
+                if id.starts_with(me::ID_PREFIX) { "ModelExchange" } else { "CoSimulation" };
             report.findings.push(Finding::fail(
                 id,
                 format!("no {element} modelIdentifier: the binary cannot be named"),
@@ -498,7 +502,8 @@ fn dynamic(
         }
     };
     if interfaces.co_simulation {
-        let relative = md.model_identifier().map(|id| format!("binaries/{platform_dir}/{id}{suffix}"));
+        let relative =
+            md.model_identifier().map(|id| format!("binaries/{platform_dir}/{id}{suffix}"));
         check_binary(&mut report, "binary.present", relative, groups::all_of(fmi3));
     }
     if interfaces.model_exchange {
@@ -513,9 +518,7 @@ fn dynamic(
     // where every child starts an interpreter (pythonfmu). The report keeps the groups' order.
     if let Some(exe) = &options.child_exe {
         let standard = report.standard.clone();
-        let found = side_by_side(&groups, |group| {
-            run_child(exe, fmu, group, options, &standard)
-        });
+        let found = side_by_side(&groups, |group| run_child(exe, fmu, group, options, &standard));
         report.findings.extend(found.into_iter().flatten());
         return report;
     }

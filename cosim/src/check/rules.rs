@@ -131,9 +131,16 @@ pub fn check(md: &Md) -> Vec<Finding> {
         "md.attributes",
         p,
         format!(
-            "fmiVersion 2.0, modelName \"{}\", CoSimulation modelIdentifier \"{}\", {} log categories",
+            "fmiVersion 2.0, modelName \"{}\", {} modelIdentifier \"{}\", {} log categories",
             md.root.get("modelName").unwrap_or(""),
-            md.model_identifier().unwrap_or(""),
+            if md.co_simulation.is_none() && md.model_exchange.is_some() {
+                "ModelExchange"
+            } else {
+                "CoSimulation"
+            },
+            md.model_identifier()
+                .or_else(|| md.model_exchange.as_ref().and_then(|e| e.get("modelIdentifier")))
+                .unwrap_or(""),
             md.log_categories.len()
         ),
     ));
@@ -306,10 +313,13 @@ pub(crate) fn interface_problems(md: &Md) -> Vec<String> {
         None if md.model_exchange.is_some() => p.push(
             "no <CoSimulation> element: checking FMI 3.0 Model Exchange FMUs is not supported \
              yet"
+            .into(),
+        ),
+        None => p.push(
+            "no <CoSimulation> or <ModelExchange> element: neither a \
+             Co-Simulation nor a Model Exchange FMU"
                 .into(),
         ),
-        None => p.push("no <CoSimulation> or <ModelExchange> element: neither a \
-             Co-Simulation nor a Model Exchange FMU".into()),
         Some(cs) => {
             match cs.get("modelIdentifier") {
                 Some(id) if is_c_identifier(id) => {}

@@ -110,11 +110,8 @@ impl<'a> MeTarget<'a> {
         base.can_get_set = me_flag(md, "canGetAndSetFMUstate");
         base.can_serialize = me_flag(md, "canSerializeFMUstate");
         base.only_once = me_flag(md, "canBeInstantiatedOnlyOncePerProcess");
-        let nz = md
-            .root
-            .get("numberOfEventIndicators")
-            .and_then(|n| n.trim().parse().ok())
-            .unwrap_or(0);
+        let nz =
+            md.root.get("numberOfEventIndicators").and_then(|n| n.trim().parse().ok()).unwrap_or(0);
         // The states, in the order of Derivatives (FMI 2.0 §3.2.1: the order of x).
         let x_start = md
             .derivatives
@@ -170,7 +167,13 @@ impl<'a> MeTarget<'a> {
         let b = &self.base;
         let raw = b
             .raw
-            .instantiate_as(&format!("me-check{n}"), fmi2ModelExchange, &b.guid, &b.resource_uri, true)
+            .instantiate_as(
+                &format!("me-check{n}"),
+                fmi2ModelExchange,
+                &b.guid,
+                &b.resource_uri,
+                true,
+            )
             .map_err(|log| {
                 format!(
                     "fmi2Instantiate(fmi2ModelExchange) returned NULL: {}",
@@ -380,9 +383,7 @@ impl<'a> MeTarget<'a> {
         let (mut x, mut z) = (vec![0.0; self.nx], vec![0.0; self.nz]);
         match f {
             MeFunction::EnterEventMode => raw.enter_event_mode(),
-            MeFunction::NewDiscreteStates => {
-                raw.new_discrete_states(&mut fmi2EventInfo::default())
-            }
+            MeFunction::NewDiscreteStates => raw.new_discrete_states(&mut fmi2EventInfo::default()),
             MeFunction::EnterContinuousTimeMode => raw.enter_continuous_time_mode(),
             MeFunction::CompletedIntegratorStep => raw.completed_integrator_step(true).0,
             MeFunction::SetTime => raw.set_time(time),

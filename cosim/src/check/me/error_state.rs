@@ -16,9 +16,8 @@ use crate::check::driver::{
 pub fn provoke<'a>(t: &MeTarget<'a>) -> Result<Driven<MeInstance<'a>>, String> {
     let b = &t.base;
     let mut tried = Vec::new();
-    let error = |inst: MeInstance<'a>, time: f64, how: String| {
-        Ok(Driven { instance: inst, time, how })
-    };
+    let error =
+        |inst: MeInstance<'a>, time: f64, how: String| Ok(Driven { instance: inst, time, how });
     // 1. A malformed String parameter.
     for v in b.of_kind("String").filter(|v| v.causality == "parameter") {
         let mut inst = t.instantiate()?;

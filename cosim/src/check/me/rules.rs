@@ -30,7 +30,9 @@ pub fn check(md: &Md) -> Vec<Finding> {
     let mut p = Vec::new();
     match me.get("modelIdentifier") {
         Some(id) if is_c_identifier(id) => {}
-        other => p.push(format!("ModelExchange modelIdentifier = {other:?}: must be a C identifier")),
+        other => {
+            p.push(format!("ModelExchange modelIdentifier = {other:?}: must be a C identifier"))
+        }
     }
     for name in FLAGS {
         if let Some(value) = me.get(name) {

@@ -22,9 +22,7 @@ pub fn section(id: &str) -> &'static str {
         "binary.symbols" => {
             "FMI 2.0 §2.1 Application Programming Interface; §3.2 the Model Exchange functions"
         }
-        "lifecycle.run" => {
-            "FMI 2.0 §3.2.3 State Machine of Calling Sequence (Model Exchange)"
-        }
+        "lifecycle.run" => "FMI 2.0 §3.2.3 State Machine of Calling Sequence (Model Exchange)",
         "events.initial" => {
             "FMI 2.0 §3.2.2 fmi2NewDiscreteStates: \"If return argument \
              fmi2EventInfo->newDiscreteStatesNeeded = fmi2True, the FMU should stay in Event \
