@@ -396,7 +396,15 @@ pub fn open(path: &Path, overrides: &[String]) -> Result<OpenedSsp, RunError> {
                     })?;
                 scenario.instances.insert(
                     name.clone(),
-                    InstanceSpec { fmu: fmu.display().to_string(), parameters: BTreeMap::new() },
+                    InstanceSpec {
+                        fmu: fmu.display().to_string(),
+                        parameters: BTreeMap::new(),
+                        fmi_type: None,
+                        solver: None,
+                        rtol: None,
+                        atol: None,
+                        step: None,
+                    },
                 );
                 if is_start {
                     component = Some(name);

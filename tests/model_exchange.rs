@@ -205,6 +205,7 @@ fn model_exchange_and_co_simulation_fmus_mix_in_one_system() {
         fmu: fmu.to_path_buf(),
         not_found_hint: String::new(),
         start_values: start.iter().map(|(n, v)| (n.to_string(), StartValue::Real(*v))).collect(),
+        import: Default::default(),
     };
     let spec = SystemSpec {
         file: "model_exchange.rs".into(),

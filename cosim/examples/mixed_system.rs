@@ -64,6 +64,7 @@ fn instance(name: &str, fmu: PathBuf, start: &[(&str, StartValue)]) -> InstanceS
         fmu,
         not_found_hint: String::new(),
         start_values: start.iter().map(|(k, v)| (k.to_string(), v.clone())).collect(),
+        import: Default::default(),
     }
 }
 

@@ -37,6 +37,7 @@
 //!     fmu: fmu.into(),
 //!     not_found_hint: String::new(),
 //!     start_values: Default::default(),
+//!     import: Default::default(),
 //! };
 //! let mut producer = instance("producer", "Producer.fmu");
 //! producer.start_values.insert("gain".into(), StartValue::Real(2.0));

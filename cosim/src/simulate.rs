@@ -275,6 +275,7 @@ pub fn simulate(fmu: &Path, opts: &SimulateOptions) -> Result<Simulation, Simula
             fmu: fmu.to_path_buf(),
             not_found_hint: String::new(),
             start_values,
+            import: Default::default(),
         }],
         connections: Vec::new(),
     };

@@ -56,6 +56,19 @@ pub struct InstanceSpec {
     pub not_found_hint: String,
     /// Start values set right after fmi2Instantiate, by variable name.
     pub start_values: BTreeMap<String, StartValue>,
+    /// The interface to import the FMU by, and the integrator of a Model Exchange instance.
+    pub import: ImportAs,
+}
+
+/// How an instance's FMU is imported (a scenario's `fmi_type`, `solver`, `rtol`, `atol`,
+/// `step` of the instance).
+#[derive(Debug, Clone, PartialEq, Default)]
+pub struct ImportAs {
+    /// None: Co-Simulation where the FMU declares it, else Model Exchange (as FMPy chooses).
+    pub fmi_type: Option<crate::import::FmiType>,
+    /// The integrator of a Model Exchange instance (None: BDF with the default tolerances, the
+    /// fixed solvers at the DefaultExperiment's stepSize); refused for a Co-Simulation one.
+    pub solver: Option<crate::model_exchange::SolverOptions>,
 }
 
 /// A co-simulation system: instances, connections, times.

@@ -9,7 +9,7 @@ use std::sync::Arc;
 
 use actccs_fmi2_spec::VarType;
 
-use crate::import::Causality;
+use crate::import::{Causality, FmiType};
 
 use crate::error::RunError;
 use crate::fmu_cache::FmuCache;
@@ -341,10 +341,13 @@ impl System {
         logging: &Logging,
     ) -> Result<System, RunError> {
         let file = spec.file.as_str();
-        let mut opened: HashMap<PathBuf, Arc<AnyFmu>> = HashMap::new();
+        let mut opened: HashMap<(PathBuf, Option<FmiType>), Arc<AnyFmu>> = HashMap::new();
         let mut instances = Vec::new();
-        for InstanceSpec { name, fmu: path, not_found_hint, start_values } in &spec.instances {
-            let fmu = match opened.get(path) {
+        for InstanceSpec { name, fmu: path, not_found_hint, start_values, import } in
+            &spec.instances
+        {
+            let key = (path.clone(), import.fmi_type);
+            let fmu = match opened.get(&key) {
                 Some(f) => f.clone(),
                 None => {
                     if !path.is_file() {
@@ -356,12 +359,25 @@ impl System {
                             ),
                         });
                     }
-                    let f = match cache {
-                        Some(cache) => cache.open(path),
-                        None => AnyFmu::open(path).map(Arc::new),
-                    }
-                    .map_err(RunError::Import)?;
-                    opened.insert(path.clone(), f.clone());
+                    let f = match (import.fmi_type, cache) {
+                        // A chosen interface the FMU does not declare names the instance.
+                        (Some(t), _) => {
+                            AnyFmu::open_as(path, Some(t)).map(Arc::new).map_err(|e| {
+                                RunError::Scenario {
+                                    file: file.to_string(),
+                                    message: format!(
+                                        "instance '{name}': fmi_type = \"{}\": {e}",
+                                        t.name()
+                                    ),
+                                }
+                            })?
+                        }
+                        (None, Some(cache)) => cache.open(path).map_err(RunError::Import)?,
+                        (None, None) => {
+                            AnyFmu::open(path).map(Arc::new).map_err(RunError::Import)?
+                        }
+                    };
+                    opened.insert(key, f.clone());
                     f
                 }
             };
@@ -372,6 +388,22 @@ impl System {
             slave
                 .setup_experiment(spec.start_time, Some(spec.stop_time))
                 .map_err(|e| RunError::Fmi { time: None, error: e })?;
+            if let Some(options) = &import.solver {
+                if !slave.is_model_exchange() {
+                    return Err(RunError::Scenario {
+                        file: file.to_string(),
+                        message: format!(
+                            "instance '{name}': solver options (solver, rtol, atol, step) are for \
+                             a Model Exchange instance, and {} is imported as Co-Simulation (set \
+                             fmi_type = \"model-exchange\")",
+                            path.display()
+                        ),
+                    });
+                }
+                slave
+                    .set_solver_options(options.clone(), options.step)
+                    .map_err(|e| RunError::Fmi { time: None, error: e })?;
+            }
             for (param, value) in start_values {
                 let var = find_variable(fmu.description(), name, param, file)?;
                 if !matches!(var.causality, Causality::Parameter | Causality::Input) {

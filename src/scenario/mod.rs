@@ -2,6 +2,7 @@
 //! finely to run, and what to record. Documented key by key in docs/scenario.md.
 
 pub mod experiment;
+pub mod import_as;
 pub mod names;
 
 use std::collections::BTreeMap;
@@ -143,6 +144,20 @@ pub struct InstanceSpec {
     /// Start values of parameters and inputs, by variable name.
     #[serde(default)]
     pub parameters: BTreeMap<String, toml::Value>,
+    /// "co-simulation" or "model-exchange": the interface to import the FMU by (default:
+    /// Co-Simulation where declared, else Model Exchange); [`import_as`].
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub fmi_type: Option<String>,
+    /// A Model Exchange instance's solver: bdf, rk4 or euler (default bdf).
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub solver: Option<String>,
+    /// Its relative and absolute tolerances (the adaptive solver), and the fixed solvers' step.
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub rtol: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub atol: Option<f64>,
+    #[serde(default, skip_serializing_if = "Option::is_none")]
+    pub step: Option<f64>,
 }
 
 /// The connections of docs/model.md §2: (from, to).
@@ -399,12 +414,13 @@ pub(crate) fn check(s: &Scenario) -> Result<(), String> {
     if s.instances.is_empty() {
         return Err("no instances".into());
     }
-    for name in s.instances.keys() {
+    for (name, instance) in &s.instances {
         if name.is_empty() || name.contains('.') || name.contains(char::is_whitespace) {
             return Err(format!(
                 "instance name '{name}': must be non-empty, without dots or spaces"
             ));
         }
+        import_as::import_as(name, instance)?;
     }
     for (from, to) in &s.connections {
         for end in [from, to] {
@@ -551,6 +567,8 @@ impl Loaded {
                     .iter()
                     .map(|(k, v)| (k.clone(), start_value(v)))
                     .collect(),
+                // Checked when the scenario was parsed ([`check`]).
+                import: import_as::import_as(name, i).unwrap_or_default(),
             })
             .collect();
         SystemSpec {

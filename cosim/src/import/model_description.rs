@@ -77,7 +77,7 @@ pub struct ModelDescription {
 }
 
 /// The two interfaces of FMI 2.0 an FMU can declare.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum FmiType {
     CoSimulation,
     ModelExchange,
