@@ -244,3 +244,92 @@ fn model_exchange_and_co_simulation_fmus_mix_in_one_system() {
     let integrator = system.instances[plant].slave.integrator().unwrap();
     assert!((integrator.t - 1.0).abs() < 1e-12, "{}", integrator.t);
 }
+
+/// A scenario that writes the mixed system of the test above: the Model Exchange instance
+/// chosen and its integrator set by the instance's keys.
+fn mixed_scenario(plant_keys: &str, sink_keys: &str) -> String {
+    format!(
+        r#"name = "mixed"
+start_time = 0.0
+stop_time = 1.0
+step = 0.01
+standard_connections = false
+connections = [["source.y", "plant.u"], ["plant.x", "sink.u"]]
+[instances.sink]
+fmu = "Strict.fmu"
+{sink_keys}
+[instances.plant]
+fmu = "Dahlquist.fmu"
+parameters = {{ k = 2.0 }}
+{plant_keys}
+[instances.source]
+fmu = "Strict.fmu"
+parameters = {{ u = 0.5 }}
+"#
+    )
+}
+
+/// The scenario in `dir`, loaded and built (or the first error's message).
+fn build_scenario(dir: &Path, text: &str) -> Result<System, String> {
+    let file = dir.join("mixed.toml");
+    std::fs::write(&file, text).unwrap();
+    let loaded = actccs::scenario::load(&file, &[]).map_err(|e| e.to_string())?;
+    System::build(&loaded.system_spec(), &["sink.y".to_string()]).map_err(|e| e.to_string())
+}
+
+/// `fmi_type = "model-exchange"` with `solver = "rk4"` and its step: the instance is
+/// integrated by the master's RK4 at that step, and sink.y is the closed form 2 x(t).
+#[test]
+fn a_scenario_instance_chooses_model_exchange_and_its_solver() {
+    let tmp = tempfile::tempdir().unwrap();
+    me_fmu(tmp.path(), "Dahlquist");
+    gain_fmu(tmp.path());
+    let text = mixed_scenario("fmi_type = \"model-exchange\"\nsolver = \"rk4\"\nstep = 1e-4", "");
+    let mut system = build_scenario(tmp.path(), &text).unwrap();
+    let plant = system.instance_index("plant").unwrap();
+    let integrator = system.instances[plant].slave.integrator().unwrap();
+    assert_eq!(integrator.options.kind, SolverKind::Rk4);
+    assert_eq!(integrator.options.step, Some(1e-4));
+    let mut gs = GaussSeidel::default();
+    gs.setup(&system).unwrap();
+    gs.initialize(&mut system, 10).unwrap();
+    let grid = Grid::new(0.0, 1.0, 0.01, false).unwrap();
+    let mut record = Record(system.signals["sink.y"], Vec::new());
+    run_loop::run(&mut system, &mut gs, &grid, &mut [&mut record], None).unwrap();
+    algorithm::terminate(&mut system).unwrap();
+    assert_eq!(record.1.len(), 100);
+    for &(t, y) in &record.1 {
+        let exact = 2.0 * (0.5 + 0.5 * (-2.0 * t).exp());
+        assert!((y - exact).abs() < 1e-9, "sink.y({t}) = {y}, closed form {exact}");
+    }
+    // 100 communication steps of 0.01 s at RK4's 1e-4: 10,000 solver steps.
+    let steps = system.instances[plant].slave.integrator().unwrap().steps;
+    assert!((9_900..=10_100).contains(&steps), "{steps} RK4 steps");
+}
+
+#[test]
+fn a_scenario_interface_the_fmu_does_not_declare_names_the_instance_and_file() {
+    let tmp = tempfile::tempdir().unwrap();
+    me_fmu(tmp.path(), "Dahlquist");
+    gain_fmu(tmp.path());
+    let build = |plant: &str, sink: &str| {
+        build_scenario(tmp.path(), &mixed_scenario(plant, sink)).err().unwrap_or_default()
+    };
+    let e = build("", "fmi_type = \"model-exchange\"");
+    assert!(e.contains("instance 'sink'") && e.contains("Strict.fmu"), "{e}");
+    assert!(e.contains("<ModelExchange>"), "{e}");
+    let e = build("fmi_type = \"co-simulation\"", "");
+    assert!(e.contains("instance 'plant'") && e.contains("<CoSimulation>"), "{e}");
+    // Solver options on an instance imported as Co-Simulation.
+    let e = build("", "rtol = 1e-6");
+    assert!(e.contains("instance 'sink'") && e.contains("imported as Co-Simulation"), "{e}");
+    // Keys checked when the scenario is read, each named.
+    let e = build("fmi_type = \"model-exchange\"\nsolver = \"dopri\"", "");
+    assert!(e.contains("instances.plant.solver = \"dopri\"") && e.contains("mixed.toml"), "{e}");
+    let e = build("fmi_type = \"me\"", "");
+    assert!(e.contains("instances.plant.fmi_type = \"me\""), "{e}");
+    let e = build("fmi_type = \"co-simulation\"\nsolver = \"rk4\"", "");
+    assert!(e.contains("instances.plant") && e.contains("fmi_type = \"co-simulation\""), "{e}");
+    let e = build("rtol = -1", "");
+    assert!(e.contains("instances.plant.rtol = -1: must be positive"), "{e}");
+}
