@@ -125,7 +125,7 @@ enum Command {
     /// The FMI Cross-Check: `export DIR` writes our FMUs as a vendor tree with reference
     /// results; `run TREE` imports every test FMU of a tree and writes passed/failed results.
     CrossCheck(actccs::cross_check::CrossCheckArgs),
-    /// Check FMI 2.0 Co-Simulation conformance of .fmu files (ours or any other): the
+    /// Check FMI 2.0 Co-Simulation and Model Exchange conformance of .fmu files (ours or any other): the
     /// modelDescription rules, the lifecycle, every illegal call in every state, FMU states.
     /// Exits non-zero if any check fails.
     Check(actccs::check_cli::CheckArgs),
