@@ -87,11 +87,10 @@ pub fn main(args: &CheckArgs) -> ExitCode {
             return ExitCode::from(2);
         }
     }
-    let fmi_type = match args.fmi_type.as_deref().map(|t| (t, FmiType::from_name(t))) {
-        None => None,
-        Some((_, Some(t))) => Some(t),
-        Some((other, None)) => {
-            eprintln!("error: --fmi-type {other}: expected co-simulation or model-exchange");
+    let fmi_type = match FmiType::from_arg(args.fmi_type.as_deref()) {
+        Ok(t) => t,
+        Err(e) => {
+            eprintln!("error: {e}");
             return ExitCode::from(2);
         }
     };

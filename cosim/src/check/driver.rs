@@ -216,7 +216,7 @@ impl<'a> Target<'a> {
     }
 
     /// Calls `f` and fails with its messages unless it succeeded.
-    fn ok(
+    pub(crate) fn ok(
         &self,
         inst: &RawInstance<'_>,
         what: &str,

@@ -100,6 +100,15 @@ impl FmiType {
             _ => None,
         }
     }
+
+    /// `--fmi-type NAME`: the interface, or the command line's error message.
+    pub fn from_arg(name: Option<&str>) -> Result<Option<FmiType>, String> {
+        name.map(|n| {
+            FmiType::from_name(n)
+                .ok_or_else(|| format!("--fmi-type {n}: expected co-simulation or model-exchange"))
+        })
+        .transpose()
+    }
 }
 
 impl ModelDescription {

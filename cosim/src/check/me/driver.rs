@@ -20,7 +20,7 @@ use actccs_fmi2_spec::{Function, MeFunction, MeState, State};
 use actccs_fmi_sys::fmi2::{fmi2EventInfo, fmi2ModelExchange};
 
 use crate::check::drive::{Driven, Driver, FmuState, Run};
-use crate::check::driver::{messages, status_name, succeeded, trace, Target};
+use crate::check::driver::{messages, status_name, trace, Target};
 use crate::check::xml::Md;
 use crate::import::raw::{RawFmu, RawInstance, RawStatus};
 use crate::model_exchange::functions::EventInfo;
@@ -138,25 +138,14 @@ impl<'a> MeTarget<'a> {
         }
     }
 
-    /// Calls `f` and fails with its messages unless it succeeded.
+    /// Calls `f` and fails with its messages unless it succeeded (the Co-Simulation driver's).
     fn ok(
         &self,
         inst: &RawInstance<'_>,
         what: &str,
         f: impl FnOnce(&RawInstance<'_>) -> RawStatus,
     ) -> Result<(), String> {
-        trace(what);
-        let mark = inst.log().mark();
-        let s = f(inst);
-        if succeeded(s) {
-            Ok(())
-        } else {
-            Err(format!(
-                "{what} returned {}: {}",
-                status_name(s),
-                messages(&inst.log().take_since(mark))
-            ))
-        }
+        self.base.ok(inst, what, f)
     }
 
     /// A new instance (named me-check1, …) as Model Exchange, with the `--set` start values.
