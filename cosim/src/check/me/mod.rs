@@ -81,3 +81,44 @@ pub fn run(group: &str, unpacked: &Unpacked, start_values: &[String], sink: &mut
     }
     groups::torn_down(library);
 }
+
+#[cfg(test)]
+mod tests {
+    use crate::check::xml::parse;
+    use crate::check::Interfaces;
+    use crate::import::FmiType;
+
+    fn md(elements: &str) -> crate::check::xml::Md {
+        parse(&format!(
+            r#"<fmiModelDescription fmiVersion="2.0" modelName="m" guid="{{1}}">{elements}
+  <ModelVariables/><ModelStructure/></fmiModelDescription>"#
+        ))
+        .unwrap()
+    }
+
+    #[test]
+    fn an_fmu_with_both_interfaces_gets_both_checked_unless_one_is_chosen() {
+        let both = md(r#"<CoSimulation modelIdentifier="m"/><ModelExchange modelIdentifier="m"/>"#);
+        let groups = Interfaces::of(&both, None).groups(false);
+        assert!(groups.contains(&"lifecycle".to_string()), "{groups:?}");
+        assert!(groups.contains(&"me:lifecycle".to_string()), "{groups:?}");
+        assert!(groups.contains(&"me:illegal:ContinuousTimeMode".to_string()), "{groups:?}");
+        assert!(groups.contains(&"illegal:StepComplete".to_string()), "{groups:?}");
+        let me = Interfaces::of(&both, Some(FmiType::ModelExchange)).groups(false);
+        assert!(me.iter().all(|g| g.starts_with("me:")), "{me:?}");
+        let cs = Interfaces::of(&both, Some(FmiType::CoSimulation)).groups(false);
+        assert!(cs.iter().all(|g| !g.starts_with("me:")) && !cs.is_empty(), "{cs:?}");
+        // A Model-Exchange-only FMU: only the Model Exchange groups.
+        let only = md(r#"<ModelExchange modelIdentifier="m"/>"#);
+        assert!(Interfaces::of(&only, None).groups(false).iter().all(|g| g.starts_with("me:")));
+        // An FMU with neither is checked (and fails) as Co-Simulation.
+        let neither = Interfaces::of(&md(""), None);
+        assert!(neither.co_simulation && !neither.model_exchange);
+        // The planned ids carry the prefix.
+        assert_eq!(
+            crate::check::groups::planned("me:events"),
+            ["me.events.initial", "me.events.integration"]
+        );
+        assert_eq!(crate::check::groups::planned("me:illegal:EventMode"), ["me.illegal.EventMode"]);
+    }
+}
