@@ -388,15 +388,9 @@ impl<'a> MeTarget<'a> {
     }
 }
 
-/// The states the illegal calls are tried in.
-pub const TESTED: [MeState; 6] = [
-    MeState::Instantiated,
-    MeState::InitializationMode,
-    MeState::EventMode,
-    MeState::ContinuousTimeMode,
-    MeState::Terminated,
-    MeState::Error,
-];
+/// The states the illegal calls are tried in: every state but Fatal (which cannot be
+/// provoked safely).
+pub const TESTED: &[MeState] = MeState::ALL.split_at(6).0;
 
 impl<'a> Driver for MeTarget<'a> {
     type Instance = MeInstance<'a>;
@@ -405,14 +399,9 @@ impl<'a> Driver for MeTarget<'a> {
 
     const STEPPING: MeState = MeState::ContinuousTimeMode;
     const ERROR: MeState = MeState::Error;
-    const FREED_IN: &'static [MeState] = &[
-        MeState::Instantiated,
-        MeState::InitializationMode,
-        MeState::EventMode,
-        MeState::ContinuousTimeMode,
-        MeState::Terminated,
-    ];
-    const TESTED: &'static [MeState] = &TESTED;
+    /// Instantiated to Terminated: the states a legal path reaches.
+    const FREED_IN: &'static [MeState] = MeState::ALL.split_at(5).0;
+    const TESTED: &'static [MeState] = TESTED;
     const PREFIX: &'static str = "fmi2";
     const INTERFACE: &'static str = "Model Exchange";
     const NOT_CALLED: &'static str =
