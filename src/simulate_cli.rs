@@ -181,12 +181,10 @@ pub fn main(args: &SimulateArgs) -> ExitCode {
             return ExitCode::from(2);
         }
     };
-    let fmi_type = match args.fmi_type.as_deref() {
-        None => None,
-        Some("co-simulation" | "CoSimulation") => Some(FmiType::CoSimulation),
-        Some("model-exchange" | "ModelExchange") => Some(FmiType::ModelExchange),
-        Some(other) => {
-            eprintln!("error: --fmi-type {other}: expected co-simulation or model-exchange");
+    let fmi_type = match FmiType::from_arg(args.fmi_type.as_deref()) {
+        Ok(t) => t,
+        Err(e) => {
+            eprintln!("error: {e}");
             return ExitCode::from(2);
         }
     };

@@ -24,6 +24,6 @@ pub mod state;
 
 pub use combinations::{combination, Case};
 pub use fmi3_state::{Function3, State3};
-pub use me_state::{MeFunction, MeState};
+pub use me_state::{MeCall, MeFunction, MeState};
 pub use names::{status_name, Causality, FmiName, Initial, VarType, Variability};
 pub use state::{Function, State};

@@ -158,6 +158,45 @@ impl MeFunction {
     }
 }
 
+/// Any function a Model Exchange instance may be called with: a common one (its row of the
+/// Model Exchange table) or one of Model Exchange only. What a checker walks through to try
+/// every call in every state.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash, PartialOrd, Ord)]
+pub enum MeCall {
+    Common(Function),
+    Me(MeFunction),
+}
+
+impl MeCall {
+    /// The 22 common functions with a Model Exchange row (not the Co-Simulation ones, which
+    /// no state allows) and the 10 of Model Exchange only, in the table's order.
+    pub fn all() -> impl Iterator<Item = MeCall> {
+        let common =
+            COMMON.iter().filter(|(_, row)| row.contains('x')).map(|(f, _)| MeCall::Common(*f));
+        common.chain(MeFunction::ALL.into_iter().map(MeCall::Me))
+    }
+
+    pub fn name(self) -> &'static str {
+        match self {
+            MeCall::Common(f) => f.name(),
+            MeCall::Me(f) => f.name(),
+        }
+    }
+
+    /// Whether FMI 2.0 §3.2.3 allows the call in `state`.
+    pub fn allowed_in(self, state: MeState) -> bool {
+        match self {
+            MeCall::Common(f) => f.allowed_in_me(state),
+            MeCall::Me(f) => f.allowed_in(state),
+        }
+    }
+
+    /// The calls FMI 2.0 §3.2.3 forbids in `state`.
+    pub fn illegal_in(state: MeState) -> impl Iterator<Item = MeCall> {
+        MeCall::all().filter(move |f| !f.allowed_in(state))
+    }
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -200,6 +239,21 @@ mod tests {
             assert!(!f.allowed_in_me(MeState::Fatal), "{f:?}");
         }
         assert!(MeFunction::ALL.iter().all(|f| !f.allowed_in(MeState::Fatal)));
+    }
+
+    #[test]
+    fn every_call_of_a_model_exchange_instance_is_listed_once() {
+        let all: Vec<MeCall> = MeCall::all().collect();
+        assert_eq!(all.len(), 32);
+        for call in &all {
+            assert_eq!(all.iter().filter(|c| c.name() == call.name()).count(), 1, "{call:?}");
+        }
+        assert!(!all.contains(&MeCall::Common(Function::DoStep)));
+        assert!(MeCall::illegal_in(MeState::Fatal).count() == 32);
+        let in_event_mode: Vec<&str> =
+            MeCall::illegal_in(MeState::EventMode).map(MeCall::name).collect();
+        assert!(in_event_mode.contains(&"fmi2SetContinuousStates"), "{in_event_mode:?}");
+        assert!(!in_event_mode.contains(&"fmi2NewDiscreteStates"), "{in_event_mode:?}");
     }
 
     #[test]

@@ -29,7 +29,7 @@ pub type FmuState = *mut c_void;
 pub trait Driver {
     type Instance;
     /// The state machine's states (FMI 2.0 §4.2.4, FMI 3.0 §4.2).
-    type State: Copy + PartialEq;
+    type State: Copy + PartialEq + 'static;
     /// The functions whose legality depends on the state.
     type Function: Copy + PartialEq;
 
@@ -38,11 +38,13 @@ pub trait Driver {
     /// The state after an error (FMI 2.0 and FMI 3.0 alike: Error).
     const ERROR: Self::State;
     /// The states an instance is freed in by lifecycle.free.
-    const FREED_IN: [Self::State; 4];
+    const FREED_IN: &'static [Self::State];
     /// The states the illegal calls are tried in (their groups are named after them).
-    const TESTED: [Self::State; 5];
+    const TESTED: &'static [Self::State];
     /// "fmi2" or "fmi3", the prefix of the standard's function names.
     const PREFIX: &'static str;
+    /// The interface the driver drives, for the findings' words.
+    const INTERFACE: &'static str = "Co-Simulation";
 
     fn state_name(state: Self::State) -> &'static str;
     fn function_name(f: Self::Function) -> &'static str;
@@ -113,15 +115,16 @@ pub trait Driver {
 
 /// The [`Driver`] methods that only forward to the instance (its log, its FMU-state calls):
 /// the FMI 2.0 `RawInstance` and the FMI 3.0 `Instance3` have them under the same names, so
-/// both drivers' impls take them from here, written once.
+/// both drivers' impls take them from here, written once. A driver whose instance wraps one
+/// (Model Exchange's `MeInstance` holds a `RawInstance`) names the field: `(MeInstance<'a>, raw)`.
 macro_rules! forward_to_instance {
-    ($instance:ty) => {
+    ($instance:ty $(, $field:ident)?) => {
         fn logged_since(inst: &$instance, mark: u64) -> bool {
-            !inst.log().take_since(mark).is_empty()
+            !inst$(.$field)?.log().take_since(mark).is_empty()
         }
 
         fn log_mark(inst: &$instance) -> u64 {
-            inst.log().mark()
+            inst$(.$field)?.log().mark()
         }
 
         unsafe fn get_state(
@@ -129,7 +132,7 @@ macro_rules! forward_to_instance {
             state: &mut $crate::check::drive::FmuState,
         ) -> $crate::import::raw::RawStatus {
             // SAFETY: the caller's contract (NULL or a live state of this instance).
-            unsafe { inst.get_fmu_state(state) }
+            unsafe { inst$(.$field)?.get_fmu_state(state) }
         }
 
         unsafe fn set_state(
@@ -137,7 +140,7 @@ macro_rules! forward_to_instance {
             state: $crate::check::drive::FmuState,
         ) -> $crate::import::raw::RawStatus {
             // SAFETY: the caller's contract.
-            unsafe { inst.set_fmu_state(state) }
+            unsafe { inst$(.$field)?.set_fmu_state(state) }
         }
 
         unsafe fn free_state(
@@ -145,7 +148,7 @@ macro_rules! forward_to_instance {
             state: &mut $crate::check::drive::FmuState,
         ) -> $crate::import::raw::RawStatus {
             // SAFETY: the caller's contract.
-            unsafe { inst.free_fmu_state(state) }
+            unsafe { inst$(.$field)?.free_fmu_state(state) }
         }
 
         unsafe fn serialize(
@@ -153,7 +156,7 @@ macro_rules! forward_to_instance {
             state: $crate::check::drive::FmuState,
         ) -> ($crate::import::raw::RawStatus, Vec<u8>) {
             // SAFETY: the caller's contract.
-            unsafe { inst.serialize_fmu_state(state) }
+            unsafe { inst$(.$field)?.serialize_fmu_state(state) }
         }
 
         unsafe fn deserialize(
@@ -162,7 +165,7 @@ macro_rules! forward_to_instance {
             state: &mut $crate::check::drive::FmuState,
         ) -> $crate::import::raw::RawStatus {
             // SAFETY: the caller's contract; `bytes` is a live slice.
-            unsafe { inst.deserialize_fmu_state(bytes, state) }
+            unsafe { inst$(.$field)?.deserialize_fmu_state(bytes, state) }
         }
     };
 }

@@ -77,7 +77,7 @@ pub struct ModelDescription {
 }
 
 /// The two interfaces of FMI 2.0 an FMU can declare.
-#[derive(Debug, Clone, Copy, PartialEq, Eq)]
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Hash)]
 pub enum FmiType {
     CoSimulation,
     ModelExchange,
@@ -90,6 +90,24 @@ impl FmiType {
             FmiType::CoSimulation => "co-simulation",
             FmiType::ModelExchange => "model-exchange",
         }
+    }
+
+    /// From the command line's or a scenario's name (also the standard's element names).
+    pub fn from_name(name: &str) -> Option<FmiType> {
+        match name {
+            "co-simulation" | "CoSimulation" => Some(FmiType::CoSimulation),
+            "model-exchange" | "ModelExchange" => Some(FmiType::ModelExchange),
+            _ => None,
+        }
+    }
+
+    /// `--fmi-type NAME`: the interface, or the command line's error message.
+    pub fn from_arg(name: Option<&str>) -> Result<Option<FmiType>, String> {
+        name.map(|n| {
+            FmiType::from_name(n)
+                .ok_or_else(|| format!("--fmi-type {n}: expected co-simulation or model-exchange"))
+        })
+        .transpose()
     }
 }
 
