@@ -33,6 +33,9 @@ fmi/v2/fmu.cpp):
     zero up to round-off) -> pantograph.F_act (in init_static's equilibrium), but not the same
     one: ours F_act = 8.5e-14 N, z_head = 2.5e-18 m, libcosim 0 and 0. That round-off persists
     over the 2 s (at most 5e-15 of each signal's largest value), within the tolerance.
+  - With the moving pivot (vehicle_bumps_v14) there is no initial loop through the vehicle:
+    the pantograph's init_static does not read trolleybus.a_base (docs/model.md E19). When it
+    did, libcosim's passes stopped short of our fixed point (z_head(0) off by 4.8e-11 m).
   Like-for-like: libcosim gets our converged inputs as initial values
   (cosim_execution_set_*_initial_value), so its passes start on our fixed point: then it agrees
   at every point, t = 0 included (it is bitwise equal). The run as exported is checked too, with
@@ -458,18 +461,9 @@ def test_libcosim_agrees_with_ours(case):
                  f"{case.name}: libcosim (our initial inputs) vs ours")
 
 
-MOVING_PIVOT_XFAIL = (
-    "issue 21's moving pivot (pantograph.base_model = 1, the default since this session): "
-    "with the suspension on, trolleybus.a_base is a direct feedthrough of F_pantograph, which "
-    "closes an algebraic loop through the pantograph; libcosim and ecos then differ from ours by "
-    "up to 4e-6 at t = 2 s. Not explained yet (session note); strict, so a fix shows here")
-
-
-def test_libcosim_as_exported_differs_only_in_its_initialization(case, request):
+def test_libcosim_as_exported_differs_only_in_its_initialization(case):
     """The SSP exactly as exported: equal to 1e-9 everywhere but pantograph.a_head at t = 0,
     which libcosim's N = 3 initialization passes leave one hop short (module docstring)."""
-    if case.name == "vehicle_bumps_v14":
-        request.applymarker(pytest.mark.xfail(strict=True, reason=MOVING_PIVOT_XFAIL))
     ours, lc = case.ours, case.libcosim
     a_head = "pantograph.a_head"
     expected = ours.columns[a_head][0]

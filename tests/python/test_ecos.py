@@ -59,13 +59,7 @@ def last_row(csv_path):
     return rows[-1]
 
 
-@pytest.mark.parametrize("name", [
-    pytest.param(n, marks=pytest.mark.xfail(strict=True, reason=(
-        "issue 21's moving pivot: trolleybus.a_base is a direct feedthrough of F_pantograph "
-        "(an algebraic loop through the pantograph); ecos differs from ours by up to 1e-8 at "
-        "t = 2 s. Not explained yet (session note); strict, so a fix shows here")))
-    if n == "vehicle_bumps_v14" else n
-    for n in SCENARIOS])
+@pytest.mark.parametrize("name", SCENARIOS)
 def test_ecos_equals_ours_bit_for_bit(name, actccs_bin, fmu_paths, tmp_path):
     toml = REPO_ROOT / "examples" / f"{name}.toml"
     outputs = outputs_of(toml)

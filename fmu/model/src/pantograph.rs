@@ -573,8 +573,10 @@ pub fn check_range(
 ///
 /// linear in (z3, z4) for a given θ and stop; θ depends on z4 (through h_head), so the pair is
 /// iterated to a fixed point (|Δz| ≤ 1e-12 m, at most 100 rounds; it contracts by far more than
-/// 10 per round with any sane parameters). ż3 = ż4 = v_wire. With v_wire = 0 (and v_base = 0)
-/// every derivative vanishes. With no wire (K_wire ≤ 0) the free head comes to rest on its end
+/// 10 per round with any sane parameters). ż3 = ż4 = v_wire. With v_wire = 0 (and v_base =
+/// w_base = a_base = 0) every derivative vanishes. The equilibrium does not read a_base: it is a
+/// rest state, and with `base_model` 1 the roof's a_base answers F_base, which this state sets
+/// (an initialization loop otherwise, docs/model.md E19). With no wire (K_wire ≤ 0) the free head comes to rest on its end
 /// stop, pushed by F_uplift − k_head·(H_od − H_cw) (the caller warns: [`rests_on_end_stop`]).
 pub fn static_equilibrium(
     p: &PantographParams,
@@ -612,12 +614,13 @@ pub fn static_equilibrium(
         let (k_boom_stop, r_boom_stop) = stop_terms(boom, 1.0 / (cos_theta * cos_theta));
         let (a11, a12) = (-(d.k3eq + 3.0 * p.k4 + k_boom_stop), 3.0 * p.k4);
         let (a21, a22) = (p.k4, -(p.k4 + k_wire_term + k_head_stop));
-        // The spring's anchor and the pivot's inertial force at this θ (the latter is 0 at
-        // rest unless a_base is given; [`boom_base`] with z3 = v3 = 0).
-        let at_rest = boom_base(p, u, &PantographState::default(), cos_theta);
-        let anchor = -at_rest.stretch;
-        let r1 = -d.k3eq * anchor - lever / cos_theta - at_rest.inertial / (cos_theta * cos_theta)
-            + r_boom_stop;
+        // The spring's anchor at this θ on the (pitched) body: [`boom_base`] with z3 = v3 = 0.
+        // Its inertial force is left out: a rest state has no pivot acceleration, and the
+        // roof's a_base is the vehicle's response to F_base, which this state sets, so taking
+        // it here would close an algebraic loop in initialization that importers converge
+        // differently (docs/model.md E19; `actccs monolithic` starts the same way).
+        let anchor = -boom_base(p, u, &PantographState::default(), cos_theta).stretch;
+        let r1 = -d.k3eq * anchor - lever / cos_theta + r_boom_stop;
         let r2 = r_wire + r_head_stop;
         // (k3eq + 3k4 + k_b)(k4 + K + k_h) − 3k4² > 0
         let det = a11 * a22 - a12 * a21;
@@ -1081,6 +1084,10 @@ mod tests {
         let law = f_static(&d, still.k_wire) + still.k_wire * (eq.z4 - still.z_wire);
         let r = derivatives(&p, &d, &PantographInputs { f_applied: law, ..still }, &eq);
         assert!(r.iter().all(|x| x.abs() < 1e-9), "{r:?}");
+        // A rest state: the roof's acceleration, which answers F_base of this very state,
+        // does not enter it (no initialization loop through the trolleybus, E19).
+        let shaken = static_equilibrium(&p, &d, &PantographInputs { a_base: a, ..still }).unwrap();
+        assert_eq!(shaken, eq, "init_static does not read a_base");
         let eq0 = static_equilibrium(&thesis, &d, &still).unwrap();
         assert!(
             eq.z3 < eq0.z3,
