@@ -103,6 +103,15 @@ enum Command {
         /// requirements in this de-wiring scenario, by a search over runs (--set applies to it).
         #[arg(long, value_name = "SCENARIO")]
         actuator: Option<PathBuf>,
+        /// Instead: the force loop's designs side by side (today's gains and those sized to
+        /// Table 6.4.2's 575 N actuator: gains, measured PM/GM on the quasi-static and dynamic
+        /// wire, F_act range, saturation share) from validate's S6 runs (--set applies to them;
+        /// docs/model.md E23). Writes designs.md into --out.
+        #[arg(long, conflicts_with = "actuator")]
+        compare: bool,
+        /// With --compare: validate's --quick runs (10 s).
+        #[arg(long, requires = "compare")]
+        quick: bool,
     },
     /// Write a scenario as an SSP 1.0 package (SystemStructure.ssd and the FMUs in resources/).
     ExportSsp {
@@ -316,7 +325,14 @@ fn command(cli: Cli) -> Exit {
                 eprintln!("wrote {}", path.display());
             })
         }
-        Command::Design { mode, out, json, set, delta, no_plots, actuator: None } => {
+        Command::Design { compare: true, quick, out, set, .. } => {
+            let out = out.unwrap_or_else(|| PathBuf::from("actccs-out").join("design"));
+            actccs::design::compare::run(&set, quick, &out).map(|text| {
+                actccs::out!("{text}");
+                eprintln!("wrote {}", out.join("designs.md").display());
+            })
+        }
+        Command::Design { mode, out, json, set, delta, no_plots, actuator: None, .. } => {
             let out = out.unwrap_or_else(|| PathBuf::from("actccs-out").join("design"));
             actccs::design::run(mode, &out, &set, delta, !no_plots).map(|w| {
                 if json {

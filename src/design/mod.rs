@@ -10,6 +10,7 @@
 
 pub mod actuator;
 pub mod analysis;
+pub mod compare;
 pub mod lti;
 pub mod plant;
 pub mod plots;

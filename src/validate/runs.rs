@@ -407,7 +407,7 @@ pub fn specs(quick: bool) -> Vec<Spec> {
 
 /// The user's `--set`s that apply to a scenario: scenario keys always, `instance.parameter`
 /// only where the instance exists.
-fn applicable(text: &str, file: &str, user: &[String]) -> Result<Vec<String>, RunError> {
+pub fn applicable(text: &str, file: &str, user: &[String]) -> Result<Vec<String>, RunError> {
     let base = parse(text, file, &[])?;
     Ok(user
         .iter()
