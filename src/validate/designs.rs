@@ -361,10 +361,6 @@ pub fn rows(cmp: &Comparison) -> Vec<Row> {
         ("Kr_f".into(), each(&|d| Some(d.gains.kr))),
         ("Tl_f (s)".into(), each(&|d| Some(d.gains.tl))),
         ("Ti_f (s)".into(), each(&|d| Some(d.gains.ti))),
-        (
-            "actuator preset (0 sized 3000 N, 1 Table 6.4.2's 575 N)".into(),
-            each(&|d| Some(d.actuator as f64)),
-        ),
     ];
     for (i, wire) in ["quasi-static", "dynamic"].iter().enumerate() {
         let at = |f: fn(&OnWire) -> Option<f64>| -> Vec<Option<f64>> {
@@ -390,12 +386,13 @@ pub fn rows(cmp: &Comparison) -> Vec<Row> {
     out
 }
 
-/// `cmp` as the Markdown table `actccs design --compare` prints: one column per design, the
-/// [`rows`] formatted by [`fmt_num`] ("–" where not measured), then the verdicts.
+/// `cmp` as the Markdown table `actccs design --compare` prints: one column per design (its
+/// name and the actuator of its runs), the [`rows`] formatted by [`fmt_num`] ("–" where not
+/// measured), then the verdicts.
 pub fn side_by_side(cmp: &Comparison) -> String {
     let mut s = String::from("| quantity |");
     for d in &cmp.designs {
-        s.push_str(&format!(" {} |", d.name));
+        s.push_str(&format!(" {}, {} |", d.name, d.actuator_name()));
     }
     s.push_str("\n|---|");
     s.push_str(&"---:|".repeat(cmp.designs.len()));

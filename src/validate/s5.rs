@@ -124,6 +124,45 @@ fn grid_markdown(c: &Cells) -> String {
     md
 }
 
+/// The cell of a risk map's largest gap ([i_l][i_v] as [`Cells`]; the first of equal ones).
+#[derive(Debug, Clone, Copy, PartialEq)]
+struct LargestGap {
+    il: usize,
+    iv: usize,
+    gap: f64,
+}
+
+impl LargestGap {
+    fn of(gap: &[Vec<f64>]) -> LargestGap {
+        let mut best = LargestGap { il: 0, iv: 0, gap: f64::NEG_INFINITY };
+        for (il, row) in gap.iter().enumerate() {
+            for (iv, &g) in row.iter().enumerate() {
+                if g > best.gap {
+                    best = LargestGap { il, iv, gap: g };
+                }
+            }
+        }
+        best
+    }
+
+    fn l_rh(&self) -> f64 {
+        runs::S5_HARDWARE[self.il]
+    }
+
+    /// Where it is, from the cell: hardware length (plain spans for 0), speed (the grid's top
+    /// speed or not) and the gap.
+    fn where_it_is(&self) -> String {
+        let plain = if self.l_rh() == 0.0 { " (plain spans)" } else { "" };
+        let top = if self.iv + 1 == runs::S5_SPEEDS.len() { ", the grid's top speed" } else { "" };
+        format!(
+            "the largest gap, {} mm, is at L_rh {} m{plain} and {} m/s{top}",
+            fmt_num(self.gap),
+            fmt_num(self.l_rh()),
+            fmt_num(runs::S5_SPEEDS[self.iv])
+        )
+    }
+}
+
 /// S5 with the restitution model (`contact_model` = 2, docs/model.md §3.7), each of 4.4.4's
 /// findings checked on the 54 cells: 1 where the finding holds here, 0 where it does not.
 pub fn s5_restitution(ctx: &Ctx) -> Res<RiskMap> {
@@ -154,10 +193,8 @@ pub fn s5_restitution_with(
     // against the stiffest (L_rh 15 m), over the speeds where either arcs.
     let total = |il: usize| c.t_arcing[il].iter().sum::<f64>();
     let (soft, stiff) = (total(0), total(nl - 1));
-    // Where the largest gap is.
-    let (il_max, iv_max) =
-        all().max_by(|a, b| c.gap[a.0][a.1].total_cmp(&c.gap[b.0][b.1])).unwrap_or((0, 0));
-    let l_max = runs::S5_HARDWARE[il_max];
+    let largest = LargestGap::of(&c.gap);
+    let (il_max, iv_max, l_max) = (largest.il, largest.iv, largest.l_rh());
     let verdict = |b: bool, yes: &str, no: &str| if b { yes.to_string() } else { no.to_string() };
     let mut t = Table::new(
         format!(
@@ -218,9 +255,33 @@ pub fn s5_restitution_with(
         1.0,
         holds(l_max >= 15.0),
         (0.0, 0.0),
-        &verdict(l_max >= 15.0, "", "the largest gap is on plain spans at the top speed, where the head flies far once it has left the wire"),
+        &verdict(l_max >= 15.0, "", &largest.where_it_is()),
     )
     .text(&format!("{prefix}.gap_max"), &format!("largest gap (mm), at L_rh {} m, {} m/s", fmt_num(l_max), fmt_num(speeds[iv_max])), "tens of mm", Some(c.gap[il_max][iv_max]), "");
     let first_loss_plain = speeds.iter().zip(&c.loss[0]).find(|(_, l)| **l > 0.0).map(|(v, _)| *v);
     Ok(RiskMap { table: t, grid_md: grid_markdown(&c), gap: c.gap, first_loss_plain })
+}
+
+#[cfg(test)]
+mod tests {
+    use super::*;
+
+    /// The finding's reason names the cell the grid's largest gap is in, whichever it is.
+    #[test]
+    fn the_largest_gap_is_named_where_the_runs_put_it() {
+        let mut gap = vec![vec![1.0; runs::S5_SPEEDS.len()]; runs::S5_HARDWARE.len()];
+        let il = runs::S5_HARDWARE.iter().position(|l| *l == 10.0).unwrap();
+        gap[il][runs::S5_SPEEDS.len() - 1] = 170.5;
+        let at = LargestGap::of(&gap);
+        assert_eq!((at.il, at.l_rh(), at.gap), (il, 10.0, 170.5));
+        assert_eq!(
+            at.where_it_is(),
+            "the largest gap, 170.5 mm, is at L_rh 10.00 m and 22.00 m/s, the grid's top speed"
+        );
+        gap[0][2] = 200.0;
+        assert_eq!(
+            LargestGap::of(&gap).where_it_is(),
+            "the largest gap, 200.0 mm, is at L_rh 0 m (plain spans) and 16.00 m/s"
+        );
+    }
 }
