@@ -215,6 +215,19 @@ fn quick_validation_report() {
         assert!(md.contains("the design requirement is NOT MET"));
     }
 
+    // E24: the boom damper at the pivot (b3 432000) instead of the wire's c_w keeps the
+    // quasi-static wire in contact at 20 m/s where c_w = 0 alone loses it, at least halves the
+    // dynamic wire's loss there, and today's gains then meet PM ≥ 60°, GM ≥ 6 dB on the dynamic
+    // wire (40.3° without it, E23); the run behind a row is its own summary.
+    let e24 = |case: &str, setting: &str| values[&format!("e24.{case}.{setting}.loss")];
+    assert!(e24("s1_passive_v20", "cw0") > 0.0 && e24("s1_passive_v20", "b3cw0") == 0.0);
+    let (plain, damped) = (e24("dw_s1_v20", "today"), e24("dw_s1_v20", "b3cw0"));
+    assert!(damped <= 0.5 * plain, "dynamic wire, 20 m/s: {damped} vs {plain}");
+    assert!(values["e24.dyn_pm"] >= 60.0 && values["e24.dyn_gm"] >= 6.0);
+    let run = std::fs::read_to_string(out.join("runs/dw_s1_v20_b3cw0/summary.json")).unwrap();
+    let run: Value = serde_json::from_str(&run).unwrap();
+    assert_eq!(run["contact_loss_pct"].as_f64().unwrap(), damped);
+
     // Both wires side by side (issue 12): the dynamic wire's numbers are its own runs', and it
     // is not the quasi-static wire (at 1 m/s the two agree on the mean within 2 %).
     assert!(md.contains("## S1, S4, S5, S6 with both wires"));

@@ -11,6 +11,7 @@
 
 pub mod bounce_cycle;
 pub mod choices;
+pub mod damping;
 pub mod designs;
 pub mod dynamic_wire;
 pub mod loop_gain;
@@ -126,7 +127,7 @@ pub fn validate(args: &ValidateArgs) -> Result<Validation, RunError> {
     std::fs::create_dir_all(&out).map_err(|e| RunError::io(&out, e))?;
     let started = Instant::now();
     let mut specs = runs::specs(args.quick);
-    let mirrored = [dynamic_wire::specs(&specs), choices::specs(&specs)];
+    let mirrored = [dynamic_wire::specs(&specs), choices::specs(&specs), damping::specs(&specs)];
     specs.extend(mirrored.into_iter().flatten());
     let n_runs = specs.len();
     let done = runs::run_all(specs, &out, &args.set, args.quiet)?;
@@ -136,6 +137,7 @@ pub fn validate(args: &ValidateArgs) -> Result<Validation, RunError> {
     let ctx = Ctx { runs: &done, force: &force, position: &position };
     let mut built = build(&ctx).map_err(err)?;
     built.choices.tables.push(designs::section(&ctx, &out).map_err(err)?);
+    built.choices.tables.push(damping::section(&ctx).map_err(err)?);
     let mut figures = Vec::new();
     if !args.no_plots {
         figures =
