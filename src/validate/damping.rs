@@ -115,10 +115,11 @@ pub fn section(ctx: &Ctx) -> Res<Table> {
         p.parameters.insert("b3".into(), toml::Value::Float(B3_BOOM));
     }
     let m = loop_gain::margins(&loop_gain::measure(&damped, &super::designs::excitation())?);
-    let meets = m.phase_margin_deg.is_some_and(|pm| pm >= 60.0)
-        && m.gain_margin_db.is_none_or(|gm| gm >= 6.0);
-    let verdict =
-        if meets { "meets PM ≥ 60°, GM ≥ 6 dB" } else { "NOT MET: PM ≥ 60°, GM ≥ 6 dB" };
+    let verdict = if super::designs::meets(&m) {
+        "meets PM ≥ 60°, GM ≥ 6 dB"
+    } else {
+        "NOT MET: PM ≥ 60°, GM ≥ 6 dB"
+    };
     t.num(
         "e24.dyn_pm",
         "today's gains, dynamic wire, b3 432000: PM (°, measured)",

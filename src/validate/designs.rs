@@ -38,7 +38,7 @@ fn with_gains(loaded: &Loaded, g: &Gains, actuator: i64) -> Loaded {
 }
 
 /// The margins' requirement on a loop: every gain crossover with PM ≥ 60° and GM ≥ 6 dB.
-fn meets(m: &MeasuredMargins) -> bool {
+pub fn meets(m: &MeasuredMargins) -> bool {
     !m.gain_crossovers.is_empty()
         && m.gain_crossovers.iter().all(|(_, pm)| *pm >= PM_MIN)
         && m.gain_margin_db.is_none_or(|gm| gm >= GM_MIN)
