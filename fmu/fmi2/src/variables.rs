@@ -365,6 +365,7 @@ pub const UNITS: &[UnitDef] = &[
     UnitDef { name: "N/s", kg: 1, m: 1, s: -3, rad: 0, display: &[] },
     UnitDef { name: "rad", kg: 0, m: 0, s: 0, rad: 1, display: &[("deg", 57.295_779_513_082_32)] },
     UnitDef { name: "rad/s", kg: 0, m: 0, s: -1, rad: 1, display: &[] },
+    UnitDef { name: "rad/s2", kg: 0, m: 0, s: -2, rad: 1, display: &[] },
     UnitDef { name: "1", kg: 0, m: 0, s: 0, rad: 0, display: &[] },
     UnitDef { name: "m3", kg: 0, m: 3, s: 0, rad: 0, display: &[] },
 ];

@@ -352,6 +352,32 @@ impl Road {
         [[(f0, -df0), (f1, -df1), (f2, -df2)], [(r0, -dr0), (r1, -dr1), (r2, -dr2)]]
     }
 
+    /// The corners of the profile around `x`: (the last at or before `x`, the first after it),
+    /// −∞/+∞ where there is none. A corner is a position where the height or the slope jumps
+    /// (the step; each bump's four ramp ends); between two corners the profile is smooth, so
+    /// a Model Exchange importer's solver is told to stop there (docs/model.md §5.5). The
+    /// smooth and random roads have none.
+    pub fn corners_around(&self, x: f64) -> (f64, f64) {
+        let p = &self.params;
+        let none = (f64::NEG_INFINITY, f64::INFINITY);
+        match p.kind {
+            RoadKind::Smooth | RoadKind::Random => none,
+            RoadKind::Step if x < p.step_x => (f64::NEG_INFINITY, p.step_x),
+            RoadKind::Step => (p.step_x, f64::INFINITY),
+            RoadKind::Bumps if x < p.bump_x => (f64::NEG_INFINITY, p.bump_x),
+            RoadKind::Bumps => {
+                // The same period and offsets as `bump`, so that its switches and these
+                // corners are one rounding apart at most.
+                let s = (x - p.bump_x).rem_euclid(p.bump_spacing);
+                let start = x - s;
+                let third = p.bump_length / 3.0;
+                let offsets = [0.0, third, 2.0 * third, p.bump_length, p.bump_spacing];
+                let next = offsets.iter().position(|&o| o > s).unwrap_or(offsets.len() - 1);
+                (start + offsets[next - 1], start + offsets[next])
+            }
+        }
+    }
+
     /// Trapezoid train (E11): within a period starting at bump_x + i·spacing, with s the
     /// distance into it and l = bump_length/3: up-ramp on [0, l), plateau on [l, 2l), down-ramp
     /// on [2l, 3l), flat road from 3l to the next bump. Nothing before bump_x.
@@ -476,6 +502,30 @@ mod tests {
         assert_eq!(r.slope(11.0), 0.0);
         assert!(close(r.slope(12.0), -0.05));
         assert_eq!(r.slope(13.0), 0.0);
+    }
+
+    #[test]
+    fn corners_are_where_the_profile_switches() {
+        let inf = f64::INFINITY;
+        assert_eq!(road(RoadKind::Smooth).corners_around(3.0), (-inf, inf));
+        assert_eq!(road(RoadKind::Random).corners_around(3.0), (-inf, inf));
+        let step = road(RoadKind::Step);
+        assert_eq!(step.corners_around(9.9), (-inf, 10.0));
+        assert_eq!(step.corners_around(10.0), (10.0, inf));
+        let bumps = road(RoadKind::Bumps);
+        assert_eq!(bumps.corners_around(5.0), (-inf, 10.0));
+        assert_eq!(bumps.corners_around(10.0), (10.0, 11.0));
+        assert_eq!(bumps.corners_around(11.5), (11.0, 12.0));
+        assert_eq!(bumps.corners_around(12.5), (12.0, 13.0));
+        assert_eq!(bumps.corners_around(20.0), (13.0, 30.0));
+        assert_eq!(bumps.corners_around(30.0), (30.0, 31.0));
+        // Between two corners the slope is one value: the profile is smooth there.
+        for x in [5.0, 10.2, 11.3, 12.9, 17.0, 30.5, 10_011.5] {
+            let (a, b) = bumps.corners_around(x);
+            let ends = [a.max(x - 50.0) + 1e-9, b.min(x + 50.0) - 1e-9];
+            assert_eq!(bumps.slope(ends[0]), bumps.slope(ends[1]), "x = {x}: [{a}, {b})");
+            assert!(a <= x && x < b);
+        }
     }
 
     #[test]

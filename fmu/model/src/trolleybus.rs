@@ -149,6 +149,14 @@ pub struct TrolleybusOutputs {
     pub z0f: f64,
     /// Road under the rear tyre, m.
     pub z0r: f64,
+    /// The remaining states' rates and accelerations (ż1f, ż1r, ż2; z̈1f, z̈1r, β̈2): the
+    /// derivatives a Model Exchange importer integrates (docs/model.md §5.5).
+    pub v1f: f64,
+    pub v1r: f64,
+    pub v2: f64,
+    pub a1f: f64,
+    pub a1r: f64,
+    pub alpha2: f64,
 }
 
 /// The road seen by both tyres: heights and their time rates v·road'(x) (§5.3).
@@ -344,8 +352,53 @@ pub fn outputs(
         out.w2 = s.w2;
         out.z1f = s.z1f;
         out.z1r = s.z1r;
+        (out.v1f, out.v1r, out.v2) = (s.v1f, s.v1r, s.v2);
+        (out.a1f, out.a1r, out.alpha2) = (d[2], d[4], d[8]);
     }
     out
+}
+
+/// Where the front and the rear tyre meet the road with the head at `x` (module doc).
+pub fn tyre_positions(p: &TrolleybusParams, x: f64) -> [f64; 2] {
+    let front = x + p.d_head_front;
+    [front, front - p.wheelbase()]
+}
+
+/// The road's smooth stretch under each tyre (front, rear): the corners before and after it
+/// ([`Road::corners_around`]), the discrete state of the Model Exchange side. At a corner
+/// the tyre is counted on the side it moves to (travel speed `v`), so that right after the
+/// event that crossed it the indicators of [`road_indicators`] are back inside.
+pub fn road_stretches(p: &TrolleybusParams, road: &Road, x: f64, v: f64) -> [(f64, f64); 2] {
+    tyre_positions(p, x).map(|at| {
+        let (before, after) = road.corners_around(at);
+        if v < 0.0 && at == before {
+            (road.corners_around(before - before.abs().max(1.0) * f64::EPSILON).0, before)
+        } else {
+            (before, after)
+        }
+    })
+}
+
+/// The four event indicators of the road (docs/model.md §5.5): for each tyre (front, rear),
+/// its position less the corner ahead (< 0 on the stretch) and less the corner behind (> 0 on
+/// it); where there is no corner, a constant of the inside sign. A sign change is a tyre
+/// crossing a corner of the profile, where the tyre force stops being smooth. With
+/// `suspension = false` the road is not felt: no events.
+pub fn road_indicators(p: &TrolleybusParams, stretches: &[(f64, f64); 2], x: f64) -> [f64; 4] {
+    let at = tyre_positions(p, x);
+    let gap = |corner: f64, at: f64, outside: f64| {
+        if p.suspension && corner.is_finite() {
+            at - corner
+        } else {
+            -outside
+        }
+    };
+    [
+        gap(stretches[0].1, at[0], 1.0),
+        gap(stretches[0].0, at[0], -1.0),
+        gap(stretches[1].1, at[1], 1.0),
+        gap(stretches[1].0, at[1], -1.0),
+    ]
 }
 
 #[cfg(test)]

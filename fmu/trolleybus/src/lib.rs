@@ -1,12 +1,16 @@
 //! The HalfTrolleybus FMU (docs/model.md §5): the half vehicle on its suspension over a road profile,
 //! travelling at the input speed and carrying the pantograph's force on its roof.
 
-use actccs_fmi2::{declare_variables, Context, Model, ModelError, ModelInfo, StepError, Variable};
+use actccs_fmi2::{
+    declare_variables, Context, EventUpdate, MeInfo, Model, ModelError, ModelInfo, StepError,
+    Variable,
+};
 use actccs_fmu_glue::{lookup, parameters};
 use actccs_model::integrator::SolverParams;
 use actccs_model::road::{Road, RoadParams, ShiftCache};
 use actccs_model::trolleybus::{
-    outputs, step, TrolleybusOutputs, TrolleybusParams, TrolleybusState, DEFAULT_SPEED,
+    outputs, road_indicators, road_stretches, step, TrolleybusOutputs, TrolleybusParams,
+    TrolleybusState, DEFAULT_SPEED,
 };
 use serde::{Deserialize, Serialize};
 
@@ -31,6 +35,15 @@ declare_variables! {
         Z1r = Variable::output("z1r").unit("m").describe("Rear axle displacement"),
         Z0f = Variable::output("z0f").unit("m").describe("Road height under the front tyre"),
         Z0r = Variable::output("z0r").unit("m").describe("Road height under the rear tyre"),
+        // The remaining states and derivatives of Model Exchange (docs/model.md §5.5), after
+        // the Co-Simulation variables so that their value references stay as they were; in
+        // the order of the state vector's derivatives.
+        V1f = Variable::local("v1f").unit("m/s").describe("Front axle velocity"),
+        A1f = Variable::local("a1f").unit("m/s2").describe("Front axle acceleration"),
+        V1r = Variable::local("v1r").unit("m/s").describe("Rear axle velocity"),
+        A1r = Variable::local("a1r").unit("m/s2").describe("Rear axle acceleration"),
+        V2 = Variable::local("v2").unit("m/s").describe("Body velocity at the centre of gravity"),
+        Alpha2 = Variable::local("alpha2").unit("rad/s2").describe("Body pitch acceleration"),
     }
 }
 
@@ -42,6 +55,9 @@ pub struct TrolleybusFmu {
     /// Derived from the road, the speed and the step: not part of an FMU state.
     #[serde(skip)]
     shifts: ShiftCache,
+    /// Model Exchange's discrete state: the smooth stretch of road under each tyre (front,
+    /// rear), updated at events only ([`road_stretches`]).
+    stretches: [(f64, f64); 2],
 }
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -65,6 +81,11 @@ impl Setup {
     /// is decoded from an FMU state).
     fn validate(&self) -> Result<(), ModelError> {
         Ok(self.params.validate()?)
+    }
+
+    /// The road's stretches under the tyres for `state` at the input speed.
+    fn stretches(&self, ctx: &Context<'_>, state: &TrolleybusState) -> [(f64, f64); 2] {
+        road_stretches(&self.params, &self.road, state.x, ctx.values.real(Var::V))
     }
 
     fn publish(&self, ctx: &mut Context<'_>, state: &TrolleybusState) {
@@ -91,6 +112,12 @@ actccs_fmu_glue::output_copy! {
             Var::Z1r => z1r,
             Var::Z0f => z0f,
             Var::Z0r => z0r,
+            Var::V1f => v1f,
+            Var::A1f => a1f,
+            Var::V1r => v1r,
+            Var::A1r => a1r,
+            Var::V2 => v2,
+            Var::Alpha2 => alpha2,
         }
     )
 }
@@ -107,8 +134,68 @@ impl Model for TrolleybusFmu {
         // Displacements are measured from static equilibrium (docs/model.md 5.2): all start at zero.
         self.state = TrolleybusState::initial(&setup.params);
         setup.publish(ctx, &self.state);
+        self.stretches = setup.stretches(ctx, &self.state);
         self.setup = Some(setup);
         Ok(())
+    }
+
+    /// The nine states of §5.2 and the road's corners under both tyres as four indicators
+    /// (docs/model.md §5.5).
+    const MODEL_EXCHANGE: Option<MeInfo> = Some(MeInfo {
+        // In the order of their derivatives in the table (ModelStructure lists them so).
+        states: &[
+            ("x", "v_travel"),
+            ("v2", "a2"),
+            ("beta2", "w2"),
+            ("z1f", "v1f"),
+            ("v1f", "a1f"),
+            ("z1r", "v1r"),
+            ("v1r", "a1r"),
+            ("z2", "v2"),
+            ("w2", "alpha2"),
+        ],
+        event_indicators: 4,
+        // x runs over tens of metres, the suspension moves by centimetres at 0.1 m/s and
+        // 0.01 rad/s (docs/model.md §5.5).
+        nominals: &[10.0, 0.1, 0.01, 0.01, 0.1, 0.01, 0.1, 0.01, 0.01],
+    });
+
+    fn me_evaluate(
+        &mut self,
+        ctx: &mut Context<'_>,
+        _time: f64,
+        indicators: &mut [f64],
+    ) -> Result<(), ModelError> {
+        let setup =
+            self.setup.as_ref().ok_or_else(|| ModelError::new("evaluating before initialization"))?;
+        let v = &ctx.values;
+        self.state = TrolleybusState {
+            x: v.real(Var::X),
+            z1f: v.real(Var::Z1f),
+            v1f: v.real(Var::V1f),
+            z1r: v.real(Var::Z1r),
+            v1r: v.real(Var::V1r),
+            z2: v.real(Var::Z2),
+            v2: v.real(Var::V2),
+            beta2: v.real(Var::Beta2),
+            w2: v.real(Var::W2),
+            x_carry: 0.0,
+        };
+        setup.publish(ctx, &self.state);
+        indicators.copy_from_slice(&road_indicators(&setup.params, &self.stretches, self.state.x));
+        Ok(())
+    }
+
+    /// A tyre crossed a corner (or the importer starts): the stretches under the tyres now.
+    fn me_event_update(
+        &mut self,
+        ctx: &mut Context<'_>,
+        _time: f64,
+    ) -> Result<EventUpdate, ModelError> {
+        let setup =
+            self.setup.as_ref().ok_or_else(|| ModelError::new("event before initialization"))?;
+        self.stretches = setup.stretches(ctx, &self.state);
+        Ok(EventUpdate::default())
     }
 
     fn check_restored(&self) -> Result<(), ModelError> {
