@@ -46,8 +46,13 @@ CASES = {
         "start": {"init_static": False, "K_wire": 0.0, "F_applied": 0.0},
         "stop": 2.5,
     },
+    "HalfTrolleybus": {
+        "states": ["x", "v2", "beta2", "z1f", "v1f", "z1r", "v1r", "z2", "w2"],
+        "start": {"road": 2},
+        "stop": 1.0,
+    },
 }
-CO_SIMULATION_ONLY = ("Catenary", "HalfTrolleybus", "PAIController")
+CO_SIMULATION_ONLY = ("Catenary", "PAIController")
 
 
 def on_grid(result, names, stop):
@@ -219,3 +224,91 @@ def test_pantograph_with_an_input_step_matches_co_simulation():
         assert scale > 1e-3, f"{n} moves: max |{n}| = {scale}"
         worst = np.max(np.abs(a[n] - b[n]))
         assert worst <= REL * scale, f"{n}: ME and CS differ by {worst} (scale {scale})"
+
+
+@pytest.fixture(scope="module")
+def trolleybus_runs():
+    path = str(fmu_file("HalfTrolleybus"))
+    case = CASES["HalfTrolleybus"]
+    names = case["states"]
+    return {
+        "path": path,
+        "case": case,
+        "me": me_run(path, case, names),
+        "cs_fine": cs_run(path, case, 1e-6, names),
+        "cs_coarse": cs_run(path, case, 1e-5, names),
+    }
+
+
+def bump_corner_events(md, stop):
+    """When the tyres reach the corners of the bumps (the ramps' ends, every bump_spacing from
+    bump_x) at the travel speed v, in closed form from the FMU's own start values."""
+    start = {v.name: float(v.start) for v in md.modelVariables if v.start is not None
+             and v.type == "Real"}
+    v, x0, front = start["v"], start["x0"], start["d_head_front"]
+    first, length, spacing = start["bump_x"], start["bump_length"], start["bump_spacing"]
+    times = []
+    for tyre in (front, front - start["Lf"] - start["Lr"]):
+        for k in range(int((x0 + tyre + v * stop - first) // spacing) + 1):
+            for o in (0.0, length / 3, 2 * length / 3, length):
+                t = (first + k * spacing + o - tyre - x0) / v
+                if 0.0 < t < stop:
+                    times.append(t)
+    return sorted(times)
+
+
+def test_trolleybus_events_are_the_tyres_at_the_road_corners(trolleybus_runs):
+    """The bumps' ramps start and end under each tyre: a state event at each (the road's
+    slope jumps there), where the closed form puts it."""
+    r = trolleybus_runs
+    expected = bump_corner_events(read_model_description(r["path"]), r["case"]["stop"])
+    got = event_times(r["me"])
+    assert len(expected) == 8 and len(got) == len(expected), f"{expected} vs {got}"
+    assert np.max(np.abs(np.array(expected) - got)) <= EVENT_TIME, f"{expected} vs {got}"
+
+
+def test_trolleybus_cvode_matches_co_simulation(trolleybus_runs):
+    """Over the run the tolerance is 1e-6 of
+    each state's magnitude plus the CS run's own error where RK4 steps over a corner (first
+    order there: |CS(1e-5) - CS(1e-6)| measured ten times |CS(1e-6) - ME|), estimated as for
+    the pantograph by |CS(1e-5) - CS(1e-6)|."""
+    r = trolleybus_runs
+    case, states = r["case"], r["case"]["states"]
+    times, me = on_grid(r["me"], states, case["stop"])
+    _, fine = on_grid(r["cs_fine"], states, case["stop"])
+    _, coarse = on_grid(r["cs_coarse"], states, case["stop"])
+    for n in states:
+        scale = np.max(np.abs(fine[n]))
+        assert scale > 1e-3, f"{n} moves: max |{n}| = {scale}"
+        allowed = REL * scale + np.abs(coarse[n] - fine[n])
+        excess = np.abs(me[n] - fine[n]) - allowed
+        k = int(np.argmax(excess))
+        assert excess[k] <= 0.0, (
+            f"{n} at t = {times[k]}: ME {me[n][k]}, CS {fine[n][k]}, allowed {allowed[k]}")
+        # The CS error bound is not what lets ME pass: the fine CS run alone is within 1e-6.
+        worst = np.max(np.abs(me[n] - fine[n]))
+        assert worst <= REL * scale, f"{n}: ME and CS(1e-6) differ by {worst} (scale {scale})"
+
+
+def test_trolleybus_actccs_model_exchange_matches_cvode(trolleybus_runs, actccs_bin, tmp_path):
+    r = trolleybus_runs
+    case, states = r["case"], r["case"]["states"]
+    csv = tmp_path / "ours.csv"
+    sets = []
+    for k, v in case["start"].items():
+        sets += ["--set", f"{k}={v}"]
+    p = subprocess.run([str(actccs_bin), "simulate", r["path"], "--fmi-type", "model-exchange",
+                        "--rtol", str(RTOL), "--stop-time", str(case["stop"]), "--step", str(STEP),
+                        "--outputs", ",".join(states), "--output-file", str(csv), "--quiet", *sets],
+                       capture_output=True, text=True, timeout=300)
+    assert p.returncode == 0, p.stderr
+    ours = read_csv(str(csv))
+    _, a = on_grid(ours, states, case["stop"])
+    _, b = on_grid(r["me"], states, case["stop"])
+    for n in states:
+        scale = np.max(np.abs(b[n]))
+        worst = np.max(np.abs(a[n] - b[n]))
+        assert worst <= REL * scale, f"{n}: actccs vs CVode differ by {worst} (scale {scale})"
+    ev_a, ev_b = event_times(ours), event_times(r["me"])
+    assert len(ev_a) == len(ev_b) == 8, f"{ev_a} vs {ev_b}"
+    assert np.max(np.abs(ev_a - ev_b)) <= EVENT_TIME

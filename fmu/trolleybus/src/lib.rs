@@ -166,8 +166,10 @@ impl Model for TrolleybusFmu {
         _time: f64,
         indicators: &mut [f64],
     ) -> Result<(), ModelError> {
-        let setup =
-            self.setup.as_ref().ok_or_else(|| ModelError::new("evaluating before initialization"))?;
+        let setup = self
+            .setup
+            .as_ref()
+            .ok_or_else(|| ModelError::new("evaluating before initialization"))?;
         let v = &ctx.values;
         self.state = TrolleybusState {
             x: v.real(Var::X),
