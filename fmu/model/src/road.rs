@@ -355,7 +355,7 @@ impl Road {
     /// The corners of the profile around `x`: (the last at or before `x`, the first after it),
     /// −∞/+∞ where there is none. A corner is a position where the height or the slope jumps
     /// (the step; each bump's four ramp ends); between two corners the profile is smooth, so
-    /// a Model Exchange importer's solver is told to stop there (docs/model.md §5.5). The
+    /// a Model Exchange importer's solver is told to stop there (docs/model.md §5.4). The
     /// smooth and random roads have none.
     pub fn corners_around(&self, x: f64) -> (f64, f64) {
         let p = &self.params;

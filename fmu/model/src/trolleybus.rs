@@ -150,7 +150,7 @@ pub struct TrolleybusOutputs {
     /// Road under the rear tyre, m.
     pub z0r: f64,
     /// The remaining states' rates and accelerations (ż1f, ż1r, ż2; z̈1f, z̈1r, β̈2): the
-    /// derivatives a Model Exchange importer integrates (docs/model.md §5.5).
+    /// derivatives a Model Exchange importer integrates (docs/model.md §5.4).
     pub v1f: f64,
     pub v1r: f64,
     pub v2: f64,
@@ -379,7 +379,7 @@ pub fn road_stretches(p: &TrolleybusParams, road: &Road, x: f64, v: f64) -> [(f6
     })
 }
 
-/// The four event indicators of the road (docs/model.md §5.5): for each tyre (front, rear),
+/// The four event indicators of the road (docs/model.md §5.4): for each tyre (front, rear),
 /// its position less the corner ahead (< 0 on the stretch) and less the corner behind (> 0 on
 /// it); where there is no corner, a constant of the inside sign. A sign change is a tyre
 /// crossing a corner of the profile, where the tyre force stops being smooth. With

@@ -35,7 +35,7 @@ declare_variables! {
         Z1r = Variable::output("z1r").unit("m").describe("Rear axle displacement"),
         Z0f = Variable::output("z0f").unit("m").describe("Road height under the front tyre"),
         Z0r = Variable::output("z0r").unit("m").describe("Road height under the rear tyre"),
-        // The remaining states and derivatives of Model Exchange (docs/model.md §5.5), after
+        // The remaining states and derivatives of Model Exchange (docs/model.md §5.4), after
         // the Co-Simulation variables so that their value references stay as they were; in
         // the order of the state vector's derivatives.
         V1f = Variable::local("v1f").unit("m/s").describe("Front axle velocity"),
@@ -140,7 +140,7 @@ impl Model for TrolleybusFmu {
     }
 
     /// The nine states of §5.2 and the road's corners under both tyres as four indicators
-    /// (docs/model.md §5.5).
+    /// (docs/model.md §5.4).
     const MODEL_EXCHANGE: Option<MeInfo> = Some(MeInfo {
         // In the order of their derivatives in the table (ModelStructure lists them so).
         states: &[
@@ -156,7 +156,7 @@ impl Model for TrolleybusFmu {
         ],
         event_indicators: 4,
         // x runs over tens of metres, the suspension moves by centimetres at 0.1 m/s and
-        // 0.01 rad/s (docs/model.md §5.5).
+        // 0.01 rad/s (docs/model.md §5.4).
         nominals: &[10.0, 0.1, 0.01, 0.01, 0.1, 0.01, 0.1, 0.01, 0.01],
     });
 
