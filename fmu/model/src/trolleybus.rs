@@ -564,6 +564,34 @@ mod tests {
     }
 
     #[test]
+    fn road_indicators_change_sign_at_the_corners_under_each_tyre() {
+        let p = TrolleybusParams::default();
+        let road =
+            Road::new(&RoadParams { kind: RoadKind::Bumps, ..RoadParams::default() }).unwrap();
+        let inf = f64::INFINITY;
+        // Head at 0: front tyre at 9.4 m before the first bump (10 m), rear at 3.4 m.
+        let st = road_stretches(&p, &road, 0.0, 20.0);
+        assert_eq!(st, [(-inf, 10.0), (-inf, 10.0)]);
+        let before = road_indicators(&p, &st, 0.0);
+        assert!((before[0] + 0.6).abs() < 1e-12 && (before[2] + 6.6).abs() < 1e-12);
+        assert_eq!((before[1], before[3]), (1.0, 1.0), "no corner behind: a positive constant");
+        // Past 10 m the front tyre's indicator ahead is positive: the event; after the update
+        // the tyre is on [10, 11) and all four are back on their inside sides.
+        let after = road_indicators(&p, &st, 0.6 + 1e-9);
+        assert!(after[0] > 0.0 && after[2] < 0.0);
+        // At the corner itself, moving forward: the stretch ahead; moving back: the one behind.
+        let st = road_stretches(&p, &road, 0.6, 20.0);
+        assert_eq!(st[0], (10.0, 11.0));
+        assert_eq!(road_stretches(&p, &road, 0.6, -20.0)[0], (-inf, 10.0));
+        assert_eq!(road_stretches(&p, &road, 1.6, -20.0)[0], (10.0, 11.0));
+        let z = road_indicators(&p, &st, 0.6 + 0.5);
+        assert!(z[0] < 0.0 && z[1] > 0.0 && z[2] < 0.0 && z[3] > 0.0, "{z:?}");
+        // Without suspension the road is not felt: constants, no events.
+        let off = TrolleybusParams { suspension: false, ..p };
+        assert_eq!(road_indicators(&off, &st, 0.6 + 0.5), [-1.0, 1.0, -1.0, 1.0]);
+    }
+
+    #[test]
     fn validation_names_the_variable() {
         let bad = |p: TrolleybusParams| p.validate().unwrap_err().message;
         let d = TrolleybusParams::default();
