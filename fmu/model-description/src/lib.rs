@@ -314,9 +314,15 @@ fn write<M: Model>() -> std::io::Result<String> {
         table.iter().enumerate().filter(|(_, v)| v.causality == Causality::Output).collect();
     if !outputs.is_empty() {
         open(&mut w, "Outputs", &[])?;
+        // With Model Exchange the knowns of an output are the inputs and the continuous states
+        // (FMI 2.0 §2.2.8); the tables do not say which states an output reads, so every state
+        // is listed, which is conservative (an empty list would claim it reads none).
+        let states = structure.iter().map(|(x, _)| *x);
         for (i, v) in &outputs {
             let mut deps: Vec<usize> = v.depends_on.iter().filter_map(|d| index_of(d)).collect();
+            deps.extend(states.clone());
             deps.sort_unstable();
+            deps.dedup();
             let deps: Vec<String> = deps.iter().map(usize::to_string).collect();
             empty(
                 &mut w,
