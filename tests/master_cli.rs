@@ -1329,4 +1329,8 @@ fn bench_says_what_each_time_measures() {
     }
     let row = all.lines().find(|l| l.starts_with("| 1 |")).expect("row 1");
     assert!(row.contains("(whole run)"), "{row}");
+    // Issue 25: Model Exchange against Co-Simulation, a measured ratio.
+    let row = all.lines().find(|l| l.starts_with("| 9 |")).expect("row 9");
+    let ratio: f64 = row.split('|').nth(5).and_then(|c| c.trim().parse().ok()).expect(row);
+    assert!(row.contains("Model Exchange") && ratio > 0.0, "{row}");
 }

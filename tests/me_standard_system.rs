@@ -84,8 +84,8 @@ fn the_system_with_model_exchange_units_equals_the_co_simulation_within_the_solv
     // The states behind it: the head and the roof, every sample within 1e-3 of their range.
     for name in ["pantograph.z_head", "trolleybus.z_base", "trolleybus.beta2"] {
         let (a, b) = (column(&header, &cs, name), column(&header, &me, name));
-        let range = a.iter().cloned().fold(f64::MIN, f64::max)
-            - a.iter().cloned().fold(f64::MAX, f64::min);
+        let range =
+            a.iter().cloned().fold(f64::MIN, f64::max) - a.iter().cloned().fold(f64::MAX, f64::min);
         assert!(range > 0.0, "{name} does not move: the suspension is off?");
         let worst = a.iter().zip(&b).map(|(x, y)| (x - y).abs()).fold(0.0, f64::max);
         assert!(worst <= 1e-3 * range, "{name}: {worst} over a range of {range}");

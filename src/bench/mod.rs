@@ -105,6 +105,9 @@ pub struct Results {
     /// The same run with our FMI 3.0 FMUs (`fmi_version=3`, target/fmu3) over FMI 2.0's
     /// (issue 24: at most 1.05).
     pub fmi3_over_fmi2: f64,
+    /// The same run with the Pantograph and the HalfTrolleybus imported as Model Exchange (the
+    /// master's BDF integrates them) over all Co-Simulation (issue 25: measured, no target).
+    pub model_exchange_over_co_simulation: f64,
     pub libcosim_over_ours: Option<f64>,
     pub fmpy_over_ours: Option<f64>,
     pub ecos_over_ours: Option<f64>,
@@ -127,6 +130,9 @@ pub struct Timings {
     pub ours_run_dynamic_wire: Timing,
     /// `ours_run` with our FMI 3.0 FMUs (`fmi_version=3`).
     pub ours_run_fmi3: Timing,
+    /// `ours_run` with the Pantograph and HalfTrolleybus as Model Exchange
+    /// (`instances.<name>.fmi_type = "model-exchange"`).
+    pub ours_run_model_exchange: Timing,
     /// `run` as `actccs run --no-plots` does it by default: a CSV row every step.
     pub ours_run_csv_every_step: Timing,
     /// Ratio 1, the limit: the co-simulation's arithmetic without FMI (`bench::limit`).
@@ -300,6 +306,11 @@ pub fn bench(args: &BenchArgs) -> Result<Results, String> {
     let dynamic_wire =
         load(&[format!("output_interval={span}"), "catenary.wire_model=1".to_string()])?;
     let fmi3 = load(&[format!("output_interval={span}"), "fmi_version=3".to_string()])?;
+    let model_exchange = load(&[
+        format!("output_interval={span}"),
+        "instances.pantograph.fmi_type=\"model-exchange\"".to_string(),
+        "instances.trolleybus.fmi_type=\"model-exchange\"".to_string(),
+    ])?;
     let with_csv = load(&[])?;
     let jacobi = load(&["algorithm=\"jacobi\"".to_string()])?;
     let gauss_seidel = load(&["algorithm=\"gauss-seidel\"".to_string()])?;
@@ -320,7 +331,8 @@ pub fn bench(args: &BenchArgs) -> Result<Results, String> {
     ));
 
     // Ratio 1 and the master's own times, interleaved so that load changes hit all alike.
-    let (mut dyn_t, mut fmi3_t) = (Vec::<(f64, f64)>::new(), Vec::<(f64, f64)>::new());
+    let (mut dyn_t, mut fmi3_t, mut me_t) =
+        (Vec::<(f64, f64)>::new(), Vec::<(f64, f64)>::new(), Vec::<(f64, f64)>::new());
     let (mut run_t, mut csv_t, mut limit_t, mut accuracy_t, mut mono_ref_t) = (
         Vec::<(f64, f64)>::new(),
         Vec::<(f64, f64)>::new(),
@@ -333,6 +345,7 @@ pub fn bench(args: &BenchArgs) -> Result<Results, String> {
         run_t.push(measure::time_run(&stats_only)?);
         dyn_t.push(measure::time_run(&dynamic_wire)?);
         fmi3_t.push(measure::time_run(&fmi3)?);
+        me_t.push(measure::time_run(&model_exchange)?);
         limit_t.push(measure::time_in_process(&stats_only, fine_step, InProcess::Limit)?);
         accuracy_t.push(measure::time_in_process(
             &stats_only,
@@ -364,6 +377,7 @@ pub fn bench(args: &BenchArgs) -> Result<Results, String> {
         ours_run,
         ours_run_dynamic_wire: Timing::from_samples(&dyn_t),
         ours_run_fmi3: Timing::from_samples(&fmi3_t),
+        ours_run_model_exchange: Timing::from_samples(&me_t),
         limit,
         accuracy_reference: Timing::from_samples(&accuracy_t),
         monolithic_reference: Timing::from_samples(&mono_ref_t),
@@ -513,6 +527,8 @@ pub fn bench(args: &BenchArgs) -> Result<Results, String> {
         accuracy_reference_over_limit: timings.accuracy_reference.best / timings.limit.best,
         dynamic_wire_over_quasi_static: timings.ours_run_dynamic_wire.best / timings.ours_run.best,
         fmi3_over_fmi2: timings.ours_run_fmi3.best / timings.ours_run.best,
+        model_exchange_over_co_simulation: timings.ours_run_model_exchange.best
+            / timings.ours_run.best,
         libcosim_over_ours: ratio(
             timings.libcosim.as_ref().map(|t| t.best),
             timings.ours_master_jacobi.best,

@@ -169,6 +169,14 @@ pub fn ratio_table(r: &Results) -> String {
         whole_run(t.ours_run_fmi3.best),
         whole_run(t.ours_run.best),
     );
+    // Issue 25: what the master's BDF on the Model Exchange side costs beside the FMUs' RK4.
+    let _ = writeln!(
+        out,
+        "| 9 | the same run with the Pantograph and HalfTrolleybus as Model Exchange (`instances.<name>.fmi_type`, the master's BDF) / Co-Simulation | {} | {} | {:.2} | — | measured |",
+        whole_run(t.ours_run_model_exchange.best),
+        whole_run(t.ours_run.best),
+        r.model_exchange_over_co_simulation
+    );
     out
 }
 

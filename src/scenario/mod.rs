@@ -308,7 +308,8 @@ pub fn from_text(
     Ok(loaded)
 }
 
-/// `--set instance.parameter=value` or `--set key=value` (a scenario key). The value is read as
+/// `--set instance.parameter=value`, `--set instances.<name>.<key>=value` (an instance's own
+/// key: `fmi_type`, `solver`, ...) or `--set key=value` (a scenario key). The value is read as
 /// TOML (`2`, `0.5`, `true`, `"text"`); anything that is not TOML is taken as a string.
 pub fn apply_override(table: &mut toml::Table, assignment: &str) -> Result<(), String> {
     let (key, raw) = assignment.split_once('=').ok_or_else(|| {
@@ -316,25 +317,19 @@ pub fn apply_override(table: &mut toml::Table, assignment: &str) -> Result<(), S
     })?;
     let key = key.trim();
     let value = parse_value(raw.trim());
+    if let Some(instance_key) = key.strip_prefix("instances.") {
+        let (instance, name) = instance_key.split_once('.').ok_or_else(|| {
+            format!("--set {assignment}: expected instances.<instance>.<key>=VALUE")
+        })?;
+        instance_table(table, assignment, instance)?.insert(name.to_string(), value);
+        return Ok(());
+    }
     match key.split_once('.') {
         None => {
             table.insert(key.to_string(), value);
         }
         Some((instance, parameter)) => {
-            let instances = table
-                .get_mut("instances")
-                .and_then(toml::Value::as_table_mut)
-                .ok_or_else(|| format!("--set {assignment}: the scenario has no instances"))?;
-            let known: Vec<_> = instances.keys().cloned().collect();
-            let spec = instances.get_mut(instance).and_then(toml::Value::as_table_mut).ok_or_else(
-                || {
-                    format!(
-                        "--set {assignment}: unknown instance '{instance}' (instances: {})",
-                        known.join(", ")
-                    )
-                },
-            )?;
-            let parameters = spec
+            let parameters = instance_table(table, assignment, instance)?
                 .entry("parameters")
                 .or_insert_with(|| toml::Value::Table(toml::Table::new()))
                 .as_table_mut()
@@ -345,6 +340,25 @@ pub fn apply_override(table: &mut toml::Table, assignment: &str) -> Result<(), S
         }
     }
     Ok(())
+}
+
+/// The table of `[instances.<instance>]`, or the error naming the instances there are.
+fn instance_table<'t>(
+    table: &'t mut toml::Table,
+    assignment: &str,
+    instance: &str,
+) -> Result<&'t mut toml::Table, String> {
+    let instances = table
+        .get_mut("instances")
+        .and_then(toml::Value::as_table_mut)
+        .ok_or_else(|| format!("--set {assignment}: the scenario has no instances"))?;
+    let known: Vec<_> = instances.keys().cloned().collect();
+    instances.get_mut(instance).and_then(toml::Value::as_table_mut).ok_or_else(|| {
+        format!(
+            "--set {assignment}: unknown instance '{instance}' (instances: {})",
+            known.join(", ")
+        )
+    })
 }
 
 fn parse_value(raw: &str) -> toml::Value {
@@ -665,6 +679,22 @@ fmu = "Catenary"
         ));
         let e = parse(MINIMAL, "t.toml", &["nobody.x=1".into()]).unwrap_err();
         assert!(e.message.contains("unknown instance 'nobody'"), "{e}");
+    }
+
+    #[test]
+    fn instances_keys_set_an_instances_own_keys_not_its_parameters() {
+        let sets = ["instances.trolleybus.fmi_type=model-exchange".to_string()];
+        let s = parse(MINIMAL, "t.toml", &sets).unwrap();
+        let trolleybus = &s.instances["trolleybus"];
+        assert_eq!(trolleybus.fmi_type.as_deref(), Some("model-exchange"));
+        assert!(!trolleybus.parameters.contains_key("fmi_type"));
+        let e = parse(MINIMAL, "t.toml", &["instances.nobody.fmi_type=x".into()]).unwrap_err();
+        assert!(e.message.contains("unknown instance 'nobody'"), "{e}");
+        let e = parse(MINIMAL, "t.toml", &["instances.catenary=1".into()]).unwrap_err();
+        assert!(e.message.contains("instances.<instance>.<key>"), "{e}");
+        // A key the instance table does not have is refused as the file's own would be.
+        let e = parse(MINIMAL, "t.toml", &["instances.catenary.bogus=1".into()]).unwrap_err();
+        assert!(e.message.contains("bogus"), "{e}");
     }
 
     #[test]
