@@ -1,4 +1,4 @@
-//! [`FmuState`], the importer's handle of a saved FMU state, and [`StateBook`], the list of the
+//! [`FmuState`], the importer's handle of a saved FMU state, and `StateBook`, the list of the
 //! states one instance made: shared by the FMI 2.0 [`crate::import::Slave`] and the FMI 3.0
 //! [`crate::import::fmi3::Slave3`], so that a state is only ever given back to the instance
 //! that made it, whichever standard (fmi2FMUstate and fmi3FMUState are both `void*`).
