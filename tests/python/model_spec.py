@@ -15,7 +15,7 @@ G = 9.8  # m/s², docs/model.md §1 (E2: the table's 9.18 is a misprint)
 
 #: §3.5 defaults.
 CATENARY = dict(span_length=30.0, tension=1.0e4, rho=0.95, k_min=1000.0, k_max=3000.0,
-                H_cw=5.5, c_w=120.0, support_width=0.5)
+                H_cw=5.5, c_w=0.0, support_width=0.5)
 
 
 def sag_coefficient(rho=CATENARY["rho"], tension=CATENARY["tension"]):
@@ -107,7 +107,7 @@ def contact_law(zc, dzc, kc, z_head, v_head, f_static, v, c_w=CATENARY["c_w"], h
 # --- §4 Pantograph ----------------------------------------------------------------------------
 
 #: §4.1 defaults.
-PANTOGRAPH = dict(m3=120.0, k3=24000.0, b3=150.0, m4=4.0, k4=7000.0, b4=30.0, L_pb=6.0,
+PANTOGRAPH = dict(m3=120.0, k3=24000.0, b3=432000.0, m4=4.0, k4=7000.0, b4=30.0, L_pb=6.0,
                   d_kp=0.1, d_bp=0.1, d_ap=0.5, H_pt=3.5, L_prl=0.125, L_prv=0.40, H_cw=5.5,
                   F_uplift=89.0)
 

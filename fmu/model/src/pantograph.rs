@@ -31,8 +31,11 @@ crate::parameters! {
         pub m3: f64 = Param::real("m3", 120.0).unit("kg").positive().describe("Boom mass"),
         /// Boom spring stiffness (N/m), acting at d_kp from the pivot.
         pub k3: f64 = Param::real("k3", 24000.0).unit("N/m").positive().describe("Boom spring stiffness"),
-        /// Boom damper (N·s/m), acting at d_bp from the pivot.
-        pub b3: f64 = Param::real("b3", 150.0).unit("N.s/m").non_negative().describe("Boom damper"),
+        /// Boom damper (N·s/m), acting at d_bp from the pivot. Default 432000: the rotary damper at
+        /// the pivot (b3·d_bp² = 4320 N·m·s/rad, ζ ≈ 0.29 on the 0.67 Hz boom mode) that damps the
+        /// boom where it is fitted; the thesis's 150 (Table 3.2.2) leaves the mode undamped
+        /// (docs/model.md E24).
+        pub b3: f64 = Param::real("b3", 432000.0).unit("N.s/m").non_negative().describe("Boom damper at d_bp from the pivot: 432000 = a 4320 N.m.s/rad rotary damper damping the boom mode (docs/model.md E24; thesis Table 3.2.2: 150)"),
         /// Head mass (kg).
         pub m4: f64 = Param::real("m4", 4.0).unit("kg").positive().describe("Head mass"),
         /// Head spring (N/m).

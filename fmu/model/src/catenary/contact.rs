@@ -46,7 +46,7 @@ crate::parameters! {
     #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
     pub struct ContactParams {
         /// Contact damping (N·s/m), not in the thesis (E7); 0 is the thesis's undamped wire.
-        pub c_w: f64 = Param::real("c_w", 120.0).unit("N.s/m").non_negative().describe("Contact damping (docs/model.md E7)"),
+        pub c_w: f64 = Param::real("c_w", 0.0).unit("N.s/m").non_negative().describe("Contact damping to ground under the head, not in the thesis (docs/model.md E7, option; default 0: the pantograph damps itself, E24)"),
         /// H_cw, installation height of the wire at the supports (m).
         pub h_cw: f64 = Param::real("H_cw", 5.5).unit("m").positive().describe("Wire height at the supports above the road"),
         pub model: ContactModel = Param::integer("contact_model", 1).min(0.0).max(2.0).describe("0 normal (bilateral, chapter 3), 1 hybrid (unilateral Kelvin-Voigt, bouncing from the pantograph's dynamics), 2 restitution (thesis 4.2: free flight, contact of duration pi/omega_d, velocity jump E4.2.9, events inside the step; docs/model.md 3.6)"),
