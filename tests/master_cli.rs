@@ -525,16 +525,16 @@ fn set_changes_scenario_keys_and_parameters() {
         ["time", "catenary.F_contact", "pantograph.a_head"]
     );
 
-    // The wire's damping matters: without it the contact force is another.
+    // The wire's damping matters: with E7's damper (default 0, E24) the contact force is another.
     let base = run("base", &["stop_time=1"]);
-    let undamped = run("undamped", &["stop_time=1", "catenary.c_w=0"]);
-    assert_eq!(summary(&undamped)["scenario"]["instances"]["catenary"]["parameters"]["c_w"], 0);
+    let damped = run("damped", &["stop_time=1", "catenary.c_w=120"]);
+    assert_eq!(summary(&damped)["scenario"]["instances"]["catenary"]["parameters"]["c_w"], 120);
     let (f0, f1) = (
         Csv::read(&base.join("results.csv")).col("catenary.F_contact"),
-        Csv::read(&undamped.join("results.csv")).col("catenary.F_contact"),
+        Csv::read(&damped.join("results.csv")).col("catenary.F_contact"),
     );
     let d = max_abs_diff(&f0, &f1);
-    assert!(d > 0.01, "catenary.c_w = 0 did not change F_contact (max difference {d} N)");
+    assert!(d > 0.01, "catenary.c_w = 120 did not change F_contact (max difference {d} N)");
 
     // Faster travel: farther after the same time.
     let fast = run("fast", &["stop_time=1", "trolleybus.v=10"]);
@@ -978,7 +978,7 @@ fn ssp_runs_take_set_overrides() {
         &example("passive_v20.toml"),
         ssp.to_str().unwrap(),
         "--set",
-        "catenary.c_w=0",
+        "catenary.c_w=120",
     ]);
     assert!(out.ok(), "{out:?}");
     let o = case.path("o");
@@ -997,7 +997,7 @@ fn ssp_runs_take_set_overrides() {
         "--quiet",
     ]);
     Csv::read(&o.join("results.csv")).assert_grid(0.0, 0.0005, 1000);
-    assert_eq!(summary(&o)["scenario"]["instances"]["catenary"]["parameters"]["c_w"], 0.0);
+    assert_eq!(summary(&o)["scenario"]["instances"]["catenary"]["parameters"]["c_w"], 120.0);
     let err = case.run_err(&["run", ssp.to_str().unwrap(), "--quiet", "--set", "nobody.x=1"]);
     assert!(err.contains("nobody"), "{err}");
     // A parameter the export cannot represent is refused, not dropped.

@@ -215,16 +215,18 @@ fn quick_validation_report() {
         assert!(md.contains("the design requirement is NOT MET"));
     }
 
-    // E24: the boom damper at the pivot (b3 432000) instead of the wire's c_w keeps the
-    // quasi-static wire in contact at 20 m/s where c_w = 0 alone loses it, at least halves the
-    // dynamic wire's loss there, and today's gains then meet PM ≥ 60°, GM ≥ 6 dB on the dynamic
-    // wire (40.3° without it, E23); the run behind a row is its own summary.
+    // E24: the boom damper at the pivot (the default b3 432000, c_w 0) keeps the quasi-static
+    // wire in contact at 20 m/s where the thesis's b3 150 with c_w = 0 loses it, at least halves
+    // the dynamic wire's loss there against the old defaults (b3 150, c_w 120), and today's gains
+    // meet PM ≥ 60°, GM ≥ 6 dB on the dynamic wire with it (E23's row) and not with the
+    // thesis's b3 (E24's, 40.3° in docs/model.md); the run behind a row is its own summary.
     let e24 = |case: &str, setting: &str| values[&format!("e24.{case}.{setting}.loss")];
-    assert!(e24("s1_passive_v20", "cw0") > 0.0 && e24("s1_passive_v20", "b3cw0") == 0.0);
-    let (plain, damped) = (e24("dw_s1_v20", "today"), e24("dw_s1_v20", "b3cw0"));
+    assert!(e24("s1_passive_v20", "cw0") > 0.0 && e24("s1_passive_v20", "default") == 0.0);
+    let (plain, damped) = (e24("dw_s1_v20", "old"), e24("dw_s1_v20", "default"));
     assert!(damped <= 0.5 * plain, "dynamic wire, 20 m/s: {damped} vs {plain}");
-    assert!(values["e24.dyn_pm"] >= 60.0 && values["e24.dyn_gm"] >= 6.0);
-    let run = std::fs::read_to_string(out.join("runs/dw_s1_v20_b3cw0/summary.json")).unwrap();
+    assert!(values["e23.today.dyn.pm"] >= 60.0 && values["e23.today.dyn.gm"] >= 6.0);
+    assert!(values["e24.dyn_pm"] < 60.0, "b3 150: {}", values["e24.dyn_pm"]);
+    let run = std::fs::read_to_string(out.join("runs/dw_s1_v20/summary.json")).unwrap();
     let run: Value = serde_json::from_str(&run).unwrap();
     assert_eq!(run["contact_loss_pct"].as_f64().unwrap(), damped);
 

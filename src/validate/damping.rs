@@ -1,8 +1,9 @@
 //! E24: the pantograph's own damping (issue 21.2) — S1, S5's cells on plain spans and on 15 m of
 //! hardware, and the dynamic wire, each with the boom damper sized for the boom mode
 //! (`pantograph.b3` = 432000 N·s/m at d_bp = 0.1 m: 120 N·s/m at the tip, docs/model.md E24)
-//! and with and without the wire's damper c_w (E7); and today's force-loop gains measured on
-//! the dynamic wire with the boom damper.
+//! (the default) and with the thesis's b3 = 150, with and without the wire's damper c_w (E7);
+//! and today's force-loop gains measured on the dynamic wire with the thesis's b3 (the
+//! default's margins are E23's and the section with both wires').
 
 use super::dynamic_wire;
 use super::loop_gain;
@@ -10,19 +11,19 @@ use super::runs::{self, Spec};
 use super::shared::{Ctx, Res};
 use super::tables::{fmt_num, Table};
 
-/// The boom damper that gives the boom mode the damping c_w gave it (E24).
-pub const B3_BOOM: f64 = 432000.0;
+/// The thesis's boom damper (Table 3.2.2), the default before E24.
+pub const B3_THESIS: f64 = 150.0;
 
-/// The damping settings beside today's (b3 150, c_w 120: the base runs): their run-key suffix,
-/// label and overrides.
+/// The damping settings beside the defaults (b3 432000, c_w 0: the base runs): their run-key
+/// suffix, label and overrides.
 const SETTINGS: [(&str, &str, &[&str]); 3] = [
-    ("cw0", "b3 150, c_w 0 (the thesis's equations)", &["catenary.c_w=0"]),
     (
-        "b3cw0",
-        "b3 432000, c_w 0 (damper at the pivot only)",
-        &["pantograph.b3=432000", "catenary.c_w=0"],
+        "old",
+        "b3 150, c_w 120 (the defaults before E24)",
+        &["pantograph.b3=150", "catenary.c_w=120"],
     ),
-    ("b3", "b3 432000, c_w 120 (both)", &["pantograph.b3=432000"]),
+    ("cw0", "b3 150, c_w 0 (the thesis's equations)", &["pantograph.b3=150"]),
+    ("b3", "b3 432000, c_w 120 (both)", &["catenary.c_w=120"]),
 ];
 
 /// S5's speeds and hardware lengths shown here (a subset of [`runs::S5_SPEEDS`] ×
@@ -76,11 +77,11 @@ pub fn section(ctx: &Ctx) -> Res<Table> {
         "E24 — the pantograph's own damping (boom mode at 0.67 Hz)",
         format!(
             "Thesis: b3 = 150 N·s/m at d_bp = 0.1 m (Table 3.2.2), 0.04 N·s/m at the 6 m tip; c_w is not in the \
-             thesis (E7). Ours: each run with today's defaults (b3 150, c_w 120) and with the settings below; \
-             b3 = {} N·s/m puts 120 N·s/m at the tip (E24). Loss: contact loss over the statistics window (%); \
-             gap: largest gap (mm). The dynamic wire (wire_model 1) does not use c_w. The defaults are not changed \
-             (E24: the change awaits a full re-run of the document's numbers).",
-            fmt_num(B3_BOOM)
+             thesis (E7). Ours: each run with the defaults (b3 432000 N·s/m, a rotary damper at the pivot that \
+             puts 120 N·s/m at the tip, and c_w 0: E24) and with the settings below. Loss: contact loss over the \
+             statistics window (%); gap: largest gap (mm). The dynamic wire (wire_model 1) does not use c_w. \
+             Margins: today's gains on the dynamic wire with the thesis's b3 = {} (the defaults' are E23's).",
+            fmt_num(B3_THESIS)
         ),
     );
     for (key, label) in cases() {
@@ -103,18 +104,19 @@ pub fn section(ctx: &Ctx) -> Res<Table> {
             );
             Ok(())
         };
-        row("today", "b3 150, c_w 120 (today's defaults)", &key)?;
+        row("default", "b3 432000, c_w 0 (the defaults: damper at the pivot only)", &key)?;
         for (suffix, setting, _) in SETTINGS {
             row(suffix, setting, &key_with(&key, suffix))?;
         }
     }
-    // Today's force-loop gains on the dynamic wire with the boom damper (E23's measurement).
+    // Today's force-loop gains on the dynamic wire with the thesis's b3 (E23 measures them with
+    // the default b3): what the boom damper buys.
     let dy = &ctx.run("dw_s6_active_v20")?.loaded;
-    let mut damped = loop_gain::without_actuator_lag(dy);
-    if let Some(p) = damped.scenario.instances.get_mut("pantograph") {
-        p.parameters.insert("b3".into(), toml::Value::Float(B3_BOOM));
+    let mut undamped = loop_gain::without_actuator_lag(dy);
+    if let Some(p) = undamped.scenario.instances.get_mut("pantograph") {
+        p.parameters.insert("b3".into(), toml::Value::Float(B3_THESIS));
     }
-    let m = loop_gain::margins(&loop_gain::measure(&damped, &super::designs::excitation())?);
+    let m = loop_gain::margins(&loop_gain::measure(&undamped, &super::designs::excitation())?);
     let verdict = if super::designs::meets(&m) {
         "meets PM ≥ 60°, GM ≥ 6 dB"
     } else {
@@ -122,7 +124,7 @@ pub fn section(ctx: &Ctx) -> Res<Table> {
     };
     t.num(
         "e24.dyn_pm",
-        "today's gains, dynamic wire, b3 432000: PM (°, measured)",
+        "today's gains, dynamic wire, b3 150: PM (°, measured)",
         60.0,
         m.phase_margin_deg,
         (0.0, 0.0),
@@ -130,7 +132,7 @@ pub fn section(ctx: &Ctx) -> Res<Table> {
     )
     .num(
         "e24.dyn_gm",
-        "today's gains, dynamic wire, b3 432000: GM (dB, measured)",
+        "today's gains, dynamic wire, b3 150: GM (dB, measured)",
         6.0,
         m.gain_margin_db,
         (0.0, 0.0),

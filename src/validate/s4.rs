@@ -188,6 +188,9 @@ pub struct Bounce {
     pub wd_kv: f64,
     pub dt_kv: f64,
     pub e_kv: f64,
+    /// The bounce model's b3eq (N·s/m) and E10's damping c_w + b4 (N·s/m) these came from.
+    pub b3eq: f64,
+    pub c_kv: f64,
 }
 
 /// E4.2.3–E4.2.5 as printed (m3 + m4 on keq + Kc, the series damper b3eq·b4/(b3eq + b4), the
@@ -210,6 +213,8 @@ pub fn bounce(d: &Done, kc: f64) -> Result<Bounce, String> {
         wd_kv,
         dt_kv: std::f64::consts::PI / wd_kv,
         e_kv: (-zeta * std::f64::consts::PI / (1.0 - zeta * zeta).max(1e-12).sqrt()).exp(),
+        b3eq: printed.b3eq,
+        c_kv: c,
     })
 }
 
@@ -253,10 +258,10 @@ pub fn bounces(ctx: &Ctx) -> Res<Table> {
     let kc_note = format!("Kc = k_max = {} N/m", fmt_num(span.k_max));
     t.text("e42.wd_printed", &format!("E4.2.4 as printed, {kc_note}: ωd (rad/s)"), "", Some(c.wd_printed), "m3 + m4 = 124 kg on keq + Kc: the boom's mode, not a head impact")
         .num("e42.dt_printed", &format!("E4.2.5 as printed, {kc_note}: ΔT = π/ωd (s)"), 0.01, Some(c.dt_printed), (0.2, 0.0), "E4.2.4 lumps the boom mass with the head, so π/ωd is half a period of the whole pantograph on the wire, 60× the contacts of the thesis's own Fig. 4.3.3")
-        .text("e42.e_printed", "E4.2.3 as printed: restitution e", "", Some(c.e_printed), "b3eq·b4 as printed is not a damping (N²s²/m²); with b3eq = 0.125 N·s/m it gives almost no loss")
+        .text("e42.e_printed", "E4.2.3 as printed: restitution e", "", Some(c.e_printed), &format!("b3eq·b4 as printed is not a damping (N²s²/m²); here b3eq = {} N·s/m (Table 3.2.2's b3 150 gives 0.125 and almost no loss)", fmt_num(c.b3eq)))
         .text("e42.wd_kv", &format!("E10 (head m4 on Kc + k4, c_w + b4), {kc_note}: ωd (rad/s)"), "", Some(c.wd_kv), "")
         .num("e42.dt_kv", &format!("E10, {kc_note}: ΔT = π/ωd (s)"), 0.01, Some(c.dt_kv), (0.2, 0.0), "a damped half period of the head on the wire; the thesis's 0.01 s contacts are shorter (its undamped wire, E7)")
-        .text("e42.e_kv", &format!("E10, {kc_note}: restitution e = exp(−ζπ/√(1−ζ²))"), "", Some(c.e_kv), "c_w sets the loss (E10)");
+        .text("e42.e_kv", &format!("E10, {kc_note}: restitution e = exp(−ζπ/√(1−ζ²))"), "", Some(c.e_kv), &format!("c_w + b4 = {} N·s/m sets the loss (E10)", fmt_num(c.c_kv)));
     // With the 89 N uplift (docs/model.md E12) the head separates neither at 20 m/s with 15 m of
     // hardware nor at 21 m/s: the bounces are measured where it does, at 22 m/s.
     {

@@ -15,9 +15,10 @@ fn restitution_params() -> ContactParams {
 #[test]
 fn defaults_are_table_3_2_2s_pantograph() {
     let p = BounceParams::default();
-    // The head's m4 = 4 kg (E16); k3eq = 3·24000·0.1²/6² = 20 N/m; b3eq = 3·150·0.1²/6² = 0.125.
+    // The head's m4 = 4 kg (E16); k3eq = 3·24000·0.1²/6² = 20 N/m; b3eq = 3·432000·0.1²/6² = 360
+    // (E24's b3).
     assert!(close(p.mass, 4.0, 1e-12) && close(p.k3eq, 20.0, 1e-12));
-    assert!(close(p.b3eq, 0.125, 1e-12) && p.k4 == 7000.0 && p.b4 == 30.0);
+    assert!(close(p.b3eq, 360.0, 1e-9) && p.k4 == 7000.0 && p.b4 == 30.0);
     // sin θ = (5.5 − 3.5)/6 at H_cw: cos²θ = 8/9.
     assert!(close(p.cos2_theta, 8.0 / 9.0, 1e-12));
     // The table's exact values are what the derivation from the pantograph's table gives.

@@ -321,7 +321,8 @@ mod tests {
     #[test]
     fn hybrid_in_contact_is_spring_plus_damper() {
         let w = mid_span();
-        let p = ContactParams::default();
+        // E7's damper (an option: the default is 0, E24).
+        let p = ContactParams { c_w: 120.0, ..ContactParams::default() };
         // 1 mm above the free-wire sag, moving up at 0.1 m/s; mid-span slope 0 → v_wire = 0.
         let o = contact(&w, &p, &inputs(w.zc + 1e-3, 0.1));
         assert!(close(o.f_s, 75.0 + 1000.0 * 1e-3, 1e-9));
@@ -336,7 +337,7 @@ mod tests {
     #[test]
     fn slope_enters_the_relative_velocity() {
         let w = Line::uniform(point()).unwrap().wire_at(0.0);
-        let p = ContactParams::default();
+        let p = ContactParams { c_w: 120.0, ..ContactParams::default() };
         let o = contact(
             &w,
             &p,
