@@ -30,9 +30,11 @@ use crate::param_table::{IntegerChoice, Param};
 
 crate::parameters! {
     /// The pantograph constants the bounce equations use (E4.2.1–E4.2.5), as Catenary
-    /// parameters. The defaults are the Pantograph's defaults (Table 3.2.2, b3 from E24) as
-    /// [`BounceParams::of_pantograph`] derives them, written as exact values (k3eq = 20 N/m,
-    /// b3eq = 360 N·s/m, cos²θ = 8/9; a test checks the derivation).
+    /// parameters. The defaults are Table 3.2.2's pantograph as [`BounceParams::of_pantograph`]
+    /// derives them, written as the exact values the thesis's numbers give (k3eq = 20 N/m,
+    /// b3eq = 0.125 N·s/m, cos²θ = 8/9; a test checks the derivation).
+    /// b3eq stays Table 3.2.2's (b3 = 150), not the Pantograph's default b3 of docs/model.md E24:
+    /// here b3eq damps the 4 kg head's flight directly, with no boom mass or k4 between.
     #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
     pub struct BounceParams {
         /// The bouncing mass of E4.2.1 and E4.2.4 (kg): the head's m4 by default, where the thesis
@@ -42,7 +44,7 @@ crate::parameters! {
         /// k3eq = 3·k3·d_kp²/L_pb² (N/m, E3.2.14).
         pub k3eq: f64 = Param::real("bounce_k3eq", 20.0).unit("N/m").positive().describe("contact_model 2: k3eq = 3*k3*d_kp^2/L_pb^2 (E3.2.14, Table 3.2.2)"),
         /// b3eq = 3·b3·d_bp²/L_pb² (N·s/m, E3.2.14).
-        pub b3eq: f64 = Param::real("bounce_b3eq", 360.0).unit("N.s/m").non_negative().describe("contact_model 2: b3eq = 3*b3*d_bp^2/L_pb^2 (E3.2.14; b3 432000 of docs/model.md E24, Table 3.2.2's 150 gives 0.125)"),
+        pub b3eq: f64 = Param::real("bounce_b3eq", 0.125).unit("N.s/m").non_negative().describe("contact_model 2: b3eq = 3*b3*d_bp^2/L_pb^2 (E3.2.14, Table 3.2.2)"),
         /// k4, the head spring (N/m).
         pub k4: f64 = Param::real("bounce_k4", 7000.0).unit("N/m").positive().describe("contact_model 2: k4, the head spring of E4.2.4 (Table 3.2.2)"),
         /// b4, the head damper (N·s/m).

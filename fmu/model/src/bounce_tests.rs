@@ -15,14 +15,16 @@ fn restitution_params() -> ContactParams {
 #[test]
 fn defaults_are_table_3_2_2s_pantograph() {
     let p = BounceParams::default();
-    // The head's m4 = 4 kg (E16); k3eq = 3·24000·0.1²/6² = 20 N/m; b3eq = 3·432000·0.1²/6² = 360
-    // (E24's b3).
+    // The head's m4 = 4 kg (E16); k3eq = 3·24000·0.1²/6² = 20 N/m; b3eq = 3·150·0.1²/6² = 0.125.
     assert!(close(p.mass, 4.0, 1e-12) && close(p.k3eq, 20.0, 1e-12));
-    assert!(close(p.b3eq, 360.0, 1e-9) && p.k4 == 7000.0 && p.b4 == 30.0);
+    assert!(close(p.b3eq, 0.125, 1e-12) && p.k4 == 7000.0 && p.b4 == 30.0);
     // sin θ = (5.5 − 3.5)/6 at H_cw: cos²θ = 8/9.
     assert!(close(p.cos2_theta, 8.0 / 9.0, 1e-12));
-    // The table's exact values are what the derivation from the pantograph's table gives.
-    let derived = BounceParams::of_pantograph(&PantographParams::default());
+    // The table's exact values are what the derivation from Table 3.2.2's pantograph gives (its
+    // b3 = 150: the Pantograph's default b3 of E24 acts on the boom behind k4, which the bounce
+    // model's head flight does not have).
+    let thesis = PantographParams { b3: 150.0, ..PantographParams::default() };
+    let derived = BounceParams::of_pantograph(&thesis);
     for (a, b) in [
         (p.mass, derived.mass),
         (p.k3eq, derived.k3eq),

@@ -796,7 +796,9 @@ mod tests {
     #[test]
     fn derived_geometry_matches_the_thesis() {
         let (p, d) = defaults();
-        assert!(close(d.k3eq, 20.0, 1e-12) && close(d.b3eq, 0.125, 1e-12));
+        // b3eq = 3·b3·d_bp²/L_pb²: 360 with E24's b3 = 432000 (Table 3.2.2's 150 gives 0.125).
+        assert!(close(d.k3eq, 20.0, 1e-12) && close(d.b3eq, 360.0, 1e-9));
+        assert!(close(PantographParams { b3: 150.0, ..p }.derived().b3eq, 0.125, 1e-12));
         assert!(close(d.keq, 20.0 * 7000.0 / 7020.0, 1e-12));
         assert!(close(d.theta_i.to_degrees(), 77.3, 0.05), "θi = {}", d.theta_i.to_degrees());
         // 90° − atan(0.125/0.4) = 72.646°; the thesis prints 72.6 (text) and 72.3 (table), E2.
@@ -1021,7 +1023,7 @@ mod tests {
         );
         assert_eq!(k.f_stop, 0.0);
         let o = outputs(&p, &d, &u, &s);
-        assert!(close(o.f_base, (20.0 * 0.01 + 0.125 * 0.1) / 3.0, 1e-12));
+        assert!(close(o.f_base, (20.0 * 0.01 + 360.0 * 0.1) / 3.0, 1e-12));
         // The actuator strokes with the boom relative to the roof (base_model 1, the default);
         // the thesis's form (0) with ż3 alone.
         assert!(close(o.v_act, (0.3 - 0.2) * 0.5 / 6.0 * k.cos_theta, 1e-15));
@@ -1032,7 +1034,7 @@ mod tests {
         // Hand evaluation of §4.3 at this state.
         let c2 = k.cos_theta * k.cos_theta;
         let a3 =
-            c2 * (-0.125 * 0.1 - 20.0 * 0.01 + 3.0 * 30.0 * 0.2 + 3.0 * 7000.0 * -0.12) / 120.0;
+            c2 * (-360.0 * 0.1 - 20.0 * 0.01 + 3.0 * 30.0 * 0.2 + 3.0 * 7000.0 * -0.12) / 120.0;
         let a4 = (-30.0 * 0.2 - 7000.0 * -0.12 - (0.0 - fs)) / 4.0;
         let der = derivatives(&p, &d, &u, &s);
         assert!(close(der[1], a3, 1e-9) && close(der[3], a4, 1e-9), "{der:?}");
@@ -1139,7 +1141,10 @@ mod tests {
 
     #[test]
     fn end_stop_catches_the_unloaded_head() {
-        let (p, d) = defaults();
+        // Table 3.2.2's b3 = 150, the least damped boom: the fastest arrival at the stops.
+        let (p, _) = defaults();
+        let p = PantographParams { b3: 150.0, ..p };
+        let d = p.derived();
         let (h, pen_max, sin_max) = lose_the_wire(&p, 20);
         assert!(close(h[0], 5.5, 1e-3), "starts at the wire: {}", h[0]);
         assert!(h[999] > 6.0, "1 s after losing the wire the head is {} m high", h[999]);
@@ -1164,7 +1169,10 @@ mod tests {
         // spring stop allows: v·sqrt(m3/k_stop) for the speed v it arrives with, plus 2·F/k_stop
         // for the largest other force F on z3 while it is in (a constant force on a spring
         // from speed v reaches F/k + sqrt((F/k)² + m·v²/k); the damper only takes energy out).
-        let (p, d) = defaults();
+        // Table 3.2.2's b3 = 150, the least damped boom: the fastest arrival at the stop.
+        let (p, _) = defaults();
+        let p = PantographParams { b3: 150.0, ..p };
+        let d = p.derived();
         let mut s = static_equilibrium(&p, &d, &wire_inputs(true, 0.0)).unwrap();
         let u = PantographInputs { f_act: 575.0, ..PantographInputs::default() };
         let (mut v_in, mut f_other, mut tip_max) = (None, 0.0_f64, f64::MIN);

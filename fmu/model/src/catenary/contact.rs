@@ -352,8 +352,9 @@ mod tests {
     #[test]
     fn hybrid_releases_and_normal_holds() {
         let w = mid_span();
-        let hybrid = ContactParams::default();
-        let normal = ContactParams { model: ContactModel::Normal, ..ContactParams::default() };
+        // With E7's damper c_w = 120 (an option; the default is 0, E24).
+        let hybrid = ContactParams { c_w: 120.0, ..ContactParams::default() };
+        let normal = ContactParams { model: ContactModel::Normal, ..hybrid };
         // Head 5 cm below z_touch, falling: F_s = 75 − 1000·0.125 = −50 N.
         let i = inputs(w.zc - 0.125, -0.2);
         let h = contact(&w, &hybrid, &i);
