@@ -60,21 +60,28 @@ pub struct PlantSpec {
 }
 
 impl PlantSpec {
-    /// docs/model.md defaults: pantograph §4.1, span §3.5, K_wire = k_mean, c_w = 120, passive.
+    /// E8's plant, on which §6.3's gains were derived: docs/model.md's pantograph §4.1 with
+    /// Table 3.2.2's b3 and E7's c_w (the defaults before E24; `--set b3=`, `--set c_w=` move
+    /// them), span §3.5, K_wire = k_mean, passive.
     pub fn new(mode: Mode) -> PlantSpec {
         let span = SpanParams::default();
         PlantSpec {
             mode,
-            pantograph: PantographParams::default(),
+            pantograph: PantographParams { b3: E8_B3, ..PantographParams::default() },
             span,
             h_cw: ContactParams::default().h_cw,
             k_wire: k_mean(&span),
-            c_w: ContactParams::default().c_w,
+            c_w: E8_C_W,
             f_act0: 0.0,
             z_head0: None,
         }
     }
 }
+
+/// E8's boom damper, Table 3.2.2's b3 (N·s/m): the Pantograph's default before E24.
+pub const E8_B3: f64 = 150.0;
+/// E8's contact damping, E7's c_w (N·s/m): the Catenary's default before E24.
+pub const E8_C_W: f64 = 120.0;
 
 /// (k_min + k_max)/2 of a span, k_min as rigid hardware makes it (§3.1).
 pub fn k_mean(span: &SpanParams) -> f64 {
