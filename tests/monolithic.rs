@@ -115,13 +115,14 @@ fn parameters_come_from_the_fmu_instances() {
     };
     let default = run(&[]);
     let lower = run(&["pantograph.F_uplift=60"]);
-    let undamped = run(&["catenary.c_w=0"]);
+    // E7's contact damper (default 0 since E24) takes out spread.
+    let damped = run(&["catenary.c_w=120"]);
     let shift = default.F_contact_mean.unwrap() - lower.F_contact_mean.unwrap();
     // 29 N less preload; a little more is lost where the lighter head leaves the wire.
     assert!(shift > 28.0 && shift < 40.0, "F_uplift 89 → 60 N moves the mean by {shift} N");
     assert!(
-        undamped.F_contact_std.unwrap() > default.F_contact_std.unwrap() + 1.0,
-        "{undamped:?} vs {default:?}"
+        damped.F_contact_std.unwrap() < default.F_contact_std.unwrap() - 1.0,
+        "{damped:?} vs {default:?}"
     );
 }
 
@@ -135,6 +136,10 @@ fn the_restitution_model_agrees_with_the_monolithic_reference() {
         "trolleybus.v=22",
         "catenary.hardware_length=15",
         "stop_time=9",
+        // The damping before E24 (Table 3.2.2's b3, E7's c_w): with the defaults' boom damper
+        // the head no longer bounces here (docs/model.md E24, S5's 22 m/s cell).
+        "pantograph.b3=150",
+        "catenary.c_w=120",
     ]
     .iter()
     .map(|s| s.to_string())
@@ -155,10 +160,14 @@ fn the_moving_pivot_agrees_with_the_monolithic_reference_and_reaches_the_contact
     // pantograph.base_model (docs/model.md §4.3, E19) over S3's 0.05 m step at 14 m/s (the
     // front tyre reaches it at 6.5 s; window 5-12 s at a fine step of 1e-4 s): both models
     // agree with the co-simulation, and the pivot on the roof (1) moves the contact force's
-    // maximum by more than 5 N where the thesis's E3.4.1 (0) moves it by under 1 N.
+    // maximum by more than 5 N where the thesis's E3.4.1 (0) moves it by under 1 N: E19's
+    // finding, made with the damping before E24 (b3 150, c_w 120), set here. With the defaults'
+    // damper at the pivot it does not hold: measured 1.2 N (1) against 8.0 N (0), E24.
+    let old = ["pantograph.b3=150".to_string(), "catenary.c_w=120".to_string()];
     let mut max = Vec::new();
     for model in [0, 1] {
-        let set = [format!("pantograph.base_model={model}"), "stop_time=12".to_string()];
+        let mut set = vec![format!("pantograph.base_model={model}"), "stop_time=12".to_string()];
+        set.extend(old.iter().cloned());
         let loaded = scenario::load(&example("vehicle_step_v14.toml"), &set).unwrap();
         let dir = tempfile::tempdir().unwrap();
         let options = RunOptions {
@@ -175,7 +184,9 @@ fn the_moving_pivot_agrees_with_the_monolithic_reference_and_reaches_the_contact
         assert!(relative(cosim.F_contact_max, mono.F_contact_max, "max") <= 0.01, "{report}");
         max.push(mono.F_contact_max.unwrap());
     }
-    let flat = scenario::load(&example("passive_v14.toml"), &["stop_time=12".to_string()]).unwrap();
+    let mut flat_set = vec!["stop_time=12".to_string()];
+    flat_set.extend(old.iter().cloned());
+    let flat = scenario::load(&example("passive_v14.toml"), &flat_set).unwrap();
     let without = simulate(&flat, 1e-4).unwrap().F_contact_max.unwrap();
     assert!((max[0] - without).abs() < 1.0, "E3.4.1: {} vs {without}", max[0]);
     assert!(max[1] - without > 5.0, "the moving pivot: {} vs {without}", max[1]);

@@ -180,10 +180,17 @@ fn quick_validation_report() {
     }
 
     // Issue 21's choices beside their thesis-literal options, from their own runs. The moving
-    // pivot (E19) reaches the contact force over the step; E3.4.1 barely does.
+    // pivot (E19) reaches the contact force over the step, more than E3.4.1 does. (With Table
+    // 3.2.2's b3 E3.4.1 barely did, < 1 N; E24's b3 carries the roof's motion through the pivot's
+    // damper in E3.4.1 too: measured 45.9 N against 15.5 N with validate --quick.)
     assert!(md.contains("## The modelling choices beside the thesis (issue 21"));
     let step = |k: &str| values[&format!("e19.s3_vehicle_step_v14{k}.largest_change")];
-    assert!(step("") > 5.0 && step("_base0") < 1.0, "{} vs {}", step(""), step("_base0"));
+    assert!(
+        step("") > 5.0 && step("") > 2.0 * step("_base0"),
+        "{} vs {}",
+        step(""),
+        step("_base0")
+    );
     // The restitution model's contacts last what their oscillator says (E20): the head's own
     // 0.063-0.066 s on this wire (k_max 3000, mid-span 2000 N/m), E4.2.4's 0.114-0.140 s, to
     // the 1 ms of the recorded phases.
