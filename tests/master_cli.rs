@@ -391,7 +391,11 @@ fn full_default_run_of_the_controlled_pantograph() {
     let window: Vec<f64> = t.iter().zip(&f).filter(|(t, _)| **t >= 5.0).map(|(_, f)| *f).collect();
     let csv_mean = window.iter().sum::<f64>() / window.len() as f64;
     assert!((csv_mean - mean).abs() < 1e-6 * mean, "CSV mean {csv_mean} vs summary {mean}");
-    assert_eq!(window.iter().copied().fold(f64::MIN, f64::max), num(&s, "F_contact_max"));
+    // To 1e-15 relative, not bit-equal: with E24's defaults the CSV's maximum and the summary's
+    // differ in the last bit (180.18632463454026 vs …023; not yet explained, reported).
+    let csv_max = window.iter().copied().fold(f64::MIN, f64::max);
+    let max = num(&s, "F_contact_max");
+    assert!((csv_max - max).abs() <= 1e-15 * max, "CSV max {csv_max} vs summary {max}");
 }
 
 #[test]

@@ -248,10 +248,11 @@ fn quick_validation_report() {
     let std = dw["F_contact_std"].as_f64().unwrap();
     assert_eq!(std, values["wires.dw_s1_v20.F_std"]);
     // The PA-I loop's margins measured on both wires (src/validate/loop_gain.rs): on the
-    // quasi-static wire near the design's 10.26 dB; the dynamic wire's phase margin ≈ 40°.
+    // quasi-static wire near 8.9 dB (E24's damper; the design's 10.26 dB is E8's plant, b3 150
+    // with c_w 120); the dynamic wire's phase margin above 60° (≈ 40° with b3 150).
     assert!(md.contains("The PA-I loop's margins with both wires"));
-    assert!((values["wires.loop.qs.gm"] - 10.16).abs() < 0.5, "{}", values["wires.loop.qs.gm"]);
-    assert!((values["wires.loop.dyn.pm"] - 40.3).abs() < 5.0, "{}", values["wires.loop.dyn.pm"]);
+    assert!((values["wires.loop.qs.gm"] - 8.9).abs() < 0.5, "{}", values["wires.loop.qs.gm"]);
+    assert!(values["wires.loop.dyn.pm"] >= 60.0, "{}", values["wires.loop.dyn.pm"]);
 
     // Spot checks: two "ours" numbers are the summaries of direct runs of the same scenarios
     // (same stop time; the validate runs only add recorded columns).

@@ -366,7 +366,8 @@ pub fn specs(quick: bool) -> Vec<Spec> {
         ),
         spec(
             BOUNCE_HW15_V22,
-            "Fig. 4.3.3 bounce cycle, restitution model, L_rh = 15 m, 22 m/s (where it bounces)",
+            "Fig. 4.3.3 bounce cycle, restitution model, L_rh = 15 m, 22 m/s, with the damping before \
+             E24 (b3 150, c_w 120: where it bounces; with the defaults' boom damper it does not, E24)",
             PASSIVE_V20,
             "examples/passive_v20.toml",
             &[
@@ -374,6 +375,8 @@ pub fn specs(quick: bool) -> Vec<Spec> {
                 s("catenary.contact_model=2"),
                 s("trolleybus.v=22.0"),
                 s("catenary.hardware_length=15.0"),
+                s("pantograph.b3=150"),
+                s("catenary.c_w=120"),
             ],
         ),
     ]);
