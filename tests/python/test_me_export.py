@@ -43,7 +43,9 @@ EVENT_TIME = 1e-6
 CASES = {
     "Pantograph": {
         "states": ["z_head", "v_head", "z_boom", "v_boom"],
-        "start": {"init_static": False, "K_wire": 0.0, "F_applied": 0.0},
+        # Table 3.2.2's b3 = 150, the least damped boom: the freed boom reaches its stops within
+        # the run (with the default b3 of docs/model.md E24: no stop event by 2.5 s, measured).
+        "start": {"init_static": False, "K_wire": 0.0, "F_applied": 0.0, "b3": 150.0},
         "stop": 2.5,
     },
 }
