@@ -162,9 +162,11 @@ fn passive(wire_model: i32, sets: &[&str], dir: &Path) -> RunOutcome {
 #[test]
 fn at_1_m_s_the_dynamic_wire_agrees_with_the_quasi_static_one() {
     // Issue 12's low-speed limit: a passive run at 1 m/s (60 s), F_contact mean within 2 %,
-    // RMS within 3 %, range within 20 %.
+    // RMS within 3 %, range within 20 %; with the damping of issue 12's check (b3 150,
+    // c_w 120). NOT MET with E24's defaults (b3 432000, c_w 0): mean 88.84 / 88.99 N and RMS
+    // agree, but the range is 7.47 against 9.996 N (−25 %), docs/model.md E24.
     let tmp = tempfile::tempdir().unwrap();
-    let sets = ["stop_time=60"];
+    let sets = ["stop_time=60", "pantograph.b3=150", "catenary.c_w=120"];
     let quasi = passive(0, &sets, &tmp.path().join("0")).summary;
     let dynamic = passive(1, &sets, &tmp.path().join("1")).summary;
     let rel = |a: Option<f64>, b: Option<f64>| (a.unwrap() / b.unwrap() - 1.0).abs();
@@ -381,9 +383,16 @@ fn the_pa_i_loop_measured_by_sine_injection_gives_the_designed_margins_and_those
         multiples: vec![1.125, 1.25, 1.375, 2.25, 2.75, 10.75, 11.25, 11.75],
         ..Excitation::pa_i()
     };
-    // The design's plant has no actuator, so the measured loop has the actuator's lag off.
+    // The design's plant has no actuator, so the measured loop has the actuator's lag off; and
+    // it is E8's (b3 150, c_w 120: src/design/plant.rs), so the runs have that damping too (the
+    // defaults' own margins, b3 432000 and c_w 0, are validate's E23 and tests/validate.rs).
     let load = |m: &str| {
-        let l = scenario::load(&example, &[format!("catenary.wire_model={m}")]).unwrap();
+        let sets = [
+            format!("catenary.wire_model={m}"),
+            "pantograph.b3=150".to_string(),
+            "catenary.c_w=120".to_string(),
+        ];
+        let l = scenario::load(&example, &sets).unwrap();
         actccs::validate::loop_gain::without_actuator_lag(&l)
     };
     let qs = margins(&measure(&load("0"), &ex).unwrap());
