@@ -139,12 +139,16 @@ def test_contact_law_gap_and_risk(catenary_fmu, x, contact_model):
     t = np.array([0.0, stop])
     columns = {"time": t, "x": [x, x], "v": [V, V], "z_head": [z0, z1], "v_head": [w0, w1],
                "F_static": [f_static, f_static]}
-    _, t_in, out = run(catenary_fmu, stop, columns, start_values={"contact_model": contact_model},
+    # E7's damper c_w = 120 (an option, default 0 since docs/model.md E24): the branch
+    # F_s > 0 with F_raw < 0 needs it.
+    c_w = 120.0
+    _, t_in, out = run(catenary_fmu, stop, columns,
+                       start_values={"contact_model": contact_model, "c_w": c_w},
                        output=CONTACT_OUTPUTS)
     z_in = z0 + (z1 - z0) * t_in / stop
     w_in = w0 + (w1 - w0) * t_in / stop
     hybrid = contact_model == 1
-    exp = spec.contact_law(zc, dzc, kc, z_in, w_in, f_static, V, hybrid=hybrid)
+    exp = spec.contact_law(zc, dzc, kc, z_in, w_in, f_static, V, c_w=c_w, hybrid=hybrid)
 
     # Samples where a last-bit difference could flip a branch or a risk band: F_s or F_raw
     # within 1e-7 N of 0, or the gap within 1e-10 m of a band limit. There are at most a couple.
