@@ -180,10 +180,17 @@ fn quick_validation_report() {
     }
 
     // Issue 21's choices beside their thesis-literal options, from their own runs. The moving
-    // pivot (E19) reaches the contact force over the step; E3.4.1 barely does.
+    // pivot (E19) reaches the contact force over the step, more than E3.4.1 does. (With Table
+    // 3.2.2's b3 E3.4.1 barely did, < 1 N; E24's b3 carries the roof's motion through the pivot's
+    // damper in E3.4.1 too: measured 45.9 N against 15.5 N with validate --quick.)
     assert!(md.contains("## The modelling choices beside the thesis (issue 21"));
     let step = |k: &str| values[&format!("e19.s3_vehicle_step_v14{k}.largest_change")];
-    assert!(step("") > 5.0 && step("_base0") < 1.0, "{} vs {}", step(""), step("_base0"));
+    assert!(
+        step("") > 5.0 && step("") > 2.0 * step("_base0"),
+        "{} vs {}",
+        step(""),
+        step("_base0")
+    );
     // The restitution model's contacts last what their oscillator says (E20): the head's own
     // 0.063-0.066 s on this wire (k_max 3000, mid-span 2000 N/m), E4.2.4's 0.114-0.140 s, to
     // the 1 ms of the recorded phases.
@@ -215,16 +222,18 @@ fn quick_validation_report() {
         assert!(md.contains("the design requirement is NOT MET"));
     }
 
-    // E24: the boom damper at the pivot (b3 432000) instead of the wire's c_w keeps the
-    // quasi-static wire in contact at 20 m/s where c_w = 0 alone loses it, at least halves the
-    // dynamic wire's loss there, and today's gains then meet PM ≥ 60°, GM ≥ 6 dB on the dynamic
-    // wire (40.3° without it, E23); the run behind a row is its own summary.
+    // E24: the boom damper at the pivot (the default b3 432000, c_w 0) keeps the quasi-static
+    // wire in contact at 20 m/s where the thesis's b3 150 with c_w = 0 loses it, at least halves
+    // the dynamic wire's loss there against the old defaults (b3 150, c_w 120), and today's gains
+    // meet PM ≥ 60°, GM ≥ 6 dB on the dynamic wire with it (E23's row) and not with the
+    // thesis's b3 (E24's, 40.3° in docs/model.md); the run behind a row is its own summary.
     let e24 = |case: &str, setting: &str| values[&format!("e24.{case}.{setting}.loss")];
-    assert!(e24("s1_passive_v20", "cw0") > 0.0 && e24("s1_passive_v20", "b3cw0") == 0.0);
-    let (plain, damped) = (e24("dw_s1_v20", "today"), e24("dw_s1_v20", "b3cw0"));
+    assert!(e24("s1_passive_v20", "cw0") > 0.0 && e24("s1_passive_v20", "default") == 0.0);
+    let (plain, damped) = (e24("dw_s1_v20", "old"), e24("dw_s1_v20", "default"));
     assert!(damped <= 0.5 * plain, "dynamic wire, 20 m/s: {damped} vs {plain}");
-    assert!(values["e24.dyn_pm"] >= 60.0 && values["e24.dyn_gm"] >= 6.0);
-    let run = std::fs::read_to_string(out.join("runs/dw_s1_v20_b3cw0/summary.json")).unwrap();
+    assert!(values["e23.today.dyn.pm"] >= 60.0 && values["e23.today.dyn.gm"] >= 6.0);
+    assert!(values["e24.dyn_pm"] < 60.0, "b3 150: {}", values["e24.dyn_pm"]);
+    let run = std::fs::read_to_string(out.join("runs/dw_s1_v20/summary.json")).unwrap();
     let run: Value = serde_json::from_str(&run).unwrap();
     assert_eq!(run["contact_loss_pct"].as_f64().unwrap(), damped);
 
@@ -239,10 +248,11 @@ fn quick_validation_report() {
     let std = dw["F_contact_std"].as_f64().unwrap();
     assert_eq!(std, values["wires.dw_s1_v20.F_std"]);
     // The PA-I loop's margins measured on both wires (src/validate/loop_gain.rs): on the
-    // quasi-static wire near the design's 10.26 dB; the dynamic wire's phase margin ≈ 40°.
+    // quasi-static wire near 8.9 dB (E24's damper; the design's 10.26 dB is E8's plant, b3 150
+    // with c_w 120); the dynamic wire's phase margin above 60° (≈ 40° with b3 150).
     assert!(md.contains("The PA-I loop's margins with both wires"));
-    assert!((values["wires.loop.qs.gm"] - 10.16).abs() < 0.5, "{}", values["wires.loop.qs.gm"]);
-    assert!((values["wires.loop.dyn.pm"] - 40.3).abs() < 5.0, "{}", values["wires.loop.dyn.pm"]);
+    assert!((values["wires.loop.qs.gm"] - 8.9).abs() < 0.5, "{}", values["wires.loop.qs.gm"]);
+    assert!(values["wires.loop.dyn.pm"] >= 60.0, "{}", values["wires.loop.dyn.pm"]);
 
     // Spot checks: two "ours" numbers are the summaries of direct runs of the same scenarios
     // (same stop time; the validate runs only add recorded columns).

@@ -33,6 +33,8 @@ crate::parameters! {
     /// parameters. The defaults are Table 3.2.2's pantograph as [`BounceParams::of_pantograph`]
     /// derives them, written as the exact values the thesis's numbers give (k3eq = 20 N/m,
     /// b3eq = 0.125 N·s/m, cos²θ = 8/9; a test checks the derivation).
+    /// b3eq stays Table 3.2.2's (b3 = 150), not the Pantograph's default b3 of docs/model.md E24:
+    /// here b3eq damps the 4 kg head's flight directly, with no boom mass or k4 between.
     #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
     pub struct BounceParams {
         /// The bouncing mass of E4.2.1 and E4.2.4 (kg): the head's m4 by default, where the thesis

@@ -46,7 +46,7 @@ crate::parameters! {
     #[derive(Debug, Clone, Copy, PartialEq, Serialize, Deserialize)]
     pub struct ContactParams {
         /// Contact damping (N·s/m), not in the thesis (E7); 0 is the thesis's undamped wire.
-        pub c_w: f64 = Param::real("c_w", 120.0).unit("N.s/m").non_negative().describe("Contact damping (docs/model.md E7)"),
+        pub c_w: f64 = Param::real("c_w", 0.0).unit("N.s/m").non_negative().describe("Contact damping to ground under the head, not in the thesis (docs/model.md E7, option; default 0: the pantograph damps itself, E24)"),
         /// H_cw, installation height of the wire at the supports (m).
         pub h_cw: f64 = Param::real("H_cw", 5.5).unit("m").positive().describe("Wire height at the supports above the road"),
         pub model: ContactModel = Param::integer("contact_model", 1).min(0.0).max(2.0).describe("0 normal (bilateral, chapter 3), 1 hybrid (unilateral Kelvin-Voigt, bouncing from the pantograph's dynamics), 2 restitution (thesis 4.2: free flight, contact of duration pi/omega_d, velocity jump E4.2.9, events inside the step; docs/model.md 3.6)"),
@@ -321,7 +321,8 @@ mod tests {
     #[test]
     fn hybrid_in_contact_is_spring_plus_damper() {
         let w = mid_span();
-        let p = ContactParams::default();
+        // E7's damper (an option: the default is 0, E24).
+        let p = ContactParams { c_w: 120.0, ..ContactParams::default() };
         // 1 mm above the free-wire sag, moving up at 0.1 m/s; mid-span slope 0 → v_wire = 0.
         let o = contact(&w, &p, &inputs(w.zc + 1e-3, 0.1));
         assert!(close(o.f_s, 75.0 + 1000.0 * 1e-3, 1e-9));
@@ -336,7 +337,7 @@ mod tests {
     #[test]
     fn slope_enters_the_relative_velocity() {
         let w = Line::uniform(point()).unwrap().wire_at(0.0);
-        let p = ContactParams::default();
+        let p = ContactParams { c_w: 120.0, ..ContactParams::default() };
         let o = contact(
             &w,
             &p,
@@ -351,8 +352,9 @@ mod tests {
     #[test]
     fn hybrid_releases_and_normal_holds() {
         let w = mid_span();
-        let hybrid = ContactParams::default();
-        let normal = ContactParams { model: ContactModel::Normal, ..ContactParams::default() };
+        // With E7's damper c_w = 120 (an option; the default is 0, E24).
+        let hybrid = ContactParams { c_w: 120.0, ..ContactParams::default() };
+        let normal = ContactParams { model: ContactModel::Normal, ..hybrid };
         // Head 5 cm below z_touch, falling: F_s = 75 − 1000·0.125 = −50 N.
         let i = inputs(w.zc - 0.125, -0.2);
         let h = contact(&w, &hybrid, &i);
