@@ -171,7 +171,8 @@ fn info_prints_what_fmpy_info_prints() {
     for line in [
         "Model Info",
         "  FMI Version        2.0",
-        "  FMI Type           Co-Simulation",
+        // FMPy's order; the Pantograph declares both interfaces (issue 25).
+        "  FMI Type           Model Exchange, Co-Simulation",
         "  Model Name         Van der Pol oscillator",
         &format!("  Platforms          {}", actccs::import::fmu::platform().0),
         "Default Experiment",
@@ -194,7 +195,7 @@ fn info_prints_what_fmpy_info_prints() {
     assert_eq!(code, Some(0));
     let v: serde_json::Value = serde_json::from_str(&json).unwrap();
     assert_eq!(v["fmi_version"], "2.0");
-    assert_eq!(v["kinds"], serde_json::json!(["Co-Simulation"]));
+    assert_eq!(v["kinds"], serde_json::json!(["Model Exchange", "Co-Simulation"]));
     assert_eq!(v["model_name"], "Van der Pol oscillator");
     let vars = v["variables"].as_array().unwrap();
     let k = vars.iter().find(|x| x["name"] == "K_wire").unwrap();

@@ -69,15 +69,23 @@ pub fn read(fmu: &Path) -> Result<Info, String> {
     Ok(describe(&md, platforms))
 }
 
+/// The interfaces an FMU declares, named and ordered as FMPy's `fmpy info` prints them (Model
+/// Exchange, Co-Simulation, Scheduled Execution).
+pub(crate) fn kinds(model_exchange: bool, co_simulation: bool, scheduled: bool) -> Vec<String> {
+    [
+        (model_exchange, "Model Exchange"),
+        (co_simulation, "Co-Simulation"),
+        (scheduled, "Scheduled Execution"),
+    ]
+    .into_iter()
+    .filter(|(declared, _)| *declared)
+    .map(|(_, name)| name.to_string())
+    .collect()
+}
+
 fn describe(md: &Md, platforms: Vec<String>) -> Info {
     let root = |a: &str| md.root.get(a).unwrap_or("").to_string();
-    let mut kinds = Vec::new();
-    if md.co_simulation.is_some() {
-        kinds.push("Co-Simulation".to_string());
-    }
-    if md.model_exchange.is_some() {
-        kinds.push("Model Exchange".to_string());
-    }
+    let kinds = kinds(md.model_exchange.is_some(), md.co_simulation.is_some(), false);
     let default_experiment = ["startTime", "stopTime", "tolerance", "stepSize"]
         .iter()
         .filter_map(|a| {

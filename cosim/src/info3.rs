@@ -10,16 +10,11 @@ use crate::info::{Info, VariableInfo};
 /// The Info of an FMI 3.0 modelDescription.xml `text` (`shown` names it in errors).
 pub fn describe(text: &str, shown: &Path, platforms: Vec<String>) -> Result<Info, String> {
     let md = Fmi3ModelDescription::parse(text, shown).map_err(|e| e.to_string())?;
-    let mut kinds = Vec::new();
-    if md.co_simulation.is_some() {
-        kinds.push("Co-Simulation".to_string());
-    }
-    if md.model_exchange.is_some() {
-        kinds.push("Model Exchange".to_string());
-    }
-    if md.scheduled_execution.is_some() {
-        kinds.push("Scheduled Execution".to_string());
-    }
+    let kinds = crate::info::kinds(
+        md.model_exchange.is_some(),
+        md.co_simulation.is_some(),
+        md.scheduled_execution.is_some(),
+    );
     let count = |kind: UnknownKind| md.model_structure.iter().filter(|u| u.kind == kind).count();
     let default_experiment = md
         .default_experiment
