@@ -327,7 +327,7 @@ fn command(cli: Cli) -> Exit {
         }
         Command::Design { compare: true, quick, out, set, .. } => {
             let out = out.unwrap_or_else(|| PathBuf::from("actccs-out").join("design"));
-            actccs::design::compare::run(&set, quick, &out).map(|text| {
+            actccs::validate::design_compare::run(&set, quick, &out).map(|text| {
                 actccs::out!("{text}");
                 eprintln!("wrote {}", out.join("designs.md").display());
             })

@@ -10,7 +10,6 @@
 
 pub mod actuator;
 pub mod analysis;
-pub mod compare;
 pub mod lti;
 pub mod plant;
 pub mod plots;

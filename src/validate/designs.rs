@@ -2,7 +2,7 @@
 //! Table 6.4.2's actuator, and a design on the dynamic wire's measured response — each with its
 //! margins measured on both wires (src/validate/loop_gain.rs) and its run at 20 m/s.
 //! [`compare`] computes them once; validate's table ([`section`]) and `actccs design --compare`
-//! ([`side_by_side`], src/design/compare.rs) both print that [`Comparison`].
+//! ([`side_by_side`], src/validate/design_compare.rs) both print that [`Comparison`].
 
 use std::path::Path;
 

@@ -12,6 +12,7 @@
 pub mod bounce_cycle;
 pub mod choices;
 pub mod damping;
+pub mod design_compare;
 pub mod designs;
 pub mod dynamic_wire;
 pub mod loop_gain;

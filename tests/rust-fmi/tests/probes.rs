@@ -121,12 +121,13 @@ fn units_bounds_and_nominals_are_lost_on_a_read_write_round_trip() {
 
 #[test]
 fn dependencies_none_and_dependencies_absent_read_the_same() {
-    let import = import("Pantograph");
+    let import = import("PAIController");
     let xml = original_xml(&import);
     let md = import.model_description();
     let structure = &md.model_structure;
     // FMI 2.0 §2.2.8: dependencies="" means "depends on no known", an absent attribute means
-    // "depends on all knowns". The Pantograph declares both.
+    // "depends on all knowns". The PAIController declares both (the Pantograph's outputs list
+    // its continuous states since it declares Model Exchange).
     let none = structure.outputs.unknowns.iter().find(|u| u.dependencies.is_empty()).unwrap();
     let all = structure.initial_unknowns.unknowns.iter().find(|u| u.index == none.index).unwrap();
     let declared_none = xml.matches("dependencies=\"\"").count();
