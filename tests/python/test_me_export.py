@@ -180,8 +180,9 @@ def test_pantograph_events_are_the_co_simulation_crossings(pantograph_runs):
     assert np.max(np.abs(np.array(expected) - got)) <= EVENT_TIME, f"{expected} vs {got}"
 
 
-def test_actccs_model_exchange_matches_cvode(pantograph_runs, actccs_bin, tmp_path):
-    r = pantograph_runs
+def assert_actccs_matches_cvode(r, actccs_bin, tmp_path, n_events):
+    """`actccs simulate --fmi-type model-exchange` on the case of `r` against FMPy's CVode run
+    of it: the states within REL of their scale, the same `n_events` events within EVENT_TIME."""
     case, states = r["case"], r["case"]["states"]
     csv = tmp_path / "ours.csv"
     sets = []
@@ -193,15 +194,19 @@ def test_actccs_model_exchange_matches_cvode(pantograph_runs, actccs_bin, tmp_pa
                        capture_output=True, text=True, timeout=300)
     assert p.returncode == 0, p.stderr
     ours = read_csv(str(csv))
-    times, a = on_grid(ours, states, case["stop"])
+    _, a = on_grid(ours, states, case["stop"])
     _, b = on_grid(r["me"], states, case["stop"])
     for n in states:
         scale = np.max(np.abs(b[n]))
         worst = np.max(np.abs(a[n] - b[n]))
         assert worst <= REL * scale, f"{n}: actccs vs CVode differ by {worst} (scale {scale})"
     ev_a, ev_b = event_times(ours), event_times(r["me"])
-    assert len(ev_a) == len(ev_b) == 4, f"{ev_a} vs {ev_b}"
+    assert len(ev_a) == len(ev_b) == n_events, f"{ev_a} vs {ev_b}"
     assert np.max(np.abs(ev_a - ev_b)) <= EVENT_TIME
+
+
+def test_actccs_model_exchange_matches_cvode(pantograph_runs, actccs_bin, tmp_path):
+    assert_actccs_matches_cvode(pantograph_runs, actccs_bin, tmp_path, 4)
 
 
 def test_pantograph_with_an_input_step_matches_co_simulation():
@@ -293,24 +298,4 @@ def test_trolleybus_cvode_matches_co_simulation(trolleybus_runs):
 
 
 def test_trolleybus_actccs_model_exchange_matches_cvode(trolleybus_runs, actccs_bin, tmp_path):
-    r = trolleybus_runs
-    case, states = r["case"], r["case"]["states"]
-    csv = tmp_path / "ours.csv"
-    sets = []
-    for k, v in case["start"].items():
-        sets += ["--set", f"{k}={v}"]
-    p = subprocess.run([str(actccs_bin), "simulate", r["path"], "--fmi-type", "model-exchange",
-                        "--rtol", str(RTOL), "--stop-time", str(case["stop"]), "--step", str(STEP),
-                        "--outputs", ",".join(states), "--output-file", str(csv), "--quiet", *sets],
-                       capture_output=True, text=True, timeout=300)
-    assert p.returncode == 0, p.stderr
-    ours = read_csv(str(csv))
-    _, a = on_grid(ours, states, case["stop"])
-    _, b = on_grid(r["me"], states, case["stop"])
-    for n in states:
-        scale = np.max(np.abs(b[n]))
-        worst = np.max(np.abs(a[n] - b[n]))
-        assert worst <= REL * scale, f"{n}: actccs vs CVode differ by {worst} (scale {scale})"
-    ev_a, ev_b = event_times(ours), event_times(r["me"])
-    assert len(ev_a) == len(ev_b) == 8, f"{ev_a} vs {ev_b}"
-    assert np.max(np.abs(ev_a - ev_b)) <= EVENT_TIME
+    assert_actccs_matches_cvode(trolleybus_runs, actccs_bin, tmp_path, 8)
