@@ -9,13 +9,15 @@ use std::panic::{catch_unwind, AssertUnwindSafe};
 use crate::ffi::*;
 use crate::fmu_state::Snapshot;
 use crate::instance::{guid_of, Instance, Interface, Standard};
-use crate::lifecycle::{allowed, allowed3, allowed_me, allowed_me_only, LifeState};
+use crate::lifecycle::{
+    allowed, allowed3, allowed3_me, allowed_me, allowed_me3_only, allowed_me_only, LifeState,
+};
 use crate::logger::{log_to, Callback, Logger};
 use crate::model::{Model, StepError};
 use crate::uri::resource_path;
 use crate::values::Value;
 use crate::variables::{LogCategory, SetPhase, VarType, Variable};
-use actccs_fmi2_spec::{Function, Function3, MeFunction};
+use actccs_fmi2_spec::{Function, Function3, MeFunction, MeFunction3};
 
 /// "2.0", for fmi2GetVersion.
 pub fn version() -> *const c_char {
@@ -34,6 +36,10 @@ pub(crate) enum Call {
     /// An FMI 2.0 Model Exchange function (crate::me).
     Me(MeFunction),
     Fmi3(Function3),
+    /// An FMI 3.0 Model Exchange function (crate::fmi3::me): its row of the Model Exchange
+    /// table on a Model Exchange instance; on a Co-Simulation one allowed by state in every
+    /// state but Fatal, and refused by capability (as before Model Exchange existed).
+    Me3(MeFunction3),
     /// An FMI 3.0 function without a row (clocks, Model Exchange): allowed by state in every
     /// state but Fatal, and refused by capability.
     Fmi3Unlisted,
@@ -43,7 +49,7 @@ impl Call {
     fn standard(self) -> Standard {
         match self {
             Call::Fmi2(_) | Call::Me(_) => Standard::Fmi2,
-            Call::Fmi3(_) | Call::Fmi3Unlisted => Standard::Fmi3,
+            Call::Fmi3(_) | Call::Me3(_) | Call::Fmi3Unlisted => Standard::Fmi3,
         }
     }
 
@@ -54,8 +60,12 @@ impl Call {
             (Call::Fmi2(f), Interface::ModelExchange) => allowed_me(f, state),
             (Call::Me(f), Interface::ModelExchange) => allowed_me_only(f, state),
             (Call::Me(_), Interface::CoSimulation) => false,
-            (Call::Fmi3(f), _) => allowed3(f, state),
-            (Call::Fmi3Unlisted, _) => state != LifeState::Fatal,
+            (Call::Fmi3(f), Interface::CoSimulation) => allowed3(f, state),
+            (Call::Fmi3(f), Interface::ModelExchange) => allowed3_me(f, state),
+            (Call::Me3(f), Interface::ModelExchange) => allowed_me3_only(f, state),
+            (Call::Me3(_), Interface::CoSimulation) | (Call::Fmi3Unlisted, _) => {
+                state != LifeState::Fatal
+            }
         }
     }
 }
@@ -64,7 +74,7 @@ impl Call {
 fn state_name(call: Call, state: LifeState) -> &'static str {
     match call {
         Call::Fmi2(_) | Call::Me(_) => state.name(),
-        Call::Fmi3(_) | Call::Fmi3Unlisted => state.name3(),
+        Call::Fmi3(_) | Call::Me3(_) | Call::Fmi3Unlisted => state.name3(),
     }
 }
 
@@ -85,6 +95,13 @@ fn interface_mismatch(call: Call, interface: Interface) -> Option<&'static str> 
                 || f == Function::GetIntegerStatus
                 || f == Function::GetBooleanStatus
                 || f == Function::GetStringStatus =>
+        {
+            Some("a Co-Simulation function, and this instance is a Model Exchange one")
+        }
+        (Call::Fmi3(f), Interface::ModelExchange)
+            if f == Function3::DoStep
+                || f == Function3::EnterStepMode
+                || f == Function3::GetOutputDerivatives =>
         {
             Some("a Co-Simulation function, and this instance is a Model Exchange one")
         }
@@ -761,12 +778,20 @@ pub(crate) unsafe fn read_values<M: Model, T>(
     if let Some(status) = refresh_initial_values(instance, function) {
         return status;
     }
-    // The one row past the table that a check can let through is FMI 3.0's independent
-    // variable, the time (crate::fmi3::layout::TIME).
+    // The rows past the table that a check can let through are FMI 3.0's independent
+    // variable, the time (crate::fmi3::layout::TIME), and after it a Model Exchange
+    // instance's event indicators.
     let time = Value::Real(instance.time);
     for (i, index) in refs.rows().enumerate() {
-        debug_assert!(index <= M::VARIABLES.len());
-        let stored = instance.values.get(index).unwrap_or(&time);
+        let beyond;
+        let stored = match instance.values.get(index) {
+            Some(stored) => stored,
+            None => {
+                let k = index - M::VARIABLES.len();
+                beyond = if k == 0 { time.clone() } else { Value::Real(instance.indicators[k - 1]) };
+                &beyond
+            }
+        };
         // SAFETY: `i < n_values` (checked above) and the contract.
         unsafe { value.add(i).write_unaligned(read(stored)) };
     }
@@ -829,6 +854,7 @@ pub(crate) unsafe fn write_values<M: Model, T: Copy>(
     let phase = match instance.state {
         LifeState::Instantiated => SetPhase::Instantiated,
         LifeState::InitializationMode => SetPhase::Initialization,
+        LifeState::ContinuousTimeMode => SetPhase::ContinuousTime,
         _ => SetPhase::Stepping,
     };
     // All or nothing without a buffer (this runs several times per communication step and must
@@ -861,7 +887,7 @@ pub(crate) unsafe fn write_values<M: Model, T: Copy>(
             .expect("checked above");
         *instance.values.get_mut(index).expect("index checked above") = new;
     }
-    if phase != SetPhase::Stepping {
+    if matches!(phase, SetPhase::Instantiated | SetPhase::Initialization) {
         instance.init_dirty = true;
     }
     instance.me_dirty = true;

@@ -115,7 +115,9 @@ impl<M: Model> Instance<M> {
                 .collect(),
             extents: match standard {
                 Standard::Fmi2 => Vec::new(),
-                Standard::Fmi3 => crate::fmi3::layout::extents(M::VARIABLES, M::ARRAYS),
+                Standard::Fmi3 => crate::fmi3::layout::instance_extents::<M>(
+                    interface == Interface::ModelExchange,
+                ),
             },
             interface,
             me_dirty: true,

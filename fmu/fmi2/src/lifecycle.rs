@@ -3,7 +3,9 @@
 //! in which state is the standard's table in `actccs-fmi2-spec`, the same one the checker uses;
 //! every exported function asks [`allowed`] (or [`allowed_me`]) before it does anything.
 
-use actccs_fmi2_spec::{Function, Function3, MeFunction, MeState, State, State3};
+use actccs_fmi2_spec::{
+    Function, Function3, MeFunction, MeFunction3, MeState, MeState3, State, State3,
+};
 
 /// The state of one instance. `StepInProgress` and `StepCanceled` never occur: fmi2DoStep is
 /// synchronous here (canRunAsynchronuously = false). `StepComplete` and `StepFailed` are
@@ -76,8 +78,8 @@ impl LifeState {
 
     /// The FMI 3.0 state this is, for an instance of fmi3InstantiateCoSimulation: FMI 2.0's
     /// StepComplete is FMI 3.0's Step Mode (StepFailed never occurs, see [`LifeState`]). The
-    /// Model Exchange modes do not occur in an FMI 3.0 instance (FMI 3.0 is Co-Simulation only
-    /// here): `None`.
+    /// Model Exchange modes are `None`: an FMI 3.0 Model Exchange instance's states are
+    /// [`LifeState::me3_spec`]'s.
     pub fn spec3(self) -> Option<State3> {
         match self {
             LifeState::Instantiated => Some(State3::Instantiated),
@@ -87,6 +89,21 @@ impl LifeState {
             LifeState::Error => Some(State3::Error),
             LifeState::Fatal => Some(State3::Fatal),
             LifeState::EventMode | LifeState::ContinuousTimeMode => None,
+        }
+    }
+
+    /// The FMI 3.0 Model Exchange state this is, for an instance of
+    /// fmi3InstantiateModelExchange; `None` for a Co-Simulation one.
+    pub fn me3_spec(self) -> Option<MeState3> {
+        match self {
+            LifeState::Instantiated => Some(MeState3::Instantiated),
+            LifeState::InitializationMode => Some(MeState3::InitializationMode),
+            LifeState::EventMode => Some(MeState3::EventMode),
+            LifeState::ContinuousTimeMode => Some(MeState3::ContinuousTimeMode),
+            LifeState::Terminated => Some(MeState3::Terminated),
+            LifeState::Error => Some(MeState3::Error),
+            LifeState::Fatal => Some(MeState3::Fatal),
+            LifeState::StepComplete | LifeState::StepFailed => None,
         }
     }
 
@@ -122,6 +139,21 @@ pub fn allowed_me_only(function: MeFunction, state: LifeState) -> bool {
 #[inline]
 pub fn allowed3(function: Function3, state: LifeState) -> bool {
     function == Function3::FreeInstance || state.spec3().is_some_and(|s| function.allowed_in(s))
+}
+
+/// [`allowed3`] for a common function in `state` of an FMI 3.0 Model Exchange instance (FMI 3.0
+/// §3.2), with the same exception for fmi3FreeInstance.
+#[inline]
+pub fn allowed3_me(function: Function3, state: LifeState) -> bool {
+    function == Function3::FreeInstance
+        || state.me3_spec().is_some_and(|s| function.allowed_in_me(s))
+}
+
+/// Whether an FMI 3.0 Model Exchange function is allowed in `state` of a Model Exchange
+/// instance.
+#[inline]
+pub fn allowed_me3_only(function: MeFunction3, state: LifeState) -> bool {
+    state.me3_spec().is_some_and(|s| function.allowed_in(s))
 }
 
 #[cfg(test)]

@@ -12,7 +12,7 @@ use crate::api::{enter, refuse, slice, slice_mut, Call};
 use crate::ffi::*;
 use crate::instance::{Instance, Interface};
 use crate::lifecycle::LifeState;
-use crate::model::Model;
+use crate::model::{EventUpdate, Model};
 use crate::values::Value;
 use actccs_fmi2_spec::MeFunction;
 
@@ -80,7 +80,7 @@ pub(crate) fn refresh<M: Model>(instance: &mut Instance<M>, function: &str) -> O
 }
 
 /// The number of continuous states of `M`.
-fn n_states<M: Model>() -> usize {
+pub(crate) fn n_states<M: Model>() -> usize {
     M::MODEL_EXCHANGE.map_or(0, |me| me.states.len())
 }
 
@@ -151,15 +151,10 @@ pub unsafe fn new_discrete_states<M: Model>(
             let Some(info) = info.as_mut() else {
                 return refuse(instance, function, "fmi2eventInfo must not be NULL");
             };
-            if let Some(status) = refresh(instance, function) {
-                return status;
-            }
-            let update = match instance.update_events() {
+            let update = match event_update(instance, function) {
                 Ok(update) => update,
-                Err(message) => return crate::api::fail(instance, function, &message),
+                Err(status) => return status,
             };
-            // The discrete state may have changed what the outputs and derivatives are.
-            instance.me_dirty = true;
             let flag = |b: bool| if b { fmi2True } else { fmi2False };
             *info = fmi2EventInfo {
                 newDiscreteStatesNeeded: flag(update.again),
@@ -172,6 +167,34 @@ pub unsafe fn new_discrete_states<M: Model>(
             fmi2OK
         })
     }
+}
+
+/// The body of fmi2NewDiscreteStates and fmi3UpdateDiscreteStates: the model's event update
+/// at the current time after the model was evaluated there, or the status the call returns.
+pub(crate) fn event_update<M: Model>(
+    instance: &mut Instance<M>,
+    function: &str,
+) -> Result<EventUpdate, fmi2Status> {
+    if let Some(status) = refresh(instance, function) {
+        return Err(status);
+    }
+    let update = instance
+        .update_events()
+        .map_err(|message| crate::api::fail(instance, function, &message))?;
+    // The discrete state may have changed what the outputs and derivatives are.
+    instance.me_dirty = true;
+    Ok(update)
+}
+
+/// What fmi2CompletedIntegratorStep and fmi3CompletedIntegratorStep answer: (enterEventMode,
+/// terminateSimulation), always (false, false). A step event is for what the importer's
+/// indicators and time events cannot see, such as a dynamic state selection that has become
+/// numerically poor (FMI 3.0 §3.2.1); our models have none: their states are fixed ones
+/// ([`crate::MeInfo::states`]), every switch is an event indicator (the end stops, the road's
+/// corners) or a time event ([`crate::EventUpdate::next_time`]), and none ends a run itself
+/// (docs/fmi.md, Model Exchange).
+pub(crate) fn completed_step<M: Model>(_instance: &Instance<M>) -> (bool, bool) {
+    (false, false)
 }
 
 /// fmi2EnterContinuousTimeMode
@@ -188,8 +211,7 @@ pub unsafe fn enter_continuous_time_mode<M: Model>(c: fmi2Component) -> fmi2Stat
     }
 }
 
-/// fmi2CompletedIntegratorStep: the models have no step events (every switch is an event
-/// indicator or a time event), so it never asks for Event Mode.
+/// fmi2CompletedIntegratorStep: never asks for Event Mode ([`completed_step`] says why).
 ///
 /// # Safety
 /// `c` as for `crate::api::enter`; the flags must be NULL or point to an fmi2Boolean each.
@@ -211,8 +233,10 @@ pub unsafe fn completed_integrator_step<M: Model>(
                     "enterEventMode and terminateSimulation must not be NULL",
                 );
             };
-            *enter = fmi2False;
-            *terminate = fmi2False;
+            let flag = |b: bool| if b { fmi2True } else { fmi2False };
+            let (event, stop) = completed_step(instance);
+            *enter = flag(event);
+            *terminate = flag(stop);
             fmi2OK
         })
     }
@@ -226,14 +250,23 @@ pub unsafe fn set_time<M: Model>(c: fmi2Component, time: fmi2Real) -> fmi2Status
     // SAFETY: this function's contract.
     unsafe {
         with_me::<M>(c, MeFunction::SetTime, |instance, function| {
-            if !time.is_finite() {
-                return refuse(instance, function, &format!("time = {time}: must be finite"));
-            }
-            instance.time = time;
-            instance.me_dirty = true;
-            fmi2OK
+            set_time_of(instance, function, time)
         })
     }
+}
+
+/// The body of fmi2SetTime and fmi3SetTime.
+pub(crate) fn set_time_of<M: Model>(
+    instance: &mut Instance<M>,
+    function: &str,
+    time: f64,
+) -> fmi2Status {
+    if !time.is_finite() {
+        return refuse(instance, function, &format!("time = {time}: must be finite"));
+    }
+    instance.time = time;
+    instance.me_dirty = true;
+    fmi2OK
 }
 
 /// fmi2SetContinuousStates: all or nothing, every value finite.
@@ -248,30 +281,47 @@ pub unsafe fn set_continuous_states<M: Model>(
     // SAFETY: this function's contract.
     unsafe {
         with_me::<M>(c, MeFunction::SetContinuousStates, |instance, function| {
-            if let Some(status) = check_length(instance, function, "nx", nx, n_states::<M>()) {
-                return status;
-            }
-            let Some(x) = slice(x, nx) else {
-                return refuse(instance, function, "x must not be NULL");
-            };
-            if let Some((i, v)) = x.iter().enumerate().find(|(_, v)| !v.is_finite()) {
-                let name = M::VARIABLES[instance.me_rows[i].0].name;
-                return refuse(
-                    instance,
-                    function,
-                    &format!("x[{i}] ({name}) = {v}: must be finite"),
-                );
-            }
-            for (i, v) in x.iter().enumerate() {
-                let row = instance.me_rows[i].0;
-                if let Some(slot) = instance.values.get_mut(row) {
-                    *slot = Value::Real(*v);
-                }
-            }
-            instance.me_dirty = true;
-            fmi2OK
+            set_states(instance, function, "nx", x, nx)
         })
     }
+}
+
+/// The body of fmi2SetContinuousStates and fmi3SetContinuousStates (`argument`: the length's
+/// name in the standard's signature).
+///
+/// # Safety
+/// `x` must be NULL or point to `nx` values.
+pub(crate) unsafe fn set_states<M: Model>(
+    instance: &mut Instance<M>,
+    function: &str,
+    argument: &str,
+    x: *const f64,
+    nx: usize,
+) -> fmi2Status {
+    if let Some(status) = check_length(instance, function, argument, nx, n_states::<M>())
+    {
+        return status;
+    }
+    // SAFETY: this function's contract.
+    let Some(x) = (unsafe { slice(x, nx) }) else {
+        return refuse(instance, function, "the states' array must not be NULL");
+    };
+    if let Some((i, v)) = x.iter().enumerate().find(|(_, v)| !v.is_finite()) {
+        let name = M::VARIABLES[instance.me_rows[i].0].name;
+        return refuse(
+            instance,
+            function,
+            &format!("x[{i}] ({name}) = {v}: must be finite"),
+        );
+    }
+    for (i, v) in x.iter().enumerate() {
+        let row = instance.me_rows[i].0;
+        if let Some(slot) = instance.values.get_mut(row) {
+            *slot = Value::Real(*v);
+        }
+    }
+    instance.me_dirty = true;
+    fmi2OK
 }
 
 /// Writes `nx` values, one per state, read from the instance by `value` after a refresh.
@@ -288,21 +338,53 @@ unsafe fn read_per_state<M: Model>(
     // SAFETY: this function's contract.
     unsafe {
         with_me::<M>(c, function, |instance, name| {
-            if let Some(status) = check_length(instance, name, "nx", nx, n_states::<M>()) {
-                return status;
-            }
-            let Some(out) = slice_mut(out, nx) else {
-                return refuse(instance, name, "the output array must not be NULL");
-            };
-            if let Some(status) = crate::api::refresh_initial_values(instance, name) {
-                return status;
-            }
-            for (i, slot) in out.iter_mut().enumerate() {
-                *slot = value(instance, i);
-            }
-            fmi2OK
+            write_per_state(instance, name, "nx", out, nx, value)
         })
     }
+}
+
+/// The body of the getters of one value per state, of both standards (`argument`: the
+/// length's name in the standard's signature).
+///
+/// # Safety
+/// `out` must be NULL or point to `nx` writable values.
+pub(crate) unsafe fn write_per_state<M: Model>(
+    instance: &mut Instance<M>,
+    name: &str,
+    argument: &str,
+    out: *mut f64,
+    nx: usize,
+    value: impl Fn(&Instance<M>, usize) -> f64,
+) -> fmi2Status {
+    if let Some(status) = check_length(instance, name, argument, nx, n_states::<M>()) {
+        return status;
+    }
+    // SAFETY: this function's contract.
+    let Some(out) = (unsafe { slice_mut(out, nx) }) else {
+        return refuse(instance, name, "the output array must not be NULL");
+    };
+    if let Some(status) = crate::api::refresh_initial_values(instance, name) {
+        return status;
+    }
+    for (i, slot) in out.iter_mut().enumerate() {
+        *slot = value(instance, i);
+    }
+    fmi2OK
+}
+
+/// The value of state `i` (fmi2GetContinuousStates, fmi3GetContinuousStates).
+pub(crate) fn state_value<M: Model>(instance: &Instance<M>, i: usize) -> f64 {
+    real_at(instance, instance.me_rows[i].0)
+}
+
+/// The derivative of state `i` (fmi2GetDerivatives, fmi3GetContinuousStateDerivatives).
+pub(crate) fn derivative_value<M: Model>(instance: &Instance<M>, i: usize) -> f64 {
+    real_at(instance, instance.me_rows[i].1)
+}
+
+/// The nominal of state `i` (fmi2/fmi3GetNominalsOfContinuousStates).
+pub(crate) fn nominal_value<M: Model>(_instance: &Instance<M>, i: usize) -> f64 {
+    M::MODEL_EXCHANGE.and_then(|me| me.nominals.get(i).copied()).unwrap_or(1.0)
 }
 
 /// fmi2GetContinuousStates
@@ -316,9 +398,7 @@ pub unsafe fn get_continuous_states<M: Model>(
 ) -> fmi2Status {
     // SAFETY: this function's contract.
     unsafe {
-        read_per_state::<M>(c, MeFunction::GetContinuousStates, x, nx, |instance, i| {
-            real_at(instance, instance.me_rows[i].0)
-        })
+        read_per_state::<M>(c, MeFunction::GetContinuousStates, x, nx, state_value)
     }
 }
 
@@ -333,9 +413,7 @@ pub unsafe fn get_derivatives<M: Model>(
 ) -> fmi2Status {
     // SAFETY: this function's contract.
     unsafe {
-        read_per_state::<M>(c, MeFunction::GetDerivatives, dx, nx, |instance, i| {
-            real_at(instance, instance.me_rows[i].1)
-        })
+        read_per_state::<M>(c, MeFunction::GetDerivatives, dx, nx, derivative_value)
     }
 }
 
@@ -346,9 +424,7 @@ pub unsafe fn get_derivatives<M: Model>(
 pub unsafe fn get_nominals<M: Model>(c: fmi2Component, x: *mut fmi2Real, nx: usize) -> fmi2Status {
     // SAFETY: this function's contract.
     unsafe {
-        read_per_state::<M>(c, MeFunction::GetNominalsOfContinuousStates, x, nx, |_, i| {
-            M::MODEL_EXCHANGE.and_then(|me| me.nominals.get(i).copied()).unwrap_or(1.0)
-        })
+        read_per_state::<M>(c, MeFunction::GetNominalsOfContinuousStates, x, nx, nominal_value)
     }
 }
 
@@ -364,18 +440,34 @@ pub unsafe fn get_event_indicators<M: Model>(
     // SAFETY: this function's contract.
     unsafe {
         with_me::<M>(c, MeFunction::GetEventIndicators, |instance, function| {
-            let declared = instance.indicators.len();
-            if let Some(status) = check_length(instance, function, "ni", ni, declared) {
-                return status;
-            }
-            let Some(z) = slice_mut(z, ni) else {
-                return refuse(instance, function, "eventIndicators must not be NULL");
-            };
-            if let Some(status) = crate::api::refresh_initial_values(instance, function) {
-                return status;
-            }
-            z.copy_from_slice(&instance.indicators);
-            fmi2OK
+            write_indicators(instance, function, "ni", z, ni)
         })
     }
+}
+
+/// The body of fmi2GetEventIndicators and fmi3GetEventIndicators (`argument`: the length's
+/// name in the standard's signature).
+///
+/// # Safety
+/// `z` must be NULL or point to `ni` writable values.
+pub(crate) unsafe fn write_indicators<M: Model>(
+    instance: &mut Instance<M>,
+    function: &str,
+    argument: &str,
+    z: *mut f64,
+    ni: usize,
+) -> fmi2Status {
+    let declared = instance.indicators.len();
+    if let Some(status) = check_length(instance, function, argument, ni, declared) {
+        return status;
+    }
+    // SAFETY: this function's contract.
+    let Some(z) = (unsafe { slice_mut(z, ni) }) else {
+        return refuse(instance, function, "eventIndicators must not be NULL");
+    };
+    if let Some(status) = crate::api::refresh_initial_values(instance, function) {
+        return status;
+    }
+    z.copy_from_slice(&instance.indicators);
+    fmi2OK
 }

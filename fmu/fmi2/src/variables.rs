@@ -283,6 +283,12 @@ impl Variable {
                     || (self.causality == Causality::Parameter
                         && self.variability == Variability::Tunable)
             }
+            // Model Exchange between events: continuous inputs only (FMI 2.0 §3.2.3, the
+            // footnote to fmi2SetReal in Continuous-Time Mode; FMI 3.0 §3.2.1). A tunable
+            // parameter or a discrete input changes only at an event, in Event Mode.
+            SetPhase::ContinuousTime => {
+                self.causality == Causality::Input && self.variability == Variability::Continuous
+            }
         }
     }
 
@@ -352,7 +358,10 @@ fn readable(x: f64) -> String {
 pub enum SetPhase {
     Instantiated,
     Initialization,
+    /// Co-Simulation after initialization, and Model Exchange's Event Mode.
     Stepping,
+    /// Model Exchange's Continuous-Time Mode.
+    ContinuousTime,
 }
 
 /// A unit of the UnitDefinitions, with its SI base-unit exponents and optional display units.

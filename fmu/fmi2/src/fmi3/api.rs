@@ -8,8 +8,9 @@
 //! What our FMUs declare they do not have (Event Mode, clocks, structural parameters,
 //! intermediate update, directional and adjoint derivatives, output derivatives, the variable
 //! types Float32, the 8-, 16- and 64-bit integers and Binary) is refused with fmi3Error and a
-//! message that says so; Model Exchange and Scheduled Execution cannot be instantiated, and
-//! their functions (exported because FMPy resolves them) refuse every call.
+//! message that says so; Scheduled Execution cannot be instantiated, and its function (exported
+//! because FMPy resolves it) refuses every call. Model Exchange, for an FMU that has it, is
+//! [`super::me`].
 
 use std::ffi::CStr;
 use std::os::raw::c_char;
@@ -33,7 +34,7 @@ use super::layout::References3;
 
 /// The export layer's status as FMI 3.0's: the values are the same (fmi2Pending, which has
 /// none, is never returned).
-fn status(s: fmi2Status) -> fmi3Status {
+pub(crate) fn status(s: fmi2Status) -> fmi3Status {
     fmi3Status(s.0)
 }
 
@@ -47,7 +48,7 @@ pub fn version() -> *const c_char {
 
 /// FMI 3.0's resourcePath is a folder's absolute path; a `file:` URI (FMI 2.0's form, which
 /// some importers still pass) is accepted too.
-fn resource_folder(location: &str) -> Result<PathBuf, String> {
+pub(crate) fn resource_folder(location: &str) -> Result<PathBuf, String> {
     if location.starts_with("file:") {
         resource_path(location)
     } else if location.starts_with('/') || PathBuf::from(location).is_absolute() {
@@ -124,8 +125,8 @@ pub unsafe fn instantiate_co_simulation<M: Model>(
     outcome.unwrap_or(std::ptr::null_mut())
 }
 
-/// fmi3InstantiateModelExchange and fmi3InstantiateScheduledExecution: NULL, with the reason
-/// logged (the FMU is Co-Simulation only).
+/// fmi3InstantiateScheduledExecution, and fmi3InstantiateModelExchange of an FMU without a
+/// Model Exchange side: NULL, with the reason logged (the FMU is Co-Simulation only).
 ///
 /// # Safety
 /// `instance_name` must be NULL or NUL-terminated; `log_message` and `instance_environment`
@@ -251,7 +252,8 @@ pub unsafe fn enter_initialization_mode<M: Model>(
     }
 }
 
-/// fmi3ExitInitializationMode: into Step Mode (eventModeUsed is always false here).
+/// fmi3ExitInitializationMode: into Step Mode (a Co-Simulation instance: eventModeUsed is always
+/// false here) or Event Mode (a Model Exchange instance, FMI 3.0 §3.2).
 ///
 /// # Safety
 /// `instance` as for [`crate::api::enter`].

@@ -1,9 +1,10 @@
 //! The FMI 3.0 entry points [`crate::export_fmu!`] exports beside FMI 2.0's: every function of
 //! fmi3FunctionTypes.h, 75 in all: the 61 common ones and the 3 of Co-Simulation, which a
-//! Co-Simulation FMU must export (FMI 3.0 §2.2, even where it only refuses the call), and the 10
-//! of Model Exchange and the 1 of Scheduled Execution, which it need not but which FMPy 0.3.32
-//! resolves when it loads any FMI 3.0 binary; they refuse every call (no instance of those
-//! interfaces can exist). Each is an `unsafe extern "C" fn` with its type of the header.
+//! Co-Simulation FMU must export (FMI 3.0 §2.2, even where it only refuses the call), the 10 of
+//! Model Exchange ([`crate::fmi3::me`]: an FMU with a Model Exchange side serves them, a
+//! Co-Simulation instance refuses them), and the 1 of Scheduled Execution, which FMPy 0.3.32
+//! resolves when it loads any FMI 3.0 binary and which refuses every call (no instance of that
+//! interface can exist). Each is an `unsafe extern "C" fn` with its type of the header.
 
 /// Exports the FMI 3.0 C API for `$model`; used by [`crate::export_fmu!`].
 #[doc(hidden)]
@@ -16,6 +17,7 @@ macro_rules! export_fmi3_functions {
             use std::os::raw::c_char;
             use $crate::ffi3::*;
             use $crate::fmi3::api;
+            use $crate::fmi3::me;
             use $crate::{Function3, Value, VarType};
 
             type M = $model;
@@ -46,7 +48,7 @@ macro_rules! export_fmi3_functions {
             ) -> fmi3Instance {
                 // SAFETY: the importer's arguments, unchanged: FMI 3.0 obliges it to what
                 // `api` requires of them.
-                unsafe { api::instantiate_other::<M>("fmi3InstantiateModelExchange", instanceName, instanceEnvironment, logMessage) }
+                unsafe { me::instantiate_model_exchange::<M>(instanceName, instantiationToken, resourcePath, loggingOn, instanceEnvironment, logMessage) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3InstantiateCoSimulation(
@@ -119,7 +121,7 @@ macro_rules! export_fmi3_functions {
             ) -> fmi3Status {
                 // SAFETY: the importer's arguments, unchanged: FMI 3.0 obliges it to what
                 // `api` requires of them.
-                unsafe { api::unsupported::<M>(instance, "fmi3EnterEventMode", Some(Function3::EnterEventMode), "the FMU has no Event Mode (hasEventMode = false)") }
+                unsafe { me::enter_event_mode::<M>(instance) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3Terminate(
@@ -721,7 +723,7 @@ macro_rules! export_fmi3_functions {
             ) -> fmi3Status {
                 // SAFETY: the importer's arguments, unchanged: FMI 3.0 obliges it to what
                 // `api` requires of them.
-                unsafe { api::unsupported::<M>(instance, "fmi3UpdateDiscreteStates", None, "the FMU has no Event Mode (hasEventMode = false)") }
+                unsafe { me::update_discrete_states::<M>(instance, discreteStatesNeedUpdate, terminateSimulation, nominalsOfContinuousStatesChanged, valuesOfContinuousStatesChanged, nextEventTimeDefined, nextEventTime) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3EnterContinuousTimeMode(
@@ -729,7 +731,7 @@ macro_rules! export_fmi3_functions {
             ) -> fmi3Status {
                 // SAFETY: the importer's arguments, unchanged: FMI 3.0 obliges it to what
                 // `api` requires of them.
-                unsafe { api::unsupported::<M>(instance, "fmi3EnterContinuousTimeMode", None, "Model Exchange is not declared (the FMU is Co-Simulation only)") }
+                unsafe { me::enter_continuous_time_mode::<M>(instance) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3CompletedIntegratorStep(
@@ -740,7 +742,7 @@ macro_rules! export_fmi3_functions {
             ) -> fmi3Status {
                 // SAFETY: the importer's arguments, unchanged: FMI 3.0 obliges it to what
                 // `api` requires of them.
-                unsafe { api::unsupported::<M>(instance, "fmi3CompletedIntegratorStep", None, "Model Exchange is not declared (the FMU is Co-Simulation only)") }
+                unsafe { me::completed_integrator_step::<M>(instance, noSetFMUStatePriorToCurrentPoint, enterEventMode, terminateSimulation) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3SetTime(
@@ -749,7 +751,7 @@ macro_rules! export_fmi3_functions {
             ) -> fmi3Status {
                 // SAFETY: the importer's arguments, unchanged: FMI 3.0 obliges it to what
                 // `api` requires of them.
-                unsafe { api::unsupported::<M>(instance, "fmi3SetTime", None, "Model Exchange is not declared (the FMU is Co-Simulation only)") }
+                unsafe { me::set_time::<M>(instance, time) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3SetContinuousStates(
@@ -759,7 +761,7 @@ macro_rules! export_fmi3_functions {
             ) -> fmi3Status {
                 // SAFETY: the importer's arguments, unchanged: FMI 3.0 obliges it to what
                 // `api` requires of them.
-                unsafe { api::unsupported::<M>(instance, "fmi3SetContinuousStates", None, "Model Exchange is not declared (the FMU is Co-Simulation only)") }
+                unsafe { me::set_continuous_states::<M>(instance, continuousStates, nContinuousStates) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3GetContinuousStateDerivatives(
@@ -769,7 +771,7 @@ macro_rules! export_fmi3_functions {
             ) -> fmi3Status {
                 // SAFETY: the importer's arguments, unchanged: FMI 3.0 obliges it to what
                 // `api` requires of them.
-                unsafe { api::unsupported::<M>(instance, "fmi3GetContinuousStateDerivatives", None, "Model Exchange is not declared (the FMU is Co-Simulation only)") }
+                unsafe { me::get_derivatives::<M>(instance, derivatives, nContinuousStates) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3GetEventIndicators(
@@ -779,7 +781,7 @@ macro_rules! export_fmi3_functions {
             ) -> fmi3Status {
                 // SAFETY: the importer's arguments, unchanged: FMI 3.0 obliges it to what
                 // `api` requires of them.
-                unsafe { api::unsupported::<M>(instance, "fmi3GetEventIndicators", None, "Model Exchange is not declared (the FMU is Co-Simulation only)") }
+                unsafe { me::get_event_indicators::<M>(instance, eventIndicators, nEventIndicators) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3GetContinuousStates(
@@ -789,7 +791,7 @@ macro_rules! export_fmi3_functions {
             ) -> fmi3Status {
                 // SAFETY: the importer's arguments, unchanged: FMI 3.0 obliges it to what
                 // `api` requires of them.
-                unsafe { api::unsupported::<M>(instance, "fmi3GetContinuousStates", None, "Model Exchange is not declared (the FMU is Co-Simulation only)") }
+                unsafe { me::get_continuous_states::<M>(instance, continuousStates, nContinuousStates) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3GetNominalsOfContinuousStates(
@@ -799,7 +801,7 @@ macro_rules! export_fmi3_functions {
             ) -> fmi3Status {
                 // SAFETY: the importer's arguments, unchanged: FMI 3.0 obliges it to what
                 // `api` requires of them.
-                unsafe { api::unsupported::<M>(instance, "fmi3GetNominalsOfContinuousStates", None, "Model Exchange is not declared (the FMU is Co-Simulation only)") }
+                unsafe { me::get_nominals::<M>(instance, nominals, nContinuousStates) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3GetNumberOfEventIndicators(
@@ -808,7 +810,7 @@ macro_rules! export_fmi3_functions {
             ) -> fmi3Status {
                 // SAFETY: the importer's arguments, unchanged: FMI 3.0 obliges it to what
                 // `api` requires of them.
-                unsafe { api::unsupported::<M>(instance, "fmi3GetNumberOfEventIndicators", None, "Model Exchange is not declared (the FMU is Co-Simulation only)") }
+                unsafe { me::get_number_of_event_indicators::<M>(instance, nEventIndicators) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3GetNumberOfContinuousStates(
@@ -817,7 +819,7 @@ macro_rules! export_fmi3_functions {
             ) -> fmi3Status {
                 // SAFETY: the importer's arguments, unchanged: FMI 3.0 obliges it to what
                 // `api` requires of them.
-                unsafe { api::unsupported::<M>(instance, "fmi3GetNumberOfContinuousStates", None, "Model Exchange is not declared (the FMU is Co-Simulation only)") }
+                unsafe { me::get_number_of_continuous_states::<M>(instance, nContinuousStates) }
             }
             #[no_mangle]
             pub unsafe extern "C" fn fmi3EnterStepMode(

@@ -3,7 +3,10 @@
 //! of an array have no FMI 3.0 value reference. Its values are passed in row order (FMI 3.0
 //! §2.2.6.1: arrays are serialized in row-major order, one dimension here). One variable more
 //! than the table has: [`TIME`], the independent variable FMI 3.0 asks for, whose value
-//! reference is the table's length.
+//! reference is the table's length. A Model Exchange FMU has its event indicators as variables
+//! too (FMI 3.0 declares each `<EventIndicator>` by value reference): Float64 locals after
+//! [`TIME`], one per indicator ([`indicator_of`]), which only a Model Exchange instance
+//! computes and whose values are [`crate::MeInfo::event_indicators`]'s.
 
 use actccs_fmi_sys::fmi3::fmi3ValueReference;
 
@@ -28,6 +31,35 @@ pub static TIME: Variable = Variable {
     depends_on: &[],
     unit_varies: false,
 };
+
+/// The number of event indicators of `M` (0 for a Co-Simulation-only FMU).
+pub fn indicator_count<M: Model>() -> usize {
+    M::MODEL_EXCHANGE.map_or(0, |me| me.event_indicators)
+}
+
+/// Which event indicator (0-based) the FMI 3.0 value reference `vr` of `M` is, if it is one:
+/// they follow [`TIME`].
+pub fn indicator_of<M: Model>(vr: usize) -> Option<usize> {
+    let first = M::VARIABLES.len() + 1;
+    (vr >= first && vr < first + indicator_count::<M>()).then(|| vr - first)
+}
+
+/// The name of event indicator `k` (0-based): the tables do not name what each detects, so
+/// `eventIndicator_<k+1>`, numbered as FMI 2.0 numbers them.
+pub fn indicator_name(k: usize) -> String {
+    format!("eventIndicator_{}", k + 1)
+}
+
+/// The FMI 3.0 extents of an instance of `M` (see [`extents`]): a Model Exchange instance has
+/// its event indicators after [`TIME`], 1 each; a Co-Simulation instance does not compute
+/// them, so their references do not resolve there.
+pub fn instance_extents<M: Model>(model_exchange: bool) -> Vec<u32> {
+    let mut e = extents(M::VARIABLES, M::ARRAYS);
+    if model_exchange {
+        e.resize(e.len() + indicator_count::<M>(), 1);
+    }
+    e
+}
 
 /// By value reference (= row), how many rows the FMI 3.0 variable of that reference spans: 1
 /// for a scalar, the length for an array's first row, 0 for the array's other rows; and 1 for
@@ -73,6 +105,19 @@ pub(crate) fn lookup<M: Model>(
     expected_name: &str,
 ) -> Result<(usize, usize), String> {
     let row = vr as usize;
+    if let Some(k) = indicator_of::<M>(row) {
+        let name = indicator_name(k);
+        return if extents.get(row).is_none() {
+            Err(format!(
+                "value reference {vr} is {name}, an event indicator, which only a Model \
+                 Exchange instance computes"
+            ))
+        } else if expected != Some(VarType::Real) {
+            Err(format!("value reference {vr} is {name} (Float64), not {expected_name}"))
+        } else {
+            Ok((row, 1))
+        };
+    }
     let var = if row == M::VARIABLES.len() { Some(&TIME) } else { M::VARIABLES.get(row) };
     let (Some(var), Some(&extent)) = (var, extents.get(row)) else {
         return Err(format!("value reference {vr} does not exist in {}", M::INFO.identifier));
@@ -151,6 +196,13 @@ impl RowList for References3<'_> {
                     "value reference {} is time, the independent variable: it is set by \
                      fmi3EnterInitializationMode and fmi3DoStep, not by a setter",
                     self.get(i)
+                ));
+            }
+            if let Some(k) = indicator_of::<M>(row).filter(|_| self.setting) {
+                return Err(format!(
+                    "value reference {row} is {}, an event indicator: computed by the FMU, \
+                     not set",
+                    indicator_name(k)
                 ));
             }
             let (_, extent) =

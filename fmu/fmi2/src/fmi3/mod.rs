@@ -9,6 +9,9 @@
 pub mod api;
 pub mod export;
 pub mod layout;
+/// The FMI 3.0 Model Exchange functions (hidden like `api`).
+#[doc(hidden)]
+pub mod me;
 
 pub use export::EXPORTED_FUNCTIONS3;
 pub use layout::{variables3, Variable3};
