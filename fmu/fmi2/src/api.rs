@@ -788,7 +788,8 @@ pub(crate) unsafe fn read_values<M: Model, T>(
             Some(stored) => stored,
             None => {
                 let k = index - M::VARIABLES.len();
-                beyond = if k == 0 { time.clone() } else { Value::Real(instance.indicators[k - 1]) };
+                beyond =
+                    if k == 0 { time.clone() } else { Value::Real(instance.indicators[k - 1]) };
                 &beyond
             }
         };

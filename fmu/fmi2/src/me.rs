@@ -298,8 +298,7 @@ pub(crate) unsafe fn set_states<M: Model>(
     x: *const f64,
     nx: usize,
 ) -> fmi2Status {
-    if let Some(status) = check_length(instance, function, argument, nx, n_states::<M>())
-    {
+    if let Some(status) = check_length(instance, function, argument, nx, n_states::<M>()) {
         return status;
     }
     // SAFETY: this function's contract.
@@ -308,11 +307,7 @@ pub(crate) unsafe fn set_states<M: Model>(
     };
     if let Some((i, v)) = x.iter().enumerate().find(|(_, v)| !v.is_finite()) {
         let name = M::VARIABLES[instance.me_rows[i].0].name;
-        return refuse(
-            instance,
-            function,
-            &format!("x[{i}] ({name}) = {v}: must be finite"),
-        );
+        return refuse(instance, function, &format!("x[{i}] ({name}) = {v}: must be finite"));
     }
     for (i, v) in x.iter().enumerate() {
         let row = instance.me_rows[i].0;
@@ -397,9 +392,7 @@ pub unsafe fn get_continuous_states<M: Model>(
     nx: usize,
 ) -> fmi2Status {
     // SAFETY: this function's contract.
-    unsafe {
-        read_per_state::<M>(c, MeFunction::GetContinuousStates, x, nx, state_value)
-    }
+    unsafe { read_per_state::<M>(c, MeFunction::GetContinuousStates, x, nx, state_value) }
 }
 
 /// fmi2GetDerivatives
@@ -412,9 +405,7 @@ pub unsafe fn get_derivatives<M: Model>(
     nx: usize,
 ) -> fmi2Status {
     // SAFETY: this function's contract.
-    unsafe {
-        read_per_state::<M>(c, MeFunction::GetDerivatives, dx, nx, derivative_value)
-    }
+    unsafe { read_per_state::<M>(c, MeFunction::GetDerivatives, dx, nx, derivative_value) }
 }
 
 /// fmi2GetNominalsOfContinuousStates

@@ -197,10 +197,14 @@ impl Page {
             .collect();
         self.table("capabilities", &["flag", "value"], &rows);
 
-        // The Model Exchange side (FMI 2.0 only): its flags, states and event indicators.
-        if let (Standard::Fmi2, Some(me)) = (standard, M::MODEL_EXCHANGE) {
+        // The Model Exchange side: its flags, states and event indicators.
+        if let Some(me) = M::MODEL_EXCHANGE {
             self.block("h2", "Model Exchange");
-            let mut rows: Vec<_> = crate::model_exchange(&info)
+            let flags = match standard {
+                Standard::Fmi2 => crate::model_exchange(&info),
+                Standard::Fmi3 => crate::fmi3::model_exchange3(&info),
+            };
+            let mut rows: Vec<_> = flags
                 .into_iter()
                 .filter(|(name, _)| *name != "modelIdentifier")
                 .map(|(name, value)| {
@@ -213,10 +217,11 @@ impl Page {
                 .map(|(x, dx)| format!("<code>{x}</code> (d/dt: <code>{dx}</code>)"))
                 .collect();
             rows.push(vec!["continuous states".into(), states.join(", ")]);
-            rows.push(vec![
-                "<code>numberOfEventIndicators</code>".into(),
-                me.event_indicators.to_string(),
-            ]);
+            let indicators = match standard {
+                Standard::Fmi2 => "<code>numberOfEventIndicators</code>",
+                Standard::Fmi3 => "event indicators (<code>eventIndicator_k</code>)",
+            };
+            rows.push(vec![indicators.into(), me.event_indicators.to_string()]);
             self.table("model-exchange", &["flag", "value"], &rows);
         }
 

@@ -4,10 +4,11 @@
 //! reference. Units, log categories and the default experiment are FMI 2.0's elements; a Float64
 //! with a unit names it through a TypeDefinitions entry (`declaredType`), as the Reference FMUs
 //! do, which every FMI 3.0 importer reads (fmi-schema 0.8, rust-fmi's, has no `unit` attribute on
-//! a variable).
+//! a variable). With a Model Exchange side (`Model::MODEL_EXCHANGE`) it also has
+//! `<ModelExchange>`, the states' derivatives and the event indicators as Float64 variables.
 
-use actccs_fmi2::fmi3::{variables3, Variable3};
-use actccs_fmi2::{validate_arrays, validate_table, Causality, Model, Start, Variable};
+use actccs_fmi2::fmi3::{layout, variables3, Variable3};
+use actccs_fmi2::{validate_arrays, validate_table, Causality, Initial, Model, Start, Variable};
 
 use crate::{
     categories_experiment, close, document, empty, finish, is_initial_unknown, open, real,
@@ -69,6 +70,77 @@ pub(crate) fn co_simulation3(info: &actccs_fmi2::ModelInfo) -> Vec<(&'static str
     ]
 }
 
+/// The attributes of FMI 3.0's ModelExchange element (FMI 3.0 §3.3): fmi3CompletedIntegratorStep
+/// never asks for a step event (`actccs_fmi2`'s `me::completed_step` says why), so the importer
+/// need not call it.
+pub(crate) fn model_exchange3(info: &actccs_fmi2::ModelInfo) -> Vec<(&'static str, String)> {
+    vec![
+        ("modelIdentifier", info.identifier.into()),
+        ("needsExecutionTool", "false".into()),
+        ("canBeInstantiatedOnlyOncePerProcess", "false".into()),
+        ("canGetAndSetFMUState", "true".into()),
+        ("canSerializeFMUState", "true".into()),
+        ("providesDirectionalDerivatives", "false".into()),
+        ("providesAdjointDerivatives", "false".into()),
+        ("providesPerElementDependencies", "false".into()),
+        ("needsCompletedIntegratorStep", "false".into()),
+        ("providesEvaluateDiscreteStates", "false".into()),
+    ]
+}
+
+/// The value references of the Model Exchange states and their derivatives, in the order of
+/// the state vector (the rows of `me_structure`, 1-based, checked there). Each must be a scalar
+/// of FMI 3.0: a row of an array variable has no value reference of its own.
+fn states3(
+    me: &actccs_fmi2::MeInfo,
+    table: &[Variable],
+    variables: &[Variable3],
+) -> Result<Vec<(u32, u32)>, String> {
+    let scalar = |index: usize| {
+        let row = index - 1;
+        variables
+            .iter()
+            .find(|v| v.value_reference as usize == row && !v.is_array)
+            .map(|v| v.value_reference)
+            .ok_or_else(|| {
+                format!(
+                    "Model Exchange state or derivative {:?} lies in an array variable, which \
+                     FMI 3.0 Model Exchange export does not support",
+                    table[row].name
+                )
+            })
+    };
+    crate::me_structure(me, table)?
+        .into_iter()
+        .map(|(x, dx)| Ok((scalar(x)?, scalar(dx)?)))
+        .collect()
+}
+
+/// The event indicators as FMI 3.0 variables (Float64 locals after time, FMI 3.0 §3.3's
+/// `<EventIndicator>` names them by value reference), as `actccs_fmi2::fmi3::layout` serves them.
+fn event_indicator_variables<M: Model>(w: &mut Xml) -> std::io::Result<()> {
+    for k in 0..layout::indicator_count::<M>() {
+        let vr = M::VARIABLES.len() + 1 + k;
+        let description = format!(
+            "Event indicator {} of Model Exchange: its sign changes where the model switches",
+            k + 1
+        );
+        empty(
+            w,
+            "Float64",
+            &[
+                ("name", layout::indicator_name(k)),
+                ("valueReference", vr.to_string()),
+                ("description", description),
+                ("causality", "local".into()),
+                ("variability", "continuous".into()),
+                ("initial", "calculated".into()),
+            ],
+        )?;
+    }
+    Ok(())
+}
+
 /// The FMI 3.0 element name of a table type.
 pub(crate) fn element_name(start: &Start) -> &'static str {
     match start {
@@ -95,7 +167,9 @@ fn start_attribute(var: &Variable3) -> Option<String> {
     values.map(|v| v.join(" "))
 }
 
-fn variable(w: &mut Xml, var: &Variable3) -> std::io::Result<()> {
+/// One variable; `derivative_of`: the value reference of the state it is the derivative of
+/// (Model Exchange), its `derivative` attribute.
+fn variable(w: &mut Xml, var: &Variable3, derivative_of: Option<u32>) -> std::io::Result<()> {
     let v = var.head();
     let mut attrs =
         vec![("name", var.name.to_string()), ("valueReference", var.value_reference.to_string())];
@@ -117,6 +191,9 @@ fn variable(w: &mut Xml, var: &Variable3) -> std::io::Result<()> {
             }
             if let Some(max) = v.max {
                 attrs.push(("max", real(max)));
+            }
+            if let Some(state) = derivative_of {
+                attrs.push(("derivative", state.to_string()));
             }
         }
         Start::Integer(_) => {
@@ -165,8 +242,16 @@ fn write<M: Model>() -> std::io::Result<String> {
     let info = M::INFO;
     let table = M::VARIABLES;
     let variables = variables3(table, M::ARRAYS);
+    let states = match &M::MODEL_EXCHANGE {
+        Some(me) => states3(me, table, &variables)
+            .map_err(|e| std::io::Error::new(std::io::ErrorKind::InvalidData, e))?,
+        None => Vec::new(),
+    };
     let mut w = document()?;
     open(&mut w, "fmiModelDescription", &root_attributes::<M>("3.0", "instantiationToken"))?;
+    if M::MODEL_EXCHANGE.is_some() {
+        empty(&mut w, "ModelExchange", &model_exchange3(&info))?;
+    }
     empty(&mut w, "CoSimulation", &co_simulation3(&info))?;
     // The units of the variables, time's "s" among them.
     let heads: Vec<Variable> = variables.iter().map(|v| *v.head()).collect();
@@ -176,8 +261,11 @@ fn write<M: Model>() -> std::io::Result<String> {
 
     open(&mut w, "ModelVariables", &[])?;
     for var in &variables {
-        variable(&mut w, var)?;
+        let derivative_of =
+            states.iter().find(|(_, dx)| *dx == var.value_reference).map(|(x, _)| *x);
+        variable(&mut w, var, derivative_of)?;
     }
+    event_indicator_variables::<M>(&mut w)?;
     close(&mut w, "ModelVariables")?;
 
     // ModelStructure: by value reference (FMI 3.0), an array once.
@@ -186,7 +274,11 @@ fn write<M: Model>() -> std::io::Result<String> {
     open(&mut w, "ModelStructure", &[])?;
     for var in variables.iter().filter(|v| v.head().causality == Causality::Output) {
         let mut deps: Vec<u32> = var.head().depends_on.iter().filter_map(|d| vr_of(d)).collect();
+        // With Model Exchange an output's knowns include the continuous states (FMI 3.0
+        // §2.4.8), and the tables do not say which it reads: all of them, as for FMI 2.0.
+        deps.extend(states.iter().map(|(x, _)| *x));
         deps.sort_unstable();
+        deps.dedup();
         let deps: Vec<String> = deps.iter().map(u32::to_string).collect();
         empty(
             &mut w,
@@ -197,10 +289,27 @@ fn write<M: Model>() -> std::io::Result<String> {
             ],
         )?;
     }
+    // Model Exchange: the state derivatives, in the order of the state vector; each may depend
+    // on every state and input (no dependency list).
+    for (_, dx) in &states {
+        empty(&mut w, "ContinuousStateDerivative", &[("valueReference", dx.to_string())])?;
+    }
     // Computed at initialization from every parameter and input: no dependency list ("depends
-    // on all knowns"), as in FMI 2.0.
-    for var in variables.iter().filter(|v| is_initial_unknown(v.head())) {
+    // on all knowns"), as in FMI 2.0; with Model Exchange the states and derivatives computed
+    // there too (initial approx or calculated, FMI 3.0 §2.4.8), by ascending value reference.
+    let computed =
+        |v: &Variable3| matches!(v.head().initial, Some(Initial::Approx | Initial::Calculated));
+    let is_state =
+        |v: &Variable3| states.iter().any(|(x, dx)| [*x, *dx].contains(&v.value_reference));
+    for var in
+        variables.iter().filter(|v| is_initial_unknown(v.head()) || (is_state(v) && computed(v)))
+    {
         empty(&mut w, "InitialUnknown", &[("valueReference", var.value_reference.to_string())])?;
+    }
+    // Model Exchange: the event indicators, in the order of fmi3GetEventIndicators.
+    for k in 0..layout::indicator_count::<M>() {
+        let vr = table.len() + 1 + k;
+        empty(&mut w, "EventIndicator", &[("valueReference", vr.to_string())])?;
     }
     close(&mut w, "ModelStructure")?;
     finish(w)
