@@ -146,13 +146,15 @@ def pantograph_runs():
     }
 
 
-def test_pantograph_cvode_matches_co_simulation(pantograph_runs):
-    r = pantograph_runs
+def assert_pantograph_matches_co_simulation(me_result, r):
+    """A Model Exchange run of the pantograph case against the CS runs of `r`: four events,
+    within REL of the states' magnitude before the first, and within REL plus the CS run's own
+    error over the whole run (the module's doc says why)."""
     case, states = r["case"], r["case"]["states"]
-    times, me = on_grid(r["me"], states, case["stop"])
+    times, me = on_grid(me_result, states, case["stop"])
     _, fine = on_grid(r["cs_fine"], states, case["stop"])
     _, coarse = on_grid(r["cs_coarse"], states, case["stop"])
-    events = event_times(r["me"])
+    events = event_times(me_result)
     assert len(events) == 4, f"the stops' events: {events}"
     smooth = times < events[0]
     for n in states:
@@ -165,6 +167,10 @@ def test_pantograph_cvode_matches_co_simulation(pantograph_runs):
         k = int(np.argmax(excess))
         assert excess[k] <= 0.0, (
             f"{n} at t = {times[k]}: ME {me[n][k]}, CS {fine[n][k]}, allowed {allowed[k]}")
+
+
+def test_pantograph_cvode_matches_co_simulation(pantograph_runs):
+    assert_pantograph_matches_co_simulation(pantograph_runs["me"], pantograph_runs)
 
 
 def test_pantograph_events_are_the_co_simulation_crossings(pantograph_runs):
@@ -275,13 +281,17 @@ def test_trolleybus_events_are_the_tyres_at_the_road_corners(trolleybus_runs):
 
 
 def test_trolleybus_cvode_matches_co_simulation(trolleybus_runs):
-    """Over the run the tolerance is 1e-6 of
+    assert_trolleybus_matches_co_simulation(trolleybus_runs["me"], trolleybus_runs)
+
+
+def assert_trolleybus_matches_co_simulation(me_result, r):
+    """A Model Exchange run of the trolleybus case against the CS runs of `r`. Over the run
+    the tolerance is 1e-6 of
     each state's magnitude plus the CS run's own error where RK4 steps over a corner (first
     order there: |CS(1e-5) - CS(1e-6)| measured ten times |CS(1e-6) - ME|), estimated as for
     the pantograph by |CS(1e-5) - CS(1e-6)|."""
-    r = trolleybus_runs
     case, states = r["case"], r["case"]["states"]
-    times, me = on_grid(r["me"], states, case["stop"])
+    times, me = on_grid(me_result, states, case["stop"])
     _, fine = on_grid(r["cs_fine"], states, case["stop"])
     _, coarse = on_grid(r["cs_coarse"], states, case["stop"])
     for n in states:
