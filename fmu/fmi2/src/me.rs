@@ -211,7 +211,7 @@ pub unsafe fn enter_continuous_time_mode<M: Model>(c: fmi2Component) -> fmi2Stat
     }
 }
 
-/// fmi2CompletedIntegratorStep: never asks for Event Mode ([`completed_step`] says why).
+/// fmi2CompletedIntegratorStep: never asks for Event Mode (`completed_step` says why).
 ///
 /// # Safety
 /// `c` as for `crate::api::enter`; the flags must be NULL or point to an fmi2Boolean each.

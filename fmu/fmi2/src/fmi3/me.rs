@@ -37,7 +37,7 @@ fn co_simulation_refusal<M: Model>() -> &'static str {
 /// Runs `body` for an FMI 3.0 Model Exchange function of the instance behind `instance`.
 ///
 /// # Safety
-/// `instance` as for [`crate::api::enter`].
+/// `instance` as for `crate::api::enter`.
 unsafe fn with_me3<M: Model>(
     instance: fmi3Instance,
     function: MeFunction3,
@@ -128,7 +128,7 @@ pub unsafe fn instantiate_model_exchange<M: Model>(
 /// Mode; a Co-Simulation instance refuses it (hasEventMode = false).
 ///
 /// # Safety
-/// `instance` as for [`crate::api::enter`].
+/// `instance` as for `crate::api::enter`.
 pub unsafe fn enter_event_mode<M: Model>(instance: fmi3Instance) -> fmi3Status {
     const F: &str = "fmi3EnterEventMode";
     // SAFETY: this function's contract.
@@ -147,11 +147,11 @@ pub unsafe fn enter_event_mode<M: Model>(instance: fmi3Instance) -> fmi3Status {
     })
 }
 
-/// fmi3UpdateDiscreteStates: the model's event update ([`me::event_update`]). Our models
+/// fmi3UpdateDiscreteStates: the model's event update (`me::event_update`). Our models
 /// never end a run themselves and their nominals are constants.
 ///
 /// # Safety
-/// `instance` as for [`crate::api::enter`]; the six outputs NULL or writable.
+/// `instance` as for `crate::api::enter`; the six outputs NULL or writable.
 #[allow(clippy::too_many_arguments)]
 pub unsafe fn update_discrete_states<M: Model>(
     instance: fmi3Instance,
@@ -199,7 +199,7 @@ pub unsafe fn update_discrete_states<M: Model>(
 /// fmi3EnterContinuousTimeMode
 ///
 /// # Safety
-/// `instance` as for [`crate::api::enter`].
+/// `instance` as for `crate::api::enter`.
 pub unsafe fn enter_continuous_time_mode<M: Model>(instance: fmi3Instance) -> fmi3Status {
     // SAFETY: this function's contract.
     unsafe {
@@ -210,10 +210,10 @@ pub unsafe fn enter_continuous_time_mode<M: Model>(instance: fmi3Instance) -> fm
     }
 }
 
-/// fmi3CompletedIntegratorStep: never asks for Event Mode ([`me::completed_step`] says why).
+/// fmi3CompletedIntegratorStep: never asks for Event Mode (`me::completed_step` says why).
 ///
 /// # Safety
-/// `instance` as for [`crate::api::enter`]; the flags NULL or writable.
+/// `instance` as for `crate::api::enter`; the flags NULL or writable.
 pub unsafe fn completed_integrator_step<M: Model>(
     instance: fmi3Instance,
     _no_set_fmu_state_prior: fmi3Boolean,
@@ -241,7 +241,7 @@ pub unsafe fn completed_integrator_step<M: Model>(
 /// fmi3SetTime
 ///
 /// # Safety
-/// `instance` as for [`crate::api::enter`].
+/// `instance` as for `crate::api::enter`.
 pub unsafe fn set_time<M: Model>(instance: fmi3Instance, time: fmi3Float64) -> fmi3Status {
     // SAFETY: this function's contract.
     unsafe {
@@ -254,7 +254,7 @@ pub unsafe fn set_time<M: Model>(instance: fmi3Instance, time: fmi3Float64) -> f
 /// fmi3SetContinuousStates: all or nothing, every value finite.
 ///
 /// # Safety
-/// `instance` as for [`crate::api::enter`]; `x` NULL or `nx` readable values.
+/// `instance` as for `crate::api::enter`; `x` NULL or `nx` readable values.
 pub unsafe fn set_continuous_states<M: Model>(
     instance: fmi3Instance,
     x: *const fmi3Float64,
@@ -271,7 +271,7 @@ pub unsafe fn set_continuous_states<M: Model>(
 /// The getters of one value per state: `value` reads state `i`'s.
 ///
 /// # Safety
-/// `instance` as for [`crate::api::enter`]; `out` NULL or `nx` writable values.
+/// `instance` as for `crate::api::enter`; `out` NULL or `nx` writable values.
 pub unsafe fn get_per_state<M: Model>(
     instance: fmi3Instance,
     function: MeFunction3,
@@ -332,7 +332,7 @@ pub unsafe fn get_nominals<M: Model>(
 /// fmi3GetEventIndicators
 ///
 /// # Safety
-/// `instance` as for [`crate::api::enter`]; `z` NULL or `ni` writable values.
+/// `instance` as for `crate::api::enter`; `z` NULL or `ni` writable values.
 pub unsafe fn get_event_indicators<M: Model>(
     instance: fmi3Instance,
     z: *mut fmi3Float64,
@@ -349,7 +349,7 @@ pub unsafe fn get_event_indicators<M: Model>(
 /// fmi3GetNumberOfEventIndicators: fixed, since no structural parameter changes it.
 ///
 /// # Safety
-/// `instance` as for [`crate::api::enter`]; `n` NULL or writable.
+/// `instance` as for `crate::api::enter`; `n` NULL or writable.
 pub unsafe fn get_number_of_event_indicators<M: Model>(
     instance: fmi3Instance,
     n: *mut usize,
@@ -366,7 +366,7 @@ pub unsafe fn get_number_of_event_indicators<M: Model>(
 /// fmi3GetNumberOfContinuousStates: fixed, since no structural parameter changes it.
 ///
 /// # Safety
-/// `instance` as for [`crate::api::enter`]; `n` NULL or writable.
+/// `instance` as for `crate::api::enter`; `n` NULL or writable.
 pub unsafe fn get_number_of_continuous_states<M: Model>(
     instance: fmi3Instance,
     n: *mut usize,
