@@ -314,3 +314,41 @@ fn write<M: Model>() -> std::io::Result<String> {
     close(&mut w, "ModelStructure")?;
     finish(w)
 }
+
+#[cfg(test)]
+mod states3_tests {
+    use super::states3;
+    use actccs_fmi2::fmi3::variables3;
+    use actccs_fmi2::{Array, MeInfo, Variable};
+
+    const TABLE: &[Variable] = &[
+        Variable::parameter("k", 1.0),
+        Variable::output("x1"),
+        Variable::output("x2"),
+        Variable::output("v"),
+        Variable::local("a"),
+    ];
+    const ARRAYS: &[Array] = &[Array { name: "x", first: "x1", len: 2, description: "" }];
+
+    fn info(states: &'static [(&'static str, &'static str)]) -> MeInfo {
+        MeInfo { states, event_indicators: 1, nominals: &[1.0, 1.0] }
+    }
+
+    #[test]
+    fn the_pairs_are_value_references_in_state_order() {
+        let variables = variables3(TABLE, &[]);
+        let me = info(&[("x2", "v"), ("v", "a")]);
+        assert_eq!(states3(&me, TABLE, &variables), Ok(vec![(2, 3), (3, 4)]));
+    }
+
+    #[test]
+    fn a_state_inside_an_array_is_refused_by_name() {
+        let variables = variables3(TABLE, ARRAYS);
+        let me = info(&[("x2", "v"), ("v", "a")]);
+        let e = states3(&me, TABLE, &variables).unwrap_err();
+        assert!(e.contains("\"x2\" lies in an array variable"), "{e}");
+        // The first row of an array is the array, not a scalar state either.
+        let me = info(&[("x1", "v"), ("v", "a")]);
+        assert!(states3(&me, TABLE, &variables).unwrap_err().contains("\"x1\""));
+    }
+}
