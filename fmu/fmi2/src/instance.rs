@@ -202,6 +202,20 @@ impl<M: Model> Instance<M> {
     /// The same as `Values::first_non_finite_output` (the values always have the table's types),
     /// looking only at the variables that can be non-finite.
     fn check_outputs(&self, when: impl FnOnce() -> String) -> Result<(), String> {
+        // The common case in one pass without a branch per value: x − x is +0 for a finite x and
+        // NaN for ±∞ and NaN, so the sum is NaN exactly when a value is not finite. Only then
+        // is the first such value looked for, to name it.
+        let probe: f64 = self
+            .checked_outputs
+            .iter()
+            .map(|&i| match self.values.get(i) {
+                Some(Value::Real(v)) => v - v,
+                _ => 0.0,
+            })
+            .sum();
+        if !probe.is_nan() {
+            return Ok(());
+        }
         let first = self.checked_outputs.iter().find_map(|&i| match self.values.get(i) {
             Some(Value::Real(v)) if !v.is_finite() => Some((&M::VARIABLES[i], *v)),
             _ => None,

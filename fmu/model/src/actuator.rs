@@ -100,7 +100,13 @@ impl Actuator {
 
     /// The demand limited to what the drive gives at `v`; (target, excess = demand − target).
     pub fn target(&self, demand: f64, v: f64) -> (f64, f64) {
-        let (lo, hi) = self.available(v);
+        Actuator::target_within(demand, self.available(v))
+    }
+
+    /// [`Actuator::target`] with the range of [`Actuator::available`] given: a controller
+    /// whose stroke speed is held over a step computes the range (two divisions) once.
+    #[inline]
+    pub fn target_within(demand: f64, (lo, hi): (f64, f64)) -> (f64, f64) {
         let target = demand.clamp(lo, hi);
         (target, demand - target)
     }

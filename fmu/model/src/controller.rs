@@ -299,6 +299,9 @@ struct SubStep {
     z_demand: f64,
     z_head: f64,
     v_act: f64,
+    /// The drive's force range at the held v_act ([`Actuator::available`]), once per step
+    /// instead of at every stage.
+    available: (f64, f64),
     /// Where the ramp stops (−D_de lowering, z_touch − G_ia raising).
     ramp_target: f64,
     /// e^(−σ/τ) at the σ the RK4 stages and the step's end use.
@@ -672,6 +675,7 @@ impl Controller {
             Mode::Lowering => -self.params.d_de,
             _ => u.z_touch - self.params.g_ia,
         };
+        let available = self.actuator.available(u.v_act);
         for _ in 0..total {
             let sub = SubStep {
                 mode: self.mode,
@@ -681,6 +685,7 @@ impl Controller {
                 z_demand: self.z_demand,
                 z_head: u.z_head,
                 v_act: u.v_act,
+                available,
                 ramp_target,
                 decays,
             };
@@ -700,7 +705,7 @@ impl Controller {
                 let (r, m) = self.reference_and_measurement_at(&sub, dt);
                 let ff = self.feed_forward();
                 let (demand, _) = law(&gains, r, m, self.lead, self.integral, ff);
-                self.actuator.target(demand, u.v_act).0
+                Actuator::target_within(demand, available).0
             };
         }
     }
@@ -758,7 +763,7 @@ impl Controller {
         let g = &sub.gains;
         let ff = self.feed_forward_with(ramp_velocity);
         let (demand, u1) = law(g, r, m, lead, integral, ff);
-        let (target, excess) = self.actuator.target(demand, sub.v_act);
+        let (target, excess) = Actuator::target_within(demand, sub.available);
         let frozen = self.anti_windup && excess != 0.0 && u1 * excess > 0.0;
         let integral_rate = if g.ti > 0.0 && !frozen { u1 / g.ti } else { 0.0 };
         let velocity_rate = if self.params.t_ff > 0.0 && self.position_mode() {

@@ -349,6 +349,37 @@ struct Geometry {
     f_stop_boom: f64,
 }
 
+/// The terms of the right-hand side that depend on the parameters and the inputs only, which
+/// a communication step holds: [`step`] computes them once per step instead of at every RK4
+/// stage (four of the stage's seven divisions). Each is the same operation on the same operands
+/// as where it is used, at the head of its expression's left-to-right evaluation, so every
+/// result is the same to the bit.
+#[derive(Clone, Copy)]
+struct Held {
+    f_static: f64,
+    zsg: f64,
+    /// h_wire − Z_wire = H_cw, the first term of h_head.
+    wire_offset: f64,
+    /// 3·F_act·(d_ap/L_pb), the actuator's term of m3·z̈3 before its factor cos θ.
+    actuator: f64,
+    /// F_applied − F_static, what the head's preload leaves of the contact force.
+    applied_excess: f64,
+}
+
+impl Held {
+    #[inline]
+    fn new(p: &PantographParams, d: &Derived, u: &PantographInputs) -> Held {
+        let f_static = f_static(d, u.k_wire);
+        Held {
+            f_static,
+            zsg: if u.k_wire > 0.0 { f_static / u.k_wire } else { 0.0 },
+            wire_offset: u.h_wire - u.z_wire,
+            actuator: 3.0 * u.f_act * (p.d_ap / p.l_pb),
+            applied_excess: u.f_applied - f_static,
+        }
+    }
+}
+
 #[inline]
 fn geometry(
     p: &PantographParams,
@@ -356,11 +387,16 @@ fn geometry(
     u: &PantographInputs,
     s: &PantographState,
 ) -> Geometry {
-    let f_static = f_static(d, u.k_wire);
-    let zsg = if u.k_wire > 0.0 { f_static / u.k_wire } else { 0.0 };
+    geometry_held(p, d, &Held::new(p, d, u), s)
+}
+
+/// [`geometry`] with the held terms computed.
+#[inline]
+fn geometry_held(p: &PantographParams, d: &Derived, held: &Held, s: &PantographState) -> Geometry {
+    let Held { f_static, zsg, .. } = *held;
     // §4.2: z4 = Zc is the static contact point, where the head sits on the wire lifted by Zsg;
     // h_wire − Z_wire = H_cw, so h_head = H_cw + Zsg + z4.
-    let h_head = u.h_wire - u.z_wire + s.z4 + zsg;
+    let h_head = held.wire_offset + s.z4 + zsg;
     // E3.2.21 in absolute form. The stops keep |sin θ| < 1 ([`step`] refuses a state outside
     // the boom's range); the clamp only keeps an RK4 stage of such a step finite.
     let sin_theta = (h_head - p.h_pt) / p.l_pb;
@@ -495,6 +531,7 @@ fn accelerations(
     p: &PantographParams,
     d: &Derived,
     u: &PantographInputs,
+    held: &Held,
     s: &PantographState,
     g: &Geometry,
 ) -> (f64, f64) {
@@ -509,9 +546,9 @@ fn accelerations(
     let base = boom_base(p, u, s, c);
     let boom = -d.b3eq * base.rate - d.k3eq * base.stretch + 3.0 * head_spring;
     let tip = if p.base_model == 0 { c * c * boom } else { c * c * boom + base.inertial };
-    let a3 = (tip + 3.0 * u.f_act * (p.d_ap / p.l_pb) * c + g.f_stop_boom) / p.m3;
+    let a3 = (tip + held.actuator * c + g.f_stop_boom) / p.m3;
     // E3.2.9 with E4: the preload carries F_static, the head sees F_applied − F_static.
-    let a4 = (-head_spring - (u.f_applied - g.f_static) + g.f_stop) / p.m4;
+    let a4 = (-head_spring - held.applied_excess + g.f_stop) / p.m4;
     (a3, a4)
 }
 
@@ -523,8 +560,20 @@ pub fn derivatives(
     u: &PantographInputs,
     s: &PantographState,
 ) -> [f64; 4] {
-    let g = geometry(p, d, u, s);
-    let (a3, a4) = accelerations(p, d, u, s, &g);
+    derivatives_held(p, d, u, &Held::new(p, d, u), s)
+}
+
+/// [`derivatives`] with the held terms computed.
+#[inline]
+fn derivatives_held(
+    p: &PantographParams,
+    d: &Derived,
+    u: &PantographInputs,
+    held: &Held,
+    s: &PantographState,
+) -> [f64; 4] {
+    let g = geometry_held(p, d, held, s);
+    let (a3, a4) = accelerations(p, d, u, held, s, &g);
     [s.v3, a3, s.v4, a4]
 }
 
@@ -545,7 +594,10 @@ pub fn step(
     }
     let solver_step = if solver_step > 0.0 && solver_step.is_finite() { solver_step } else { h };
     let mut y = s.to_array();
-    integrate(&mut y, h, solver_step, |y| derivatives(p, d, u, &PantographState::from_array(y)))?;
+    let held = Held::new(p, d, u);
+    integrate(&mut y, h, solver_step, |y| {
+        derivatives_held(p, d, u, &held, &PantographState::from_array(y))
+    })?;
     let next = PantographState::from_array(&y);
     check_range(p, d, u, &next)?;
     *s = next;
@@ -748,8 +800,9 @@ pub fn outputs(
     u: &PantographInputs,
     s: &PantographState,
 ) -> PantographOutputs {
-    let g = geometry(p, d, u, s);
-    let (a3, a4) = accelerations(p, d, u, s, &g);
+    let held = Held::new(p, d, u);
+    let g = geometry_held(p, d, &held, s);
+    let (a3, a4) = accelerations(p, d, u, &held, s, &g);
     PantographOutputs {
         z_head: s.z4,
         v_head: s.v4,
