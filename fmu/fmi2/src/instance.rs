@@ -202,18 +202,12 @@ impl<M: Model> Instance<M> {
     /// The same as `Values::first_non_finite_output` (the values always have the table's types),
     /// looking only at the variables that can be non-finite.
     fn check_outputs(&self, when: impl FnOnce() -> String) -> Result<(), String> {
-        // The common case in one pass without a branch per value: x − x is +0 for a finite x and
-        // NaN for ±∞ and NaN, so the sum is NaN exactly when a value is not finite. Only then
-        // is the first such value looked for, to name it.
-        let probe: f64 = self
-            .checked_outputs
-            .iter()
-            .map(|&i| match self.values.get(i) {
-                Some(Value::Real(v)) => v - v,
-                _ => 0.0,
-            })
-            .sum();
-        if !probe.is_nan() {
+        // The common case in one pass without a branch per value; only on failure is the first
+        // non-finite value looked for, to name it.
+        if all_finite(self.checked_outputs.iter().map(|&i| match self.values.get(i) {
+            Some(Value::Real(v)) => *v,
+            _ => 0.0,
+        })) {
             return Ok(());
         }
         let first = self.checked_outputs.iter().find_map(|&i| match self.values.get(i) {
@@ -250,5 +244,34 @@ impl<M: Model> Drop for Instance<M> {
             // the list when freed, so each is dropped exactly once.
             drop(unsafe { Box::from_raw(snapshot) });
         }
+    }
+}
+
+/// Whether every value is finite, without a branch per value: x − x is +0 for a finite x and
+/// NaN for ±∞ and NaN, so the sum is NaN exactly when one of them is not finite.
+#[inline]
+fn all_finite(values: impl Iterator<Item = f64>) -> bool {
+    !values.map(|v| v - v).sum::<f64>().is_nan()
+}
+
+#[cfg(test)]
+mod all_finite_tests {
+    use super::all_finite;
+
+    #[test]
+    fn every_non_finite_value_is_caught_and_no_finite_one() {
+        let finite = [0.0, -0.0, 1.0, -3.5, f64::MAX, f64::MIN, f64::MIN_POSITIVE, 5e-324];
+        assert!(all_finite(finite.into_iter()));
+        assert!(all_finite(std::iter::empty()));
+        for bad in [f64::INFINITY, f64::NEG_INFINITY, f64::NAN, -f64::NAN] {
+            for at in 0..=finite.len() {
+                let mut v = finite.to_vec();
+                v.insert(at, bad);
+                assert!(!all_finite(v.into_iter()), "{bad} at {at}");
+            }
+        }
+        // Two infinities of opposite sign, which a plain sum would cancel into NaN anyway, and
+        // two of the same sign, which it would not.
+        assert!(!all_finite([f64::INFINITY, f64::INFINITY, 1.0].into_iter()));
     }
 }
