@@ -250,6 +250,7 @@ impl<M: Model> Drop for Instance<M> {
 /// Whether every value is finite, without a branch per value: x − x is +0 for a finite x and
 /// NaN for ±∞ and NaN, so the sum is NaN exactly when one of them is not finite.
 #[inline]
+#[allow(clippy::eq_op)] // v − v is the point: 0 or NaN
 fn all_finite(values: impl Iterator<Item = f64>) -> bool {
     !values.map(|v| v - v).sum::<f64>().is_nan()
 }
