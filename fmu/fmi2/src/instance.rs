@@ -271,8 +271,8 @@ mod all_finite_tests {
                 assert!(!all_finite(v.into_iter()), "{bad} at {at}");
             }
         }
-        // Two infinities of opposite sign, which a plain sum would cancel into NaN anyway, and
-        // two of the same sign, which it would not.
+        // Two infinities of the same sign, whose plain sum would stay +inf (not NaN): x − x is
+        // what catches them.
         assert!(!all_finite([f64::INFINITY, f64::INFINITY, 1.0].into_iter()));
     }
 }
