@@ -7,7 +7,8 @@
 //! are computed inside fmi2DoStep) and samples the monitors at the step's end.
 
 use actccs_fmi2::{
-    declare_variables, Array, Context, Model, ModelError, ModelInfo, StepError, Variable,
+    declare_variables, Array, Context, EventUpdate, MeInfo, Model, ModelError, ModelInfo,
+    StepError, Variable,
 };
 use actccs_fmu_glue::{lookup, parameters};
 use actccs_model::bounce::{BounceParams, BounceState};
@@ -21,6 +22,7 @@ use actccs_model::wire::window::WireParams;
 use serde::{Deserialize, Serialize};
 
 mod dynamic;
+mod me;
 
 const ALL_INPUTS: &[&str] = &["x", "v", "z_head", "v_head", "F_static"];
 const POSITION: &[&str] = &["x"];
@@ -57,9 +59,9 @@ declare_variables! {
         Dewired = Variable::boolean_output("dewired").depends_on(ALL_INPUTS).describe("The head is above the wire where there is wire (no force; risk 5)"),
         NSeparations = Variable::integer_output("n_separations").depends_on(ALL_INPUTS).describe("Separations counted since monitor_from"),
         NArcs = Variable::integer_output("n_arcs").depends_on(ALL_INPUTS).describe("Arcs (separations and re-contacts) since monitor_from"),
-        TLoss = Variable::output("t_loss").unit("s").discrete().depends_on(ALL_INPUTS).describe("Time without contact since monitor_from"),
-        TArcing = Variable::output("t_arcing").unit("s").discrete().depends_on(ALL_INPUTS).describe("Time without contact within the arcing gap since monitor_from"),
-        GapMax = Variable::output("gap_max").unit("m").display_unit("mm").discrete().depends_on(ALL_INPUTS).describe("Largest gap since monitor_from"),
+        TLoss = Variable::output("t_loss").unit("s").depends_on(ALL_INPUTS).describe("Time without contact since monitor_from"),
+        TArcing = Variable::output("t_arcing").unit("s").depends_on(ALL_INPUTS).describe("Time without contact within the arcing gap since monitor_from"),
+        GapMax = Variable::output("gap_max").unit("m").display_unit("mm").depends_on(ALL_INPUTS).describe("Largest gap since monitor_from"),
         // The wire's rows one by one: WireParams' order is the FMU state's, this is the XML's.
         ..(parameters!(WireSetup, "wire_model")),
         ..(parameters!(WireParams, "k_contact")),
@@ -114,6 +116,10 @@ declare_variables! {
         BounceDuration = Variable::output("bounce_duration").unit("s").discrete().depends_on(ALL_INPUTS).describe("contact_model 2: contact duration dT = pi/omega_d of the last bouncing impact (E4.2.4-E4.2.5)"),
         UImpact = Variable::output("u_impact").unit("m/s").discrete().depends_on(ALL_INPUTS).describe("contact_model 2: approach velocity (dz4/dt + V_nv)+ of the last bouncing impact (E4.2.9)"),
         NImpacts = Variable::integer_output("n_impacts").depends_on(ALL_INPUTS).describe("contact_model 2: impacts so far (the gap closing in flight, bouncing or sticking)"),
+        // Model Exchange's derivatives of t_loss and t_arcing (docs/model.md §3.8), after the
+        // Co-Simulation variables so that their value references stay as they were.
+        LossRate = Variable::local("loss_rate").unit("1").describe("Model Exchange: d t_loss/dt, 1 while the monitors count and the head is off the wire, else 0"),
+        ArcingRate = Variable::local("arcing_rate").unit("1").describe("Model Exchange: d t_arcing/dt, 1 while off the wire within the arcing gap and counting, else 0"),
     }
 }
 
@@ -130,6 +136,8 @@ pub struct CatenaryFmu {
     /// The restitution model's phase, clock and last impact (`contact_model` = 2; stays at its
     /// default otherwise).
     bounce: BounceState,
+    /// Model Exchange's frozen modes (docs/model.md §3.8); unused by Co-Simulation.
+    modes: me::Modes,
 }
 
 #[derive(Debug, Clone, Serialize, Deserialize)]
@@ -327,6 +335,68 @@ impl Model for CatenaryFmu {
     fn check_restored(&self) -> Result<(), ModelError> {
         self.setup.as_ref().map_or(Ok(()), Setup::validate)
     }
+
+    /// The quasi-static wire's monitors' times as the two states, and everything that switches
+    /// as indicators (docs/model.md §3.8).
+    const MODEL_EXCHANGE: Option<MeInfo> = Some(MeInfo {
+        states: &[("t_loss", "loss_rate"), ("t_arcing", "arcing_rate")],
+        event_indicators: actccs_model::catenary::ME_INDICATORS,
+        // Seconds of a run.
+        nominals: &[1.0, 1.0],
+    });
+
+    fn me_evaluate(
+        &mut self,
+        ctx: &mut Context<'_>,
+        _time: f64,
+        indicators: &mut [f64],
+    ) -> Result<(), ModelError> {
+        let setup = me_setup(&self.setup, &self.dynamic, "evaluating")?;
+        let out = setup.evaluate(ctx, &self.state.unwrap_or(ContactState::WIRED));
+        let monitors = me::monitors_now(ctx, &self.monitors, &self.modes, out.gap);
+        write_outputs(ctx, &out, &monitors, &self.bounce);
+        let [loss, arcing] = self.modes.rates();
+        ctx.values.set_real(Var::LossRate, loss);
+        ctx.values.set_real(Var::ArcingRate, arcing);
+        me::indicators(ctx, &setup.line, &self.modes, &out, indicators);
+        Ok(())
+    }
+
+    fn me_event_update(
+        &mut self,
+        ctx: &mut Context<'_>,
+        time: f64,
+    ) -> Result<EventUpdate, ModelError> {
+        let setup = me_setup(&self.setup, &self.dynamic, "an event")?;
+        let mut state = self.state.unwrap_or(ContactState::WIRED);
+        let out = setup.evaluate(ctx, &state);
+        let update = me::update(
+            ctx,
+            time,
+            &setup.line,
+            setup.monitor_from,
+            &out,
+            &mut state,
+            &mut self.monitors,
+            &mut self.modes,
+        );
+        self.state = Some(state);
+        Ok(update)
+    }
+}
+
+/// The setup, for a Model Exchange call (`what` for the error before initialization), if the
+/// Model Exchange side has this model ([`me::check_supported`]).
+fn me_setup<'a>(
+    setup: &'a Option<Setup>,
+    dynamic: &Option<dynamic::Dynamic>,
+    what: &str,
+) -> Result<&'a Setup, ModelError> {
+    let setup =
+        setup.as_ref().ok_or_else(|| ModelError::new(format!("{what} before initialization")))?;
+    let wire = if dynamic.is_some() { WireModel::Dynamic } else { WireModel::QuasiStatic };
+    me::check_supported(wire, setup.contact.model)?;
+    Ok(setup)
 }
 
 actccs_fmi2::export_fmu!(CatenaryFmu);

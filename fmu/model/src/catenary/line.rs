@@ -179,19 +179,35 @@ impl Line {
     /// NaN gives NaN values, never a panic.
     #[inline]
     pub fn wire_at(&self, x: f64) -> WirePoint {
+        match self.shape_at(x) {
+            Some((shape, d)) => shape.at(d),
+            None => WirePoint::ABSENT,
+        }
+    }
+
+    /// dKc/dx at `x` (N/m²; 0 in a gap): E3.2.2's cosine differentiated, for Model Exchange's
+    /// indicator of the gap's rate (docs/model.md §3.8).
+    pub fn stiffness_slope(&self, x: f64) -> f64 {
+        self.shape_at(x).map_or(0.0, |(shape, d)| shape.kc_slope(d))
+    }
+
+    /// The span shape that holds `x` and the distance of `x` from the support it counts from;
+    /// `None` in a gap. The same [start, end) rule as [`Line::piece_at`].
+    #[inline]
+    fn shape_at(&self, x: f64) -> Option<(&SpanShape, f64)> {
         // NaN goes here too, where `partition_point` could not place it.
         if x.is_nan() || x < 0.0 {
-            return self.default.at(x);
+            return Some((&self.default, x));
         }
         if x >= self.end {
-            return self.default.at(x - self.end);
+            return Some((&self.default, x - self.end));
         }
         // sections[0].start = 0 <= x < end, so there is at least one section and i >= 1.
         let i = self.sections.partition_point(|s| s.start <= x);
         let section = &self.sections[i - 1];
-        match section.kind {
-            SectionKind::Spans { shape, .. } => shape.at(x - section.start),
-            SectionKind::Gap { .. } => WirePoint::ABSENT,
+        match &section.kind {
+            SectionKind::Spans { shape, .. } => Some((shape, x - section.start)),
+            SectionKind::Gap { .. } => None,
         }
     }
 
@@ -305,6 +321,34 @@ impl Line {
                 Piece::Span { start: section.start + k * shape.length, params: shape.params }
             }
             SectionKind::Gap { .. } => Piece::Gap { start: section.start, end: section.end },
+        }
+    }
+}
+
+impl Line {
+    /// The stretch [a, b) of the line around `x` (finite) over which the free wire is smooth:
+    /// a gap, or the part of a span between its support fillets' ends (E13), where Zc's
+    /// curvature jumps, and the supports, where the span (and so Kc, Zc) may change or the
+    /// wire end. For a head moving backwards (`v` < 0) exactly at a corner, the stretch behind
+    /// it. Model Exchange's event indicators are the head's distances to both ends
+    /// (docs/model.md §3.8).
+    pub fn smooth_stretch(&self, x: f64, v: f64) -> (f64, f64) {
+        let around = |x: f64| {
+            let piece = self.piece_at(x);
+            let (start, end) = (piece.start(), piece.end());
+            let half = match piece {
+                Piece::Span { params, .. } => 0.5 * params.support_width,
+                Piece::Gap { .. } => 0.0,
+            };
+            let corners = [start, start + half, end - half, end];
+            let next = corners[1..].iter().position(|&c| c > x).map_or(3, |i| i + 1);
+            (corners[next - 1].min(x), corners[next].max(x))
+        };
+        let (a, b) = around(x);
+        if v < 0.0 && x == a {
+            (around(a - a.abs().max(1.0) * f64::EPSILON).0, a)
+        } else {
+            (a, b)
         }
     }
 }

@@ -9,10 +9,12 @@
 //! upward, so the sag Zc is ≤ 0.
 //!
 //! One job per module: `span` the shape of one span, `line` the layout along x and its
-//! serialized form, `contact` the contact law, `monitors` the gap's risk rank and the running
+//! serialized form, `contact` the contact law, `events` what switches in it (Model Exchange's
+//! event indicators), `monitors` the gap's risk rank and the running
 //! counts. Everything is re-exported here, so `catenary::X` is the one public path.
 
 mod contact;
+mod events;
 mod line;
 mod monitors;
 mod span;
@@ -23,6 +25,7 @@ pub use contact::{
     contact, contact_forces, contact_from, contact_step, free_wire, ContactForces, ContactInputs,
     ContactModel, ContactOutputs, ContactParams, ContactState, FreeWire, DEFAULT_CAPTURE_HEIGHT,
 };
+pub use events::{indicators as me_indicators, INDICATORS as ME_INDICATORS};
 pub use line::{Line, LineLayout, LineParams, Piece, SectionLayout};
-pub use monitors::{risk_rank, MonitorParams, Monitors, ARCING_GAP};
+pub use monitors::{loss_rates, risk_rank, MonitorParams, Monitors, ARCING_GAP, RISK_GAPS};
 pub use span::{hardware_k_min, SpanParams, WirePoint, DEFAULT_SUPPORT_WIDTH};

@@ -14,18 +14,23 @@ pub const ARCING_GAP: f64 = 0.035e-3;
 /// 4 for ≤ 17.5 mm (critical), 5 above (extreme; also a NaN gap).
 pub fn risk_rank(gap: f64, contact: bool, wire_present: bool) -> i32 {
     if contact || !wire_present {
-        0
-    } else if gap <= ARCING_GAP {
-        1
-    } else if gap <= 7.5e-3 {
-        2
-    } else if gap <= 12.5e-3 {
-        3
-    } else if gap <= 17.5e-3 {
-        4
-    } else {
-        5
+        return 0;
     }
+    // The first band whose upper gap holds it; a NaN gap is in none.
+    RISK_GAPS.iter().position(|&band| gap <= band).map_or(5, |i| i as i32 + 1)
+}
+
+/// The upper gaps (m) of Table 4.4.1's ranks 1 to 4 ([`risk_rank`]); Model Exchange's event
+/// indicators switch at each (docs/model.md §3.8).
+pub const RISK_GAPS: [f64; 4] = [ARCING_GAP, 7.5e-3, 12.5e-3, 17.5e-3];
+
+/// The rates of t_loss and t_arcing (1/s: 1 or 0) for outputs `out` while the monitors count
+/// (`counting`): what [`Monitors::sample`] adds per second of a step, and Model Exchange's
+/// derivatives of its two continuous states (docs/model.md §3.8).
+pub fn loss_rates(counting: bool, out: &ContactOutputs) -> [f64; 2] {
+    let lost = counting && !out.contact;
+    let arcing = lost && out.gap <= ARCING_GAP;
+    [f64::from(u8::from(lost)), f64::from(u8::from(arcing))]
 }
 
 // ---------------------------------------------------------------------------------------------
@@ -68,10 +73,24 @@ impl Monitors {
     /// Takes the outputs `out` at the end `t_end` of a communication step of length `h`. The
     /// times are sample-and-hold: the state at `t_end` stands for the whole step.
     pub fn sample(&mut self, t_end: f64, h: f64, monitor_from: f64, out: &ContactOutputs) {
-        let counting = t_end >= monitor_from && out.wire_present;
-        if !counting {
+        let counting = self.count(t_end >= monitor_from, out);
+        if counting {
+            let [loss, arcing] = loss_rates(counting, out);
+            // h·1 is h and x + h·0 is x: the sums of sample-and-hold, bit for bit.
+            self.t_loss += h * loss;
+            self.t_arcing += h * arcing;
+        }
+    }
+
+    /// The counts at one evaluation `out` (a communication point, or a Model Exchange event):
+    /// a change of contact since the previous counted one is an arc (and a separation if the
+    /// contact was lost), and the gap enters gap_max. Counts only inside the window
+    /// (`window_open`: the time is ≥ monitor_from) and where there is wire; returns whether it
+    /// counted.
+    pub fn count(&mut self, window_open: bool, out: &ContactOutputs) -> bool {
+        if !(window_open && out.wire_present) {
             self.previous_contact = None;
-            return;
+            return false;
         }
         if let Some(previous) = self.previous_contact {
             if previous != out.contact {
@@ -81,14 +100,9 @@ impl Monitors {
                 }
             }
         }
-        if !out.contact {
-            self.t_loss += h;
-            if out.gap <= ARCING_GAP {
-                self.t_arcing += h;
-            }
-        }
         self.gap_max = self.gap_max.max(out.gap);
         self.previous_contact = Some(out.contact);
+        true
     }
 }
 

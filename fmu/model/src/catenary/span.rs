@@ -225,14 +225,7 @@ impl SpanShape {
     #[inline]
     pub(super) fn at(&self, d: f64) -> WirePoint {
         let l = self.length;
-        // s = d mod L in [0, L); the corrections catch the rounding of floor at a support.
-        let mut s = d - (d / l).floor() * l;
-        if s >= l {
-            s -= l;
-        }
-        if s < 0.0 {
-            s = 0.0;
-        }
+        let s = self.within_span(d);
         // Signed distance from the nearest support, for the fillet (E13).
         let d = if s < self.half_width {
             s
@@ -253,6 +246,27 @@ impl SpanShape {
             // E3.2.2: Kc = k_mean(1 + a·cos(2πs/L)); with E1's sign of a, k_max at the supports.
             kc: self.k_mean * (1.0 + self.a * (self.wavenumber * s).cos()),
         }
+    }
+
+    /// `d` mod L in [0, L): the distance from the span's first support.
+    #[inline]
+    fn within_span(&self, d: f64) -> f64 {
+        let l = self.length;
+        // The corrections catch the rounding of floor at a support.
+        let mut s = d - (d / l).floor() * l;
+        if s >= l {
+            s -= l;
+        }
+        if s < 0.0 {
+            s = 0.0;
+        }
+        s
+    }
+
+    /// dKc/dx at distance `d` from a support (N/m²): the derivative of [`SpanShape::at`]'s Kc.
+    pub(super) fn kc_slope(&self, d: f64) -> f64 {
+        let s = self.within_span(d);
+        -self.k_mean * self.a * self.wavenumber * (self.wavenumber * s).sin()
     }
 }
 
