@@ -53,8 +53,17 @@ CASES = {
         "start": {"road": 2},
         "stop": 1.0,
     },
+    # One span, a 5 m gap, then spans again; the monitors count from 0.2 s. The head's path
+    # (HEAD_KNOTS, at 10 m/s) separates, flies past mid-span, re-contacts, enters the gap in
+    # contact and arrives 89 mm above the wire where it begins (de-wired), comes down under it
+    # and rises into contact again.
+    "Catenary": {
+        "states": ["t_loss", "t_arcing"],
+        "start": {"line": '[{"spans": 1}, {"gap": 5}]', "monitor_from": 0.1},
+        "stop": 5.0,
+    },
 }
-CO_SIMULATION_ONLY = ("Catenary", "PAIController")
+CO_SIMULATION_ONLY = ("PAIController",)
 
 
 def on_grid(result, names, stop):
@@ -180,26 +189,43 @@ def test_pantograph_events_are_the_co_simulation_crossings(pantograph_runs):
     assert np.max(np.abs(np.array(expected) - got)) <= EVENT_TIME, f"{expected} vs {got}"
 
 
-def assert_actccs_matches_cvode(r, actccs_bin, tmp_path, n_events):
-    """`actccs simulate --fmi-type model-exchange` on the case of `r` against FMPy's CVode run
-    of it: the states within REL of their scale, the same `n_events` events within EVENT_TIME."""
+def actccs_model_exchange(r, actccs_bin, tmp_path, signal=None):
+    """`actccs simulate --fmi-type model-exchange` on the case of `r`, with the input table
+    `signal` if any: its result."""
     case, states = r["case"], r["case"]["states"]
     csv = tmp_path / "ours.csv"
     sets = []
     for k, v in case["start"].items():
         sets += ["--set", f"{k}={str(v).lower() if isinstance(v, bool) else v}"]
+    if signal is not None:
+        table = tmp_path / "input.csv"
+        np.savetxt(table, np.column_stack([signal[n] for n in signal.dtype.names]), delimiter=",",
+                   header=",".join(signal.dtype.names), comments="", fmt="%.17g")
+        sets += ["--input", str(table)]
     p = subprocess.run([str(actccs_bin), "simulate", r["path"], "--fmi-type", "model-exchange",
                         "--rtol", str(RTOL), "--stop-time", str(case["stop"]), "--step", str(STEP),
                         "--outputs", ",".join(states), "--output-file", str(csv), "--quiet", *sets],
                        capture_output=True, text=True, timeout=300)
     assert p.returncode == 0, p.stderr
-    ours = read_csv(str(csv))
+    return read_csv(str(csv))
+
+
+def assert_states_agree(ours, cvode, case):
+    """The states of two Model Exchange results within REL of their scale at the grid."""
+    states = case["states"]
     _, a = on_grid(ours, states, case["stop"])
-    _, b = on_grid(r["me"], states, case["stop"])
+    _, b = on_grid(cvode, states, case["stop"])
     for n in states:
         scale = np.max(np.abs(b[n]))
         worst = np.max(np.abs(a[n] - b[n]))
         assert worst <= REL * scale, f"{n}: actccs vs CVode differ by {worst} (scale {scale})"
+
+
+def assert_actccs_matches_cvode(r, actccs_bin, tmp_path, n_events):
+    """`actccs simulate --fmi-type model-exchange` on the case of `r` against FMPy's CVode run
+    of it: the states within REL of their scale, the same `n_events` events within EVENT_TIME."""
+    ours = actccs_model_exchange(r, actccs_bin, tmp_path)
+    assert_states_agree(ours, r["me"], r["case"])
     ev_a, ev_b = event_times(ours), event_times(r["me"])
     assert len(ev_a) == len(ev_b) == n_events, f"{ev_a} vs {ev_b}"
     assert np.max(np.abs(ev_a - ev_b)) <= EVENT_TIME
@@ -299,3 +325,188 @@ def test_trolleybus_cvode_matches_co_simulation(trolleybus_runs):
 
 def test_trolleybus_actccs_model_exchange_matches_cvode(trolleybus_runs, actccs_bin, tmp_path):
     assert_actccs_matches_cvode(trolleybus_runs, actccs_bin, tmp_path, 8)
+
+
+#: The Catenary case's head: (time, z_head) knots, linear between them, at V_TRAVEL along x.
+HEAD_KNOTS = [(0.0, 0.0), (0.6, -0.2), (2.0, -0.2), (2.8, 0.0), (3.6, 0.1), (4.5, -0.15),
+              (5.0, -0.05)]
+V_TRAVEL = 10.0
+F_STATIC = 75.0
+#: Table 4.4.1's band limits (m): the arcing gap and the ranks 2 to 4.
+RISK_GAPS = (0.035e-3, 7.5e-3, 12.5e-3, 17.5e-3)
+#: The gravity of docs/model.md's E3.2.1 (m/s²).
+G = 9.8
+
+
+def catenary_signal():
+    """The inputs: x = V_TRAVEL·t, z_head through HEAD_KNOTS with v_head its slope (a repeated
+    time at each knot: an input event for Model Exchange), F_static constant."""
+    rows = []
+    for (t0, z0), (t1, z1) in zip(HEAD_KNOTS, HEAD_KNOTS[1:]):
+        slope = (z1 - z0) / (t1 - t0)
+        rows += [(t, V_TRAVEL * t, V_TRAVEL, z, slope, F_STATIC) for t, z in ((t0, z0), (t1, z1))]
+    return np.array(rows, dtype=[("time", float), ("x", float), ("v", float), ("z_head", float),
+                                 ("v_head", float), ("F_static", float)])
+
+
+def touch_distance(md, t):
+    """z_touch − z_head at time t in closed form (m): E3.2.1's parabola and E3.2.2's stiffness
+    of the span under the head, from the FMU's start values, for x on a span away from the
+    supports' fillets; z_touch = Zc − F_static/Kc (docs/model.md 3.3)."""
+    p = {v.name: float(v.start) for v in md.modelVariables if v.start is not None
+         and v.type == "Real"}
+    span, gap = p["span_length"], 5.0
+    x = V_TRAVEL * t
+    s = x if x < span else (x - span - gap) % span
+    zc = G * p["rho"] / (2.0 * p["tension"]) * s * (s - span)
+    k_mean, a = 0.5 * (p["k_max"] + p["k_min"]), (p["k_max"] - p["k_min"]) / (p["k_max"] + p["k_min"])
+    kc = k_mean * (1.0 + a * np.cos(2.0 * np.pi * s / span))
+    return zc - F_STATIC / kc - np.interp(t, *zip(*HEAD_KNOTS))
+
+
+def roots(f, lo, hi, step=1e-4):
+    """The zeros of f on [lo, hi], bracketed on a grid and bisected to 1e-13 s."""
+    found = []
+    ts = np.arange(lo, hi, step)
+    for a, b in zip(ts, ts[1:]):
+        if np.sign(f(a)) != np.sign(f(b)):
+            for _ in range(60):
+                m = 0.5 * (a + b)
+                a, b = (m, b) if np.sign(f(m)) == np.sign(f(a)) else (a, m)
+            found.append(0.5 * (a + b))
+    return found
+
+
+def catenary_expected_events(md):
+    """Every event of the Catenary case in closed form: the line's corners at x = V·t (the
+    supports' fillet ends at ±support_width/2, the wire's end at 30 m and start at 35 m), the
+    monitors' start, the input's knots, the head crossing the touch point and each band limit
+    below it, above it while de-wired (from 3.5 s until it is under the wire again), and the
+    gap's minimum at mid-span (x = 15 m, where Zc' = Kc' = 0)."""
+    start = {v.name: v.start for v in md.modelVariables}
+    half = 0.5 * float(start["support_width"])
+    corners = [half, 30.0 - half, 30.0, 35.0, 35.0 + half]
+    monitor_from = CASES["Catenary"]["start"]["monitor_from"]
+    knots = [t for t, _ in HEAD_KNOTS[1:-1]]
+    times = [x / V_TRAVEL for x in corners] + [monitor_from, 1.5] + knots
+    d = lambda t: touch_distance(md, t)
+    on_wire = [(0.03, 2.97), (3.53, 4.99)]
+    back_under = roots(d, 3.53, 4.99)[0]
+    for lo, hi in on_wire:
+        times += roots(d, lo, hi)
+        for band in RISK_GAPS:
+            times += roots(lambda t: d(t) - band, lo, hi)
+    for band in RISK_GAPS:
+        times += roots(lambda t: d(t) + band, 3.53, back_under)
+    return np.array(sorted(times))
+
+
+@pytest.fixture(scope="module")
+def catenary_runs():
+    path = str(fmu_file("Catenary"))
+    case = CASES["Catenary"]
+    signal = catenary_signal()
+    names = case["states"] + ["n_separations", "n_arcs", "gap_max", "F_s", "F_contact", "gap",
+                              "risk", "contact", "dewired", "wire_present"]
+    common = dict(input=signal, start_values=case["start"], stop_time=case["stop"],
+                  output_interval=STEP, output=names)
+    return {
+        "path": path,
+        "case": case,
+        "signal": signal,
+        "names": names,
+        "me": simulate_fmu(path, fmi_type="ModelExchange", solver="CVode",
+                           relative_tolerance=RTOL, **common),
+        "cs": simulate_fmu(path, fmi_type="CoSimulation", **common),
+    }
+
+
+def distinct(times):
+    """Event times with the repeats of one instant (an input event at a state event) merged."""
+    out = []
+    for t in times:
+        if not out or t - out[-1] > 1e-9:
+            out.append(t)
+    return np.array(out)
+
+
+def test_catenary_events_are_where_the_closed_forms_put_them(catenary_runs):
+    """The separation, the bands, the wire's end and start (de-wirement), the corners of the
+    line, monitor_from: each Model Exchange event within 1e-6 s of its closed form, none
+    missing and none more."""
+    r = catenary_runs
+    expected = catenary_expected_events(read_model_description(r["path"]))
+    got = distinct(event_times(r["me"]))
+    assert len(got) == len(expected), f"ME events {list(got)}\nclosed forms {list(expected)}"
+    assert np.max(np.abs(got - expected)) <= EVENT_TIME, f"{list(got)} vs {list(expected)}"
+    me = r["me"]
+    assert int(me["n_separations"][-1]) == 1 and int(me["n_arcs"][-1]) == 3
+    assert bool(np.any(me["dewired"])) and not bool(me["dewired"][-1])
+
+
+def test_catenary_cvode_matches_co_simulation(catenary_runs):
+    """The contact law is algebraic, so at the communication points away from the events the
+    outputs agree within 1e-6 relative, Co-Simulation one step behind: its fmi2DoStep holds
+    the inputs of the step's start (docs/model.md 3.8). The monitors: Model Exchange locates
+    each switch, Co-Simulation samples it at the communication points, so t_loss and t_arcing
+    differ by at most one step per event so far, the counts by none one step after an event,
+    and gap_max by at most the gap's change over one step."""
+    r = catenary_runs
+    stop = r["case"]["stop"]
+    times, me = on_grid(r["me"], r["names"], stop)
+    _, cs = on_grid(r["cs"], r["names"], stop)
+    events = distinct(event_times(r["me"]))
+    near = np.zeros(len(times), dtype=bool)
+    for e in events:
+        near |= np.abs(times - e) <= 1.5 * STEP
+    ahead = ~near[:-1]
+    for n in ("F_s", "F_contact", "gap"):
+        scale = np.max(np.abs(cs[n]))
+        assert scale > 1e-2, f"{n} moves: max |{n}| = {scale}"
+        worst = np.max(np.abs(me[n][:-1] - cs[n][1:])[ahead])
+        assert worst <= REL * scale, f"{n}: ME and CS differ by {worst} (scale {scale})"
+    for n in ("risk", "contact", "dewired", "wire_present", "n_separations", "n_arcs"):
+        differ = (me[n][:-1] != cs[n][1:]) & ahead
+        assert not np.any(differ), f"{n} differs at t = {times[:-1][differ][:5]}"
+    so_far = np.searchsorted(events, times, side="right")
+    for n in ("t_loss", "t_arcing"):
+        excess = np.abs(me[n][:-1] - cs[n][1:]) - STEP * so_far[:-1] * (1 + 1e-9)
+        k = int(np.argmax(excess))
+        assert excess[k] <= 0.0, f"{n} at t = {times[k]}: ME {me[n][k]}, CS {cs[n][k + 1]}"
+    assert me["t_loss"][-1] > 1.0 and me["t_arcing"][-1] > 0.0
+    one_step = np.max(np.abs(np.diff(cs["gap"])))
+    assert np.max(np.abs(me["gap_max"][:-1] - cs["gap_max"][1:])) <= one_step
+
+
+def held_on_grid(signal, stop):
+    """`signal` sampled at the communication points and held until the next (a repeated time
+    at each: FMPy's input events): the inputs as `actccs simulate` applies a table to a Model
+    Exchange FMU (held over each output interval, cosim/src/model_exchange/simulate.rs)."""
+    grid = np.round(np.arange(0.0, stop + STEP / 2, STEP), 9)
+    names = [n for n in signal.dtype.names if n != "time"]
+    values = np.column_stack([np.interp(grid, signal["time"], signal[n]) for n in names])
+    rows = [(grid[0], *values[0])]
+    for k in range(1, len(grid)):
+        rows += [(grid[k], *values[k - 1]), (grid[k], *values[k])]
+    return np.array(rows, dtype=signal.dtype)
+
+
+def test_catenary_actccs_model_exchange_matches_cvode(catenary_runs, actccs_bin, tmp_path):
+    """`actccs simulate` holds a table's inputs over each output interval, so it is compared
+    with CVode on the same held inputs (an input event at every communication point, where
+    the indicators switch): t_loss and t_arcing within 1e-6 of their scale; its events (the
+    time event at monitor_from) among CVode's."""
+    r = catenary_runs
+    case = r["case"]
+    held = held_on_grid(r["signal"], case["stop"])
+    cvode = simulate_fmu(r["path"], fmi_type="ModelExchange", solver="CVode", input=held,
+                         start_values=case["start"], stop_time=case["stop"], output_interval=STEP,
+                         relative_tolerance=RTOL, output=case["states"])
+    ours = actccs_model_exchange(r, actccs_bin, tmp_path, r["signal"])
+    assert_states_agree(ours, cvode, case)
+    _, a = on_grid(ours, case["states"], case["stop"])
+    # (Held inputs jump over the 35 µm arcing band: t_arcing stays 0 on both sides.)
+    assert a["t_loss"][-1] > 1.0, "the monitors count"
+    ev_ours, ev_cvode = event_times(ours), event_times(cvode)
+    assert len(ev_ours) >= 1
+    assert all(np.min(np.abs(ev_cvode - e)) <= EVENT_TIME for e in ev_ours), f"{ev_ours}"

@@ -18,8 +18,9 @@ const IDLE: f64 = -1.0;
 /// `stretch` = (a, b) of the line under the head since the last event
 /// ([`Line::smooth_stretch`]):
 ///
-/// 0. x − b, 1. x − a: the head reaching the stretch's ends: the wire's start or end, a
-///    support, a fillet's end (E13), where Zc, Zc' or Kc stop being smooth along x;
+/// 0. x − b (travelling forward), 1. x − a (backward): the head reaching the stretch's end:
+///    the wire's start or end, a support, a fillet's end (E13), where Zc, Zc' or Kc stop being
+///    smooth along x;
 /// 2. F_s: separation and re-contact (the unilateral law's switch), and a de-wired head coming
 ///    back under the wire;
 /// 3. F_raw: the bilateral law's contact (F_contact > 0) and the unilateral law's clip;
@@ -34,8 +35,11 @@ pub fn indicators(
     out: &ContactOutputs,
 ) -> [f64; INDICATORS] {
     let mut z = [IDLE; INDICATORS];
-    z[0] = inputs.x - stretch.1;
-    z[1] = inputs.x - stretch.0;
+    // Only the end the head moves to can be crossed: the other is held at its inside sign, so
+    // that a head that has just entered a stretch at its start (x = a, an indicator at 0) does
+    // not switch again.
+    z[0] = if inputs.v > 0.0 { inputs.x - stretch.1 } else { IDLE };
+    z[1] = if inputs.v < 0.0 { inputs.x - stretch.0 } else { -IDLE };
     if !out.wire_present {
         return z;
     }
