@@ -44,7 +44,7 @@ fn description_xml(id: &str) -> Vec<u8> {
 fn opens_our_four_fmus_and_parses_their_descriptions() {
     // (identifier, variables, known variable, its vr, causality, unit)
     let cases = [
-        ("Catenary", 100, "Z_wire", 23, Causality::Output, Some("m")),
+        ("Catenary", 102, "Z_wire", 23, Causality::Output, Some("m")),
         ("Pantograph", 50, "m3", 0, Causality::Parameter, Some("kg")),
         ("HalfTrolleybus", 48, "x", 29, Causality::Output, Some("m")),
         ("PAIController", 39, "F_act", 32, Causality::Output, Some("N")),
