@@ -85,10 +85,12 @@ fn opens_our_four_fmus_and_parses_their_descriptions() {
     let names = |v: Vec<&actccs::import::ScalarVariable>| {
         v.iter().map(|v| v.name.clone()).collect::<Vec<_>>()
     };
-    assert_eq!(names(md.output_dependencies("Z_wire").unwrap()), ["x"]);
+    // With Model Exchange an output's knowns are the inputs and the continuous states (FMI 2.0
+    // §2.2.8): every output lists the Catenary's two states (docs/model.md 3.8).
+    assert_eq!(names(md.output_dependencies("Z_wire").unwrap()), ["x", "t_loss", "t_arcing"]);
     assert_eq!(
         names(md.output_dependencies("F_contact").unwrap()),
-        ["x", "v", "z_head", "v_head", "F_static"]
+        ["x", "v", "z_head", "v_head", "F_static", "t_loss", "t_arcing"]
     );
     let wire_present = md.variable("wire_present").unwrap();
     assert_eq!(

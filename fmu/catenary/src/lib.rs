@@ -348,11 +348,11 @@ impl Model for CatenaryFmu {
     fn me_evaluate(
         &mut self,
         ctx: &mut Context<'_>,
-        _time: f64,
+        time: f64,
         indicators: &mut [f64],
     ) -> Result<(), ModelError> {
         let setup = me_setup(&self.setup, &self.dynamic, "evaluating")?;
-        let out = setup.evaluate(ctx, &self.state.unwrap_or(ContactState::WIRED));
+        let out = me_outputs(setup, self, ctx, time);
         let monitors = me::monitors_now(ctx, &self.monitors, &self.modes, out.gap);
         write_outputs(ctx, &out, &monitors, &self.bounce);
         let [loss, arcing] = self.modes.rates();
@@ -369,8 +369,15 @@ impl Model for CatenaryFmu {
     ) -> Result<EventUpdate, ModelError> {
         let setup = me_setup(&self.setup, &self.dynamic, "an event")?;
         let mut state = self.state.unwrap_or(ContactState::WIRED);
-        let out = setup.evaluate(ctx, &state);
-        let update = me::update(
+        let contact_end = (setup.contact.model == ContactModel::Restitution)
+            .then(|| {
+                let law = setup.evaluate(ctx, &state);
+                let (modes, bounce) = (&mut self.modes, &mut self.bounce);
+                me::bounce_event(&law, bounce, modes, &setup.bounce, &setup.line, &inputs(ctx), time)
+            })
+            .flatten();
+        let out = me_outputs(setup, self, ctx, time);
+        let mut update = me::update(
             ctx,
             time,
             &setup.line,
@@ -381,8 +388,24 @@ impl Model for CatenaryFmu {
             &mut self.modes,
         );
         self.state = Some(state);
+        // The earlier of monitor_from and the bounce contact's end.
+        update.next_time = match (update.next_time, contact_end) {
+            (Some(a), Some(b)) => Some(a.min(b)),
+            (a, b) => a.or(b),
+        };
         Ok(update)
     }
+}
+
+/// Model Exchange's outputs at `time`: the law at the inputs with the contact's memory, in the
+/// restitution automaton's phase with `contact_model` = 2.
+fn me_outputs(setup: &Setup, fmu: &CatenaryFmu, ctx: &Context<'_>, time: f64) -> ContactOutputs {
+    let law = setup.evaluate(ctx, &fmu.state.unwrap_or(ContactState::WIRED));
+    if setup.contact.model != ContactModel::Restitution {
+        return law;
+    }
+    let now = inputs(ctx);
+    me::bounce_outputs(law, &fmu.bounce, &fmu.modes, &setup.line, &setup.contact, &now, time)
 }
 
 /// The setup, for a Model Exchange call (`what` for the error before initialization), if the
@@ -395,7 +418,7 @@ fn me_setup<'a>(
     let setup =
         setup.as_ref().ok_or_else(|| ModelError::new(format!("{what} before initialization")))?;
     let wire = if dynamic.is_some() { WireModel::Dynamic } else { WireModel::QuasiStatic };
-    me::check_supported(wire, setup.contact.model)?;
+    me::check_supported(wire)?;
     Ok(setup)
 }
 

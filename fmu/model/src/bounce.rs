@@ -23,7 +23,9 @@ use std::f64::consts::PI;
 
 use serde::{Deserialize, Serialize};
 
-use crate::catenary::{contact, risk_rank, ContactInputs, ContactOutputs, ContactParams, Line};
+use crate::catenary::{
+    contact, risk_rank, ContactInputs, ContactOutputs, ContactParams, Line, WirePoint,
+};
 use crate::error::ModelError;
 use crate::pantograph::PantographParams;
 use crate::param_table::{IntegerChoice, Param};
@@ -507,42 +509,55 @@ impl Step<'_> {
                 (self.inputs.z_head + self.inputs.v_head * h, self.inputs.v_head)
             }
         };
-        let f_static = self.inputs.f_static;
-        let v_wire = self.inputs.v * w.slope;
-        let f_s = f_static + w.kc * (z - w.zc);
-        let mut out = ContactOutputs {
-            f_s,
-            z_wire: w.zc,
-            dz_wire: w.slope,
-            v_wire,
-            k_wire: w.kc,
-            h_wire: self.contact.h_cw + w.zc,
-            z_touch: w.zc - f_static / w.kc,
-            wire_present: true,
-            ..ContactOutputs::default()
-        };
-        match state.phase {
-            Phase::Flight => {
-                out.f_raw = f_s + self.contact.c_w * (v_head - v_wire);
-                out.gap = (-f_s / w.kc).max(0.0);
-                out.risk = risk_rank(out.gap, false, true);
-            }
-            Phase::Contact { impact, clock } => {
-                // E4.2.10–E4.2.12: the wire point under the head is deflected by δ and holds
-                // the head through its spring and damper (bilateral over ΔT).
-                let (delta, delta_rate) = impact.deflection(clock);
-                let f = f_static
-                    + w.kc * (z - w.zc - delta)
-                    + self.contact.c_w * (v_head - v_wire - delta_rate);
-                out.f_raw = f;
-                out.f_applied = f;
-                out.f_contact = f.max(0.0);
-                out.contact = true;
-            }
-            Phase::Sliding => unreachable!("returned above"),
-        }
-        out
+        airborne_outputs(state.phase, &w, self.contact, self.inputs, z, v_head)
     }
+}
+
+/// The outputs off the sliding law (docs/model.md §3.7): in flight, or held through the
+/// impact's contact `clock` seconds into it, with the head at (`z`, `v_head`) over the wire
+/// point `w` (present, Kc > 0) for the inputs' F_static and speed. The Co-Simulation step
+/// takes the head from E4.2.1A's prediction, Model Exchange from its inputs (§3.8).
+pub fn airborne_outputs(
+    phase: Phase,
+    w: &WirePoint,
+    contact: &ContactParams,
+    inputs: &ContactInputs,
+    z: f64,
+    v_head: f64,
+) -> ContactOutputs {
+    let f_static = inputs.f_static;
+    let v_wire = inputs.v * w.slope;
+    let f_s = f_static + w.kc * (z - w.zc);
+    let mut out = ContactOutputs {
+        f_s,
+        z_wire: w.zc,
+        dz_wire: w.slope,
+        v_wire,
+        k_wire: w.kc,
+        h_wire: contact.h_cw + w.zc,
+        z_touch: w.zc - f_static / w.kc,
+        wire_present: true,
+        ..ContactOutputs::default()
+    };
+    match phase {
+        Phase::Flight => {
+            out.f_raw = f_s + contact.c_w * (v_head - v_wire);
+            out.gap = (-f_s / w.kc).max(0.0);
+            out.risk = risk_rank(out.gap, false, true);
+        }
+        Phase::Contact { impact, clock } => {
+            // E4.2.10–E4.2.12: the wire point under the head is deflected by δ and holds
+            // the head through its spring and damper (bilateral over ΔT).
+            let (delta, delta_rate) = impact.deflection(clock);
+            let f = f_static + w.kc * (z - w.zc - delta) + contact.c_w * (v_head - v_wire - delta_rate);
+            out.f_raw = f;
+            out.f_applied = f;
+            out.f_contact = f.max(0.0);
+            out.contact = true;
+        }
+        Phase::Sliding => unreachable!("the sliding law is the caller's"),
+    }
+    out
 }
 
 #[cfg(test)]
