@@ -349,18 +349,22 @@ def catenary_signal():
                                  ("v_head", float), ("F_static", float)])
 
 
-def touch_distance(md, t):
-    """z_touch − z_head at time t in closed form (m): E3.2.1's parabola and E3.2.2's stiffness
-    of the span under the head, from the FMU's start values, for x on a span away from the
-    supports' fillets; z_touch = Zc − F_static/Kc (docs/model.md 3.3)."""
+def wire(md, x):
+    """(Zc, Kc) at x in closed form: E3.2.1's parabola and E3.2.2's stiffness of the span under
+    the head (the Catenary case's line: a span, a 5 m gap, spans), from the FMU's start values,
+    for x on a span away from the supports' fillets."""
     p = {v.name: float(v.start) for v in md.modelVariables if v.start is not None
          and v.type == "Real"}
     span, gap = p["span_length"], 5.0
-    x = V_TRAVEL * t
     s = x if x < span else (x - span - gap) % span
     zc = G * p["rho"] / (2.0 * p["tension"]) * s * (s - span)
     k_mean, a = 0.5 * (p["k_max"] + p["k_min"]), (p["k_max"] - p["k_min"]) / (p["k_max"] + p["k_min"])
-    kc = k_mean * (1.0 + a * np.cos(2.0 * np.pi * s / span))
+    return zc, k_mean * (1.0 + a * np.cos(2.0 * np.pi * s / span))
+
+
+def touch_distance(md, t):
+    """z_touch − z_head at time t (m), z_touch = Zc − F_static/Kc (docs/model.md 3.3)."""
+    zc, kc = wire(md, V_TRAVEL * t)
     return zc - F_STATIC / kc - np.interp(t, *zip(*HEAD_KNOTS))
 
 
@@ -510,3 +514,42 @@ def test_catenary_actccs_model_exchange_matches_cvode(catenary_runs, actccs_bin,
     ev_ours, ev_cvode = event_times(ours), event_times(cvode)
     assert len(ev_ours) >= 1
     assert all(np.min(np.abs(ev_cvode - e)) <= EVENT_TIME for e in ev_ours), f"{ev_ours}"
+
+
+def test_catenary_restitution_phases_in_model_exchange(catenary_runs):
+    """contact_model 2 as Model Exchange (docs/model.md 3.8): the head is the input, so the
+    automaton's phases switch where the closed forms put them: flight where the head leaves the
+    wire (and where the de-wired head comes back under it), the impact where the gap closes,
+    the contact's end pi/omega_d after it with E4.2.4's head oscillator (bounce_mass on
+    bounce_k4 + Kc at the impact, damping bounce_b4) — within 1e-6 s; the impact's outputs
+    are its closed forms."""
+    r = catenary_runs
+    md = read_model_description(r["path"])
+    start = {v.name: float(v.start) for v in md.modelVariables if v.start is not None
+             and v.type == "Real"}
+    names = ["bounce_phase", "n_impacts", "bounce_duration", "u_impact"]
+    me = simulate_fmu(r["path"], fmi_type="ModelExchange", solver="CVode", input=r["signal"],
+                      start_values=dict(r["case"]["start"], contact_model=2),
+                      stop_time=r["case"]["stop"], output_interval=STEP,
+                      relative_tolerance=RTOL, output=names)
+    t, phase = np.asarray(me["time"]), np.asarray(me["bounce_phase"])
+    switches = [(t[i + 1], int(phase[i]), int(phase[i + 1])) for i in np.nonzero(np.diff(phase))[0]]
+    d = lambda tt: touch_distance(md, tt)
+    leave, meet = roots(d, 0.03, 2.97), roots(d, 3.53, 4.99)
+    m, k4, b4 = start["bounce_mass"], start["bounce_k4"], start["bounce_b4"]
+    expected, durations = [], []
+    for t_leave, t_impact in ((leave[0], leave[1]), (meet[0], meet[1])):
+        kc = wire(md, V_TRAVEL * t_impact)[1]
+        duration = np.pi / (np.sqrt(4.0 * (k4 + kc) * m - b4 * b4) / (2.0 * m))
+        durations.append(duration)
+        expected += [(t_leave, 0, 1), (t_impact, 1, 2), (t_impact + duration, 2, 0)]
+    assert [s[1:] for s in switches] == [e[1:] for e in expected], f"{switches}"
+    worst = max(abs(a[0] - b[0]) for a, b in zip(switches, expected))
+    assert worst <= EVENT_TIME, f"{switches} vs {expected}"
+    assert int(me["n_impacts"][-1]) == 2
+    assert abs(float(me["bounce_duration"][-1]) - durations[-1]) <= 1e-12
+    # E4.2.9's approach velocity at the last impact: the head's rise (-0.15 m to -0.05 m over
+    # 0.5 s) plus V_nv = -v*Zc'/(1 + Zc'^2), Zc' = sag*(2s - L).
+    zc_slope = (wire(md, V_TRAVEL * meet[1] + 1e-6)[0] - wire(md, V_TRAVEL * meet[1] - 1e-6)[0]) / 2e-6
+    u_plus = 0.2 - V_TRAVEL * zc_slope / (1.0 + zc_slope**2)
+    assert abs(float(me["u_impact"][-1]) - u_plus) <= 1e-6
