@@ -373,20 +373,20 @@ impl Model for CatenaryFmu {
             .then(|| {
                 let law = setup.evaluate(ctx, &state);
                 let (modes, bounce) = (&mut self.modes, &mut self.bounce);
-                me::bounce_event(&law, bounce, modes, &setup.bounce, &setup.line, &inputs(ctx), time)
+                me::bounce_event(
+                    &law,
+                    bounce,
+                    modes,
+                    &setup.bounce,
+                    &setup.line,
+                    &inputs(ctx),
+                    time,
+                )
             })
             .flatten();
         let out = me_outputs(setup, self, ctx, time);
-        let mut update = me::update(
-            ctx,
-            time,
-            &setup.line,
-            setup.monitor_from,
-            &out,
-            &mut state,
-            &mut self.monitors,
-            &mut self.modes,
-        );
+        let mut update =
+            me::update(ctx, time, setup, &out, &mut state, &mut self.monitors, &mut self.modes);
         self.state = Some(state);
         // The earlier of monitor_from and the bounce contact's end.
         update.next_time = match (update.next_time, contact_end) {

@@ -14,7 +14,7 @@ use actccs_model::catenary::{
 use actccs_model::wire::setup::WireModel;
 use serde::{Deserialize, Serialize};
 
-use crate::{inputs, Var};
+use crate::{inputs, Setup, Var};
 
 /// What Model Exchange freezes between events beside the contact's memory and the counts.
 #[derive(Debug, Clone, Copy, Default, PartialEq, Serialize, Deserialize)]
@@ -55,9 +55,8 @@ impl Modes {
 pub fn update(
     ctx: &Context<'_>,
     time: f64,
-    line: &Line,
-    monitor_from: f64,
-    out: &actccs_model::catenary::ContactOutputs,
+    setup: &Setup,
+    out: &ContactOutputs,
     state: &mut ContactState,
     monitors: &mut Monitors,
     modes: &mut Modes,
@@ -70,6 +69,7 @@ pub fn update(
         ));
     }
     *state = ContactState::after(out);
+    let (line, monitor_from) = (&setup.line, setup.monitor_from);
     let counting = monitors.count(time >= monitor_from, out);
     modes.stretch = line.smooth_stretch(now.x, now.v);
     modes.counting = counting;
@@ -97,7 +97,7 @@ pub fn indicators(
     ctx: &Context<'_>,
     line: &Line,
     modes: &Modes,
-    out: &actccs_model::catenary::ContactOutputs,
+    out: &ContactOutputs,
     z: &mut [f64],
 ) {
     z.copy_from_slice(&me_indicators(line, modes.stretch, &inputs(ctx), out));

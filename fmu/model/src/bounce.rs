@@ -549,7 +549,8 @@ pub fn airborne_outputs(
             // E4.2.10–E4.2.12: the wire point under the head is deflected by δ and holds
             // the head through its spring and damper (bilateral over ΔT).
             let (delta, delta_rate) = impact.deflection(clock);
-            let f = f_static + w.kc * (z - w.zc - delta) + contact.c_w * (v_head - v_wire - delta_rate);
+            let f =
+                f_static + w.kc * (z - w.zc - delta) + contact.c_w * (v_head - v_wire - delta_rate);
             out.f_raw = f;
             out.f_applied = f;
             out.f_contact = f.max(0.0);

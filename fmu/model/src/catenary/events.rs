@@ -18,16 +18,16 @@ const IDLE: f64 = -1.0;
 /// `stretch` = (a, b) of the line under the head since the last event
 /// ([`Line::smooth_stretch`]):
 ///
-/// 0. x − b (travelling forward), 1. x − a (backward): the head reaching the stretch's end:
-///    the wire's start or end, a support, a fillet's end (E13), where Zc, Zc' or Kc stop being
-///    smooth along x;
-/// 2. F_s: separation and re-contact (the unilateral law's switch), and a de-wired head coming
-///    back under the wire;
-/// 3. F_raw: the bilateral law's contact (F_contact > 0) and the unilateral law's clip;
-/// 4. to 4 + 3: the gap less each of Table 4.4.1's band limits ([`RISK_GAPS`]; the first is
-///    the arcing band of t_arcing);
-/// 4 + 4. the gap's rate: its sign change from + to − is a local maximum of the gap, where
-///    gap_max takes it. F_static's own rate is not known to the FMU (an input): taken as 0.
+/// - 0: x − b (travelling forward), 1: x − a (backward): the head reaching the stretch's end:
+///   the wire's start or end, a support, a fillet's end (E13), where Zc, Zc' or Kc stop being
+///   smooth along x;
+/// - 2: F_s: separation and re-contact (the unilateral law's switch), and a de-wired head
+///   coming back under the wire;
+/// - 3: F_raw: the bilateral law's contact (F_contact > 0) and the unilateral law's clip;
+/// - 4 to 7: the gap less each of Table 4.4.1's band limits ([`RISK_GAPS`]; the first is the
+///   arcing band of t_arcing);
+/// - 8: the gap's rate: its sign change from + to − is a local maximum of the gap, where
+///   gap_max takes it. F_static's own rate is not known to the FMU (an input): taken as 0.
 pub fn indicators(
     line: &Line,
     stretch: (f64, f64),
