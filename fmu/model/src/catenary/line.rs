@@ -418,6 +418,50 @@ mod tests {
     // --- serialized lines (FMU states) -----------------------------------------------------
 
     #[test]
+    fn smooth_stretches_end_at_every_corner_of_the_wire() {
+        // A span (support fillets 0.25 m either side of a support), a 5 m gap, a span again;
+        // point supports (support_width 0) after it.
+        let l = line(
+            r#"[{"spans": 1, "support_width": 0.5}, {"gap": 5}, {"spans": 1, "support_width": 0.5}]"#,
+        );
+        let cases = [
+            (10.0, 1.0, (0.25, 29.75)),
+            (0.1, 1.0, (0.0, 0.25)),
+            (29.9, 1.0, (29.75, 30.0)),
+            (31.0, 1.0, (30.0, 35.0)),
+            (35.0, 1.0, (35.0, 35.25)),
+            // Backwards exactly at a corner: the stretch behind the head.
+            (35.0, -1.0, (30.0, 35.0)),
+            (0.25, -1.0, (0.0, 0.25)),
+            // Point supports: the whole span is one stretch.
+            (80.0, 1.0, (65.0, 95.0)),
+        ];
+        for (x, v, expected) in cases {
+            assert_eq!(l.smooth_stretch(x, v), expected, "x = {x}, v = {v}");
+        }
+        // Between two corners Zc' is one smooth function: its finite-difference curvature does
+        // not jump (it does across a fillet's end).
+        let curvature = |x: f64| {
+            let h = 1e-4;
+            (l.wire_at(x + h).slope - l.wire_at(x - h).slope) / (2.0 * h)
+        };
+        assert!((curvature(0.1) - curvature(0.2)).abs() < 1e-9);
+        assert!((curvature(0.2) - curvature(0.3)).abs() > 1e-4);
+    }
+
+    #[test]
+    fn stiffness_slope_is_the_derivative_of_kc() {
+        let l = line(r#"[{"spans": 1}, {"gap": 5}, {"spans": 2, "k_max": 2500}]"#);
+        for x in [-7.0, 3.0, 14.0, 22.0, 40.0, 71.0, 200.0] {
+            let h = 1e-5;
+            let numeric = (l.wire_at(x + h).kc - l.wire_at(x - h).kc) / (2.0 * h);
+            assert!((l.stiffness_slope(x) - numeric).abs() < 1e-4, "x = {x}: {numeric}");
+        }
+        assert_eq!(l.stiffness_slope(32.0), 0.0, "no wire in the gap");
+        assert!(l.stiffness_slope(7.5) < -100.0, "Kc falls from the support to mid-span");
+    }
+
+    #[test]
     fn a_line_round_trips_through_its_layout_bit_for_bit() {
         let l = line(
             r#"[{"spans": 3, "span_length": 0.1}, {"gap": 0.2}, {"spans": 2, "k_max": 2500}, {"gap": 0.7}]"#,
