@@ -179,19 +179,35 @@ impl Line {
     /// NaN gives NaN values, never a panic.
     #[inline]
     pub fn wire_at(&self, x: f64) -> WirePoint {
+        match self.shape_at(x) {
+            Some((shape, d)) => shape.at(d),
+            None => WirePoint::ABSENT,
+        }
+    }
+
+    /// dKc/dx at `x` (N/m²; 0 in a gap): E3.2.2's cosine differentiated, for Model Exchange's
+    /// indicator of the gap's rate (docs/model.md §3.8).
+    pub fn stiffness_slope(&self, x: f64) -> f64 {
+        self.shape_at(x).map_or(0.0, |(shape, d)| shape.kc_slope(d))
+    }
+
+    /// The span shape that holds `x` and the distance of `x` from the support it counts from;
+    /// `None` in a gap. The same [start, end) rule as [`Line::piece_at`].
+    #[inline]
+    fn shape_at(&self, x: f64) -> Option<(&SpanShape, f64)> {
         // NaN goes here too, where `partition_point` could not place it.
         if x.is_nan() || x < 0.0 {
-            return self.default.at(x);
+            return Some((&self.default, x));
         }
         if x >= self.end {
-            return self.default.at(x - self.end);
+            return Some((&self.default, x - self.end));
         }
         // sections[0].start = 0 <= x < end, so there is at least one section and i >= 1.
         let i = self.sections.partition_point(|s| s.start <= x);
         let section = &self.sections[i - 1];
-        match section.kind {
-            SectionKind::Spans { shape, .. } => shape.at(x - section.start),
-            SectionKind::Gap { .. } => WirePoint::ABSENT,
+        match &section.kind {
+            SectionKind::Spans { shape, .. } => Some((shape, x - section.start)),
+            SectionKind::Gap { .. } => None,
         }
     }
 
@@ -309,6 +325,34 @@ impl Line {
     }
 }
 
+impl Line {
+    /// The stretch [a, b) of the line around `x` (finite) over which the free wire is smooth:
+    /// a gap, or the part of a span between its support fillets' ends (E13), where Zc's
+    /// curvature jumps, and the supports, where the span (and so Kc, Zc) may change or the
+    /// wire end. For a head moving backwards (`v` < 0) exactly at a corner, the stretch behind
+    /// it. Model Exchange's event indicators are the head's distances to both ends
+    /// (docs/model.md §3.8).
+    pub fn smooth_stretch(&self, x: f64, v: f64) -> (f64, f64) {
+        let around = |x: f64| {
+            let piece = self.piece_at(x);
+            let (start, end) = (piece.start(), piece.end());
+            let half = match piece {
+                Piece::Span { params, .. } => 0.5 * params.support_width,
+                Piece::Gap { .. } => 0.0,
+            };
+            let corners = [start, start + half, end - half, end];
+            let next = corners[1..].iter().position(|&c| c > x).map_or(3, |i| i + 1);
+            (corners[next - 1].min(x), corners[next].max(x))
+        };
+        let (a, b) = around(x);
+        if v < 0.0 && x == a {
+            (around(a - a.abs().max(1.0) * f64::EPSILON).0, a)
+        } else {
+            (a, b)
+        }
+    }
+}
+
 /// `"spans"`: an integer ≥ 1 (2.0 is accepted as 2: JSON does not tell integers from reals).
 fn span_count(v: &Value) -> Result<u64, String> {
     let bad = || format!("spans = {v}: must be an integer >= 1");
@@ -372,6 +416,50 @@ mod tests {
     use crate::catenary::*;
 
     // --- serialized lines (FMU states) -----------------------------------------------------
+
+    #[test]
+    fn smooth_stretches_end_at_every_corner_of_the_wire() {
+        // A span (support fillets 0.25 m either side of a support), a 5 m gap, a span again;
+        // point supports (support_width 0) after it.
+        let l = line(
+            r#"[{"spans": 1, "support_width": 0.5}, {"gap": 5}, {"spans": 1, "support_width": 0.5}]"#,
+        );
+        let cases = [
+            (10.0, 1.0, (0.25, 29.75)),
+            (0.1, 1.0, (0.0, 0.25)),
+            (29.9, 1.0, (29.75, 30.0)),
+            (31.0, 1.0, (30.0, 35.0)),
+            (35.0, 1.0, (35.0, 35.25)),
+            // Backwards exactly at a corner: the stretch behind the head.
+            (35.0, -1.0, (30.0, 35.0)),
+            (0.25, -1.0, (0.0, 0.25)),
+            // Point supports: the whole span is one stretch.
+            (80.0, 1.0, (65.0, 95.0)),
+        ];
+        for (x, v, expected) in cases {
+            assert_eq!(l.smooth_stretch(x, v), expected, "x = {x}, v = {v}");
+        }
+        // Between two corners Zc' is one smooth function: its finite-difference curvature does
+        // not jump (it does across a fillet's end).
+        let curvature = |x: f64| {
+            let h = 1e-4;
+            (l.wire_at(x + h).slope - l.wire_at(x - h).slope) / (2.0 * h)
+        };
+        assert!((curvature(0.1) - curvature(0.2)).abs() < 1e-9);
+        assert!((curvature(0.2) - curvature(0.3)).abs() > 1e-4);
+    }
+
+    #[test]
+    fn stiffness_slope_is_the_derivative_of_kc() {
+        let l = line(r#"[{"spans": 1}, {"gap": 5}, {"spans": 2, "k_max": 2500}]"#);
+        for x in [-7.0, 3.0, 14.0, 22.0, 40.0, 71.0, 200.0] {
+            let h = 1e-5;
+            let numeric = (l.wire_at(x + h).kc - l.wire_at(x - h).kc) / (2.0 * h);
+            assert!((l.stiffness_slope(x) - numeric).abs() < 1e-4, "x = {x}: {numeric}");
+        }
+        assert_eq!(l.stiffness_slope(32.0), 0.0, "no wire in the gap");
+        assert!(l.stiffness_slope(7.5) < -100.0, "Kc falls from the support to mid-span");
+    }
 
     #[test]
     fn a_line_round_trips_through_its_layout_bit_for_bit() {
