@@ -34,7 +34,8 @@ pub fn unsupported(fmu: &Path) -> Option<String> {
 }
 
 /// [`unsupported`] for `actccs check`, and for an FMI 3.0 FMU what the importer refuses
-/// ([`crate::import::fmi3::support::refusal`]: Model Exchange only, Scheduled Execution, clocks).
+/// ([`crate::import::fmi3::support::refusal`] of Co-Simulation: Model Exchange only, Scheduled
+/// Execution, clocks).
 /// A description the FMI 3.0 reader cannot read is left to the checker to report.
 pub fn unsupported_by_check(fmu: &Path) -> Option<String> {
     let (major, _) = major(fmu)?;
@@ -43,6 +44,6 @@ pub fn unsupported_by_check(fmu: &Path) -> Option<String> {
     }
     let xml = crate::check::xml::read_archive_text(fmu)?;
     let md = crate::import::fmi3::Fmi3ModelDescription::parse(&xml, fmu).ok()?;
-    crate::import::fmi3::support::refusal(&md)
+    crate::import::fmi3::support::refusal(&md, crate::import::FmiType::CoSimulation)
         .map(|why| format!("{}: cannot be checked: {why}", fmu.display()))
 }

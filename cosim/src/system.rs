@@ -108,7 +108,8 @@ impl Transfers {
 pub struct OutputReader<'a>(&'a mut Transfers);
 
 /// What [`OutputReader::read`] reads from: an instance of either FMI version ([`AnySlave`]),
-/// or the FMI 2.0 [`Slave`] a Model Exchange integration holds while it records.
+/// or the FMI 2.0 [`Slave`] or FMI 3.0 Slave3 a Model Exchange integration holds while it
+/// records.
 pub trait OutputSource {
     fn get_real(&mut self, vrs: &[u32], out: &mut [f64]) -> Result<(), crate::import::FmiError>;
     fn get_integer(&mut self, vrs: &[u32], out: &mut [i32]) -> Result<(), crate::import::FmiError>;
@@ -135,7 +136,7 @@ macro_rules! output_source {
         }
     )*};
 }
-output_source!(Slave, AnySlave);
+output_source!(Slave, AnySlave, crate::import::fmi3::Slave3);
 
 impl OutputReader<'_> {
     pub fn read(

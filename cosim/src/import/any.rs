@@ -10,6 +10,7 @@ use super::fmi3::{Fmi3ModelDescription, Fmi3Type, Fmu3, Slave3};
 use super::fmu::{CallLogger, Fmu, FmuState, Slave};
 use super::logger::LogRecord;
 use super::model_description::{FmiType, ModelDescription, ScalarVariable};
+use crate::model_exchange::unit::ModelExchangeHost;
 
 /// An opened FMU of either version.
 #[derive(Debug)]
@@ -27,30 +28,21 @@ impl AnyFmu {
     }
 
     /// [`AnyFmu::open`] for the interface `wanted` (None: Co-Simulation where declared, else
-    /// Model Exchange, as FMPy chooses; [`Fmu::open_as`]). FMI 3.0 Model Exchange is not
-    /// imported yet: asking for it is refused by name.
+    /// Model Exchange, as FMPy chooses; [`Fmu::open_as`], [`Fmu3::open_as`]).
     pub fn open_as(path: &Path, wanted: Option<FmiType>) -> Result<AnyFmu, ImportError> {
         let version = crate::fmi_version::declared(path);
         if version.as_deref().is_some_and(|v| v.starts_with("3.")) {
-            if wanted == Some(FmiType::ModelExchange) {
-                return Err(ImportError::Invalid {
-                    path: path.to_path_buf(),
-                    message: "FMI 3.0 Model Exchange is not supported yet (FMI 3.0: Co-Simulation \
-                              only; FMI 2.0: both)"
-                        .into(),
-                });
-            }
-            Fmu3::open(path).map(|f| AnyFmu::Fmi3(Box::new(f)))
+            Fmu3::open_as(path, wanted).map(|f| AnyFmu::Fmi3(Box::new(f)))
         } else {
             Fmu::open_as(path, wanted).map(|f| AnyFmu::Fmi2(Box::new(f)))
         }
     }
 
-    /// The interface the FMU was opened as (FMI 3.0: always Co-Simulation).
+    /// The interface the FMU was opened as.
     pub fn interface(&self) -> FmiType {
         match self {
             AnyFmu::Fmi2(f) => f.interface(),
-            AnyFmu::Fmi3(_) => FmiType::CoSimulation,
+            AnyFmu::Fmi3(f) => f.interface(),
         }
     }
 
@@ -171,20 +163,23 @@ impl AnySlave {
         }
     }
 
-    /// Whether this is an FMI 2.0 Model Exchange instance (integrated by the importer).
+    /// Whether this is a Model Exchange instance (integrated by the importer).
     pub fn is_model_exchange(&self) -> bool {
-        matches!(self, AnySlave::Fmi2(s) if s.is_model_exchange())
-    }
-
-    /// The Model Exchange integrator's state, for an FMI 2.0 Model Exchange instance.
-    pub fn integrator(&self) -> Option<&crate::model_exchange::Integrator> {
         match self {
-            AnySlave::Fmi2(s) => s.integrator(),
-            AnySlave::Fmi3(_) => None,
+            AnySlave::Fmi2(s) => s.is_model_exchange(),
+            AnySlave::Fmi3(s) => s.is_model_exchange(),
         }
     }
 
-    /// [`Slave::set_solver_options`] (FMI 3.0 instances are Co-Simulation only: refused).
+    /// The Model Exchange integrator's state, for a Model Exchange instance.
+    pub fn integrator(&self) -> Option<&crate::model_exchange::Integrator> {
+        match self {
+            AnySlave::Fmi2(s) => s.integrator(),
+            AnySlave::Fmi3(s) => s.integrator(),
+        }
+    }
+
+    /// [`ModelExchangeHost::set_solver_options`] (a Co-Simulation instance refuses).
     pub fn set_solver_options(
         &mut self,
         options: crate::model_exchange::SolverOptions,
@@ -192,16 +187,7 @@ impl AnySlave {
     ) -> Result<(), FmiError> {
         match self {
             AnySlave::Fmi2(s) => s.set_solver_options(options, step),
-            AnySlave::Fmi3(_) => Err(FmiError {
-                instance: self.name().to_string(),
-                function: "set_solver_options",
-                status: super::error::Status::Error,
-                messages: vec![super::fmu::importer_record(
-                    self.name(),
-                    "FMI 3.0 Model Exchange is not supported yet".into(),
-                    None,
-                )],
-            }),
+            AnySlave::Fmi3(s) => s.set_solver_options(options, step),
         }
     }
 
@@ -252,9 +238,6 @@ pub fn read_description(fmu: &Path) -> Result<ModelDescription, ImportError> {
         .read_to_string(&mut text)
         .map_err(|e| invalid(format!("cannot be read as UTF-8 text: {e}")))?;
     let md = Fmi3ModelDescription::parse(&text, &shown)?;
-    if let Some(why) = super::fmi3::support::refusal(&md) {
-        return Err(invalid(why));
-    }
-    let id = md.co_simulation.as_ref().map(|c| c.model_identifier.clone()).unwrap_or_default();
-    super::fmi3::neutral::NeutralView::of(&md, &id).map(|v| v.description).map_err(invalid)
+    let (_, view) = super::fmi3::fmu::view_as(&md, None).map_err(invalid)?;
+    Ok(view.description)
 }

@@ -21,7 +21,7 @@ pub use super::fmu_state::FmuState;
 use super::fmu_state::StateBook;
 use super::logger::{LogRecord, LogSink};
 use super::model_description::{FmiType, ModelDescription};
-use crate::model_exchange::unit::Unit as ModelExchangeUnit;
+use crate::model_exchange::unit::{ModelExchangeHost, Unit as ModelExchangeUnit};
 
 /// The unzipped content of one FMU may not exceed this (a zip bomb guard).
 pub const MAX_UNPACKED_BYTES: u64 = 2 << 30;

@@ -7,7 +7,7 @@ use actccs_fmi_sys::fmi2::{fmi2Boolean, fmi2Error, fmi2EventInfo, fmi2False, fmi
 use crate::import::raw::{RawComponent, RawFmu, RawModelExchangeFunctions, RawStatus};
 use crate::import::{FmiError, Slave};
 
-use super::integrator::{integrator_error, ModelExchangeInstance};
+use super::integrator::ModelExchangeInstance;
 
 /// What fmi2NewDiscreteStates reports.
 #[derive(Debug, Clone, Copy, Default, PartialEq)]
@@ -235,7 +235,13 @@ impl ModelExchangeInstance for Slave {
     fn get_nominals_of_continuous_states(&mut self, nominals: &mut [f64]) -> Result<(), FmiError> {
         Slave::get_nominals_of_continuous_states(self, nominals)
     }
-    fn integrator_error(&self, message: String) -> FmiError {
-        integrator_error(self, message)
+    fn log_time(&self) -> Option<f64> {
+        self.log().time()
+    }
+    fn refusal(&self, function: &'static str, message: String) -> FmiError {
+        self.refuse(function, message)
+    }
+    fn do_step_name(&self) -> &'static str {
+        "fmi2DoStep"
     }
 }

@@ -12,8 +12,9 @@
 //! - terminateSimulation from either ends the run at that time.
 //!
 //! It asks the FMU only through [`ModelExchangeInstance`]: the FMI 2.0 [`Slave`] implements
-//! it (`crate::model_exchange::functions`), and an FMI 3.0 instance needs only the same thin
-//! adapter (its calls differ in name, not in what the integrator needs of them).
+//! it (`crate::model_exchange::functions`), the FMI 3.0 [`crate::import::Slave3`] too
+//! (`crate::import::fmi3::slave::model_exchange`): their calls differ in name and in how the
+//! event iteration's flags come back, not in what the integrator needs of them.
 
 use std::cell::RefCell;
 
@@ -64,8 +65,18 @@ pub trait ModelExchangeInstance {
     fn get_derivatives(&mut self, dx: &mut [f64]) -> Result<(), FmiError>;
     fn get_event_indicators(&mut self, z: &mut [f64]) -> Result<(), FmiError>;
     fn get_nominals_of_continuous_states(&mut self, nominals: &mut [f64]) -> Result<(), FmiError>;
+    /// The time the instance is at as far as its log knows (the start time after setup).
+    fn log_time(&self) -> Option<f64>;
+    /// The importer's refusal of `function` on this instance, with `message` (status Error).
+    fn refusal(&self, function: &'static str, message: String) -> FmiError;
+    /// The name of this edition's fmiXDoStep (what a co-simulation step of the unit stands for).
+    fn do_step_name(&self) -> &'static str;
     /// An error of the integrator's own (not of an FMI call) on this instance.
-    fn integrator_error(&self, message: String) -> FmiError;
+    fn integrator_error(&self, message: String) -> FmiError {
+        let mut e = self.refusal("the Model Exchange integrator", message);
+        e.status = Status::Error;
+        e
+    }
 }
 
 /// Output times inside an integration, which the simulation records at.
@@ -97,13 +108,6 @@ pub struct Integrator {
     /// Steps the solver took, and state events located (for reports and tests).
     pub steps: u64,
     pub events: u64,
-}
-
-/// An error of the importer's own (not an FMI call's) for `slave`.
-pub fn integrator_error(slave: &Slave, message: String) -> FmiError {
-    let mut e = slave.refuse("the Model Exchange integrator", message);
-    e.status = Status::Error;
-    e
 }
 
 type Fmu<'s, F> = RefCell<&'s mut F>;

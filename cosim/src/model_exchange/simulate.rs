@@ -9,11 +9,12 @@
 
 use crate::algorithm::Termination;
 use crate::error::RunError;
-use crate::import::{FmiError, Slave};
+use crate::import::{AnySlave, FmiError};
 use crate::simulate::Ending;
-use crate::system::{Bus, OutputReader, Signal, System};
+use crate::system::{Bus, OutputReader, OutputSource, Signal, System};
 
 use super::integrator::{is_close, Outputs, Reached};
+use super::unit::ModelExchangeHost;
 
 /// Sets the FMU's inputs at a time (from the `--input` table).
 pub type SetInputs<'a> = &'a mut dyn FnMut(&mut System, f64) -> Result<(), RunError>;
@@ -27,13 +28,13 @@ struct Recorder<'a> {
     rows: &'a mut Vec<(f64, Vec<String>)>,
 }
 
-impl Outputs for Recorder<'_> {
+impl<F: OutputSource> Outputs<F> for Recorder<'_> {
     fn next_after(&self, t: f64) -> Option<f64> {
         let i = self.times.partition_point(|&o| o <= t || is_close(o, t));
         self.times.get(i).copied()
     }
 
-    fn record(&mut self, slave: &mut Slave, t: f64) -> Result<(), FmiError> {
+    fn record(&mut self, slave: &mut F, t: f64) -> Result<(), FmiError> {
         self.reader.read(slave, self.bus)?;
         self.rows.push((t, crate::simulate::fields(self.bus, self.signals)));
         Ok(())
@@ -52,7 +53,6 @@ pub fn run(
     mut set_inputs: Option<SetInputs<'_>>,
 ) -> Result<Ending, RunError> {
     let Some(&stop) = times.last() else { return Ok(Ending::Completed) };
-    let fmi = |t: f64| move |error: FmiError| RunError::Fmi { time: Some(t), error };
     loop {
         let t = system.instances[0].slave.integrator().map_or(stop, |i| i.t);
         if t >= stop || is_close(t, stop) {
@@ -69,33 +69,46 @@ pub fn run(
         let inst = &mut system.instances[0];
         let name = inst.name.clone();
         let (any, reader) = inst.slave_and_outputs();
-        let Some(slave) = any.fmi2() else {
-            return Err(RunError::Scenario {
-                file: name,
-                message: "FMI 3.0 Model Exchange is not supported yet".into(),
-            });
-        };
         let mut recorder =
             Recorder { times, reader, bus: &mut system.bus, signals, rows: &mut *rows };
-        let reached = slave.integrate(t_end, &mut recorder).map_err(fmi(t))?;
-        let t = slave.integrator().map_or(t_end, |i| i.t);
-        match reached {
-            Reached::End => {}
-            Reached::Event => {
-                recorder.record(slave, t).map_err(fmi(t))?;
-                let goes_on = slave.handle_event().map_err(fmi(t))?;
-                if !goes_on {
-                    return Ok(terminated(name, t));
-                }
-                recorder.record(slave, t).map_err(fmi(t))?;
-            }
-            Reached::Terminated => {
-                recorder.record(slave, t).map_err(fmi(t))?;
-                return Ok(terminated(name, t));
-            }
+        let (t, goes_on) = match any {
+            AnySlave::Fmi2(slave) => integrate(slave, t, t_end, &mut recorder),
+            AnySlave::Fmi3(slave) => integrate(slave, t, t_end, &mut recorder),
+        }?;
+        if !goes_on {
+            return Ok(terminated(name, t));
         }
         if let Some(set) = set_inputs.as_mut() {
             set(system, t)?;
+        }
+    }
+}
+
+/// One integration of `slave` from `t` towards `t_end`, recording on the way, and the event it
+/// stopped at handled (rows before and after its event iteration): the time reached, and
+/// whether the simulation goes on.
+fn integrate<S: ModelExchangeHost + OutputSource>(
+    slave: &mut S,
+    t: f64,
+    t_end: f64,
+    recorder: &mut Recorder<'_>,
+) -> Result<(f64, bool), RunError> {
+    let fmi = |t: f64| move |error: FmiError| RunError::Fmi { time: Some(t), error };
+    let reached = slave.integrate(t_end, recorder).map_err(fmi(t))?;
+    let t = slave.integrator().map_or(t_end, |i| i.t);
+    match reached {
+        Reached::End => Ok((t, true)),
+        Reached::Event => {
+            recorder.record(slave, t).map_err(fmi(t))?;
+            if !slave.handle_event().map_err(fmi(t))? {
+                return Ok((t, false));
+            }
+            recorder.record(slave, t).map_err(fmi(t))?;
+            Ok((t, true))
+        }
+        Reached::Terminated => {
+            recorder.record(slave, t).map_err(fmi(t))?;
+            Ok((t, false))
         }
     }
 }

@@ -1,16 +1,18 @@
-//! A Model Exchange instance as a co-simulation unit: the [`Unit`] a [`Slave`] made as Model
-//! Exchange carries, so that the master (`actccs run`, [`crate::algorithm`]) steps it like any
-//! Co-Simulation FMU. fmi2DoStep(t, h) of it is the importer's integration from t to t + h
-//! with the inputs held (zero-order hold): an input set while the FMU is in continuous-time
-//! mode puts it in Event Mode first, and the next step starts with the event iteration (an
-//! input that jumps is an event) and a fresh solver start.
+//! A Model Exchange instance as a co-simulation unit: the [`Unit`] an instance made as Model
+//! Exchange carries (the FMI 2.0 [`Slave`] and the FMI 3.0 [`Slave3`] alike, through
+//! [`ModelExchangeHost`]), so that the master (`actccs run`, [`crate::algorithm`]) steps it
+//! like any Co-Simulation FMU. DoStep(t, h) of it is the importer's integration from t to
+//! t + h with the inputs held (zero-order hold): an input set while the FMU is in
+//! continuous-time mode puts it in Event Mode first, and the next step starts with the event
+//! iteration (an input that jumps is an event) and a fresh solver start.
 
+use crate::import::fmi3::Slave3;
 use crate::import::{FmiError, ModelDescription, Slave, Status};
 
-use super::integrator::{integrator_error, Integrator, Outputs, Reached};
+use super::integrator::{Integrator, ModelExchangeInstance, Outputs, Reached};
 use super::solver::SolverOptions;
 
-/// Where the FMU is in FMI 2.0's Model Exchange state machine, as far as the unit needs.
+/// Where the FMU is in the Model Exchange state machine, as far as the unit needs.
 #[derive(Debug, Clone, Copy, PartialEq, Eq)]
 enum Mode {
     /// Instantiated or Initialization Mode.
@@ -32,18 +34,18 @@ pub struct Unit {
 /// No output times: a co-simulation step records nothing inside.
 struct NoOutputs;
 
-impl Outputs for NoOutputs {
+impl<F: ?Sized> Outputs<F> for NoOutputs {
     fn next_after(&self, _t: f64) -> Option<f64> {
         None
     }
-    fn record(&mut self, _slave: &mut Slave, _t: f64) -> Result<(), FmiError> {
+    fn record(&mut self, _slave: &mut F, _t: f64) -> Result<(), FmiError> {
         Ok(())
     }
 }
 
 impl Unit {
     /// For an instance of `md` (checked to have the states ModelStructure/Derivatives lists):
-    /// BDF with the default tolerances until [`Slave::set_solver_options`].
+    /// BDF with the default tolerances until [`ModelExchangeHost::set_solver_options`].
     pub fn new(md: &ModelDescription) -> Result<Unit, String> {
         if md.model_exchange.is_none() {
             return Err(format!("{} declares no <ModelExchange>", md.model_name));
@@ -56,15 +58,15 @@ impl Unit {
         })
     }
 
-    fn initialized(&mut self, slave: &mut Slave) -> Result<(), FmiError> {
-        let t0 = slave.log().time().unwrap_or(0.0);
+    fn initialized<F: ModelExchangeInstance>(&mut self, slave: &mut F) -> Result<(), FmiError> {
+        let t0 = slave.log_time().unwrap_or(0.0);
         self.integrator.start(slave, t0)?;
         self.mode =
             if self.integrator.terminated { Mode::Terminated } else { Mode::ContinuousTime };
         Ok(())
     }
 
-    fn before_set(&mut self, slave: &mut Slave) -> Result<(), FmiError> {
+    fn before_set<F: ModelExchangeInstance>(&mut self, slave: &mut F) -> Result<(), FmiError> {
         if self.mode == Mode::ContinuousTime {
             slave.enter_event_mode()?;
             self.mode = Mode::InputEvent;
@@ -73,7 +75,7 @@ impl Unit {
     }
 
     /// The event iteration an input change left pending.
-    fn settle(&mut self, slave: &mut Slave) -> Result<(), FmiError> {
+    fn settle<F: ModelExchangeInstance>(&mut self, slave: &mut F) -> Result<(), FmiError> {
         if self.mode == Mode::InputEvent {
             self.integrator.handle_event(slave, false)?;
             self.mode =
@@ -82,14 +84,20 @@ impl Unit {
         Ok(())
     }
 
-    fn do_step(&mut self, slave: &mut Slave, t: f64, h: f64) -> Result<(), FmiError> {
+    fn do_step<F: ModelExchangeInstance>(
+        &mut self,
+        slave: &mut F,
+        t: f64,
+        h: f64,
+    ) -> Result<(), FmiError> {
         self.settle(slave)?;
         let i = &mut self.integrator;
         if !super::integrator::is_close(t, i.t) && (t - i.t).abs() > 1e-12 {
-            return Err(integrator_error(
-                slave,
-                format!("fmi2DoStep from t = {t}, but the instance is at t = {}", i.t),
-            ));
+            return Err(slave.integrator_error(format!(
+                "{} from t = {t}, but the instance is at t = {}",
+                slave.do_step_name(),
+                i.t
+            )));
         }
         let t_end = t + h;
         loop {
@@ -110,10 +118,10 @@ impl Unit {
     }
 }
 
-/// The fmi2Discard a Co-Simulation FMU answers when it ends the simulation within a step.
-fn terminated(slave: &Slave, t: f64) -> FmiError {
-    let mut e = slave.refuse(
-        "fmi2DoStep",
+/// The Discard a Co-Simulation FMU answers when it ends the simulation within a step.
+fn terminated<F: ModelExchangeInstance>(slave: &F, t: f64) -> FmiError {
+    let mut e = slave.refusal(
+        slave.do_step_name(),
         format!(
             "the Model Exchange FMU asked to end the simulation (terminateSimulation) at t = {t}"
         ),
@@ -122,11 +130,18 @@ fn terminated(slave: &Slave, t: f64) -> FmiError {
     e
 }
 
-/// The importer's Model Exchange calls on a [`Slave`] made as Model Exchange (others refuse).
-impl Slave {
+/// An instance that may carry a [`Unit`] (made as Model Exchange): the importer's Model
+/// Exchange calls on it, the same for both FMI editions (on a Co-Simulation instance they
+/// refuse, or do nothing where the instance's own call goes on).
+pub trait ModelExchangeHost: ModelExchangeInstance + Sized {
+    fn model_exchange_unit(&self) -> Option<&Unit>;
+    fn take_model_exchange_unit(&mut self) -> Option<Box<Unit>>;
+    fn put_model_exchange_unit(&mut self, unit: Box<Unit>);
+    fn instance_name(&self) -> &str;
+
     /// Runs `f` with this instance's unit taken out (so it may call the instance); None for a
     /// Co-Simulation instance.
-    fn with_unit<R>(&mut self, f: impl FnOnce(&mut Unit, &mut Slave) -> R) -> Option<R> {
+    fn with_unit<R>(&mut self, f: impl FnOnce(&mut Unit, &mut Self) -> R) -> Option<R> {
         let mut unit = self.take_model_exchange_unit()?;
         let result = f(&mut unit, self);
         self.put_model_exchange_unit(unit);
@@ -134,17 +149,20 @@ impl Slave {
     }
 
     fn not_model_exchange(&self, what: &'static str) -> FmiError {
-        self.refuse(what, format!("instance '{}' is not a Model Exchange instance", self.name()))
+        self.refusal(
+            what,
+            format!("instance '{}' is not a Model Exchange instance", self.instance_name()),
+        )
     }
 
     /// Whether this instance is made as Model Exchange (integrated by the importer).
-    pub fn is_model_exchange(&self) -> bool {
+    fn is_model_exchange(&self) -> bool {
         self.model_exchange_unit().is_some()
     }
 
     /// The solver, its tolerances and fixed step (None: the DefaultExperiment's stepSize, else
     /// 1 ms) for this Model Exchange instance.
-    pub fn set_solver_options(
+    fn set_solver_options(
         &mut self,
         options: SolverOptions,
         step: Option<f64>,
@@ -159,16 +177,16 @@ impl Slave {
     }
 
     /// The integrator's state (time, counts) of this Model Exchange instance.
-    pub fn integrator(&self) -> Option<&Integrator> {
+    fn integrator(&self) -> Option<&Integrator> {
         self.model_exchange_unit().map(|u| &u.integrator)
     }
 
     /// Integrates to `t_end`, recording `outputs` on the way; stops at the first event
-    /// ([`Reached::Event`]: then call [`Slave::handle_event`]).
-    pub fn integrate(
+    /// ([`Reached::Event`]: then call [`ModelExchangeHost::handle_event`]).
+    fn integrate(
         &mut self,
         t_end: f64,
-        outputs: &mut dyn Outputs,
+        outputs: &mut dyn Outputs<Self>,
     ) -> Result<Reached, FmiError> {
         self.with_unit(|u, s| {
             u.settle(s)?;
@@ -181,9 +199,9 @@ impl Slave {
         .unwrap_or_else(|| Err(self.not_model_exchange("integrate")))
     }
 
-    /// The event iteration at the integrator's time (fmi2EnterEventMode first); whether the
+    /// The event iteration at the integrator's time (EnterEventMode first); whether the
     /// simulation goes on (false: the FMU asked to end it).
-    pub fn handle_event(&mut self) -> Result<bool, FmiError> {
+    fn handle_event(&mut self) -> Result<bool, FmiError> {
         self.with_unit(|u, s| {
             u.integrator.handle_event(s, true)?;
             if u.integrator.terminated {
@@ -194,20 +212,20 @@ impl Slave {
         .unwrap_or_else(|| Err(self.not_model_exchange("handle_event")))
     }
 
-    /// After fmi2ExitInitializationMode: the initial event iteration of a Model Exchange
+    /// After ExitInitializationMode: the initial event iteration of a Model Exchange
     /// instance (nothing for a Co-Simulation one).
-    pub(crate) fn model_exchange_initialized(&mut self) -> Result<(), FmiError> {
+    fn model_exchange_initialized(&mut self) -> Result<(), FmiError> {
         self.with_unit(|u, s| u.initialized(s)).unwrap_or(Ok(()))
     }
 
     /// Before an input or parameter is set: Event Mode, if the FMU is in continuous time.
-    pub(crate) fn model_exchange_before_set(&mut self) -> Result<(), FmiError> {
+    fn model_exchange_before_set(&mut self) -> Result<(), FmiError> {
         self.with_unit(|u, s| u.before_set(s)).unwrap_or(Ok(()))
     }
 
-    /// fmi2DoStep of a Model Exchange instance: the integration over the step; None for a
+    /// DoStep of a Model Exchange instance: the integration over the step; None for a
     /// Co-Simulation instance.
-    pub(crate) fn model_exchange_do_step(
+    fn model_exchange_do_step(
         &mut self,
         t: f64,
         h: f64,
@@ -217,7 +235,27 @@ impl Slave {
 
     /// For a Model Exchange instance: (whether the FMU ended the simulation, the time it
     /// was at then).
-    pub(crate) fn model_exchange_termination(&self) -> Option<(bool, f64)> {
+    fn model_exchange_termination(&self) -> Option<(bool, f64)> {
         self.model_exchange_unit().map(|u| (u.mode == Mode::Terminated, u.integrator.t))
     }
 }
+
+macro_rules! model_exchange_host {
+    ($($t:ty),*) => {$(
+        impl ModelExchangeHost for $t {
+            fn model_exchange_unit(&self) -> Option<&Unit> {
+                <$t>::model_exchange_unit(self)
+            }
+            fn take_model_exchange_unit(&mut self) -> Option<Box<Unit>> {
+                <$t>::take_model_exchange_unit(self)
+            }
+            fn put_model_exchange_unit(&mut self, unit: Box<Unit>) {
+                <$t>::put_model_exchange_unit(self, unit)
+            }
+            fn instance_name(&self) -> &str {
+                self.name()
+            }
+        }
+    )*};
+}
+model_exchange_host!(Slave, Slave3);

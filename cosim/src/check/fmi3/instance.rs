@@ -9,12 +9,15 @@ use std::path::Path;
 use actccs_fmi_sys::fmi3::*;
 use libloading::Library;
 
-use crate::import::fmi3::raw::{environment_ptr, log_message, Environment, Loaded3, REQUIRED};
+use crate::import::fmi3::raw::{
+    environment_ptr, log_message, CoSimulationFunctions3, Environment, Loaded3, COMMON,
+    CO_SIMULATION,
+};
 use crate::import::logger::{LogRecord, LogSink};
 use crate::import::raw::{RawLoadError, RawStatus};
 
 /// How many fmi3 functions a Co-Simulation run needs (binary.symbols).
-pub const REQUIRED_COUNT: usize = REQUIRED.len();
+pub const REQUIRED_COUNT: usize = COMMON.len() + CO_SIMULATION.len();
 
 /// The functions of the state table the importer does not load; None where not exported.
 struct Extra3 {
@@ -30,6 +33,7 @@ struct Extra3 {
 /// A loaded FMI 3.0 library.
 pub struct Library3 {
     pub loaded: Loaded3,
+    co_simulation: CoSimulationFunctions3,
     extra: Extra3,
     // Second handle to the same library (dlopen counts): keeps `extra` valid.
     _handle: Library,
@@ -38,6 +42,10 @@ pub struct Library3 {
 impl Library3 {
     pub fn load(path: &Path) -> Result<Library3, RawLoadError> {
         let loaded = Loaded3::load(path)?;
+        // Loaded3::load resolves the Co-Simulation functions or fails.
+        let co_simulation = *loaded
+            .co_simulation()
+            .ok_or_else(|| RawLoadError::Missing(CO_SIMULATION.to_vec()))?;
         // SAFETY: the library is already loaded (Loaded3 above): this only takes a second
         // reference to it; its initializers ran then.
         let handle =
@@ -73,7 +81,7 @@ impl Library3 {
                 fmi3GetOutputDerivativesTYPE
             ),
         };
-        Ok(Library3 { loaded, extra, _handle: handle })
+        Ok(Library3 { loaded, co_simulation, extra, _handle: handle })
     }
 
     pub fn version(&self) -> String {
@@ -106,7 +114,7 @@ impl Library3 {
         // SAFETY: NUL-terminated strings that outlive the call; the environment is the boxed
         // Environment log_message expects, kept by the Instance3 until after fmi3FreeInstance.
         let instance = unsafe {
-            (self.loaded.functions.instantiate)(
+            (self.co_simulation.instantiate)(
                 n.as_ptr(),
                 t.as_ptr(),
                 r.as_ptr(),
@@ -242,7 +250,7 @@ impl Instance3<'_> {
         // SAFETY: a live instance; each out-parameter is a writable local of C bool's size (one
         // byte, read as a byte) or a double.
         let s = unsafe {
-            (self.library.loaded.functions.do_step)(
+            (self.library.co_simulation.do_step)(
                 self.instance,
                 t,
                 h,

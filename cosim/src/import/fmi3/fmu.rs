@@ -1,5 +1,5 @@
-//! [`Fmu3`]: an unzipped FMI 3.0 Co-Simulation FMU with its description, its version-neutral
-//! view and its loaded library.
+//! [`Fmu3`]: an unzipped FMI 3.0 FMU (Co-Simulation or Model Exchange) with its description,
+//! its version-neutral view and its library loaded for the interface it is run as.
 
 use std::ffi::CString;
 use std::fs;
@@ -13,13 +13,15 @@ use super::model_description::Fmi3ModelDescription;
 use super::neutral::{Element, NeutralView};
 use super::raw::Loaded3;
 use crate::import::error::ImportError;
-use crate::import::model_description::ModelDescription;
+use crate::import::model_description::{FmiType, ModelDescription};
 use crate::import::raw::RawLoadError;
 
 /// What an Fmu3 and its instances share; drops in field order: the library is unloaded before
 /// the unzipped folder is removed.
 pub(crate) struct Binary3 {
     pub loaded: Loaded3,
+    /// The interface the library was loaded for and its instances are made as.
+    pub interface: FmiType,
     pub model_name: String,
     pub token: CString,
     pub resource_path: CString,
@@ -66,10 +68,39 @@ pub fn platform() -> (&'static str, &'static str) {
     }
 }
 
+/// The interface `md` is run as (`wanted`, or by default Co-Simulation where declared, else
+/// Model Exchange: [`ModelDescription::interface`]) and its version-neutral view; what the
+/// importer cannot run is an error naming the feature.
+pub fn view_as(
+    md: &Fmi3ModelDescription,
+    wanted: Option<FmiType>,
+) -> Result<(FmiType, NeutralView), String> {
+    // The view's model identifier is the Co-Simulation one where declared (as FMI 2.0's).
+    let id = md
+        .co_simulation
+        .as_ref()
+        .map(|c| &c.model_identifier)
+        .or(md.model_exchange.as_ref().map(|m| &m.model_identifier))
+        .cloned()
+        .unwrap_or_default();
+    let view = NeutralView::of(md, &id)?;
+    let interface = view.description.interface(wanted)?;
+    match super::support::refusal(md, interface) {
+        Some(why) => Err(why),
+        None => Ok((interface, view)),
+    }
+}
+
 impl Fmu3 {
-    /// Unzips `path`, reads its FMI 3.0 modelDescription.xml, refuses what the importer does
-    /// not support (naming the feature), and loads `binaries/<platform>/<modelIdentifier>`.
+    /// [`Fmu3::open_as`] the default interface.
     pub fn open(path: &Path) -> Result<Fmu3, ImportError> {
+        Fmu3::open_as(path, None)
+    }
+
+    /// Unzips `path`, reads its FMI 3.0 modelDescription.xml, refuses what the importer does
+    /// not support (naming the feature), and loads `binaries/<platform>/<modelIdentifier>` for
+    /// `wanted` ([`view_as`]).
+    pub fn open_as(path: &Path, wanted: Option<FmiType>) -> Result<Fmu3, ImportError> {
         let dir = crate::import::scratch::temp_dir("actccs-fmu3-")
             .map_err(|source| ImportError::Io { path: std::env::temp_dir(), source })?;
         crate::import::fmu::unzip_into(path, dir.path())?;
@@ -89,15 +120,27 @@ impl Fmu3 {
         })?;
         let description = Fmi3ModelDescription::parse(&xml, &shown_xml)?;
         let invalid = |message: String| ImportError::Invalid { path: shown_xml.clone(), message };
-        if let Some(why) = super::support::refusal(&description) {
-            return Err(invalid(why));
-        }
-        let cs =
-            description.co_simulation.as_ref().expect("refusal checks the CoSimulation element");
-        let view = NeutralView::of(&description, &cs.model_identifier).map_err(invalid)?;
+        let (interface, view) = view_as(&description, wanted).map_err(invalid)?;
+        // What the binary declares for the interface it is loaded as.
+        let (model_identifier, only_once, can_get_and_set, can_serialize) =
+            match (interface, &description.co_simulation, &description.model_exchange) {
+                (FmiType::CoSimulation, Some(cs), _) => (
+                    &cs.model_identifier,
+                    cs.can_be_instantiated_only_once_per_process,
+                    cs.can_get_and_set_fmu_state,
+                    cs.can_serialize_fmu_state,
+                ),
+                (FmiType::ModelExchange, _, Some(me)) => (
+                    &me.model_identifier,
+                    me.can_be_instantiated_only_once_per_process,
+                    me.can_get_and_set_fmu_state,
+                    me.can_serialize_fmu_state,
+                ),
+                _ => return Err(invalid(format!("the FMU declares no {} interface", interface.name()))),
+            };
 
         let (platform, suffix) = platform();
-        let relative = format!("binaries/{platform}/{}{suffix}", cs.model_identifier);
+        let relative = format!("binaries/{platform}/{model_identifier}{suffix}");
         let shown_library = path.join(&relative);
         if !dir.path().join(&relative).is_file() {
             return Err(ImportError::Library {
@@ -106,12 +149,16 @@ impl Fmu3 {
             });
         }
         let loaded =
-            Loaded3::load(&dir.path().join(&relative)).map_err(|e| ImportError::Library {
+            Loaded3::load_as(&dir.path().join(&relative), interface).map_err(|e| ImportError::Library {
                 path: shown_library.clone(),
                 message: match e {
                     RawLoadError::Missing(missing) => {
                         format!(
-                            "the FMI 3.0 Co-Simulation functions {} are missing",
+                            "the FMI 3.0 {} functions {} are missing",
+                            match interface {
+                                FmiType::CoSimulation => "Co-Simulation",
+                                FmiType::ModelExchange => "Model Exchange",
+                            },
                             missing.join(", ")
                         )
                     }
@@ -131,18 +178,24 @@ impl Fmu3 {
         let nul = |what: &str| invalid(format!("{what} contains a NUL character"));
         let binary = Arc::new(Binary3 {
             loaded,
+            interface,
             model_name: description.model_name.clone(),
             token: CString::new(description.instantiation_token.clone())
                 .map_err(|_| nul("instantiationToken"))?,
             resource_path: CString::new(resources).map_err(|_| nul("the resource path"))?,
-            only_once: cs.can_be_instantiated_only_once_per_process,
-            can_get_and_set_fmu_state: cs.can_get_and_set_fmu_state,
-            can_serialize_fmu_state: cs.can_serialize_fmu_state,
+            only_once,
+            can_get_and_set_fmu_state: can_get_and_set,
+            can_serialize_fmu_state: can_serialize,
             live_instances: AtomicUsize::new(0),
             elements: view.elements,
             _dir: dir,
         });
         Ok(Fmu3 { archive: path.to_path_buf(), description, view: view.description, binary })
+    }
+
+    /// The interface this FMU was opened for.
+    pub fn interface(&self) -> FmiType {
+        self.binary.interface
     }
 
     /// The FMI 3.0 description as written.

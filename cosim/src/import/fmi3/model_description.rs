@@ -298,6 +298,19 @@ pub struct CoSimulation3 {
     pub provides_evaluate_discrete_states: bool,
 }
 
+/// The ModelExchange element's attributes the importer uses (FMI 3.0 §3.3.1), defaults
+/// filled in.
+#[derive(Debug, Clone, PartialEq, Eq)]
+pub struct ModelExchange3 {
+    pub model_identifier: String,
+    /// needsCompletedIntegratorStep: fmi3CompletedIntegratorStep must be called after every
+    /// integrator step (default false, where FMI 2.0's default is the opposite).
+    pub needs_completed_integrator_step: bool,
+    pub can_be_instantiated_only_once_per_process: bool,
+    pub can_get_and_set_fmu_state: bool,
+    pub can_serialize_fmu_state: bool,
+}
+
 #[derive(Debug, Clone, PartialEq)]
 pub struct Fmi3ModelDescription {
     pub fmi_version: String,
@@ -312,8 +325,7 @@ pub struct Fmi3ModelDescription {
     pub generation_date_and_time: Option<String>,
     pub variable_naming_convention: Option<String>,
     pub co_simulation: Option<CoSimulation3>,
-    /// The modelIdentifier of a ModelExchange element, if there is one.
-    pub model_exchange: Option<String>,
+    pub model_exchange: Option<ModelExchange3>,
     /// The modelIdentifier of a ScheduledExecution element, if there is one.
     pub scheduled_execution: Option<String>,
     pub units: Vec<Unit3>,
@@ -417,7 +429,10 @@ impl Fmi3ModelDescription {
                 .child("CoSimulation")
                 .map(|n| read_co_simulation(n, path))
                 .transpose()?,
-            model_exchange: interface_identifier(&root, "ModelExchange", path)?,
+            model_exchange: root
+                .child("ModelExchange")
+                .map(|n| read_model_exchange(n, path))
+                .transpose()?,
             scheduled_execution: interface_identifier(&root, "ScheduledExecution", path)?,
             units: read_units(&root, path)?,
             type_definitions,
@@ -501,6 +516,18 @@ fn interface_identifier(
     root.child(element)
         .map(|n| Attrs { node: n, what: format!("<{element}>"), path }.required("modelIdentifier"))
         .transpose()
+}
+
+fn read_model_exchange(n: &Node, path: &Path) -> Result<ModelExchange3, ImportError> {
+    let a = Attrs { node: n, what: "<ModelExchange>".into(), path };
+    Ok(ModelExchange3 {
+        model_identifier: a.required("modelIdentifier")?,
+        needs_completed_integrator_step: a.bool_or("needsCompletedIntegratorStep", false)?,
+        can_be_instantiated_only_once_per_process: a
+            .bool_or("canBeInstantiatedOnlyOncePerProcess", false)?,
+        can_get_and_set_fmu_state: a.bool_or("canGetAndSetFMUState", false)?,
+        can_serialize_fmu_state: a.bool_or("canSerializeFMUState", false)?,
+    })
 }
 
 fn read_co_simulation(n: &Node, path: &Path) -> Result<CoSimulation3, ImportError> {

@@ -21,7 +21,8 @@ use super::model_description::{
     Causality3, Fmi3ModelDescription, Fmi3Type, UnknownKind, Variable3,
 };
 use crate::import::model_description::{
-    CoSimulation, EnumerationItem, EnumerationType, ModelDescription, ScalarVariable, Unknown,
+    CoSimulation, EnumerationItem, EnumerationType, ModelDescription, ModelExchange, ScalarVariable,
+    Unknown,
 };
 
 /// Where one variable of the view lives in the FMU.
@@ -182,12 +183,19 @@ impl NeutralView {
                 can_be_instantiated_only_once_per_process: cs
                     .is_some_and(|c| c.can_be_instantiated_only_once_per_process),
             },
-            // FMI 3.0 is imported as Co-Simulation only (support.rs refuses the rest), so the
-            // view carries no Model Exchange part.
+            // The states are the ContinuousStateDerivative elements' (in their order, each
+            // array element one), the event indicators the EventIndicator elements'.
             has_co_simulation: cs.is_some(),
-            model_exchange: None,
-            number_of_event_indicators: 0,
-            derivatives: Vec::new(),
+            model_exchange: md.model_exchange.as_ref().map(|me| ModelExchange {
+                model_identifier: me.model_identifier.clone(),
+                completed_integrator_step_not_needed: !me.needs_completed_integrator_step,
+                can_get_and_set_fmu_state: me.can_get_and_set_fmu_state,
+                can_serialize_fmu_state: me.can_serialize_fmu_state,
+                can_be_instantiated_only_once_per_process: me
+                    .can_be_instantiated_only_once_per_process,
+            }),
+            number_of_event_indicators: unknowns(UnknownKind::EventIndicator).len(),
+            derivatives: unknowns(UnknownKind::ContinuousStateDerivative),
             default_experiment: md.default_experiment.clone(),
             enumerations,
             log_categories: md.log_categories.iter().map(|(n, _)| n.clone()).collect(),

@@ -1,7 +1,7 @@
-//! The fmi3 functions of an FMI 3.0 Co-Simulation library, loaded by path, and the log
-//! callback: the FFI layer under [`super::slave::Slave3`].
+//! The fmi3 functions of an FMI 3.0 library, loaded by path for Co-Simulation or Model
+//! Exchange, and the log callback: the FFI layer under [`super::slave::Slave3`].
 //!
-//! What a Co-Simulation run calls is required; the FMU-state functions are resolved when
+//! What a run of the interface calls is required; the FMU-state functions are resolved when
 //! exported and needed only when the description declares canGetAndSetFMUState.
 
 use std::ffi::{c_void, CStr};
@@ -14,26 +14,28 @@ use libloading::Library;
 
 use crate::import::error::Status;
 use crate::import::logger::{LogRecord, LogSink};
+use crate::import::model_description::FmiType;
 use crate::import::raw::RawLoadError;
 
 macro_rules! fmi3_functions {
-    (required { $($field:ident = $symbol:literal : $ty:ty;)* }
+    ($(#[$doc:meta])* $name:ident, $names:ident,
+     required { $($field:ident = $symbol:literal : $ty:ty;)* }
      optional { $($ofield:ident = $osymbol:literal : $oty:ty;)* }) => {
-        /// The fmi3 functions the importer calls, with the types of fmi3FunctionTypes.h
-        /// (`actccs-fmi-sys`).
+        $(#[$doc])*
+        /// With the types of fmi3FunctionTypes.h (`actccs-fmi-sys`).
         #[derive(Clone, Copy)]
-        pub struct Functions3 {
+        pub struct $name {
             $(pub $field: $ty,)*
             $(pub $ofield: Option<$oty>,)*
         }
 
-        /// The C names of the functions a Co-Simulation run needs.
-        pub const REQUIRED: &[&str] = &[$($symbol),*];
+        /// The C names of the struct's required functions.
+        pub const $names: &[&str] = &[$($symbol),*];
 
-        impl Functions3 {
+        impl $name {
             /// # Safety
             /// The library's symbols of these names must have the declared types.
-            unsafe fn resolve(library: &Library) -> Result<Functions3, Vec<&'static str>> {
+            unsafe fn resolve(library: &Library) -> Result<$name, Vec<&'static str>> {
                 let mut missing = Vec::new();
                 $(
                     // SAFETY: the caller's contract; used only while the Library is loaded
@@ -50,17 +52,18 @@ macro_rules! fmi3_functions {
                 if !missing.is_empty() {
                     return Err(missing);
                 }
-                Ok(Functions3 { $($field: $field.expect("checked above"),)* $($ofield,)* })
+                Ok($name { $($field: $field.expect("checked above"),)* $($ofield,)* })
             }
         }
     };
 }
 
 fmi3_functions! {
+    /// The fmi3 functions of every interface the importer calls.
+    Functions3, COMMON,
     required {
         get_version = "fmi3GetVersion": fmi3GetVersionTYPE;
         set_debug_logging = "fmi3SetDebugLogging": fmi3SetDebugLoggingTYPE;
-        instantiate = "fmi3InstantiateCoSimulation": fmi3InstantiateCoSimulationTYPE;
         free_instance = "fmi3FreeInstance": fmi3FreeInstanceTYPE;
         enter_initialization_mode = "fmi3EnterInitializationMode": fmi3EnterInitializationModeTYPE;
         exit_initialization_mode = "fmi3ExitInitializationMode": fmi3ExitInitializationModeTYPE;
@@ -92,7 +95,6 @@ fmi3_functions! {
         set_boolean = "fmi3SetBoolean": fmi3SetBooleanTYPE;
         set_string = "fmi3SetString": fmi3SetStringTYPE;
         set_binary = "fmi3SetBinary": fmi3SetBinaryTYPE;
-        do_step = "fmi3DoStep": fmi3DoStepTYPE;
     }
     optional {
         get_fmu_state = "fmi3GetFMUState": fmi3GetFMUStateTYPE;
@@ -104,15 +106,59 @@ fmi3_functions! {
     }
 }
 
+fmi3_functions! {
+    /// The fmi3 functions of Co-Simulation the importer calls.
+    CoSimulationFunctions3, CO_SIMULATION,
+    required {
+        instantiate = "fmi3InstantiateCoSimulation": fmi3InstantiateCoSimulationTYPE;
+        do_step = "fmi3DoStep": fmi3DoStepTYPE;
+    }
+    optional {}
+}
+
+fmi3_functions! {
+    /// The fmi3 functions of Model Exchange the importer calls
+    /// (`crate::model_exchange::functions3`).
+    ModelExchangeFunctions3, MODEL_EXCHANGE,
+    required {
+        instantiate = "fmi3InstantiateModelExchange": fmi3InstantiateModelExchangeTYPE;
+        enter_event_mode = "fmi3EnterEventMode": fmi3EnterEventModeTYPE;
+        update_discrete_states = "fmi3UpdateDiscreteStates": fmi3UpdateDiscreteStatesTYPE;
+        enter_continuous_time_mode = "fmi3EnterContinuousTimeMode": fmi3EnterContinuousTimeModeTYPE;
+        completed_integrator_step = "fmi3CompletedIntegratorStep": fmi3CompletedIntegratorStepTYPE;
+        set_time = "fmi3SetTime": fmi3SetTimeTYPE;
+        set_continuous_states = "fmi3SetContinuousStates": fmi3SetContinuousStatesTYPE;
+        get_continuous_states = "fmi3GetContinuousStates": fmi3GetContinuousStatesTYPE;
+        get_continuous_state_derivatives = "fmi3GetContinuousStateDerivatives": fmi3GetContinuousStateDerivativesTYPE;
+        get_event_indicators = "fmi3GetEventIndicators": fmi3GetEventIndicatorsTYPE;
+        get_nominals_of_continuous_states = "fmi3GetNominalsOfContinuousStates": fmi3GetNominalsOfContinuousStatesTYPE;
+    }
+    optional {}
+}
+
+/// The functions of the interface a library is loaded for.
+#[derive(Clone, Copy)]
+pub enum InterfaceFunctions3 {
+    CoSimulation(CoSimulationFunctions3),
+    ModelExchange(ModelExchangeFunctions3),
+}
+
 /// A loaded FMI 3.0 library: instances share it, so it is unloaded after all are freed.
 pub struct Loaded3 {
     pub functions: Functions3,
+    pub interface: InterfaceFunctions3,
     _library: Library,
 }
 
 impl Loaded3 {
-    /// Loads the library at `path` and resolves the functions.
+    /// Loads the library at `path` and resolves the functions of Co-Simulation.
     pub fn load(path: &Path) -> Result<Loaded3, RawLoadError> {
+        Loaded3::load_as(path, FmiType::CoSimulation)
+    }
+
+    /// Loads the library at `path` and resolves the functions of `interface` (all missing
+    /// ones named in the error).
+    pub fn load_as(path: &Path, interface: FmiType) -> Result<Loaded3, RawLoadError> {
         // SAFETY: loading an FMU's binary runs its code, which is what importing means; as for
         // FMI 2.0 (raw.rs), RTLD_LOCAL, with libpython made global first where needed.
         let library = unsafe { crate::import::libpython::load(path) }.map_err(|e| {
@@ -123,8 +169,39 @@ impl Loaded3 {
             }
         })?;
         // SAFETY: the types are those of fmi3FunctionTypes.h (actccs-fmi-sys).
-        let functions = unsafe { Functions3::resolve(&library) }.map_err(RawLoadError::Missing)?;
-        Ok(Loaded3 { functions, _library: library })
+        let functions = unsafe { Functions3::resolve(&library) };
+        let interface = match interface {
+            // SAFETY: as above.
+            FmiType::CoSimulation => unsafe { CoSimulationFunctions3::resolve(&library) }
+                .map(InterfaceFunctions3::CoSimulation),
+            // SAFETY: as above.
+            FmiType::ModelExchange => unsafe { ModelExchangeFunctions3::resolve(&library) }
+                .map(InterfaceFunctions3::ModelExchange),
+        };
+        match (functions, interface) {
+            (Ok(functions), Ok(interface)) => Ok(Loaded3 { functions, interface, _library: library }),
+            (functions, interface) => {
+                let mut missing = functions.err().unwrap_or_default();
+                missing.extend(interface.err().unwrap_or_default());
+                Err(RawLoadError::Missing(missing))
+            }
+        }
+    }
+
+    /// The Co-Simulation functions (None for a library loaded as Model Exchange).
+    pub fn co_simulation(&self) -> Option<&CoSimulationFunctions3> {
+        match &self.interface {
+            InterfaceFunctions3::CoSimulation(f) => Some(f),
+            InterfaceFunctions3::ModelExchange(_) => None,
+        }
+    }
+
+    /// The Model Exchange functions (None for a library loaded as Co-Simulation).
+    pub fn model_exchange(&self) -> Option<&ModelExchangeFunctions3> {
+        match &self.interface {
+            InterfaceFunctions3::ModelExchange(f) => Some(f),
+            InterfaceFunctions3::CoSimulation(_) => None,
+        }
     }
 
     /// fmi3GetVersion ("" for NULL).

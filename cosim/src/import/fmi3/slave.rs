@@ -1,6 +1,8 @@
-//! [`Slave3`]: one instance of an FMI 3.0 Co-Simulation FMU, with the same methods as the FMI
-//! 2.0 [`crate::import::Slave`] so that the master drives both alike
-//! ([`crate::import::AnySlave`]).
+//! [`Slave3`]: one instance of an FMI 3.0 FMU, with the same methods as the FMI 2.0
+//! [`crate::import::Slave`] so that the master drives both alike ([`crate::import::AnySlave`]).
+//! An instance made as Model Exchange carries the importer's integrator
+//! ([`crate::model_exchange::unit`]), which its fmi3DoStep runs, as for FMI 2.0; its Model
+//! Exchange calls are in [`model_exchange`].
 //!
 //! The value references it takes are those of the version-neutral view (one per array
 //! element, [`super::neutral`]); each batch is translated once into FMI 3.0 calls (one per
@@ -17,14 +19,17 @@ use std::sync::Arc;
 use actccs_fmi_sys::fmi3::*;
 
 mod fmu_state;
+pub mod model_exchange;
 
 use super::fmu::{Binary3, Fmu3};
 use super::model_description::Fmi3Type;
-use super::raw::{environment_ptr, log_message, status, Environment};
+use super::raw::{environment_ptr, log_message, status, Environment, InterfaceFunctions3};
 use crate::import::error::{FmiError, Status};
 use crate::import::fmu::{importer_record, CallLogger, CallRecord};
 use crate::import::fmu_state::StateBook;
 use crate::import::logger::{LogRecord, LogSink};
+use crate::import::model_description::FmiType;
+use crate::model_exchange::unit::{ModelExchangeHost, Unit as ModelExchangeUnit};
 
 /// The largest integer an f64 holds exactly with all below it: Int64/UInt64 values beyond are
 /// refused on the Real bus.
@@ -116,6 +121,8 @@ pub struct Slave3 {
     last_step_status: Status,
     /// FMU states made by this instance and not yet freed ([`fmu_state`]).
     states: StateBook,
+    /// The integrator of an instance made as Model Exchange (None: Co-Simulation).
+    model_exchange: Option<Box<ModelExchangeUnit>>,
 }
 
 // SAFETY: FMI 3.0 lets an instance be called from any thread as long as calls are not
@@ -145,15 +152,25 @@ pub fn from_hex(text: &str) -> Option<Vec<u8>> {
 
 impl Fmu3 {
     /// fmi3InstantiateCoSimulation (not visible, eventModeUsed and earlyReturnAllowed false, no
-    /// intermediate update). On failure the error holds what the FMU logged.
+    /// intermediate update), or fmi3InstantiateModelExchange (not visible) for an FMU opened as
+    /// Model Exchange. On failure the error holds what the FMU logged.
     pub fn instantiate(&self, instance_name: &str, logging_on: bool) -> Result<Slave3, FmiError> {
-        const F: &str = "fmi3InstantiateCoSimulation";
         let binary = &self.binary;
+        let function = match binary.interface {
+            FmiType::ModelExchange => "fmi3InstantiateModelExchange",
+            FmiType::CoSimulation => "fmi3InstantiateCoSimulation",
+        };
         let refuse = |message: String| FmiError {
             instance: instance_name.to_string(),
-            function: F,
+            function,
             status: Status::Error,
             messages: vec![importer_record(instance_name, message, None)],
+        };
+        let unit = match binary.interface {
+            FmiType::ModelExchange => {
+                Some(Box::new(ModelExchangeUnit::new(self.description()).map_err(refuse)?))
+            }
+            FmiType::CoSimulation => None,
         };
         let name = CString::new(instance_name)
             .map_err(|_| refuse("the instance name contains a NUL character".into()))?;
@@ -165,36 +182,51 @@ impl Fmu3 {
         }
         let env =
             Box::new(Environment { log: LogSink::default(), instance: instance_name.to_string() });
-        // SAFETY: NUL-terminated strings that outlive the call; the environment is the boxed
-        // Environment log_message expects, kept by the Slave3 until after fmi3FreeInstance.
-        let instance = unsafe {
-            (binary.loaded.functions.instantiate)(
-                name.as_ptr(),
-                binary.token.as_ptr(),
-                binary.resource_path.as_ptr(),
-                false,
-                logging_on,
-                false,
-                false,
-                ptr::null(),
-                0,
-                environment_ptr(&env),
-                Some(log_message),
-                None,
-            )
+        let instance = match &binary.loaded.interface {
+            // SAFETY: NUL-terminated strings that outlive the call; the environment is the
+            // boxed Environment log_message expects, kept by the Slave3 until after
+            // fmi3FreeInstance.
+            InterfaceFunctions3::CoSimulation(cs) => unsafe {
+                (cs.instantiate)(
+                    name.as_ptr(),
+                    binary.token.as_ptr(),
+                    binary.resource_path.as_ptr(),
+                    false,
+                    logging_on,
+                    false,
+                    false,
+                    ptr::null(),
+                    0,
+                    environment_ptr(&env),
+                    Some(log_message),
+                    None,
+                )
+            },
+            // SAFETY: as above.
+            InterfaceFunctions3::ModelExchange(me) => unsafe {
+                (me.instantiate)(
+                    name.as_ptr(),
+                    binary.token.as_ptr(),
+                    binary.resource_path.as_ptr(),
+                    false,
+                    logging_on,
+                    environment_ptr(&env),
+                    Some(log_message),
+                )
+            },
         };
         if instance.is_null() {
             let mut messages = env.log.take_all();
             if messages.is_empty() {
                 messages.push(importer_record(
                     instance_name,
-                    format!("{F} returned NULL without logging a reason"),
+                    format!("{function} returned NULL without logging a reason"),
                     None,
                 ));
             }
             return Err(FmiError {
                 instance: instance_name.to_string(),
-                function: F,
+                function,
                 status: Status::Error,
                 messages,
             });
@@ -213,6 +245,7 @@ impl Fmu3 {
             last_successful_time: f64::NAN,
             last_step_status: Status::Ok,
             states: StateBook::default(),
+            model_exchange: unit,
         })
     }
 }
@@ -242,6 +275,18 @@ impl Slave3 {
 
     fn log(&self) -> &LogSink {
         &self.env.log
+    }
+
+    pub(crate) fn model_exchange_unit(&self) -> Option<&ModelExchangeUnit> {
+        self.model_exchange.as_deref()
+    }
+
+    pub(crate) fn take_model_exchange_unit(&mut self) -> Option<Box<ModelExchangeUnit>> {
+        self.model_exchange.take()
+    }
+
+    pub(crate) fn put_model_exchange_unit(&mut self, unit: Box<ModelExchangeUnit>) {
+        self.model_exchange = Some(unit);
     }
 
     pub fn set_call_logger(&mut self, logger: Option<CallLogger>) {
@@ -315,10 +360,14 @@ impl Slave3 {
         })
     }
 
+    /// fmi3ExitInitializationMode; for a Model Exchange instance also the initial event
+    /// iteration and continuous-time mode.
     pub fn exit_initialization_mode(&mut self) -> Result<(), FmiError> {
         let f = self.binary.loaded.functions.exit_initialization_mode;
         // SAFETY: a live instance.
-        self.call("fmi3ExitInitializationMode", |i| unsafe { f(i) })
+        self.call("fmi3ExitInitializationMode", |i| unsafe { f(i) })?;
+        // A Model Exchange instance: the initial event iteration and continuous-time mode.
+        self.model_exchange_initialized()
     }
 
     pub fn terminate(&mut self) -> Result<(), FmiError> {
@@ -350,10 +399,19 @@ impl Slave3 {
     /// (terminateSimulation, with fmi3OK or fmi3Discard) comes back as an error of status
     /// Discard, as fmi2Discard with fmi2Terminated does for FMI 2.0: [`Slave3::terminated`] and
     /// [`Slave3::last_successful_time`] then say when.
+    ///
+    /// A Model Exchange instance is integrated over the step by the importer
+    /// (`crate::model_exchange::unit`), ending the same way when the FMU asks to.
     pub fn do_step(&mut self, t: f64, h: f64) -> Result<(), FmiError> {
         const F: &str = "fmi3DoStep";
         self.log().set_time(t);
-        let f = self.binary.loaded.functions.do_step;
+        if let Some(result) = self.model_exchange_do_step(t, h) {
+            return result;
+        }
+        let Some(cs) = self.binary.loaded.co_simulation() else {
+            return Err(self.refuse(F, "the library is not loaded as Co-Simulation".into()));
+        };
+        let f = cs.do_step;
         // Bytes, not Rust bools: what the FMU writes is read as a byte.
         let (mut event, mut terminate, mut early) = (0u8, 0u8, 0u8);
         let mut last = f64::NAN;
@@ -406,17 +464,28 @@ impl Slave3 {
     /// How the last fmi3DoStep ended the simulation: its status, in FMI 3.0's name, with
     /// terminateSimulation.
     pub fn termination_cause(&self) -> String {
+        if self.model_exchange.is_some() {
+            return "fmi3UpdateDiscreteStates or fmi3CompletedIntegratorStep set \
+                    terminateSimulation = true"
+                .into();
+        }
         let status = self.last_step_status.name().replacen("fmi2", "fmi3", 1);
         format!("fmi3DoStep returned {status} with terminateSimulation = true")
     }
 
     /// terminateSimulation of the last fmi3DoStep.
     pub fn terminated(&mut self) -> Result<bool, FmiError> {
+        if let Some((terminated, _)) = self.model_exchange_termination() {
+            return Ok(terminated);
+        }
         Ok(self.terminate_requested)
     }
 
     /// lastSuccessfulTime of the last fmi3DoStep.
     pub fn last_successful_time(&mut self) -> Result<f64, FmiError> {
+        if let Some((_, t)) = self.model_exchange_termination() {
+            return Ok(t);
+        }
         Ok(self.last_successful_time)
     }
 
@@ -680,6 +749,9 @@ impl Slave3 {
     }
 
     pub fn set_real(&mut self, vrs: &[u32], values: &[f64]) -> Result<(), FmiError> {
+        // A Model Exchange instance in continuous time: Event Mode first (an input jump is an
+        // event).
+        self.model_exchange_before_set()?;
         self.set_f64("fmi3SetFloat64", vrs, values)
     }
 
@@ -714,6 +786,7 @@ impl Slave3 {
     }
 
     pub fn set_integer(&mut self, vrs: &[u32], values: &[i32]) -> Result<(), FmiError> {
+        self.model_exchange_before_set()?;
         const F: &str = "fmi3SetInt32";
         let i = self.plan(F, vrs)?;
         let plan = self.plans.get(i);
@@ -794,6 +867,7 @@ impl Slave3 {
     }
 
     pub fn set_boolean(&mut self, vrs: &[u32], values: &[bool]) -> Result<(), FmiError> {
+        self.model_exchange_before_set()?;
         const F: &str = "fmi3SetBoolean";
         assert_eq!(
             vrs.len(),
@@ -898,6 +972,7 @@ impl Slave3 {
     /// fmi3SetString (fmi3SetBinary for a Binary, from hexadecimal text). A NUL character or
     /// text that is not hexadecimal for a Binary is refused, nothing set.
     pub fn set_string(&mut self, vrs: &[u32], values: &[&str]) -> Result<(), FmiError> {
+        self.model_exchange_before_set()?;
         assert_eq!(
             vrs.len(),
             values.len(),

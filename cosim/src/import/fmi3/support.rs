@@ -1,14 +1,16 @@
 //! What of FMI 3.0 this importer runs, and the up-front refusal, naming the feature, of what it
-//! does not: clocks (Clock variables and clocked variables), Model Exchange and Scheduled
-//! Execution. Event mode in Co-Simulation is not refused: the importer instantiates with
+//! does not: clocks (Clock variables and clocked variables) and Scheduled Execution. Model
+//! Exchange is run when asked for (or when it is the only interface):
+//! `crate::model_exchange` integrates it. Event mode in Co-Simulation is not refused: the importer instantiates with
 //! eventModeUsed = false, which every FMU with hasEventMode must accept (FMI 3.0 §4.1.1), and
 //! then the FMU handles its events internally.
 
 use super::model_description::{Fmi3ModelDescription, Fmi3Type};
+use crate::import::model_description::FmiType;
 
-/// Why the importer cannot run `md` (None: it can).
-pub fn refusal(md: &Fmi3ModelDescription) -> Option<String> {
-    if md.co_simulation.is_none() {
+/// Why the importer cannot run `md` as `interface` (None: it can).
+pub fn refusal(md: &Fmi3ModelDescription, interface: FmiType) -> Option<String> {
+    if interface == FmiType::CoSimulation && md.co_simulation.is_none() {
         let offered: Vec<&str> = [
             md.model_exchange.as_ref().map(|_| "Model Exchange"),
             md.scheduled_execution.as_ref().map(|_| "Scheduled Execution"),
@@ -20,7 +22,7 @@ pub fn refusal(md: &Fmi3ModelDescription) -> Option<String> {
             "the FMU declares no interface (no <CoSimulation> element)".to_string()
         } else {
             format!(
-                "{} is not supported: only FMI 3.0 Co-Simulation FMUs can be run (the FMU has no <CoSimulation> element)",
+                "{} is not supported here: only FMI 3.0 Co-Simulation FMUs can be run (the FMU has no <CoSimulation> element)",
                 offered.join(" and ")
             )
         });
