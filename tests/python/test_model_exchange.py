@@ -6,6 +6,9 @@ oscillator, stiff for large mu); pythonfmu cannot make Model Exchange FMUs. Both
 integrate each with a tight tolerance, and must agree: event times within 1e-6 s, the states
 at the output times within 1e-6 relative (to max(|x|, 1)); Dahlquist also with its closed
 form, and the bouncing ball's impacts with theirs.
+
+Every test runs on both editions of each model: FMI 2.0 (me_fmu.h, <model>.xml) and FMI 3.0
+(the same C built with -DFMI3 against the FMI 3.0 headers: me3_fmu.h, <model>3.xml).
 """
 
 import math
@@ -25,21 +28,33 @@ FIXTURES = REPO_ROOT / "tests" / "fixtures" / "me"
 RTOL = 1e-10
 
 
-@pytest.fixture(scope="module")
-def me_fmus(tmp_path_factory):
-    """{model identifier: .fmu path} of the four C models, compiled with the system's cc."""
-    out = tmp_path_factory.mktemp("me_fmus")
-    fmus = {}
-    for ident in ("BouncingBall", "Dahlquist", "Stair", "VanDerPol"):
-        so = out / f"{ident}.so"
-        subprocess.run([os.environ.get("CC", "cc"), "-shared", "-fPIC", "-O2", "-o", str(so),
-                        str(FIXTURES / f"{ident}.c")], check=True)
-        fmu = out / f"{ident}.fmu"
-        with zipfile.ZipFile(fmu, "w") as z:
-            z.write(FIXTURES / f"{ident}.xml", "modelDescription.xml")
-            z.write(so, f"binaries/linux64/{ident}.so")
-        fmus[ident] = fmu
-    return fmus
+# The editions: (compiler flags, the description's file suffix, the binaries folder).
+EDITIONS = {
+    "2.0": ([], "", "linux64"),
+    "3.0": (["-DFMI3", "-I", str(REPO_ROOT / "fmi-sys" / "headers" / "fmi3")], "3", "x86_64-linux"),
+}
+
+
+def build_me_fmu(out, ident, edition):
+    """The .fmu of C model `ident` of tests/fixtures/me in `edition`, compiled with the
+    system's cc into `out`."""
+    flags, suffix, platform = EDITIONS[edition]
+    so = out / f"{ident}.so"
+    subprocess.run([os.environ.get("CC", "cc"), "-shared", "-fPIC", "-O2", *flags, "-o", str(so),
+                    str(FIXTURES / f"{ident}.c")], check=True)
+    fmu = out / f"{ident}.fmu"
+    with zipfile.ZipFile(fmu, "w") as z:
+        z.write(FIXTURES / f"{ident}{suffix}.xml", "modelDescription.xml")
+        z.write(so, f"binaries/{platform}/{ident}.so")
+    return fmu
+
+
+@pytest.fixture(scope="module", params=sorted(EDITIONS))
+def me_fmus(request, tmp_path_factory):
+    """{model identifier: .fmu path} of the four C models, in each FMI edition."""
+    out = tmp_path_factory.mktemp(f"me_fmus_{request.param}")
+    return {ident: build_me_fmu(out, ident, request.param)
+            for ident in ("BouncingBall", "Dahlquist", "Stair", "VanDerPol")}
 
 
 def actccs(bin, fmu, out, *args):
