@@ -2,8 +2,9 @@
 //! the importer's own integrator: `actccs simulate` against closed forms (the bouncing ball's
 //! impacts, Dahlquist's exp(-t), step events at the step that crosses the threshold, the
 //! stair's time events and its request to end), and a system of one Model Exchange and two
-//! Co-Simulation FMUs stepped by the master. tests/python/test_model_exchange.py compares
-//! the same FMUs with FMPy's CVode.
+//! Co-Simulation FMUs stepped by the master, the Model Exchange one FMI 2.0 or FMI 3.0 (the
+//! same C built with -DFMI3, tests/fixtures/me/me3_fmu.h). tests/python/test_model_exchange.py
+//! compares the same FMUs, both editions, with FMPy's CVode.
 
 use std::path::{Path, PathBuf};
 use std::process::Command;
@@ -15,12 +16,18 @@ use actccs::spec::{InstanceSpec, StartValue, SystemSpec};
 use actccs::system::{Bus, Signal, System};
 
 mod common;
-use common::c_fmu;
+use common::{c_fmu, c_fmu3_with};
 
-/// The model `id` of tests/fixtures/me as an FMU in `dir`.
+/// The model `id` of tests/fixtures/me as an FMI 2.0 FMU in `dir`.
 fn me_fmu(dir: &Path, id: &str) -> PathBuf {
     let xml = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("tests/fixtures/me/{id}.xml"));
     c_fmu(dir, &format!("me/{id}.c"), id, &std::fs::read_to_string(xml).unwrap())
+}
+
+/// The model `id` of tests/fixtures/me as an FMI 3.0 FMU in `dir` (`<id>3.xml`).
+fn me3_fmu(dir: &Path, id: &str) -> PathBuf {
+    let xml = Path::new(env!("CARGO_MANIFEST_DIR")).join(format!("tests/fixtures/me/{id}3.xml"));
+    c_fmu3_with(dir, &format!("me/{id}.c"), id, &std::fs::read_to_string(xml).unwrap(), &["-DFMI3"])
 }
 
 /// `actccs simulate ARGS --output-file dir/out.csv`: the exit code, stdout+stderr, the rows.
@@ -332,4 +339,60 @@ fn a_scenario_interface_the_fmu_does_not_declare_names_the_instance_and_file() {
     assert!(e.contains("instances.plant") && e.contains("fmi_type = \"co-simulation\""), "{e}");
     let e = build("rtol = -1", "");
     assert!(e.contains("instances.plant.rtol = -1: must be positive"), "{e}");
+}
+
+/// The mixed scenario with the FMI 3.0 Dahlquist as the plant: `fmi_type = "model-exchange"`
+/// makes it a unit the master integrates (fmi3UpdateDiscreteStates' event iteration,
+/// fmi3GetContinuousStateDerivatives into the BDF) between the two FMI 2.0 Co-Simulation
+/// gains, and sink.y is the closed form 2 x(t).
+#[test]
+fn a_scenario_mixes_an_fmi3_model_exchange_unit_with_co_simulation() {
+    let tmp = tempfile::tempdir().unwrap();
+    me3_fmu(tmp.path(), "Dahlquist");
+    gain_fmu(tmp.path());
+    let keys = "fmi_type = \"model-exchange\"\nrtol = 1e-10\natol = 1e-12";
+    let mut system = build_scenario(tmp.path(), &mixed_scenario(keys, "")).unwrap();
+    let plant = system.instance_index("plant").unwrap();
+    assert!(matches!(system.instances[plant].slave, actccs::import::AnySlave::Fmi3(_)));
+    assert!(system.instances[plant].slave.is_model_exchange());
+    let mut gs = GaussSeidel::default();
+    gs.setup(&system).unwrap();
+    gs.initialize(&mut system, 10).unwrap();
+    let grid = Grid::new(0.0, 1.0, 0.01, false).unwrap();
+    let mut record = Record(system.signals["sink.y"], Vec::new());
+    let end = run_loop::run(&mut system, &mut gs, &grid, &mut [&mut record], None).unwrap();
+    algorithm::terminate(&mut system).unwrap();
+    assert_eq!((end.steps, record.1.len()), (100, 100));
+    for &(t, y) in &record.1 {
+        let exact = 2.0 * (0.5 + 0.5 * (-2.0 * t).exp());
+        assert!((y - exact).abs() < 1e-7, "sink.y({t}) = {y}, closed form {exact}");
+    }
+    let integrator = system.instances[plant].slave.integrator().unwrap();
+    assert!((integrator.t - 1.0).abs() < 1e-12, "{}", integrator.t);
+    assert!(integrator.steps > 100, "{} BDF steps", integrator.steps);
+}
+
+/// Dahlquist's step events through fmi3CompletedIntegratorStep (the description declares
+/// needsCompletedIntegratorStep): with Euler at 0.01 the reset comes at the first step end
+/// with x < 0.5, as for FMI 2.0; and the FMI 3.0 bouncing ball's impacts are the closed forms.
+#[test]
+fn fmi3_step_and_state_events_are_the_closed_forms() {
+    let tmp = tempfile::tempdir().unwrap();
+    let fmu = me3_fmu(tmp.path(), "Dahlquist");
+    let fmu = fmu.to_str().unwrap();
+    let args = [fmu, "--solver", "euler", "--step", "0.01", "--stop-time", "1", "--set"];
+    let (code, text, rows) = simulate(tmp.path(), &[&args[..], &["reset_below=0.5"]].concat());
+    assert_eq!(code, Some(0), "{text}");
+    // (1 - 0.01)^n < 0.5 first at n = 69.
+    let n = (0..).find(|&n| 0.99f64.powi(n) < 0.5).unwrap();
+    let events = event_times(&rows);
+    assert!((events[0] - 0.01 * f64::from(n)).abs() < 1e-9, "{events:?}, n = {n}");
+    let sub = tempfile::tempdir().unwrap();
+    let ball = me3_fmu(sub.path(), "BouncingBall");
+    let (code, text, rows) =
+        simulate(sub.path(), &[ball.to_str().unwrap(), "--rtol", "1e-10", "--step", "0.001"]);
+    assert_eq!(code, Some(0), "{text}");
+    let v1 = (2.0f64 * 9.81).sqrt();
+    let first = event_times(&rows)[0];
+    assert!((first - v1 / 9.81).abs() < 1e-6, "first impact at {first}");
 }
