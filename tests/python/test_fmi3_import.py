@@ -237,14 +237,16 @@ def test_connections_that_do_not_map_are_refused_naming_both(scalars3, arrays3, 
 
 
 def test_unsupported_fmi3_features_are_refused_by_name(arrays3, actccs_bin, host_env, tmp_path):
-    """A Clock variable and a Model Exchange-only FMU are refused before anything runs."""
+    """A Clock variable is refused by name before anything runs; the Co-Simulation FMU's
+    description turned Model Exchange is imported as Model Exchange, and fails at
+    fmi3InstantiateModelExchange (the library's returns NULL), named."""
     xml = zipfile.ZipFile(arrays3).read("modelDescription.xml").decode()
     cases = {
         "clock": (xml.replace("</ModelVariables>", '<Clock name="tick" valueReference="99" '
                               'causality="input" intervalVariability="triggered"/></ModelVariables>'),
                   "clocks are not supported: variable 'tick' is a Clock"),
         "me": (xml.replace("<CoSimulation ", "<ModelExchange "),
-               "Model Exchange is not supported"),
+               "fmi3InstantiateModelExchange returned NULL"),
     }
     for name, (text, message) in cases.items():
         fmu = tmp_path / f"{name}.fmu"

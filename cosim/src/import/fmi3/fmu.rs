@@ -75,6 +75,10 @@ pub fn view_as(
     md: &Fmi3ModelDescription,
     wanted: Option<FmiType>,
 ) -> Result<(FmiType, NeutralView), String> {
+    // What no interface runs is refused first, by name (the view would fail on it otherwise).
+    if let Some(why) = super::support::feature_refusal(md) {
+        return Err(why);
+    }
     // The view's model identifier is the Co-Simulation one where declared (as FMI 2.0's).
     let id = md
         .co_simulation
