@@ -112,6 +112,48 @@ impl InputTable {
         v0 + (v1 - v0) * (t - t0) / (t1 - t0)
     }
 
+    /// Column `c` just before time `t`, interpolated linearly: at a time given twice (a step),
+    /// the earlier row (FMPy's `Input.interpolate` with after_event false, what a Model
+    /// Exchange FMU sees up to the step's event).
+    pub fn value_before(&self, c: usize, t: f64) -> f64 {
+        let column = &self.columns[c];
+        let at = self.time.partition_point(|&x| x < t);
+        if at == 0 {
+            return column[0];
+        }
+        if at == self.time.len() {
+            return column[at - 1];
+        }
+        let (t0, t1) = (self.time[at - 1], self.time[at]);
+        let (v0, v1) = (column[at - 1], column[at]);
+        v0 + (v1 - v0) * (t - t0) / (t1 - t0)
+    }
+
+    /// The input events of the table (FMPy's `Input.findEvents`): the times given twice (a
+    /// step of the continuous columns), and the times at which one of the `held` columns (not
+    /// interpolated) changes; sorted, each once.
+    pub fn events(&self, held: &[usize]) -> Vec<f64> {
+        let mut events: Vec<f64> =
+            self.time.windows(2).filter(|w| w[0] == w[1]).map(|w| w[0]).collect();
+        for &c in held {
+            let column = &self.columns[c];
+            let text = &self.text[c];
+            for i in 1..self.time.len() {
+                let changed = if text.is_empty() {
+                    column[i] != column[i - 1]
+                } else {
+                    text[i] != text[i - 1]
+                };
+                if changed {
+                    events.push(self.time[i]);
+                }
+            }
+        }
+        events.sort_by(f64::total_cmp);
+        events.dedup();
+        events
+    }
+
     /// Text column `c` at time `t`: the field of the last row at or before `t` (the first
     /// row's before it), as [`InputTable::value`] holds a value.
     pub fn text_value(&self, c: usize, t: f64) -> &str {

@@ -88,6 +88,8 @@ pub fn experiment_times(
     (start, stop, step)
 }
 
+pub use crate::model_exchange::simulate::Side;
+
 /// The value of an input column at a time, in the variable's type.
 struct InputColumn {
     column: usize,
@@ -96,15 +98,24 @@ struct InputColumn {
     interpolate: bool,
 }
 
+/// Sets the inputs at `t`: `Side::After` all of them, a step at `t` taken (what a
+/// Co-Simulation step starts with, and a Model Exchange event iteration at an input event);
+/// `Side::Before` the interpolated ones only, before a step at `t` (what a Model Exchange
+/// FMU sees at the end of an integration, as FMPy's `simulateME` sets them).
 fn set_inputs(
     system: &mut System,
     table: &InputTable,
     inputs: &[InputColumn],
     t: f64,
+    side: Side,
 ) -> Result<(), RunError> {
     let slave = &mut system.instances[0].slave;
     for i in inputs {
-        let v = table.value(i.column, t, i.interpolate);
+        let v = match side {
+            Side::After => table.value(i.column, t, i.interpolate),
+            Side::Before if i.interpolate => table.value_before(i.column, t),
+            Side::Before => continue,
+        };
         let vr = [i.vr];
         let result = match i.var_type {
             VarType::Real => slave.set_real(&vr, &[v]),
@@ -319,18 +330,21 @@ pub fn simulate(fmu: &Path, opts: &SimulateOptions) -> Result<Simulation, Simula
     if interface == FmiType::ModelExchange {
         let times: Vec<f64> =
             (1..=n).filter(|k| k % every == 0 || *k == n).map(|k| grid.time(k)).collect();
-        let mut set = |system: &mut System, t: f64| match &table {
-            Some(table) => set_inputs(system, table, &inputs, t),
+        let mut set = |system: &mut System, t: f64, side: Side| match &table {
+            Some(table) => set_inputs(system, table, &inputs, t, side),
             None => Ok(()),
         };
-        let set: Option<crate::model_exchange::simulate::SetInputs<'_>> =
-            if table.is_some() { Some(&mut set) } else { None };
+        let table_inputs = table.as_ref().map(|table| {
+            let held: Vec<usize> =
+                inputs.iter().filter(|i| !i.interpolate).map(|i| i.column).collect();
+            crate::model_exchange::simulate::Inputs { set: &mut set, events: table.events(&held) }
+        });
         match crate::model_exchange::simulate::run(
             &mut system,
             &times,
             &signals,
             &mut sim.rows,
-            set,
+            table_inputs,
         ) {
             Ok(ending) => sim.ending = ending,
             Err(e) => return Err(fail(sim, &mut system, e)),
@@ -345,7 +359,7 @@ pub fn simulate(fmu: &Path, opts: &SimulateOptions) -> Result<Simulation, Simula
         let (t_ns, h_ns) = grid.step(k);
         let t = algorithm::seconds(t_ns);
         if let Some(table) = &table {
-            if let Err(e) = set_inputs(&mut system, table, &inputs, t) {
+            if let Err(e) = set_inputs(&mut system, table, &inputs, t, Side::After) {
                 return Err(fail(sim, &mut system, e));
             }
         }

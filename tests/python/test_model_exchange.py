@@ -152,3 +152,56 @@ def test_van_der_pol_matches_fmpy(me_fmus, actccs_bin, tmp_path, mu):
                      "--set", f"mu={mu}")
     theirs = fmpy(fmu, output_interval=0.1, start_values={"mu": mu})
     assert_states_agree(ours, theirs, ["x0", "x1"])
+
+
+INPUT_TABLE = [(0.0, 0.0), (0.55, 1.0), (0.55, -1.0), (1.0, 0.5), (2.0, 0.5)]
+
+
+def input_csv(tmp_path):
+    """INPUT_TABLE as `actccs simulate --input` reads it: u ramps, steps at 0.55 s (a time
+    given twice, off the 0.1 s output grid), ramps again."""
+    inp = tmp_path / "u.csv"
+    inp.write_text("time,u\n" + "".join(f"{t},{u}\n" for t, u in INPUT_TABLE))
+    return inp
+
+
+def test_an_input_table_is_set_as_fmpy_sets_it(me_fmus, actccs_bin, tmp_path):
+    """Dahlquist's input u from INPUT_TABLE, with FMPy's Euler (one step per communication
+    point, deterministic): as FMPy's simulateME, the ramp's value at each communication point
+    is set there and held over the next step, and the step in u is an input event, a
+    communication point of its own with two rows. Every row agrees with FMPy's."""
+    fmu = me_fmus["Dahlquist"]
+    ours, _ = actccs(actccs_bin, fmu, tmp_path, "--input", input_csv(tmp_path),
+                     "--solver", "euler", "--step", 0.1, "--stop-time", 2)
+    signals = np.array(INPUT_TABLE, dtype=[("time", np.double), ("u", np.double)])
+    theirs = simulate_fmu(str(fmu), fmi_type="ModelExchange", solver="Euler", step_size=0.1,
+                          output_interval=0.1, stop_time=2, input=signals)
+    assert list(event_times(ours)) == list(event_times(theirs)) == [0.55]
+    assert np.allclose(ours["time"], theirs["time"], rtol=0, atol=1e-12)
+    assert np.max(np.abs(ours["x"] - theirs["x"])) <= 1e-12
+
+
+def test_an_input_table_is_held_between_communication_points_in_closed_form(me_fmus, actccs_bin,
+                                                                          tmp_path):
+    """The same table with the BDF: u(t_k) held over each stretch [t_k, t_k+1] between the
+    communication points (the output times and the input event) gives, in closed form,
+    x(t_k+1) = u_k + (x_k - u_k) exp(-(t_k+1 - t_k)) (k = 1), the step's second row u after
+    it. (FMPy's CVode is no reference here: it steps past each communication point with the
+    input it had, so what it sees depends on its own steps.)"""
+    fmu = me_fmus["Dahlquist"]
+    ours, _ = actccs(actccs_bin, fmu, tmp_path, "--input", input_csv(tmp_path), "--rtol", 1e-12,
+                     "--atol", 1e-14, "--step", 0.1, "--stop-time", 2)
+    assert list(event_times(ours)) == [0.55]
+    t_table, u_table = np.array(INPUT_TABLE).T
+    t = ours["time"]
+    x = 1.0
+    for k in range(1, len(t)):
+        if t[k] == t[k - 1]:
+            assert ours["x"][k] == ours["x"][k - 1]
+            continue
+        # u at the stretch's start, after a step there (the last of the rows at that time).
+        i = np.searchsorted(t_table, t[k - 1], side="right") - 1
+        u = u_table[i] if t_table[i] == t[k - 1] or i + 1 == len(t_table) else np.interp(
+            t[k - 1], t_table[i:i + 2], u_table[i:i + 2])
+        x = u + (x - u) * math.exp(-(t[k] - t[k - 1]))
+        assert abs(ours["x"][k] - x) <= 1e-8, (t[k], ours["x"][k], x)

@@ -199,11 +199,13 @@ pub trait ModelExchangeHost: ModelExchangeInstance + Sized {
         .unwrap_or_else(|| Err(self.not_model_exchange("integrate")))
     }
 
-    /// The event iteration at the integrator's time (EnterEventMode first); whether the
-    /// simulation goes on (false: the FMU asked to end it).
+    /// The event iteration at the integrator's time (EnterEventMode first, unless an input set
+    /// since the integration did); whether the simulation goes on (false: the FMU asked to
+    /// end it).
     fn handle_event(&mut self) -> Result<bool, FmiError> {
         self.with_unit(|u, s| {
-            u.integrator.handle_event(s, true)?;
+            u.integrator.handle_event(s, u.mode != Mode::InputEvent)?;
+            u.mode = Mode::ContinuousTime;
             if u.integrator.terminated {
                 u.mode = Mode::Terminated;
             }
