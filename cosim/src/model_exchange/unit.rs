@@ -227,11 +227,7 @@ pub trait ModelExchangeHost: ModelExchangeInstance + Sized {
 
     /// DoStep of a Model Exchange instance: the integration over the step; None for a
     /// Co-Simulation instance.
-    fn model_exchange_do_step(
-        &mut self,
-        t: f64,
-        h: f64,
-    ) -> Option<Result<(), FmiError>> {
+    fn model_exchange_do_step(&mut self, t: f64, h: f64) -> Option<Result<(), FmiError>> {
         self.with_unit(|u, s| u.do_step(s, t, h))
     }
 

@@ -43,9 +43,8 @@ impl Library3 {
     pub fn load(path: &Path) -> Result<Library3, RawLoadError> {
         let loaded = Loaded3::load(path)?;
         // Loaded3::load resolves the Co-Simulation functions or fails.
-        let co_simulation = *loaded
-            .co_simulation()
-            .ok_or_else(|| RawLoadError::Missing(CO_SIMULATION.to_vec()))?;
+        let co_simulation =
+            *loaded.co_simulation().ok_or_else(|| RawLoadError::Missing(CO_SIMULATION.to_vec()))?;
         // SAFETY: the library is already loaded (Loaded3 above): this only takes a second
         // reference to it; its initializers ran then.
         let handle =

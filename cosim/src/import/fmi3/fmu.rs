@@ -140,7 +140,12 @@ impl Fmu3 {
                     me.can_get_and_set_fmu_state,
                     me.can_serialize_fmu_state,
                 ),
-                _ => return Err(invalid(format!("the FMU declares no {} interface", interface.name()))),
+                _ => {
+                    return Err(invalid(format!(
+                        "the FMU declares no {} interface",
+                        interface.name()
+                    )))
+                }
             };
 
         let (platform, suffix) = platform();
@@ -152,8 +157,8 @@ impl Fmu3 {
                 message: crate::import::fmu::missing_binary(dir.path(), platform, &relative),
             });
         }
-        let loaded =
-            Loaded3::load_as(&dir.path().join(&relative), interface).map_err(|e| ImportError::Library {
+        let loaded = Loaded3::load_as(&dir.path().join(&relative), interface).map_err(|e| {
+            ImportError::Library {
                 path: shown_library.clone(),
                 message: match e {
                     RawLoadError::Missing(missing) => {
@@ -168,7 +173,8 @@ impl Fmu3 {
                     }
                     load => load.to_string(),
                 },
-            })?;
+            }
+        })?;
         let version = loaded.version();
         if !version.starts_with("3.") {
             return Err(ImportError::Library {

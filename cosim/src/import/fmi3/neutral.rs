@@ -21,8 +21,8 @@ use super::model_description::{
     Causality3, Fmi3ModelDescription, Fmi3Type, UnknownKind, Variable3,
 };
 use crate::import::model_description::{
-    CoSimulation, EnumerationItem, EnumerationType, ModelDescription, ModelExchange, ScalarVariable,
-    Unknown,
+    CoSimulation, EnumerationItem, EnumerationType, ModelDescription, ModelExchange,
+    ScalarVariable, Unknown,
 };
 
 /// Where one variable of the view lives in the FMU.

@@ -179,7 +179,9 @@ impl Loaded3 {
                 .map(InterfaceFunctions3::ModelExchange),
         };
         match (functions, interface) {
-            (Ok(functions), Ok(interface)) => Ok(Loaded3 { functions, interface, _library: library }),
+            (Ok(functions), Ok(interface)) => {
+                Ok(Loaded3 { functions, interface, _library: library })
+            }
             (functions, interface) => {
                 let mut missing = functions.err().unwrap_or_default();
                 missing.extend(interface.err().unwrap_or_default());
