@@ -198,6 +198,24 @@ impl Observer for Record {
     }
 }
 
+/// Runs the mixed system (source -> plant -> sink, below) by Gauss-Seidel for 100 steps of
+/// 0.01 s and checks sink.y = 2 x(t) = 2 (0.5 + 0.5 exp(-2 t)) at every communication point
+/// within `tolerance`.
+fn run_against_the_closed_form(system: &mut System, tolerance: f64) {
+    let mut gs = GaussSeidel::default();
+    gs.setup(system).unwrap();
+    gs.initialize(system, 10).unwrap();
+    let grid = Grid::new(0.0, 1.0, 0.01, false).unwrap();
+    let mut record = Record(system.signals["sink.y"], Vec::new());
+    let end = run_loop::run(system, &mut gs, &grid, &mut [&mut record], None).unwrap();
+    algorithm::terminate(system).unwrap();
+    assert_eq!((end.steps, record.1.len()), (100, 100));
+    for &(t, y) in &record.1 {
+        let exact = 2.0 * (0.5 + 0.5 * (-2.0 * t).exp());
+        assert!((y - exact).abs() < tolerance, "sink.y({t}) = {y}, closed form {exact}");
+    }
+}
+
 /// source (Co-Simulation, y = 2 * 0.5) -> u of Dahlquist (Model Exchange, k = 2) -> x ->
 /// sink (Co-Simulation, y = 2 x): the input held over each step is the constant 1, so
 /// x(t) = 0.5 + 0.5 exp(-2 t) and sink.y = 2 x(t) at every communication point, the Model
@@ -235,19 +253,7 @@ fn model_exchange_and_co_simulation_fmus_mix_in_one_system() {
     let tight =
         SolverOptions { kind: SolverKind::Bdf, rtol: Some(1e-10), atol: Some(1e-12), step: None };
     system.instances[plant].slave.set_solver_options(tight, None).unwrap();
-    let mut gs = GaussSeidel::default();
-    gs.setup(&system).unwrap();
-    gs.initialize(&mut system, 10).unwrap();
-    let grid = Grid::new(0.0, 1.0, 0.01, false).unwrap();
-    let mut record = Record(system.signals["sink.y"], Vec::new());
-    let end = run_loop::run(&mut system, &mut gs, &grid, &mut [&mut record], None).unwrap();
-    algorithm::terminate(&mut system).unwrap();
-    assert_eq!(end.steps, 100);
-    assert_eq!(record.1.len(), 100);
-    for &(t, y) in &record.1 {
-        let exact = 2.0 * (0.5 + 0.5 * (-2.0 * t).exp());
-        assert!((y - exact).abs() < 1e-7, "sink.y({t}) = {y}, closed form {exact}");
-    }
+    run_against_the_closed_form(&mut system, 1e-7);
     let integrator = system.instances[plant].slave.integrator().unwrap();
     assert!((integrator.t - 1.0).abs() < 1e-12, "{}", integrator.t);
 }
@@ -297,18 +303,7 @@ fn a_scenario_instance_chooses_model_exchange_and_its_solver() {
     let integrator = system.instances[plant].slave.integrator().unwrap();
     assert_eq!(integrator.options.kind, SolverKind::Rk4);
     assert_eq!(integrator.options.step, Some(1e-4));
-    let mut gs = GaussSeidel::default();
-    gs.setup(&system).unwrap();
-    gs.initialize(&mut system, 10).unwrap();
-    let grid = Grid::new(0.0, 1.0, 0.01, false).unwrap();
-    let mut record = Record(system.signals["sink.y"], Vec::new());
-    run_loop::run(&mut system, &mut gs, &grid, &mut [&mut record], None).unwrap();
-    algorithm::terminate(&mut system).unwrap();
-    assert_eq!(record.1.len(), 100);
-    for &(t, y) in &record.1 {
-        let exact = 2.0 * (0.5 + 0.5 * (-2.0 * t).exp());
-        assert!((y - exact).abs() < 1e-9, "sink.y({t}) = {y}, closed form {exact}");
-    }
+    run_against_the_closed_form(&mut system, 1e-9);
     // 100 communication steps of 0.01 s at RK4's 1e-4: 10,000 solver steps.
     let steps = system.instances[plant].slave.integrator().unwrap().steps;
     assert!((9_900..=10_100).contains(&steps), "{steps} RK4 steps");
@@ -355,18 +350,7 @@ fn a_scenario_mixes_an_fmi3_model_exchange_unit_with_co_simulation() {
     let plant = system.instance_index("plant").unwrap();
     assert!(matches!(system.instances[plant].slave, actccs::import::AnySlave::Fmi3(_)));
     assert!(system.instances[plant].slave.is_model_exchange());
-    let mut gs = GaussSeidel::default();
-    gs.setup(&system).unwrap();
-    gs.initialize(&mut system, 10).unwrap();
-    let grid = Grid::new(0.0, 1.0, 0.01, false).unwrap();
-    let mut record = Record(system.signals["sink.y"], Vec::new());
-    let end = run_loop::run(&mut system, &mut gs, &grid, &mut [&mut record], None).unwrap();
-    algorithm::terminate(&mut system).unwrap();
-    assert_eq!((end.steps, record.1.len()), (100, 100));
-    for &(t, y) in &record.1 {
-        let exact = 2.0 * (0.5 + 0.5 * (-2.0 * t).exp());
-        assert!((y - exact).abs() < 1e-7, "sink.y({t}) = {y}, closed form {exact}");
-    }
+    run_against_the_closed_form(&mut system, 1e-7);
     let integrator = system.instances[plant].slave.integrator().unwrap();
     assert!((integrator.t - 1.0).abs() < 1e-12, "{}", integrator.t);
     assert!(integrator.steps > 100, "{} BDF steps", integrator.steps);

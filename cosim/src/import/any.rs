@@ -1,6 +1,7 @@
 //! The version-neutral interface the master uses: [`AnyFmu`] and [`AnySlave`], an FMI 2.0 or
-//! FMI 3.0 Co-Simulation FMU and instance behind one set of methods, so that the system, the
-//! algorithms and `simulate` do not fork per version. Both read the same [`ModelDescription`]
+//! FMI 3.0 FMU and instance (Co-Simulation, or Model Exchange integrated by the importer)
+//! behind one set of methods, so that the system, the algorithms and `simulate` do not fork
+//! per version. Both read the same [`ModelDescription`]
 //! (for FMI 3.0, its version-neutral view: [`crate::import::fmi3::neutral`]).
 
 use std::path::Path;
@@ -188,14 +189,6 @@ impl AnySlave {
         match self {
             AnySlave::Fmi2(s) => s.set_solver_options(options, step),
             AnySlave::Fmi3(s) => s.set_solver_options(options, step),
-        }
-    }
-
-    /// The FMI 2.0 instance (None for FMI 3.0): for what only FMI 2.0 has here (Model Exchange).
-    pub fn fmi2(&mut self) -> Option<&mut Slave> {
-        match self {
-            AnySlave::Fmi2(s) => Some(s),
-            AnySlave::Fmi3(_) => None,
         }
     }
 }
