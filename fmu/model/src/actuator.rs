@@ -69,6 +69,57 @@ pub struct Actuator {
     pub tau: f64,
 }
 
+/// A piece of the speed limit's line in one direction of motion (§6.4): all of F_max, the
+/// falling line, or none.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum Band {
+    #[default]
+    Full,
+    Line,
+    Zero,
+}
+
+/// The pieces of the speed limit's line for extending (`up`) and retracting (`down`).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub struct Bands {
+    pub up: Band,
+    pub down: Band,
+}
+
+/// Which side of the force range the demand is on: below it, inside, above.
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum Clamp {
+    Low,
+    #[default]
+    Free,
+    High,
+}
+
+impl Clamp {
+    /// The side `demand` is on for the range [lo, hi] (as `f64::clamp` decides it).
+    pub fn of(demand: f64, lo: f64, hi: f64) -> Clamp {
+        if demand < lo {
+            Clamp::Low
+        } else if demand > hi {
+            Clamp::High
+        } else {
+            Clamp::Free
+        }
+    }
+}
+
+/// The piece of the stroke end stops' law: inside the stroke, or beyond an end with its
+/// reaction pushing back or clipped to 0 (it would pull).
+#[derive(Debug, Clone, Copy, PartialEq, Eq, Default, Serialize, Deserialize)]
+pub enum Stop {
+    #[default]
+    Inside,
+    Upper,
+    UpperClipped,
+    Lower,
+    LowerClipped,
+}
+
 impl Actuator {
     /// The actuator of `preset` (the thesis's limits, or the given ones), with lag `tau`.
     pub fn new(
@@ -91,29 +142,107 @@ impl Actuator {
 
     /// The force range [lo, hi] the drive can give at stroke speed `v` (speed limit).
     pub fn available(&self, v: f64) -> (f64, f64) {
-        let fraction = |v_dir: f64| {
-            (((self.v_max - v_dir) / (SPEED_BAND * self.v_max)).clamp(0.0, 1.0)) * self.f_max
+        self.available_on(v, self.bands(v))
+    }
+
+    /// [`Actuator::available`] on the given pieces of the speed limit's line (Model Exchange
+    /// holds them between events; [`Actuator::bands`] gives the ones that apply at `v`).
+    pub fn available_on(&self, v: f64, bands: Bands) -> (f64, f64) {
+        let fraction = |v_dir: f64, band: Band| {
+            let share = match band {
+                Band::Full => 1.0,
+                Band::Line => self.speed_ratio(v_dir),
+                Band::Zero => 0.0,
+            };
+            share * self.f_max
         };
         // Extending (F > 0) is limited while moving up (v > 0), retracting while moving down.
-        (-fraction(-v), fraction(v))
+        (-fraction(-v, bands.down), fraction(v, bands.up))
+    }
+
+    /// (v_max − v_dir)/(SPEED_BAND·v_max): the share of F_max available in the direction of
+    /// motion at speed `v_dir` along it, before it is clipped to [0, 1]. Its crossings of 1 and
+    /// 0 are where the speed limit's line has its corners (Model Exchange's indicators).
+    pub fn speed_ratio(&self, v_dir: f64) -> f64 {
+        (self.v_max - v_dir) / (SPEED_BAND * self.v_max)
+    }
+
+    /// The pieces of the speed limit's line that apply at stroke speed `v`, up and down.
+    pub fn bands(&self, v: f64) -> Bands {
+        let band = |v_dir: f64| {
+            let ratio = self.speed_ratio(v_dir);
+            if ratio > 1.0 {
+                Band::Full
+            } else if ratio < 0.0 {
+                Band::Zero
+            } else {
+                Band::Line
+            }
+        };
+        Bands { up: band(v), down: band(-v) }
     }
 
     /// The demand limited to what the drive gives at `v`; (target, excess = demand − target).
     pub fn target(&self, demand: f64, v: f64) -> (f64, f64) {
         let (lo, hi) = self.available(v);
-        let target = demand.clamp(lo, hi);
+        self.target_on(demand, (lo, hi), Clamp::of(demand, lo, hi))
+    }
+
+    /// [`Actuator::target`] for the range `(lo, hi)` on the given side of the force limit
+    /// (Model Exchange holds it between events); (target, excess).
+    pub fn target_on(&self, demand: f64, (lo, hi): (f64, f64), clamp: Clamp) -> (f64, f64) {
+        let target = match clamp {
+            Clamp::Low => lo,
+            Clamp::Free => demand,
+            Clamp::High => hi,
+        };
         (target, demand - target)
     }
 
     /// The end stop's reaction at stroke `s` moving at `v`: 0 inside ±stroke/2.
     pub fn end_force(&self, s: f64, v: f64) -> f64 {
+        self.end_force_on(s, v, self.stop(s, v))
+    }
+
+    /// The end stop's reaction on the given piece of its law (Model Exchange holds it between
+    /// events; [`Actuator::stop`] gives the one that applies).
+    pub fn end_force_on(&self, s: f64, v: f64, stop: Stop) -> f64 {
+        match stop {
+            Stop::Upper | Stop::Lower => self.end_reaction(s, v),
+            Stop::Inside | Stop::UpperClipped | Stop::LowerClipped => 0.0,
+        }
+    }
+
+    /// The piece of the end stop's law at stroke `s` moving at `v`.
+    pub fn stop(&self, s: f64, v: f64) -> Stop {
         let half = 0.5 * self.stroke;
+        let reaction = self.end_reaction(s, v);
         if s > half {
-            (-K_END * (s - half) - B_END * v).min(0.0)
+            // One-sided: the upper end pushes down, never pulls up.
+            if reaction < 0.0 {
+                Stop::Upper
+            } else {
+                Stop::UpperClipped
+            }
         } else if s < -half {
-            (K_END * (-half - s) - B_END * v).max(0.0)
+            if reaction > 0.0 {
+                Stop::Lower
+            } else {
+                Stop::LowerClipped
+            }
         } else {
-            0.0
+            Stop::Inside
+        }
+    }
+
+    /// The spring and damper of the end the stroke `s` is nearer to, before the one-sided clip:
+    /// −k_end·(penetration) − b_end·v (its sign change is where the clip acts).
+    pub fn end_reaction(&self, s: f64, v: f64) -> f64 {
+        let half = 0.5 * self.stroke;
+        if s >= 0.0 {
+            -K_END * (s - half) - B_END * v
+        } else {
+            K_END * (-half - s) - B_END * v
         }
     }
 

@@ -37,6 +37,9 @@ use crate::error::{require_finite, ModelError, Num};
 use crate::integrator::{check_work, rk4_step, substeps};
 use crate::param_table::Param;
 
+mod me;
+pub use me::{ME_INDICATORS, ME_STATES};
+
 /// The actuator force that holds the lowered head at z_head = −D_de = −0.35 m where there is no
 /// wire (N, §6.4): the static balance of §4.3 there with the default pantograph (a test below
 /// recomputes it from the pantograph's equations: −1054.6 N).
@@ -286,6 +289,9 @@ pub struct Controller {
     previous_request: bool,
     /// Always true outside tests, which switch it off to show the windup it prevents.
     anti_windup: bool,
+    /// Model Exchange's discrete state: the pieces of the piecewise laws, held between events.
+    #[serde(default)]
+    pieces: me::Pieces,
 }
 
 /// Everything a rate evaluation needs that is fixed over a sub-step.
@@ -355,6 +361,7 @@ impl Controller {
             z_demand: 0.0,
             previous_request: false,
             anti_windup: true,
+            pieces: me::Pieces::default(),
         })
     }
 
@@ -429,7 +436,7 @@ impl Controller {
         // The mode, and with it Tl, may change below: refuse before anything changes if the
         // step is too long with the shorter Tl (more parts), then cut it with the new mode's.
         self.plan(h, solver_step, self.params.tl_f.min(self.params.tl_p))?;
-        self.update_mode(u);
+        self.update_mode(u, 0.0);
         if let Some(plan) = self.plan(h, solver_step, self.gains().tl)? {
             self.integrate(u, plan);
         }
@@ -454,7 +461,7 @@ impl Controller {
     /// `step(u, dt, dt)` bit for bit, with the cut `fixed` from [`Controller::fixed_step`]`(dt)`
     /// of this controller (its parameters other than F_ref unchanged since).
     pub fn step_fixed(&mut self, u: &ControllerInputs, fixed: &FixedStep) {
-        self.update_mode(u);
+        self.update_mode(u, 0.0);
         let cut = if self.position_mode() { fixed.position } else { fixed.force };
         if let Some((plan, decays)) = cut {
             self.integrate_with(u, plan, decays);
@@ -462,6 +469,21 @@ impl Controller {
     }
 
     pub fn outputs(&self, u: &ControllerInputs) -> ControllerOutputs {
+        self.outputs_on(
+            u,
+            |demand| self.actuator.target(demand, u.v_act),
+            self.actuator.end_force(self.stroke, u.v_act),
+        )
+    }
+
+    /// The outputs with the actuator's (target, excess) for a demand from `limit` and the end
+    /// stop's reaction `end` (in mode 0 neither is used).
+    fn outputs_on(
+        &self,
+        u: &ControllerInputs,
+        limit: impl Fn(f64) -> (f64, f64),
+        end: f64,
+    ) -> ControllerOutputs {
         if self.mode == Mode::Off {
             return ControllerOutputs {
                 f_act: 0.0,
@@ -474,9 +496,8 @@ impl Controller {
             };
         }
         let (demand, _) = self.law(&self.gains(), self.reference(), self.measurement(u));
-        let (target, excess) = self.actuator.target(demand, u.v_act);
-        let f_act = self.actuator.lagged(self.force, target)
-            + self.actuator.end_force(self.stroke, u.v_act);
+        let (target, excess) = limit(demand);
+        let f_act = self.actuator.lagged(self.force, target) + end;
         ControllerOutputs {
             f_act,
             f_demand: demand,
@@ -561,7 +582,11 @@ impl Controller {
 
     /// §6.2 transitions for the held inputs, at most one per step. Lowering (scheduled or
     /// manual) applies in force and raising modes alike, and wins over re-contact.
-    fn update_mode(&mut self, u: &ControllerInputs) {
+    ///
+    /// `slack` (m) widens the comparisons of x and z_d with their thresholds: 0 for
+    /// Co-Simulation; Model Exchange's event is located to within the importer's root
+    /// tolerance, possibly just before the threshold ([`me::SLACK`]).
+    fn update_mode(&mut self, u: &ControllerInputs, slack: f64) {
         let rising = u.dewire_request && !self.previous_request;
         let falling = !u.dewire_request && self.previous_request;
         self.previous_request = u.dewire_request;
@@ -570,12 +595,12 @@ impl Controller {
             Mode::Force | Mode::Raising => {
                 // Windows passed entirely (shorter than a step, or behind the start) are spent.
                 while self.next_window < self.windows.len()
-                    && u.x >= self.windows[self.next_window].x_rewire
+                    && u.x >= self.windows[self.next_window].x_rewire - slack
                 {
                     self.next_window += 1;
                 }
                 let scheduled = self.next_window < self.windows.len()
-                    && u.x >= self.windows[self.next_window].x_dewire;
+                    && u.x >= self.windows[self.next_window].x_dewire - slack;
                 if scheduled {
                     self.trigger = Some(Trigger::Window(self.next_window));
                     self.next_window += 1;
@@ -585,7 +610,7 @@ impl Controller {
                     self.switch(Mode::Lowering, u);
                 } else if self.mode == Mode::Raising
                     && u.wire_present
-                    && self.z_demand >= u.z_touch - self.params.g_ia
+                    && self.z_demand >= u.z_touch - self.params.g_ia - slack
                 {
                     // Thesis 6.2.2, Fig. 6.2.4: hand over to force control G_ia below the wire.
                     self.trigger = None;
@@ -595,7 +620,7 @@ impl Controller {
             Mode::Lowering => {
                 let scheduled = match self.trigger {
                     Some(Trigger::Window(i)) => {
-                        self.windows.get(i).is_some_and(|w| u.x >= w.x_rewire)
+                        self.windows.get(i).is_some_and(|w| u.x >= w.x_rewire - slack)
                     }
                     _ => false,
                 };
@@ -668,10 +693,7 @@ impl Controller {
         }
         let Plan { dt, total } = plan;
         let gains = self.gains();
-        let ramp_target = match self.mode {
-            Mode::Lowering => -self.params.d_de,
-            _ => u.z_touch - self.params.g_ia,
-        };
+        let ramp_target = self.ramp_target(u);
         for _ in 0..total {
             let sub = SubStep {
                 mode: self.mode,
@@ -730,6 +752,15 @@ impl Controller {
         }
     }
 
+    /// Where the ramp of the current position mode stops (§6.2): −D_de lowering, z_touch − G_ia
+    /// raising.
+    fn ramp_target(&self, u: &ControllerInputs) -> f64 {
+        match self.mode {
+            Mode::Lowering => -self.params.d_de,
+            _ => u.z_touch - self.params.g_ia,
+        }
+    }
+
     /// (r, y) at σ into the sub-step.
     fn reference_and_measurement_at(&self, sub: &SubStep, sigma: f64) -> (f64, f64) {
         match sub.mode {
@@ -755,25 +786,51 @@ impl Controller {
     fn rates(&self, sub: &SubStep, y: &[f64; 6]) -> [f64; 6] {
         let [lead, integral, sigma, force, _, ramp_velocity] = *y;
         let (r, m) = self.reference_and_measurement_at(sub, sigma);
-        let g = &sub.gains;
         let ff = self.feed_forward_with(ramp_velocity);
-        let (demand, u1) = law(g, r, m, lead, integral, ff);
-        let (target, excess) = self.actuator.target(demand, sub.v_act);
-        let frozen = self.anti_windup && excess != 0.0 && u1 * excess > 0.0;
-        let integral_rate = if g.ti > 0.0 && !frozen { u1 / g.ti } else { 0.0 };
-        let velocity_rate = if self.params.t_ff > 0.0 && self.position_mode() {
-            (self.ramp_slope_at(sub, sigma) - ramp_velocity) / self.params.t_ff
-        } else {
-            0.0
-        };
+        let [lead_rate, integral_rate, force_rate] =
+            self.loop_rates(&sub.gains, (r, m), (lead, integral, force), ff, |demand, u1| {
+                let (target, excess) = self.actuator.target(demand, sub.v_act);
+                (target, self.frozen(u1, excess))
+            });
         [
-            (m - lead) / g.tl,
+            lead_rate,
             integral_rate,
             1.0,
-            self.actuator.force_rate(force, target),
+            force_rate,
             sub.v_act,
-            velocity_rate,
+            self.velocity_rate(self.ramp_slope_at(sub, sigma), ramp_velocity),
         ]
+    }
+
+    /// Rates of ℓ, ι and F_a for (r, y) = `rm` and (ℓ, ι, F_a) = `states`, with the
+    /// actuator's target and the anti-windup freeze that `limit` gives for (demand, u1).
+    fn loop_rates(
+        &self,
+        g: &Gains,
+        (r, m): (f64, f64),
+        (lead, integral, force): (f64, f64, f64),
+        feed_forward: f64,
+        limit: impl Fn(f64, f64) -> (f64, bool),
+    ) -> [f64; 3] {
+        let (demand, u1) = law(g, r, m, lead, integral, feed_forward);
+        let (target, frozen) = limit(demand, u1);
+        let integral_rate = if g.ti > 0.0 && !frozen { u1 / g.ti } else { 0.0 };
+        [(m - lead) / g.tl, integral_rate, self.actuator.force_rate(force, target)]
+    }
+
+    /// Anti-windup: ι is frozen while the demand is beyond what the actuator gives (`excess`)
+    /// and u1 pushes further that way.
+    fn frozen(&self, u1: f64, excess: f64) -> bool {
+        self.anti_windup && excess != 0.0 && u1 * excess > 0.0
+    }
+
+    /// v̇_ff = (ż_d − v_ff)/T_ff in the position modes with the ramp's slope `slope`, else 0.
+    fn velocity_rate(&self, slope: f64, ramp_velocity: f64) -> f64 {
+        if self.params.t_ff > 0.0 && self.position_mode() {
+            (slope - ramp_velocity) / self.params.t_ff
+        } else {
+            0.0
+        }
     }
 }
 
@@ -1016,13 +1073,13 @@ mod tests {
         a.step(&u, 1e-3, 1e-4).unwrap();
         assert_eq!(a.mode(), Mode::Lowering);
         // As specified: the transition first, then RK4 cut for the new mode's Tl...
-        b.update_mode(&u);
+        b.update_mode(&u, 0.0);
         let plan = b.plan(1e-3, 1e-4, p.tl_p).unwrap().unwrap();
         assert_eq!(plan.total, 200);
         b.integrate(&u, plan);
         assert_eq!(a, b);
         // ...not for the old one's (which would be a different, and for Tl_p unstable, cut).
-        c.update_mode(&u);
+        c.update_mode(&u, 0.0);
         let old = c.plan(1e-3, 1e-4, p.tl_f).unwrap().unwrap();
         assert_eq!(old.total, 10);
         c.integrate(&u, old);
@@ -1069,7 +1126,7 @@ mod tests {
         /// The switch of a step: (F_act before, F_act right after).
         fn step_switch(&mut self) -> (f64, f64) {
             let before = self.c.outputs(&self.u).f_act;
-            self.c.update_mode(&self.u);
+            self.c.update_mode(&self.u, 0.0);
             (before, self.c.outputs(&self.u).f_act)
         }
 
