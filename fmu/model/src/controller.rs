@@ -436,7 +436,7 @@ impl Controller {
         // The mode, and with it Tl, may change below: refuse before anything changes if the
         // step is too long with the shorter Tl (more parts), then cut it with the new mode's.
         self.plan(h, solver_step, self.params.tl_f.min(self.params.tl_p))?;
-        self.update_mode(u, 0.0);
+        self.update_mode(u);
         if let Some(plan) = self.plan(h, solver_step, self.gains().tl)? {
             self.integrate(u, plan);
         }
@@ -461,7 +461,7 @@ impl Controller {
     /// `step(u, dt, dt)` bit for bit, with the cut `fixed` from [`Controller::fixed_step`]`(dt)`
     /// of this controller (its parameters other than F_ref unchanged since).
     pub fn step_fixed(&mut self, u: &ControllerInputs, fixed: &FixedStep) {
-        self.update_mode(u, 0.0);
+        self.update_mode(u);
         let cut = if self.position_mode() { fixed.position } else { fixed.force };
         if let Some((plan, decays)) = cut {
             self.integrate_with(u, plan, decays);
@@ -582,11 +582,7 @@ impl Controller {
 
     /// §6.2 transitions for the held inputs, at most one per step. Lowering (scheduled or
     /// manual) applies in force and raising modes alike, and wins over re-contact.
-    ///
-    /// `slack` (m) widens the comparisons of x and z_d with their thresholds: 0 for
-    /// Co-Simulation; Model Exchange's event is located to within the importer's root
-    /// tolerance, possibly just before the threshold ([`me::SLACK`]).
-    fn update_mode(&mut self, u: &ControllerInputs, slack: f64) {
+    fn update_mode(&mut self, u: &ControllerInputs) {
         let rising = u.dewire_request && !self.previous_request;
         let falling = !u.dewire_request && self.previous_request;
         self.previous_request = u.dewire_request;
@@ -595,12 +591,12 @@ impl Controller {
             Mode::Force | Mode::Raising => {
                 // Windows passed entirely (shorter than a step, or behind the start) are spent.
                 while self.next_window < self.windows.len()
-                    && u.x >= self.windows[self.next_window].x_rewire - slack
+                    && u.x >= self.windows[self.next_window].x_rewire
                 {
                     self.next_window += 1;
                 }
                 let scheduled = self.next_window < self.windows.len()
-                    && u.x >= self.windows[self.next_window].x_dewire - slack;
+                    && u.x >= self.windows[self.next_window].x_dewire;
                 if scheduled {
                     self.trigger = Some(Trigger::Window(self.next_window));
                     self.next_window += 1;
@@ -610,7 +606,7 @@ impl Controller {
                     self.switch(Mode::Lowering, u);
                 } else if self.mode == Mode::Raising
                     && u.wire_present
-                    && self.z_demand >= u.z_touch - self.params.g_ia - slack
+                    && self.z_demand >= u.z_touch - self.params.g_ia
                 {
                     // Thesis 6.2.2, Fig. 6.2.4: hand over to force control G_ia below the wire.
                     self.trigger = None;
@@ -620,7 +616,7 @@ impl Controller {
             Mode::Lowering => {
                 let scheduled = match self.trigger {
                     Some(Trigger::Window(i)) => {
-                        self.windows.get(i).is_some_and(|w| u.x >= w.x_rewire - slack)
+                        self.windows.get(i).is_some_and(|w| u.x >= w.x_rewire)
                     }
                     _ => false,
                 };
@@ -1073,13 +1069,13 @@ mod tests {
         a.step(&u, 1e-3, 1e-4).unwrap();
         assert_eq!(a.mode(), Mode::Lowering);
         // As specified: the transition first, then RK4 cut for the new mode's Tl...
-        b.update_mode(&u, 0.0);
+        b.update_mode(&u);
         let plan = b.plan(1e-3, 1e-4, p.tl_p).unwrap().unwrap();
         assert_eq!(plan.total, 200);
         b.integrate(&u, plan);
         assert_eq!(a, b);
         // ...not for the old one's (which would be a different, and for Tl_p unstable, cut).
-        c.update_mode(&u, 0.0);
+        c.update_mode(&u);
         let old = c.plan(1e-3, 1e-4, p.tl_f).unwrap().unwrap();
         assert_eq!(old.total, 10);
         c.integrate(&u, old);
@@ -1126,7 +1122,7 @@ mod tests {
         /// The switch of a step: (F_act before, F_act right after).
         fn step_switch(&mut self) -> (f64, f64) {
             let before = self.c.outputs(&self.u).f_act;
-            self.c.update_mode(&self.u, 0.0);
+            self.c.update_mode(&self.u);
             (before, self.c.outputs(&self.u).f_act)
         }
 

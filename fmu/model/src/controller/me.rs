@@ -12,18 +12,32 @@
 use serde::{Deserialize, Serialize};
 
 use super::{Controller, ControllerInputs, ControllerOutputs, Mode, Trigger};
-use crate::actuator::{Bands, Clamp, Stop};
+use crate::actuator::{Band, Bands, Clamp, Stop};
 
 /// The continuous states: ℓ, ι, F_m, F_a, s, v_ff, z_d.
 pub const ME_STATES: usize = 7;
 /// The event indicators of [`Controller::me_indicators`].
 pub const ME_INDICATORS: usize = 13;
 
-/// How far before a threshold (m) an event may be located and still count as having reached
-/// it: the importer's root finder stops within its time tolerance of the crossing, on either
-/// side (CVode's is ~1e-13 s; at the ramp's 0.5 m/s or a travel of 10 m/s that is far below a
-/// nanometre).
-pub(super) const SLACK: f64 = 1e-9;
+/// How far past a switch each indicator crosses zero, in its unit: m (stroke, ramp, x), N
+/// (demand, u1, end stop reaction), 1 (speed ratio). The importer's root finder stops within
+/// its time tolerance of the crossing, on either side (CVode's is ~1e-13 s, so ~1e-8 N at the
+/// demand's 1e5 N/s and far below a nanometre at 10 m/s); crossing this far past the switch
+/// instead of at it leaves no doubt at the event which side the model is on, and the piece
+/// held a little beyond its end is continuous with the next one there (docs/model.md §6.5).
+const TOL_LENGTH: f64 = 1e-8;
+const TOL_FORCE: f64 = 1e-4;
+const TOL_RATIO: f64 = 1e-8;
+
+/// An indicator for the switch where `g` changes sign, on the side `positive` (g > 0) held:
+/// it crosses zero `tol` past the switch.
+fn past(g: f64, positive: bool, tol: f64) -> f64 {
+    if positive {
+        g + tol
+    } else {
+        g - tol
+    }
+}
 
 /// Model Exchange's discrete state: the piece of each piecewise law that applies until the
 /// next event.
@@ -110,7 +124,8 @@ impl Controller {
         )
     }
 
-    /// The event indicators; each crosses zero where a piece ends (1 where none can):
+    /// The event indicators; each crosses zero just past where a piece ends (1 where none
+    /// can):
     /// 0–3 the speed limit's corners extending and retracting (share of F_max 1 and 0),
     /// 4–5 the demand at the force range's ends, 6 u1's sign while the demand is clipped
     /// (anti-windup), 7–8 the stroke ends, 9 the end stop's reaction (one-sided clip),
@@ -123,19 +138,43 @@ impl Controller {
         let a = &self.actuator;
         let v = u.v_act;
         let (demand, u1) = self.law(&self.gains(), self.reference(), self.measurement(u));
-        let (lo, hi) = a.available_on(v, self.pieces.bands);
+        let Pieces { bands, clamp, stop, frozen, .. } = self.pieces;
+        let (lo, hi) = a.available_on(v, bands);
         let half = 0.5 * a.stroke;
+        let ratio = |v_dir: f64, band: Band| {
+            [
+                past(a.speed_ratio(v_dir) - 1.0, band == Band::Full, TOL_RATIO),
+                past(a.speed_ratio(v_dir), band != Band::Zero, TOL_RATIO),
+            ]
+        };
+        let [up_full, up_zero] = ratio(v, bands.up);
+        let [down_full, down_zero] = ratio(-v, bands.down);
+        let upper = matches!(stop, Stop::Upper | Stop::UpperClipped);
+        let lower = matches!(stop, Stop::Lower | Stop::LowerClipped);
+        let clip = match stop {
+            Stop::Inside => 1.0,
+            // Upper pushes with a negative reaction, Lower with a positive one.
+            _ => past(
+                a.end_reaction(self.stroke, v),
+                matches!(stop, Stop::UpperClipped | Stop::Lower),
+                TOL_FORCE,
+            ),
+        };
         [
-            a.speed_ratio(v) - 1.0,
-            a.speed_ratio(v),
-            a.speed_ratio(-v) - 1.0,
-            a.speed_ratio(-v),
-            demand - hi,
-            demand - lo,
-            if self.pieces.clamp == Clamp::Free { 1.0 } else { u1 },
-            self.stroke - half,
-            self.stroke + half,
-            if self.pieces.stop == Stop::Inside { 1.0 } else { a.end_reaction(self.stroke, v) },
+            up_full,
+            up_zero,
+            down_full,
+            down_zero,
+            past(demand - hi, clamp == Clamp::High, TOL_FORCE),
+            past(demand - lo, clamp != Clamp::Low, TOL_FORCE),
+            match clamp {
+                Clamp::Free => 1.0,
+                // Frozen while u1 pushes further out: u1 > 0 above the range, < 0 below.
+                _ => past(u1, (clamp == Clamp::High) == frozen, TOL_FORCE),
+            },
+            past(self.stroke - half, upper, TOL_LENGTH),
+            past(self.stroke + half, !lower, TOL_LENGTH),
+            clip,
             self.ramp_indicator(u),
             self.dewire_indicator(u),
             self.rewire_indicator(u),
@@ -147,7 +186,7 @@ impl Controller {
     pub fn me_event(&mut self, u: &ControllerInputs) -> MeEvent {
         let (states, mode) = (self.me_states(), self.mode);
         self.end_ramp(u);
-        self.update_mode(u, SLACK);
+        self.update_mode(u);
         self.settle_pieces(u);
         MeEvent { states_changed: self.me_states() != states, mode_changed: self.mode != mode }
     }
@@ -177,57 +216,58 @@ impl Controller {
     }
 
     /// The ramp's slope from here (§6.2, as [`Controller::step`]'s ramp moves): towards
-    /// −D_de lowering (from either side), up to z_touch − G_ia raising (never down); 0 within
-    /// [`SLACK`] of its end.
+    /// −D_de lowering (from either side), up to z_touch − G_ia raising (never down); 0 at its
+    /// end.
     fn ramp_slope(&self, u: &ControllerInputs) -> f64 {
         let gap = self.ramp_target(u) - self.z_demand;
         match self.mode {
-            Mode::Lowering if gap < -SLACK => -self.params.v_a,
-            Mode::Lowering | Mode::Raising if gap > SLACK => self.params.v_a,
+            Mode::Lowering if gap < 0.0 => -self.params.v_a,
+            Mode::Lowering | Mode::Raising if gap > 0.0 => self.params.v_a,
             _ => 0.0,
         }
     }
 
-    /// A moving ramp that reached its end (within [`SLACK`], or beyond: an importer without
-    /// root finding steps over it) stops there exactly; raising never pulls z_d down.
+    /// A lowering ramp that passed its end (its indicator crosses zero just past it, and an
+    /// importer without root finding steps further) stops there exactly, as the Co-Simulation
+    /// side's ramp does. Raising never pulls z_d down: it holds where it is, at most
+    /// [`TOL_LENGTH`] above where the Co-Simulation side's would (or where z_touch dropped
+    /// below it).
     fn end_ramp(&mut self, u: &ControllerInputs) {
         let slope = self.pieces.ramp_slope;
-        if slope == 0.0 || !self.position_mode() {
-            return;
-        }
-        let target = self.ramp_target(u);
-        let ahead = (target - self.z_demand) * slope.signum();
-        if ahead <= SLACK && (self.mode == Mode::Lowering || ahead > 0.0) {
-            self.z_demand = target;
+        if self.mode == Mode::Lowering && slope != 0.0 {
+            let target = self.ramp_target(u);
+            if (target - self.z_demand) * slope <= 0.0 {
+                self.z_demand = target;
+            }
         }
     }
 
-    /// Crosses zero at the ramp's end while it moves; while raising holds (no wire), where the
-    /// end moves more than 2·[`SLACK`] above z_d again.
+    /// While the ramp moves: crosses zero just past its end. While raising holds (no wire):
+    /// where the end moves above z_d again.
     fn ramp_indicator(&self, u: &ControllerInputs) -> f64 {
         let target = self.ramp_target(u);
         match self.mode {
             Mode::Lowering | Mode::Raising if self.pieces.ramp_slope != 0.0 => {
-                self.z_demand - target
+                past(self.z_demand - target, self.pieces.ramp_slope < 0.0, TOL_LENGTH)
             }
-            Mode::Raising => target - self.z_demand - 2.0 * SLACK,
+            Mode::Raising => target - self.z_demand - TOL_LENGTH,
             _ => 1.0,
         }
     }
 
-    /// x − x_dewire of the next window in modes 1 and 3 (where a window lowers the head).
+    /// x past the next window's x_dewire in modes 1 and 3 (where a window lowers the head).
     fn dewire_indicator(&self, u: &ControllerInputs) -> f64 {
         match (self.mode, self.windows.get(self.next_window)) {
-            (Mode::Force | Mode::Raising, Some(w)) => u.x - w.x_dewire,
+            (Mode::Force | Mode::Raising, Some(w)) => past(u.x - w.x_dewire, false, TOL_LENGTH),
             _ => 1.0,
         }
     }
 
-    /// x − x_rewire of the window that lowered the head, in mode 2.
+    /// x past the x_rewire of the window that lowered the head, in mode 2.
     fn rewire_indicator(&self, u: &ControllerInputs) -> f64 {
         match (self.mode, self.trigger) {
             (Mode::Lowering, Some(Trigger::Window(i))) => {
-                self.windows.get(i).map_or(1.0, |w| u.x - w.x_rewire)
+                self.windows.get(i).map_or(1.0, |w| past(u.x - w.x_rewire, false, TOL_LENGTH))
             }
             _ => 1.0,
         }
