@@ -47,7 +47,7 @@ fn opens_our_four_fmus_and_parses_their_descriptions() {
         ("Catenary", 100, "Z_wire", 23, Causality::Output, Some("m")),
         ("Pantograph", 50, "m3", 0, Causality::Parameter, Some("kg")),
         ("HalfTrolleybus", 48, "x", 29, Causality::Output, Some("m")),
-        ("PAIController", 39, "F_act", 32, Causality::Output, Some("N")),
+        ("PAIController", 52, "F_act", 32, Causality::Output, Some("N")),
     ];
     for (id, count, name, value_reference, causality, unit) in cases {
         let fmu = open(id);

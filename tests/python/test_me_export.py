@@ -53,15 +53,28 @@ CASES = {
         "start": {"road": 2},
         "stop": 1.0,
     },
+    # Inputs held at their start values: a manual lowering from t = 0 (dewire_request already
+    # true at the start is a rising edge) from z_head = 0.02 m, the stroke driven out at
+    # 0.47 m/s (on the speed limit's line): the force limit, the ramp's end and the stroke's
+    # end stop (three events).
+    "PAIController": {
+        "states": ["lead", "integral", "F_meas", "F_drive", "s_act", "v_ff", "z_d"],
+        "start": {"dewire_request": True, "v_act": 0.47, "F_contact": 100.0, "z_head": 0.02},
+        "stop": 2.0,
+    },
 }
-CO_SIMULATION_ONLY = ("Catenary", "PAIController")
+CO_SIMULATION_ONLY = ("Catenary",)
 
 
-def on_grid(result, names, stop):
-    """The values at the communication points k·STEP; at an event time the row after it."""
+def on_grid(result, names, stop, before_events=False):
+    """The values at the communication points k·STEP; at an event time the row after it (or,
+    `before_events`, the row before it: where the Co-Simulation side switches at the step's
+    start, its row at that time is the one before the switch)."""
     rows = {}
     for r in result:
-        rows[round(float(r["time"]), 9)] = r
+        t = round(float(r["time"]), 9)
+        if not (before_events and t in rows):
+            rows[t] = r
     times = np.round(np.arange(0.0, stop + STEP / 2, STEP), 9)
     missing = [t for t in times if t not in rows]
     assert not missing, f"no result row at t = {missing[:5]}"
@@ -279,11 +292,21 @@ def test_trolleybus_cvode_matches_co_simulation(trolleybus_runs):
     each state's magnitude plus the CS run's own error where RK4 steps over a corner (first
     order there: |CS(1e-5) - CS(1e-6)| measured ten times |CS(1e-6) - ME|), estimated as for
     the pantograph by |CS(1e-5) - CS(1e-6)|."""
-    r = trolleybus_runs
-    case, states = r["case"], r["case"]["states"]
-    times, me = on_grid(r["me"], states, case["stop"])
-    _, fine = on_grid(r["cs_fine"], states, case["stop"])
-    _, coarse = on_grid(r["cs_coarse"], states, case["stop"])
+    assert_cvode_matches_co_simulation(trolleybus_runs)
+
+
+def assert_cvode_matches_co_simulation(r, before_events=False, start=0.0, kinked=()):
+    """The CVode run of `r` against its CS runs at solver_step 1e-6 and 1e-5: each state
+    within 1e-6 of its magnitude plus the CS run's own error |CS(1e-5) - CS(1e-6)|, and, but
+    for the states in `kinked` (where CS(1e-6)'s own error alone is more), within 1e-6 of its
+    magnitude of CS(1e-6) alone; at the communication points from `start` on."""
+    states, stop = r["case"]["states"], r["case"]["stop"]
+    times, me = on_grid(r["me"], states, stop, before_events)
+    _, fine = on_grid(r["cs_fine"], states, stop)
+    _, coarse = on_grid(r["cs_coarse"], states, stop)
+    kept = times >= start
+    times = times[kept]
+    me, fine, coarse = ({n: v[kept] for n, v in d.items()} for d in (me, fine, coarse))
     for n in states:
         scale = np.max(np.abs(fine[n]))
         assert scale > 1e-3, f"{n} moves: max |{n}| = {scale}"
@@ -292,10 +315,130 @@ def test_trolleybus_cvode_matches_co_simulation(trolleybus_runs):
         k = int(np.argmax(excess))
         assert excess[k] <= 0.0, (
             f"{n} at t = {times[k]}: ME {me[n][k]}, CS {fine[n][k]}, allowed {allowed[k]}")
-        # The CS error bound is not what lets ME pass: the fine CS run alone is within 1e-6.
-        worst = np.max(np.abs(me[n] - fine[n]))
-        assert worst <= REL * scale, f"{n}: ME and CS(1e-6) differ by {worst} (scale {scale})"
+        if n not in kinked:
+            # The CS error bound is not what lets ME pass: the fine CS run alone is within 1e-6.
+            worst = np.max(np.abs(me[n] - fine[n]))
+            assert worst <= REL * scale, f"{n}: ME and CS(1e-6) differ by {worst} (scale {scale})"
 
 
 def test_trolleybus_actccs_model_exchange_matches_cvode(trolleybus_runs, actccs_bin, tmp_path):
     assert_actccs_matches_cvode(trolleybus_runs, actccs_bin, tmp_path, 8)
+
+
+#: The PAIController's crafted inputs: (from time, F_contact, z_head, x, v_act, z_touch), each
+#: held until the next row's time (a repeated time in FMPy's input table: an input event for
+#: Model Exchange, the new value from that communication point on for Co-Simulation). FMPy's
+#: CVode sets the inputs in every right-hand side evaluation, so they are piecewise constant
+#: (FMPy would set a Boolean input in Continuous-Time Mode, which FMI 2.0 forbids: the wire
+#: stays present and the mode switches come from x and z_touch).
+#: - x reaches the window [5, 15] at 0.5 s (lowering: 1 -> 2) and passes it at 1.5 s (raising:
+#:   2 -> 3); z_touch drops at 2.25 s below the raising ramp (z_d >= z_touch - G_ia: 3 -> 1).
+#: - The lowering ramp ends at 0.5 + D_de/v_a = 1.2 s; the head does not follow (open loop),
+#:   so the position loop drives the demand into the force limit and out again (anti-windup).
+#: - v_act runs on the speed limit's line (0.47 m/s), beyond v_max (0.55: no force upwards) and
+#:   backwards; the stroke reaches its upper end (0.4 m) at 1.0 + 0.0275/0.3 s and leaves it at
+#:   1.25 + 0.0475/0.47 s, its reaction clipped (it would pull) from 1.25 s on.
+CONTROLLER_INPUTS = [
+    (0.0, 100.0, 0.0, 0.0, 0.0, 0.0),
+    (0.25, 130.0, 0.0, 0.0, 0.47, 0.0),
+    (0.5, 80.0, 0.0, 6.0, 0.47, 0.0),
+    (0.75, 115.0, -0.05, 6.0, 0.55, 0.0),
+    (1.0, 100.0, -0.2, 6.0, 0.3, 0.0),
+    (1.25, 100.0, -0.3, 6.0, -0.47, 0.0),
+    (1.5, 90.0, -0.3, 16.0, -0.2, 0.3),
+    (1.75, 100.0, -0.2, 16.0, 0.0, 0.3),
+    (2.25, 120.0, -0.05, 16.0, 0.1, 0.0),
+    (2.5, 95.0, 0.0, 16.0, -0.1, 0.0),
+]
+CONTROLLER_WINDOW = {"x_dewire": 5.0, "x_rewire": 15.0}
+CONTROLLER_STOP = 3.0
+
+
+def controller_signal():
+    rows = []
+    for k, (t0, *values) in enumerate(CONTROLLER_INPUTS):
+        t1 = CONTROLLER_INPUTS[k + 1][0] if k + 1 < len(CONTROLLER_INPUTS) else CONTROLLER_STOP
+        rows += [(t0, *values), (t1, *values)]
+    names = ["time", "F_contact", "z_head", "x", "v_act", "z_touch"]
+    return np.array(rows, dtype=[(n, float) for n in names])
+
+
+@pytest.fixture(scope="module")
+def controller_runs():
+    path = str(fmu_file("PAIController"))
+    case = dict(CASES["PAIController"], stop=CONTROLLER_STOP)
+    names = case["states"] + ["mode", "saturated"]
+    signal = controller_signal()
+
+    def cs(solver_step):
+        return simulate_fmu(path, fmi_type="CoSimulation", input=signal, stop_time=CONTROLLER_STOP,
+                            start_values=dict(CONTROLLER_WINDOW, solver_step=solver_step),
+                            output_interval=STEP, output=names)
+
+    me = simulate_fmu(path, fmi_type="ModelExchange", solver="CVode", input=signal,
+                      start_values=CONTROLLER_WINDOW, stop_time=CONTROLLER_STOP,
+                      output_interval=STEP, relative_tolerance=RTOL, output=names)
+    return {"path": path, "case": case, "me": me, "cs_fine": cs(1e-6), "cs_coarse": cs(1e-5)}
+
+
+def switches(result, name):
+    """(time, value) where the discrete output `name` takes a new value, the first row included."""
+    values, times = result[name], result["time"]
+    return [(round(float(times[k]), 9), int(values[k])) for k in range(len(values))
+            if k == 0 or values[k] != values[k - 1]]
+
+
+def test_controller_cvode_matches_co_simulation(controller_runs):
+    """Modes 1 -> 2 -> 3 -> 1 at the inputs' events on both sides, the force limit reached and
+    left (saturated toggles), and the seven states agreeing at the communication points as
+    for the trolleybus. At a switch the Co-Simulation side's row is the one before it (it
+    switches at the start of the next step), so the CVode run's row before its event is taken.
+    CS(1e-6) alone is not within 1e-6 here: its own error in v_ff, first order where RK4 steps
+    over the ramp's ends (v_ff's rate jumps there), is 7.4e-7 (a tenth of |CS(1e-5) - CS(1e-6)|,
+    7.4e-6), more than 1e-6 of v_ff's 0.5 m/s; every state is within 1e-6 of its magnitude plus
+    that error, and the others within 1e-6 of CS(1e-6) alone (measured 6.3e-7 in F_drive)."""
+    r = controller_runs
+    modes = [(0.0, 1), (0.5, 2), (1.5, 3), (2.25, 1)]
+    assert switches(r["me"], "mode") == modes
+    assert switches(r["cs_fine"], "mode") == [(0.0, 1), (0.501, 2), (1.501, 3), (2.251, 1)], (
+        "the CS side switches in the step from the input's event (its row at the step's end)")
+    assert len(switches(r["me"], "saturated")) >= 6, switches(r["me"], "saturated")
+    assert_cvode_matches_co_simulation(r, before_events=True, kinked=("v_ff",))
+
+
+def test_controller_events_are_the_closed_forms(controller_runs):
+    """The state events where the inputs' table puts them: the lowering ramp's end, the stroke
+    entering and leaving its upper end."""
+    got = event_times(controller_runs["me"])
+    for t in (0.5 + 0.35 / 0.5, 1.0 + 0.0275 / 0.3, 1.25 + 0.0475 / 0.47):
+        assert np.min(np.abs(got - t)) <= EVENT_TIME, f"no event at {t}: {got}"
+
+
+@pytest.fixture(scope="module")
+def controller_held_runs():
+    path = str(fmu_file("PAIController"))
+    case = CASES["PAIController"]
+    return {
+        "path": path,
+        "case": case,
+        "me": me_run(path, case, case["states"]),
+        "cs_fine": cs_run(path, case, 1e-6, case["states"]),
+        "cs_coarse": cs_run(path, case, 1e-5, case["states"]),
+    }
+
+
+def test_controller_with_held_inputs_matches_co_simulation(controller_held_runs):
+    """The lowering from t = 0 with the inputs held: the demand reaches the force limit, the
+    ramp its end ((0.02 + D_de)/v_a = 0.74 s), the stroke its end stop (0.4/0.47 s)."""
+    got = event_times(controller_held_runs["me"])
+    assert len(got) == 3, got
+    assert np.max(np.abs(got[1:] - [0.74, 0.4 / 0.47])) <= EVENT_TIME, got
+    # From the first step on: the CS run's row at t = 0 is its start, before the first step's
+    # switch; the CVode run's is after the event iteration that ends its initialization.
+    assert_cvode_matches_co_simulation(controller_held_runs, before_events=True, start=STEP,
+                                       kinked=("v_ff",))
+
+
+def test_controller_actccs_model_exchange_matches_cvode(controller_held_runs, actccs_bin,
+                                                        tmp_path):
+    assert_actccs_matches_cvode(controller_held_runs, actccs_bin, tmp_path, 3)
