@@ -323,4 +323,42 @@ mod tests {
             }
         }
     }
+
+    /// x crossing a window's x_dewire (its indicator crosses zero just past it): the event
+    /// switches 1 -> 2 with the resets of §6.1 and asks for another round; the lowering ramp's
+    /// indicator then crosses just past −D_de, where the event sets z_d to −D_de exactly and
+    /// the ramp stops.
+    #[test]
+    fn events_switch_reset_and_end_the_ramp() {
+        let params = ControllerParams { x_dewire: 5.0, x_rewire: 15.0, ..Default::default() };
+        let mut c = Controller::new(params).unwrap();
+        let mut u = ControllerInputs { x: 4.0, z_head: 0.01, ..inputs() };
+        c.start(&u);
+        c.settle_pieces(&u);
+        assert!(c.me_indicators(&u)[11] < 0.0);
+        assert_eq!(c.me_event(&u), MeEvent { states_changed: false, mode_changed: false });
+        u.x = 5.0 + 0.5 * TOL_LENGTH;
+        assert!(c.me_indicators(&u)[11] < 0.0, "not yet past the switch by its tolerance");
+        u.x = 5.0 + 2.0 * TOL_LENGTH;
+        assert!(c.me_indicators(&u)[11] > 0.0);
+        assert_eq!(c.me_event(&u), MeEvent { states_changed: true, mode_changed: true });
+        assert_eq!(c.mode(), Mode::Lowering);
+        let [lead, integral, _, _, _, v_ff, z_d] = c.me_states();
+        assert_eq!((lead, integral, v_ff, z_d), (0.01, 0.0, 0.0, 0.01));
+        let indicators = c.me_indicators(&u);
+        assert_eq!(indicators[11], 1.0);
+        assert!(indicators[12] < 0.0 && indicators[10] > 0.0, "{indicators:?}");
+        assert_eq!(c.me_rates(&u)[6], -c.params.v_a);
+        // The second round of the iteration changes nothing.
+        assert_eq!(c.me_event(&u), MeEvent { states_changed: false, mode_changed: false });
+
+        let mut x = c.me_states();
+        x[6] = -c.params.d_de - 2.0 * TOL_LENGTH;
+        c.set_me_states(x);
+        assert!(c.me_indicators(&u)[10] < 0.0);
+        assert_eq!(c.me_event(&u), MeEvent { states_changed: true, mode_changed: false });
+        assert_eq!(c.me_states()[6], -c.params.d_de);
+        assert_eq!(c.me_rates(&u)[6], 0.0);
+        assert_eq!(c.me_indicators(&u)[10], 1.0);
+    }
 }
