@@ -121,13 +121,19 @@ fn units_bounds_and_nominals_are_lost_on_a_read_write_round_trip() {
 
 #[test]
 fn dependencies_none_and_dependencies_absent_read_the_same() {
-    let import = import("PAIController");
-    let xml = original_xml(&import);
-    let md = import.model_description();
-    let structure = &md.model_structure;
     // FMI 2.0 §2.2.8: dependencies="" means "depends on no known", an absent attribute means
-    // "depends on all knowns". The PAIController declares both (the Pantograph's outputs list
-    // its continuous states since it declares Model Exchange).
+    // "depends on all knowns". Our FMUs with Model Exchange list their continuous states in
+    // every output's dependencies, so the PAIController's description is taken with its first
+    // output's list emptied, as a Co-Simulation-only FMU declares an output that reads no
+    // input (its InitialUnknowns carry no attribute).
+    let original = original_xml(&import("PAIController"));
+    let outputs = original.find("<Outputs>").unwrap();
+    let attribute = "dependencies=\"";
+    let from = outputs + original[outputs..].find(attribute).unwrap() + attribute.len();
+    let to = from + original[from..].find('"').unwrap();
+    let xml = format!("{}{}", &original[..from], &original[to..]);
+    let md: Fmi2ModelDescription = FmiModelDescription::deserialize(&xml).unwrap();
+    let structure = &md.model_structure;
     let none = structure.outputs.unknowns.iter().find(|u| u.dependencies.is_empty()).unwrap();
     let all = structure.initial_unknowns.unknowns.iter().find(|u| u.index == none.index).unwrap();
     let declared_none = xml.matches("dependencies=\"\"").count();
