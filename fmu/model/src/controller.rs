@@ -38,7 +38,7 @@ use crate::integrator::{check_work, rk4_step, substeps};
 use crate::param_table::Param;
 
 mod me;
-pub use me::{ME_INDICATORS, ME_STATES};
+pub use me::{MeEvent, ME_INDICATORS, ME_STATES};
 
 /// The actuator force that holds the lowered head at z_head = −D_de = −0.35 m where there is no
 /// wire (N, §6.4): the static balance of §4.3 there with the default pantograph (a test below
@@ -798,7 +798,7 @@ impl Controller {
         ]
     }
 
-    /// Rates of ℓ, ι and F_a for (r, y) = `rm` and (ℓ, ι, F_a) = `states`, with the
+    /// Rates of ℓ, ι and F_a for the reference and measurement (r, y) and the states (ℓ, ι, F_a), with the
     /// actuator's target and the anti-windup freeze that `limit` gives for (demand, u1).
     fn loop_rates(
         &self,
