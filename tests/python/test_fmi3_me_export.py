@@ -14,14 +14,14 @@
 
 import numpy as np
 import pytest
-from fmpy import read_model_description
+from fmpy import read_model_description, simulate_fmu
 from fmpy.validation import validate_fmu
 
 from fmu_helpers import FMU_NAMES, fmu_file
 from test_fmi3 import fmu3_file
-from test_me_export import (CASES, assert_pantograph_matches_co_simulation,
-                            assert_trolleybus_matches_co_simulation, cs_run, event_times, me_run,
-                            on_grid)
+from test_me_export import (CASES, RTOL, STEP, assert_cvode_matches_co_simulation,
+                            assert_pantograph_matches_co_simulation, catenary_signal, cs_run,
+                            event_times, me_run, on_grid)
 
 #: The two standards' CVode runs of the same model: equal to this of the states' magnitude.
 SAME = 1e-9
@@ -49,19 +49,53 @@ def test_fmpy_validates_the_fmi3_model_exchange_fmu(name):
     assert problems == [], f"{name}.fmu (FMI 3.0): " + "\n".join(problems)
 
 
+#: The cases whose FMI 2.0 Model Exchange run test_me_export.py compares with the Co-Simulation
+#: run without inputs, and how (the Catenary's case needs its input table: its FMI 3.0 run is
+#: compared with its FMI 2.0 one, which test_me_export.py compares with Co-Simulation).
+AGAINST_CO_SIMULATION = {
+    "Pantograph": assert_pantograph_matches_co_simulation,
+    "HalfTrolleybus": lambda me, r: assert_cvode_matches_co_simulation(r, me),
+    "PAIController": lambda me, r: assert_cvode_matches_co_simulation(
+        r, me, before_events=True, start=STEP, kinked=("v_ff",)),
+}
+#: The input tables of the cases that have one.
+INPUTS = {"Catenary": catenary_signal}
+
+
+def cvode_run(path, name):
+    case = CASES[name]
+    if name not in INPUTS:
+        return me_run(path, case, case["states"])
+    return simulate_fmu(path, fmi_type="ModelExchange", solver="CVode", input=INPUTS[name](),
+                        start_values=case["start"], stop_time=case["stop"], output_interval=STEP,
+                        relative_tolerance=RTOL, output=case["states"])
+
+
 @pytest.fixture(scope="module", params=list(CASES))
 def runs(request):
     name = request.param
+    return {
+        "case": CASES[name],
+        "me2": cvode_run(str(fmu_file(name)), name),
+        "me3": cvode_run(str(fmu3_file(name)), name),
+    }
+
+
+@pytest.fixture(scope="module", params=list(AGAINST_CO_SIMULATION))
+def co_simulation_runs(request):
+    name = request.param
     case = CASES[name]
-    names = case["states"]
     return {
         "name": name,
         "case": case,
-        "me2": me_run(str(fmu_file(name)), case, names),
-        "me3": me_run(str(fmu3_file(name)), case, names),
-        "cs_fine": cs_run(str(fmu_file(name)), case, 1e-6, names),
-        "cs_coarse": cs_run(str(fmu_file(name)), case, 1e-5, names),
+        "me3": cvode_run(str(fmu3_file(name)), name),
+        "cs_fine": cs_run(str(fmu_file(name)), case, 1e-6, case["states"]),
+        "cs_coarse": cs_run(str(fmu_file(name)), case, 1e-5, case["states"]),
     }
+
+
+def test_every_case_is_compared_with_co_simulation_here_or_through_fmi2():
+    assert set(AGAINST_CO_SIMULATION) | set(INPUTS) == set(CASES)
 
 
 def test_fmi3_cvode_equals_the_fmi2_cvode_run(runs):
@@ -78,7 +112,6 @@ def test_fmi3_cvode_equals_the_fmi2_cvode_run(runs):
     assert np.max(np.abs(ev3 - ev2)) <= SAME, f"{ev3} vs {ev2}"
 
 
-def test_fmi3_cvode_matches_co_simulation(runs):
-    check = {"Pantograph": assert_pantograph_matches_co_simulation,
-             "HalfTrolleybus": assert_trolleybus_matches_co_simulation}[runs["name"]]
-    check(runs["me3"], runs)
+def test_fmi3_cvode_matches_co_simulation(co_simulation_runs):
+    r = co_simulation_runs
+    AGAINST_CO_SIMULATION[r["name"]](r["me3"], r)

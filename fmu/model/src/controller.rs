@@ -37,6 +37,9 @@ use crate::error::{require_finite, ModelError, Num};
 use crate::integrator::{check_work, rk4_step, substeps};
 use crate::param_table::Param;
 
+mod me;
+pub use me::{MeEvent, ME_INDICATORS, ME_STATES};
+
 /// The actuator force that holds the lowered head at z_head = −D_de = −0.35 m where there is no
 /// wire (N, §6.4): the static balance of §4.3 there with the default pantograph (a test below
 /// recomputes it from the pantograph's equations: −1054.6 N).
@@ -286,6 +289,9 @@ pub struct Controller {
     previous_request: bool,
     /// Always true outside tests, which switch it off to show the windup it prevents.
     anti_windup: bool,
+    /// Model Exchange's discrete state: the pieces of the piecewise laws, held between events.
+    #[serde(default)]
+    pieces: me::Pieces,
 }
 
 /// Everything a rate evaluation needs that is fixed over a sub-step.
@@ -358,6 +364,7 @@ impl Controller {
             z_demand: 0.0,
             previous_request: false,
             anti_windup: true,
+            pieces: me::Pieces::default(),
         })
     }
 
@@ -465,6 +472,21 @@ impl Controller {
     }
 
     pub fn outputs(&self, u: &ControllerInputs) -> ControllerOutputs {
+        self.outputs_on(
+            u,
+            |demand| self.actuator.target(demand, u.v_act),
+            self.actuator.end_force(self.stroke, u.v_act),
+        )
+    }
+
+    /// The outputs with the actuator's (target, excess) for a demand from `limit` and the end
+    /// stop's reaction `end` (in mode 0 neither is used).
+    fn outputs_on(
+        &self,
+        u: &ControllerInputs,
+        limit: impl Fn(f64) -> (f64, f64),
+        end: f64,
+    ) -> ControllerOutputs {
         if self.mode == Mode::Off {
             return ControllerOutputs {
                 f_act: 0.0,
@@ -477,9 +499,8 @@ impl Controller {
             };
         }
         let (demand, _) = self.law(&self.gains(), self.reference(), self.measurement(u));
-        let (target, excess) = self.actuator.target(demand, u.v_act);
-        let f_act = self.actuator.lagged(self.force, target)
-            + self.actuator.end_force(self.stroke, u.v_act);
+        let (target, excess) = limit(demand);
+        let f_act = self.actuator.lagged(self.force, target) + end;
         ControllerOutputs {
             f_act,
             f_demand: demand,
@@ -671,10 +692,7 @@ impl Controller {
         }
         let Plan { dt, total } = plan;
         let gains = self.gains();
-        let ramp_target = match self.mode {
-            Mode::Lowering => -self.params.d_de,
-            _ => u.z_touch - self.params.g_ia,
-        };
+        let ramp_target = self.ramp_target(u);
         let available = self.actuator.available(u.v_act);
         for _ in 0..total {
             let sub = SubStep {
@@ -735,6 +753,15 @@ impl Controller {
         }
     }
 
+    /// Where the ramp of the current position mode stops (§6.2): −D_de lowering, z_touch − G_ia
+    /// raising.
+    fn ramp_target(&self, u: &ControllerInputs) -> f64 {
+        match self.mode {
+            Mode::Lowering => -self.params.d_de,
+            _ => u.z_touch - self.params.g_ia,
+        }
+    }
+
     /// (r, y) at σ into the sub-step.
     fn reference_and_measurement_at(&self, sub: &SubStep, sigma: f64) -> (f64, f64) {
         match sub.mode {
@@ -760,25 +787,51 @@ impl Controller {
     fn rates(&self, sub: &SubStep, y: &[f64; 6]) -> [f64; 6] {
         let [lead, integral, sigma, force, _, ramp_velocity] = *y;
         let (r, m) = self.reference_and_measurement_at(sub, sigma);
-        let g = &sub.gains;
         let ff = self.feed_forward_with(ramp_velocity);
-        let (demand, u1) = law(g, r, m, lead, integral, ff);
-        let (target, excess) = Actuator::target_within(demand, sub.available);
-        let frozen = self.anti_windup && excess != 0.0 && u1 * excess > 0.0;
-        let integral_rate = if g.ti > 0.0 && !frozen { u1 / g.ti } else { 0.0 };
-        let velocity_rate = if self.params.t_ff > 0.0 && self.position_mode() {
-            (self.ramp_slope_at(sub, sigma) - ramp_velocity) / self.params.t_ff
-        } else {
-            0.0
-        };
+        let [lead_rate, integral_rate, force_rate] =
+            self.loop_rates(&sub.gains, (r, m), (lead, integral, force), ff, |demand, u1| {
+                let (target, excess) = Actuator::target_within(demand, sub.available);
+                (target, self.frozen(u1, excess))
+            });
         [
-            (m - lead) / g.tl,
+            lead_rate,
             integral_rate,
             1.0,
-            self.actuator.force_rate(force, target),
+            force_rate,
             sub.v_act,
-            velocity_rate,
+            self.velocity_rate(self.ramp_slope_at(sub, sigma), ramp_velocity),
         ]
+    }
+
+    /// Rates of ℓ, ι and F_a for the reference and measurement (r, y) and the states (ℓ, ι, F_a), with the
+    /// actuator's target and the anti-windup freeze that `limit` gives for (demand, u1).
+    fn loop_rates(
+        &self,
+        g: &Gains,
+        (r, m): (f64, f64),
+        (lead, integral, force): (f64, f64, f64),
+        feed_forward: f64,
+        limit: impl Fn(f64, f64) -> (f64, bool),
+    ) -> [f64; 3] {
+        let (demand, u1) = law(g, r, m, lead, integral, feed_forward);
+        let (target, frozen) = limit(demand, u1);
+        let integral_rate = if g.ti > 0.0 && !frozen { u1 / g.ti } else { 0.0 };
+        [(m - lead) / g.tl, integral_rate, self.actuator.force_rate(force, target)]
+    }
+
+    /// Anti-windup: ι is frozen while the demand is beyond what the actuator gives (`excess`)
+    /// and u1 pushes further that way.
+    fn frozen(&self, u1: f64, excess: f64) -> bool {
+        self.anti_windup && excess != 0.0 && u1 * excess > 0.0
+    }
+
+    /// v̇_ff = (ż_d − v_ff)/T_ff in the position modes with the ramp's slope `slope`, else 0.
+    fn velocity_rate(&self, slope: f64, ramp_velocity: f64) -> f64 {
+        if self.params.t_ff > 0.0 && self.position_mode() {
+            (slope - ramp_velocity) / self.params.t_ff
+        } else {
+            0.0
+        }
     }
 }
 
