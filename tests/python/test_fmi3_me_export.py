@@ -104,7 +104,8 @@ def test_fmi3_cvode_equals_the_fmi2_cvode_run(runs):
     _, b = on_grid(runs["me2"], states, case["stop"])
     for n in states:
         scale = np.max(np.abs(b[n]))
-        assert scale > 1e-3, f"{n} moves: max |{n}| = {scale}"
+        # Not a state that stays 0 (the Catenary's t_arcing reaches 0.95 ms: it moves).
+        assert scale > 1e-6, f"{n} moves: max |{n}| = {scale}"
         worst = np.max(np.abs(a[n] - b[n]))
         assert worst <= SAME * scale, f"{n}: FMI 3.0 and 2.0 differ by {worst} (scale {scale})"
     ev3, ev2 = event_times(runs["me3"]), event_times(runs["me2"])
