@@ -276,17 +276,9 @@ fn oscillator(ctx: &Ctx) -> Res<Table> {
 /// The positions of the separations (contact → no contact) in a run's statistics window, as
 /// the distance from the nearest support (m).
 fn separation_distances(d: &Done, span: f64) -> Res<Vec<f64>> {
-    let rec = &d.outcome.recorded;
-    let (x, contact) = (col(rec, trolleybus::X)?, col(rec, catenary::CONTACT)?);
-    let idx = measure::window(rec, d.loaded.scenario.stats_from);
-    Ok(idx
-        .windows(2)
-        .filter(|w| contact[w[0]] != 0.0 && contact[w[1]] == 0.0)
-        .map(|w| {
-            let s = x[w[1]].rem_euclid(span);
-            s.min(span - s)
-        })
-        .collect())
+    let s =
+        measure::contact_changes(&d.outcome.recorded, d.loaded.scenario.stats_from, span, false)?;
+    Ok(s.into_iter().map(|s| s.min(span - s)).collect())
 }
 
 fn phase(ctx: &Ctx, e1: &RiskMap, printed: &RiskMap) -> Res<Table> {

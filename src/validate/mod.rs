@@ -27,6 +27,7 @@ pub mod s6;
 pub mod s7;
 pub mod shared;
 pub mod tables;
+pub mod wire_speeds;
 
 use std::collections::BTreeMap;
 use std::fmt::Write as _;
@@ -128,7 +129,12 @@ pub fn validate(args: &ValidateArgs) -> Result<Validation, RunError> {
     std::fs::create_dir_all(&out).map_err(|e| RunError::io(&out, e))?;
     let started = Instant::now();
     let mut specs = runs::specs(args.quick);
-    let mirrored = [dynamic_wire::specs(&specs), choices::specs(&specs), damping::specs(&specs)];
+    let mirrored = [
+        dynamic_wire::specs(&specs),
+        choices::specs(&specs),
+        damping::specs(&specs),
+        wire_speeds::specs(&specs),
+    ];
     specs.extend(mirrored.into_iter().flatten());
     let n_runs = specs.len();
     let done = runs::run_all(specs, &out, &args.set, args.quiet)?;
@@ -139,6 +145,7 @@ pub fn validate(args: &ValidateArgs) -> Result<Validation, RunError> {
     let mut built = build(&ctx).map_err(err)?;
     built.choices.tables.push(designs::section(&ctx, &out).map_err(err)?);
     built.choices.tables.push(damping::section(&ctx).map_err(err)?);
+    built.choices.tables.push(wire_speeds::section(&ctx).map_err(err)?);
     let mut figures = Vec::new();
     if !args.no_plots {
         figures =

@@ -1,0 +1,210 @@
+//! Why the two wires disagree near 20 m/s (issue 21.2, docs/model.md E25): S1's passive run on
+//! both wires over a speed sweep (16–24 m/s in 0.5 m/s steps, the defaults otherwise), where
+//! within the span the head leaves and meets the wire, and the stiffness each wire puts under
+//! the head (E3.2.2's cosine against the string's closed-form compliance in series with the
+//! contact spring, §3.6.2 and §3.6.4), read from the runs' K_wire.
+
+use super::measure::{self, col};
+use super::runs::{self, Done, Spec};
+use super::shared::{Ctx, Res};
+use super::tables::{fmt_num, Table};
+use crate::observer::standard::{catenary, trolleybus};
+use actccs_model::catenary::SpanParams;
+
+/// The sweep's speeds (m/s): 16 to 24 in 0.5 m/s steps.
+fn speeds() -> Vec<f64> {
+    (0..=16).map(|i| 16.0 + 0.5 * f64::from(i)).collect()
+}
+
+/// The two wires: run-key infix, label, overrides beside S1's 20 m/s run.
+const WIRES: [(&str, &str, &[&str]); 2] =
+    [("qs", "quasi-static wire", &[]), ("dw", "dynamic wire", &["catenary.wire_model=1"])];
+
+fn key(wire: &str, v: f64) -> String {
+    format!("speeds_{wire}_v{v:.1}")
+}
+
+/// The runs: S1's 20 m/s run at each speed on each wire.
+pub fn specs(all: &[Spec]) -> Vec<Spec> {
+    let Some(base) = all.iter().find(|s| s.key == runs::S1_V20) else { return Vec::new() };
+    let mut out = Vec::new();
+    for v in speeds() {
+        for (wire, label, sets) in WIRES {
+            let mut s = base.clone();
+            s.key = key(wire, v);
+            s.purpose = format!("S1 passive at {v} m/s, {label} (E25 speed sweep)");
+            s.sets.push(format!("trolleybus.v={v:.1}"));
+            s.sets.extend(sets.iter().map(|x| x.to_string()));
+            out.push(s);
+        }
+    }
+    out
+}
+
+fn mean(v: &[f64]) -> Option<f64> {
+    (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
+}
+
+/// The head's wire stiffness K_wire (N/m) in a run's window: its mean within 0.05 m of the
+/// positions `at` (fractions of the span; 0 is a support), and its harmonic mean over the window
+/// (the stiffness of the mean compliance, which sets the boom mode's mean frequency).
+fn stiffness(d: &Done, span: f64, at: &[f64]) -> Res<(Vec<Option<f64>>, Option<f64>)> {
+    let rec = &d.outcome.recorded;
+    let (x, k) = (col(rec, trolleybus::X)?, col(rec, catenary::K_WIRE)?);
+    let idx: Vec<usize> = measure::window(rec, d.loaded.scenario.stats_from)
+        .into_iter()
+        .filter(|&i| k[i] > 0.0)
+        .collect();
+    let near = |f: f64| -> Option<f64> {
+        let c = f * span;
+        let v: Vec<f64> = idx
+            .iter()
+            .filter(|&&i| {
+                let s = x[i].rem_euclid(span);
+                (s - c).abs().min(span - (s - c).abs()) < 0.05
+            })
+            .map(|&i| k[i])
+            .collect();
+        mean(&v)
+    };
+    let compliance: Vec<f64> = idx.iter().map(|&i| 1.0 / k[i]).collect();
+    Ok((at.iter().map(|&f| near(f)).collect(), mean(&compliance).map(|c| 1.0 / c)))
+}
+
+/// The dynamic wire's own motion at the head, Z_wire − Zc (m): the wire's displacement that
+/// is not its quasi-static response to the force now (§3.6.4; 0 on the quasi-static wire), away
+/// from the support fillet (E13), where Zc is the bare parabola: its largest value in the window
+/// and its mean at the separations.
+fn own_motion(d: &Done, span: &SpanParams) -> Res<(Option<f64>, Option<f64>)> {
+    let rec = &d.outcome.recorded;
+    let l = span.span_length;
+    let (x, z) = (col(rec, trolleybus::X)?, col(rec, catenary::Z_WIRE)?);
+    let free = |i: usize| {
+        let s = x[i].rem_euclid(l);
+        (s.min(l - s) > 0.5 * span.support_width).then(|| z[i] - span.parabola_at(s).0)
+    };
+    let idx = measure::window(rec, d.loaded.scenario.stats_from);
+    let largest = idx.iter().filter_map(|&i| free(i)).reduce(f64::max);
+    let contact = col(rec, catenary::CONTACT)?;
+    let at_sep: Vec<f64> = idx
+        .windows(2)
+        .filter(|w| contact[w[0]] != 0.0 && contact[w[1]] == 0.0)
+        .filter_map(|w| free(w[0]))
+        .collect();
+    Ok((largest, mean(&at_sep)))
+}
+
+/// The lowest speed of the sweep with any contact loss on a wire.
+fn onset(ctx: &Ctx, wire: &str) -> Res<Option<f64>> {
+    for v in speeds() {
+        if ctx.summary(&key(wire, v))?.contact_loss_pct.is_some_and(|l| l > 0.0) {
+            return Ok(Some(v));
+        }
+    }
+    Ok(None)
+}
+
+pub fn section(ctx: &Ctx) -> Res<Table> {
+    let mut t = Table::new(
+        "E25 — the two wires near 20 m/s: a speed sweep, where the head separates, the stiffness under it",
+        "Thesis: Table 3.2.3 (S1, contact lost at 20 m/s near the supports, Figs 3.2.10, 4.3.3). Ours: S1's passive \
+         run at each speed with the defaults, on the quasi-static wire (E3.2.2's K(x)) and on the dynamic wire \
+         (wire_model 1). Loss over the statistics window (%); s is the position within the span (m) from the \
+         support behind the head, mean over the window's separations and re-contacts.",
+    );
+    let span_params = crate::instance_params::span(&ctx.run(runs::S1_V20)?.loaded)?;
+    let span = span_params.span_length;
+    for v in speeds() {
+        for (wire, label, _) in WIRES {
+            let k = key(wire, v);
+            let d = ctx.run(&k)?;
+            let rec = &d.outcome.recorded;
+            let from = d.loaded.scenario.stats_from;
+            let sep = measure::contact_changes(rec, from, span, false)?;
+            let back = measure::contact_changes(rec, from, span, true)?;
+            let why = match (mean(&sep), mean(&back)) {
+                (Some(a), Some(b)) => format!(
+                    "{} separations at s = {} m, re-contacts at s = {} m",
+                    sep.len(),
+                    fmt_num(a),
+                    fmt_num(b)
+                ),
+                _ => String::new(),
+            };
+            t.text(
+                &format!("e25.{k}.loss"),
+                &format!("{v} m/s, {label}: contact loss (%)"),
+                "",
+                ctx.summary(&k)?.contact_loss_pct,
+                &why,
+            );
+        }
+    }
+    let mut onsets = Vec::new();
+    for (wire, label, _) in WIRES {
+        let o = onset(ctx, wire)?;
+        onsets.push(o);
+        t.text(
+            &format!("e25.{wire}.onset"),
+            &format!("{label}: the lowest speed of the sweep with contact loss (m/s)"),
+            "",
+            o,
+            "",
+        );
+    }
+    let at = [0.0, 0.25, 0.5];
+    let mut k_means = Vec::new();
+    for (wire, label, _) in WIRES {
+        let (ks, harmonic) = stiffness(ctx.run(&key(wire, 20.0))?, span, &at)?;
+        for (f, k) in at.iter().zip(ks) {
+            t.text(
+                &format!("e25.{wire}.k_at_{f}"),
+                &format!("{label}: the head's wire stiffness at s = {} m (N/m)", fmt_num(f * span)),
+                "",
+                k,
+                "K_wire at 20 m/s",
+            );
+        }
+        k_means.push(harmonic);
+        t.text(
+            &format!("e25.{wire}.k_harmonic"),
+            &format!("{label}: the head's wire stiffness, harmonic mean over the window (N/m)"),
+            "",
+            harmonic,
+            "1/mean(1/K_wire) at 20 m/s",
+        );
+    }
+    let (largest, at_sep) = own_motion(ctx.run(&key("dw", 20.0))?, &span_params)?;
+    let mm = |v: Option<f64>| v.map(|m| 1000.0 * m);
+    t.text(
+        "e25.dw.own_motion_max",
+        "dynamic wire, 20 m/s: the wire's own motion at the head, Z_wire − Zc, largest (mm)",
+        "0 (massless wire)",
+        mm(largest),
+        "the wire's displacement beyond its quasi-static response to the force (§3.6.4)",
+    )
+    .text(
+        "e25.dw.own_motion_at_separation",
+        "dynamic wire, 20 m/s: Z_wire − Zc at the separations, mean (mm)",
+        "0 (massless wire)",
+        mm(at_sep),
+        "",
+    );
+    let show = |v: Option<f64>| v.map_or("–".to_string(), fmt_num);
+    t.note(format!(
+        "Why the wires differ: the boom mode (the boom on k4 in series with the wire) is excited by the \
+         span-passing frequency v/L and resonates where the two meet, and the two wires put different \
+         stiffnesses under the head. E3.2.2's cosine keeps most of the span stiff (harmonic mean {} N/m); the \
+         string's compliance C(ξ) in series with the contact spring (§3.6.2, §3.6.4) is a parabola, soft over \
+         most of the span (harmonic mean {} N/m), so its boom mode sits lower and the loss begins at a lower \
+         speed: {} m/s on the dynamic wire against {} m/s on the quasi-static wire. The string's compliance \
+         also has a slope at the supports, where the cosine is flat, so its head path rises more steeply into \
+         the support: on the dynamic wire the head leaves the wire on that rise and meets it just past the \
+         support (the rows' s).",
+        show(k_means[0]),
+        show(k_means[1]),
+        show(onsets[1]),
+        show(onsets[0]),
+    ));
+    Ok(t)
+}
