@@ -9,15 +9,16 @@ use actccs::design::plant::{analytic, linearize, Mode, Plant, PlantSpec};
 use actccs::design::{study, DesignOptions, THESIS_FORCE, THESIS_POSITION};
 use actccs_model::controller::{ControllerParams, Gains};
 
+/// E8's plant (b3 150, the default before E24) with this c_w and K_wire: E8's claims.
 fn force_plant(c_w: f64, k_wire: f64) -> Plant {
-    let mut spec = PlantSpec::new(Mode::Force);
+    let mut spec = PlantSpec::e8(Mode::Force);
     spec.c_w = c_w;
     spec.k_wire = k_wire;
     linearize(&spec).unwrap()
 }
 
 fn position_plant() -> Plant {
-    linearize(&PlantSpec::new(Mode::Position)).unwrap()
+    linearize(&PlantSpec::e8(Mode::Position)).unwrap()
 }
 
 fn defaults_force() -> Gains {
@@ -62,7 +63,7 @@ fn linearization_matches_the_hand_derivation() {
     }
     // With an actuator force at the point the θ-term 3·F_act·(d_ap/L_pb)·sinθ/(cosθ·L_pb·m3)
     // appears in ∂z̈3/∂z4.
-    let mut spec = PlantSpec::new(Mode::Force);
+    let mut spec = PlantSpec::e8(Mode::Force);
     spec.f_act0 = 300.0;
     let p = linearize(&spec).unwrap();
     let frozen = force_plant(120.0, 2000.0);
@@ -174,7 +175,7 @@ fn e8_procedure_rederives_the_force_defaults() {
     assert!((pr.pai.ti - 0.73).abs() <= 0.005, "Ti {}", pr.pai.ti);
     assert_eq!(pr.pai.k, pr.pa.k);
     // The explanation: E8's K follows with θ ≈ 20.8° (here produced by lowering the pivot).
-    let mut spec = PlantSpec::new(Mode::Force);
+    let mut spec = PlantSpec::e8(Mode::Force);
     spec.c_w = 0.0;
     spec.pantograph.h_pt = 3.3;
     let p = linearize(&spec).unwrap();
@@ -210,6 +211,42 @@ fn e8_position_mode() {
     assert_eq!(st.options.tau(), 0.0);
     for c in &st.cases {
         assert_eq!(c.analysis.margins, c.analysis.margins_unfiltered, "{}", c.name);
+    }
+}
+
+/// `actccs design` linearizes the defaults (b3 432000 at the pivot, c_w 0: E24), and the
+/// thesis's procedure on that plant re-derives gains within 5 % of §6.3's, whose margins there
+/// meet PM ≥ 60°, GM ≥ 6 dB with the measurement filter (docs/model.md E26).
+#[test]
+fn the_design_plant_is_the_defaults_and_rederives_gains_near_todays() {
+    use actccs_model::catenary::ContactParams;
+    use actccs_model::pantograph::PantographParams;
+    for mode in [Mode::Force, Mode::Position] {
+        let spec = PlantSpec::new(mode);
+        assert_eq!(spec.pantograph.b3, PantographParams::default().b3);
+        assert_eq!(spec.c_w, ContactParams::default().c_w);
+        assert_eq!((spec.pantograph.b3, spec.c_w), (432000.0, 0.0), "E24's defaults");
+    }
+    let force = linearize(&PlantSpec::new(Mode::Force)).unwrap();
+    let pr = procedure(&force, 10.0, 12.0, 7.8, 0.0).unwrap();
+    assert!((pr.pa.k - 6.807).abs() < 0.005, "K_f {}", pr.pa.k);
+    assert!((pr.pa.tl - 0.0289).abs() < 0.0001 && (pr.pai.ti - 0.730).abs() < 0.001);
+    assert!((pr.pa.k / defaults_force().k - 1.0).abs() < 0.05, "within 5 % of today's K_f");
+    for (g, pm, gm) in [(defaults_force(), 66.5, 10.38), (pr.pai, 65.6, 9.98)] {
+        let a = analyse(&force, g, 0.01).unwrap();
+        assert!(a.stable, "{g:?}");
+        near(a.margins.phase_margin_deg, pm, 0.2, "force PA-I PM, filtered");
+        near(a.margins.gain_margin_db, gm, 0.05, "force PA-I GM, filtered");
+    }
+    let position = linearize(&PlantSpec::new(Mode::Position)).unwrap();
+    let pr = procedure(&position, 7.31, 8.0, 4.0, 0.0).unwrap();
+    assert!((pr.pa.k - 10663.0).abs() < 5.0, "K_p {}", pr.pa.k);
+    assert!((pr.pa.k / defaults_position().k - 1.0).abs() < 0.05, "within 5 % of today's K_p");
+    for (g, pm, gm) in [(defaults_position(), 66.3, 10.0), (pr.pai, 65.6, 9.61)] {
+        let a = analyse(&position, g, 0.0).unwrap();
+        assert!(a.stable, "{g:?}");
+        near(a.margins.phase_margin_deg, pm, 0.2, "position PA-I PM");
+        near(a.margins.gain_margin_db, gm, 0.05, "position PA-I GM");
     }
 }
 

@@ -376,7 +376,9 @@ fn the_pa_i_loop_measured_by_sine_injection_gives_the_designed_margins_and_those
     use actccs::design::{study, DesignOptions, Mode};
     use actccs::validate::loop_gain::{margins, measure, Excitation};
     let example = Path::new(env!("CARGO_MANIFEST_DIR")).join("examples").join("active_v20.toml");
-    let st = study(&DesignOptions::new(Mode::Force)).unwrap();
+    let mut options = DesignOptions::new(Mode::Force);
+    options.plant = actccs::design::plant::PlantSpec::e8(Mode::Force);
+    let st = study(&options).unwrap();
     let design = &st.cases.iter().find(|c| c.name == "PA-I").unwrap().analysis.margins;
     // Around the gain crossovers of both wires and the phase crossover only (8 runs, not 16).
     let ex = Excitation {

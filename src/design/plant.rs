@@ -60,21 +60,30 @@ pub struct PlantSpec {
 }
 
 impl PlantSpec {
-    /// E8's plant, on which §6.3's gains were derived: docs/model.md's pantograph §4.1 with
-    /// Table 3.2.2's b3 and E7's c_w (the defaults before E24; `--set b3=`, `--set c_w=` move
-    /// them), span §3.5, K_wire = k_mean, passive.
+    /// The defaults' plant: docs/model.md's pantograph §4.1 (b3 = 432000 N·s/m, E24) and the
+    /// Catenary's c_w (0, E24), span §3.5, K_wire = k_mean, passive. `--set b3=`, `--set c_w=`
+    /// move them; [`PlantSpec::e8`] is the plant §6.3's gains were first derived on.
     pub fn new(mode: Mode) -> PlantSpec {
         let span = SpanParams::default();
         PlantSpec {
             mode,
-            pantograph: PantographParams { b3: E8_B3, ..PantographParams::default() },
+            pantograph: PantographParams::default(),
             span,
             h_cw: ContactParams::default().h_cw,
             k_wire: k_mean(&span),
-            c_w: E8_C_W,
+            c_w: ContactParams::default().c_w,
             f_act0: 0.0,
             z_head0: None,
         }
+    }
+
+    /// E8's plant, the defaults before E24: Table 3.2.2's b3 and E7's c_w (docs/model.md E8's
+    /// margins and its tests; `actccs design --set b3=150 --set c_w=120`).
+    pub fn e8(mode: Mode) -> PlantSpec {
+        let mut spec = PlantSpec::new(mode);
+        spec.pantograph.b3 = E8_B3;
+        spec.c_w = E8_C_W;
+        spec
     }
 }
 

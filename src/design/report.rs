@@ -6,7 +6,7 @@ use actccs_model::controller::Gains;
 use serde::Serialize;
 
 use super::analysis::{analyse, procedure, Analysis};
-use super::plant::{linearize, Mode};
+use super::plant::{linearize, Mode, PlantSpec, E8_B3};
 use super::{DesignOptions, Study, THESIS_FORCE, THESIS_FORCE_WC, THESIS_POSITION_WC};
 
 /// What the thesis prints for one controller (None where it gives nothing).
@@ -471,7 +471,7 @@ fn e8_section(st: &Study) -> String {
         Err(e) => return format!("## docs/model.md E8 against this tool\n\nnot computed: {e}\n"),
     };
     let _ = writeln!(s, "## docs/model.md E8 against this tool\n");
-    let _ = writeln!(s, "Computed with E8's settings (c_w, K_wire, tau_meas as the claim says) and every other parameter as given to this run.\n");
+    let _ = writeln!(s, "Computed with E8's settings (b3 = {E8_B3} N·s/m, Table 3.2.2's boom damper, the default before E24; c_w, K_wire, tau_meas as the claim says) and every other parameter as given to this run.\n");
     let _ =
         writeln!(s, "| claim (E8) | E8 | ours | agrees | why |\n| --- | --- | --- | --- | --- |");
     for r in rows {
@@ -510,12 +510,19 @@ fn within(x: Option<f64>, target: f64, tol: f64) -> bool {
     x.is_some_and(|x| (x - target).abs() <= tol)
 }
 
+/// `spec` with E8's boom damper (Table 3.2.2's b3, the default before E24), on which E8's
+/// claims were measured.
+fn with_e8_b3(mut spec: PlantSpec) -> PlantSpec {
+    spec.pantograph.b3 = E8_B3;
+    spec
+}
+
 /// (claim, E8's value, ours, agrees, why) for the mode at hand, each computed on a plant with
-/// E8's c_w and K_wire and everything else as in `st.options`.
+/// E8's b3, c_w and K_wire and everything else as in `st.options`.
 pub fn e8_comparison(st: &Study) -> Result<Vec<E8Row>, String> {
     let o = &st.options;
     let plant_at = |c_w: f64, k_wire: f64| {
-        let mut spec = o.plant.clone();
+        let mut spec = with_e8_b3(o.plant.clone());
         spec.c_w = c_w;
         spec.k_wire = k_wire;
         linearize(&spec)
@@ -636,7 +643,8 @@ pub fn e8_comparison(st: &Study) -> Result<Vec<E8Row>, String> {
             ));
         }
         Mode::Position => {
-            let p = &st.plant;
+            let p = &linearize(&with_e8_b3(st.plant.spec.clone()))?;
+            let plant_gain_db = 20.0 * p.ss.freq(THESIS_POSITION_WC).norm().log10();
             let a = analyse(p, super::THESIS_POSITION, 0.0)?;
             let m = &a.margins;
             rows.push(row(
@@ -646,8 +654,8 @@ pub fn e8_comparison(st: &Study) -> Result<Vec<E8Row>, String> {
                 within(m.crossover_rad_s, 2.4, 0.15) && within(m.phase_margin_deg, 36.0, 2.0),
                 &format!(
                     "the thesis read −76.5 dB at 7.31 rad/s; this plant has {:.1} dB there ({:.1} dB lower), so 2371 N/m gives |L(j7.31)| = {:.1} dB and crosses lower",
-                    st.procedure_at_thesis_wc.plant_gain_db,
-                    -76.5 - st.procedure_at_thesis_wc.plant_gain_db,
+                    plant_gain_db,
+                    -76.5 - plant_gain_db,
                     20.0 * super::analysis::Loop { plant: p, gains: super::THESIS_POSITION, tau: 0.0 }.open(THESIS_POSITION_WC).norm().log10()
                 ),
             ));
@@ -682,7 +690,7 @@ pub const DELTA_E8_POSITION: f64 = 4.0;
 
 /// θ (deg) of the force-mode operating point with contact damping `c_w` and K_wire = 2000.
 fn lift_angle(o: &DesignOptions, c_w: f64) -> Result<f64, String> {
-    let mut spec = o.plant.clone();
+    let mut spec = with_e8_b3(o.plant.clone());
     spec.mode = Mode::Force;
     spec.c_w = c_w;
     spec.k_wire = 2000.0;
@@ -714,10 +722,11 @@ pub fn summary(st: &Study) -> String {
     let mut s = String::new();
     let _ = writeln!(
         s,
-        "{} loop at mid-span, K_wire = {} N/m, c_w = {} N·s/m, tau_meas = {} s",
+        "{} loop at mid-span, K_wire = {} N/m, c_w = {} N·s/m, b3 = {} N·s/m, tau_meas = {} s",
         st.options.mode().name(),
         st.plant.op.k_wire,
         st.plant.op.c_w,
+        st.plant.spec.pantograph.b3,
         st.options.tau()
     );
     let _ = writeln!(

@@ -45,9 +45,22 @@ fn mean(v: &[f64]) -> Option<f64> {
     (!v.is_empty()).then(|| v.iter().sum::<f64>() / v.len() as f64)
 }
 
+/// The mean position within the span of positions `s` ∈ [0, span) taken on the circle (a
+/// support is both 0 and `span`: 29.9 and 0.1 m average to 0, not to mid-span).
+fn mean_position(s: &[f64], span: f64) -> Option<f64> {
+    let w = std::f64::consts::TAU / span;
+    let (sin, cos) = s.iter().fold((0.0, 0.0), |(a, b), &x| (a + (w * x).sin(), b + (w * x).cos()));
+    (!s.is_empty()).then(|| (sin.atan2(cos) / w).rem_euclid(span))
+}
+
+/// Bins of the span the stiffness is averaged over, so that the mean is over positions, not
+/// over time in a window of a fractional number of spans.
+const BINS: usize = 60;
+
 /// The head's wire stiffness K_wire (N/m) in a run's window: its mean within 0.05 m of the
-/// positions `at` (fractions of the span; 0 is a support), and its harmonic mean over the window
-/// (the stiffness of the mean compliance, which sets the boom mode's mean frequency).
+/// positions `at` (fractions of the span; 0 is a support), and its harmonic mean over the span
+/// (the stiffness of the compliance averaged over [`BINS`] positions, which sets the boom mode's
+/// mean frequency; None unless the window covers every bin).
 fn stiffness(d: &Done, span: f64, at: &[f64]) -> Res<(Vec<Option<f64>>, Option<f64>)> {
     let rec = &d.outcome.recorded;
     let (x, k) = (col(rec, trolleybus::X)?, col(rec, catenary::K_WIRE)?);
@@ -67,8 +80,15 @@ fn stiffness(d: &Done, span: f64, at: &[f64]) -> Res<(Vec<Option<f64>>, Option<f
             .collect();
         mean(&v)
     };
-    let compliance: Vec<f64> = idx.iter().map(|&i| 1.0 / k[i]).collect();
-    Ok((at.iter().map(|&f| near(f)).collect(), mean(&compliance).map(|c| 1.0 / c)))
+    let mut bins = vec![(0.0, 0usize); BINS];
+    for &i in &idx {
+        let b = ((x[i].rem_euclid(span) / span * BINS as f64) as usize).min(BINS - 1);
+        bins[b].0 += 1.0 / k[i];
+        bins[b].1 += 1;
+    }
+    let compliance: Vec<f64> = bins.iter().filter(|b| b.1 > 0).map(|b| b.0 / b.1 as f64).collect();
+    let harmonic = (compliance.len() == BINS).then(|| 1.0 / mean(&compliance).unwrap_or(f64::NAN));
+    Ok((at.iter().map(|&f| near(f)).collect(), harmonic))
 }
 
 /// The dynamic wire's own motion at the head, Z_wire − Zc (m): the wire's displacement that
@@ -110,7 +130,8 @@ pub fn section(ctx: &Ctx) -> Res<Table> {
         "Thesis: Table 3.2.3 (S1, contact lost at 20 m/s near the supports, Figs 3.2.10, 4.3.3). Ours: S1's passive \
          run at each speed with the defaults, on the quasi-static wire (E3.2.2's K(x)) and on the dynamic wire \
          (wire_model 1). Loss over the statistics window (%); s is the position within the span (m) from the \
-         support behind the head, mean over the window's separations and re-contacts.",
+         support behind the head, the mean (on the circle: a support is 0 and L) over the window's separations \
+         and re-contacts.",
     );
     let span_params = crate::instance_params::span(&ctx.run(runs::S1_V20)?.loaded)?;
     let span = span_params.span_length;
@@ -122,7 +143,7 @@ pub fn section(ctx: &Ctx) -> Res<Table> {
             let from = d.loaded.scenario.stats_from;
             let sep = measure::contact_changes(rec, from, span, false)?;
             let back = measure::contact_changes(rec, from, span, true)?;
-            let why = match (mean(&sep), mean(&back)) {
+            let why = match (mean_position(&sep, span), mean_position(&back, span)) {
                 (Some(a), Some(b)) => format!(
                     "{} separations at s = {} m, re-contacts at s = {} m",
                     sep.len(),
@@ -168,10 +189,10 @@ pub fn section(ctx: &Ctx) -> Res<Table> {
         k_means.push(harmonic);
         t.text(
             &format!("e25.{wire}.k_harmonic"),
-            &format!("{label}: the head's wire stiffness, harmonic mean over the window (N/m)"),
+            &format!("{label}: the head's wire stiffness, harmonic mean over the span (N/m)"),
             "",
             harmonic,
-            "1/mean(1/K_wire) at 20 m/s",
+            "1/mean(1/K_wire) over 60 bins of the span, 20 m/s",
         );
     }
     let (largest, at_sep) = own_motion(ctx.run(&key("dw", 20.0))?, &span_params)?;
@@ -193,16 +214,20 @@ pub fn section(ctx: &Ctx) -> Res<Table> {
     let show = |v: Option<f64>| v.map_or("–".to_string(), fmt_num);
     t.note(format!(
         "Why the wires differ: the boom mode (the boom on k4 in series with the wire) is excited by the \
-         span-passing frequency v/L and resonates where the two meet, and the two wires put different \
-         stiffnesses under the head. E3.2.2's cosine keeps most of the span stiff (harmonic mean {} N/m); the \
-         string's compliance C(ξ) in series with the contact spring (§3.6.2, §3.6.4) is a parabola, soft over \
-         most of the span (harmonic mean {} N/m), so its boom mode sits lower and the loss begins at a lower \
-         speed: {} m/s on the dynamic wire against {} m/s on the quasi-static wire. The string's compliance \
-         also has a slope at the supports, where the cosine is flat, so its head path rises more steeply into \
-         the support: on the dynamic wire the head leaves the wire on that rise and meets it just past the \
-         support (the rows' s).",
+         span-passing frequency v/L, and the two wires put different stiffnesses under the head. E3.2.2's \
+         cosine keeps most of the span stiff (harmonic mean {} N/m); the string's compliance C(ξ) in series \
+         with the contact spring (§3.6.2, §3.6.4) is a parabola, soft over most of the span (harmonic mean {} \
+         N/m), and has a slope at the supports where the cosine is flat, so the head's path rises more steeply \
+         into the support. On top of that the string moves on its own: at 20 m/s the wire under the head is up \
+         to {} mm away from its quasi-static place under the force, and {} mm above it where the head leaves. \
+         So the loss begins at {} m/s on the dynamic wire against {} m/s on the quasi-static wire, and on the \
+         dynamic wire the head leaves on the rise to the support and meets the wire again just past it (the \
+         rows' s). The thesis's wire is massless with E3.2.2's cosine: neither of the two differences is in \
+         it, so the quasi-static wire is the thesis's model and the dynamic wire the physical one.",
         show(k_means[0]),
         show(k_means[1]),
+        show(mm(largest)),
+        show(mm(at_sep)),
         show(onsets[1]),
         show(onsets[0]),
     ));
