@@ -392,15 +392,24 @@ fn cli_json_has_the_keys() {
         assert_eq!(pai["stable"], true);
         assert!(std::path::Path::new(out).join(format!("design_{mode}.md")).exists());
     }
-    // The thesis's force gains: stable without the filter, unstable with the default one.
-    let o = run_design(&["--json", "--no-plots", "--out", out]);
-    let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
-    let t = v.as_array().unwrap().iter().find(|r| r["name"] == "thesis PA").unwrap().clone();
-    assert_eq!(
-        (t["stable"].as_bool(), t["stable_unfiltered"].as_bool()),
-        (Some(false), Some(true))
-    );
-    assert_eq!(t["tau_meas"], 0.01);
+    // The thesis's force gains: on E8's plant (b3 150, c_w 120) stable without the filter and
+    // unstable with the default one; on the defaults' (b3 432000, c_w 0: no damper under the
+    // head) unstable either way, as E8 found for c_w = 0.
+    for (sets, unfiltered) in [(&["b3=150", "c_w=120"][..], true), (&[][..], false)] {
+        let mut args = vec!["--json", "--no-plots", "--out", out];
+        for s in sets {
+            args.extend(["--set", s]);
+        }
+        let o = run_design(&args);
+        let v: serde_json::Value = serde_json::from_slice(&o.stdout).unwrap();
+        let t = v.as_array().unwrap().iter().find(|r| r["name"] == "thesis PA").unwrap().clone();
+        assert_eq!(
+            (t["stable"].as_bool(), t["stable_unfiltered"].as_bool()),
+            (Some(false), Some(unfiltered)),
+            "{sets:?}"
+        );
+        assert_eq!(t["tau_meas"], 0.01);
+    }
     // Overrides reach the analysis; a bad key is refused.
     let o = run_design(&[
         "--json",
@@ -455,7 +464,9 @@ fn cli_writes_the_report_and_figures() {
 fn the_summary_names_units_and_explains_a_negative_gain_margin() {
     let dir = tempfile::tempdir().unwrap();
     let out = dir.path().to_str().unwrap();
-    let o = run_design(&["--mode", "position", "--no-plots", "--out", out]);
+    // On E8's plant (Table 3.2.2's b3 = 150): with the defaults' boom damper the thesis's
+    // position PA-I has a positive gain margin (22.7 dB).
+    let o = run_design(&["--mode", "position", "--no-plots", "--out", out, "--set", "b3=150"]);
     assert!(o.status.success(), "{}", String::from_utf8_lossy(&o.stderr));
     let summary = String::from_utf8_lossy(&o.stdout);
     let header = summary.lines().nth(1).unwrap_or_default();
