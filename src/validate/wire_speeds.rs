@@ -10,15 +10,44 @@ use super::shared::{Ctx, Res};
 use super::tables::{fmt_num, Table};
 use crate::observer::standard::{catenary, trolleybus};
 use actccs_model::catenary::SpanParams;
+use actccs_model::wire::support;
+use actccs_model::wire::window::WireParams;
 
 /// The sweep's speeds (m/s): 16 to 24 in 0.5 m/s steps.
 fn speeds() -> Vec<f64> {
     (0..=16).map(|i| 16.0 + 0.5 * f64::from(i)).collect()
 }
 
-/// The two wires: run-key infix, label, overrides beside S1's 20 m/s run.
-const WIRES: [(&str, &str, &[&str]); 2] =
-    [("qs", "quasi-static wire", &[]), ("dw", "dynamic wire", &["catenary.wire_model=1"])];
+/// The dynamic wire's quasi-static stiffness under the head, 1/(C(ξ) + 1/k_c), at a support
+/// (ξ = 0) and at mid-span (ξ = ½) of the default line (§3.6.2, §3.6.4; N/m).
+fn string_head_stiffness() -> (f64, f64) {
+    let span = SpanParams::default();
+    let flexibility = span.span_length / span.tension;
+    let k_s = support::support_spring(flexibility, span.k_max);
+    let k_c = WireParams::default().k_contact;
+    let at = |xi: f64| 1.0 / (support::compliance(flexibility, k_s, xi) + 1.0 / k_c);
+    (at(0.0), at(0.5))
+}
+
+/// The wires: run-key infix, label, overrides beside S1's 20 m/s run. The third is the
+/// quasi-static wire (massless, E3.2.2's cosine) with the string's stiffness under the head at
+/// the supports and at mid-span: what the stiffness alone changes, without the wire's mass.
+fn wires() -> Vec<(&'static str, String, Vec<String>)> {
+    let (k_sup, k_mid) = string_head_stiffness();
+    vec![
+        ("qs", "quasi-static wire".into(), Vec::new()),
+        ("dw", "dynamic wire".into(), vec!["catenary.wire_model=1".into()]),
+        (
+            "qk",
+            format!(
+                "quasi-static wire with the string's K (k_max {}, k_min {} N/m)",
+                fmt_num(k_sup),
+                fmt_num(k_mid)
+            ),
+            vec![format!("catenary.k_max={k_sup}"), format!("catenary.k_min={k_mid}")],
+        ),
+    ]
+}
 
 fn key(wire: &str, v: f64) -> String {
     format!("speeds_{wire}_v{v:.1}")
@@ -29,12 +58,12 @@ pub fn specs(all: &[Spec]) -> Vec<Spec> {
     let Some(base) = all.iter().find(|s| s.key == runs::S1_V20) else { return Vec::new() };
     let mut out = Vec::new();
     for v in speeds() {
-        for (wire, label, sets) in WIRES {
+        for (wire, label, sets) in wires() {
             let mut s = base.clone();
             s.key = key(wire, v);
             s.purpose = format!("S1 passive at {v} m/s, {label} (E25 speed sweep)");
             s.sets.push(format!("trolleybus.v={v:.1}"));
-            s.sets.extend(sets.iter().map(|x| x.to_string()));
+            s.sets.extend(sets);
             out.push(s);
         }
     }
@@ -128,15 +157,16 @@ pub fn section(ctx: &Ctx) -> Res<Table> {
     let mut t = Table::new(
         "E25 — the two wires near 20 m/s: a speed sweep, where the head separates, the stiffness under it",
         "Thesis: Table 3.2.3 (S1, contact lost at 20 m/s near the supports, Figs 3.2.10, 4.3.3). Ours: S1's passive \
-         run at each speed with the defaults, on the quasi-static wire (E3.2.2's K(x)) and on the dynamic wire \
-         (wire_model 1). Loss over the statistics window (%); s is the position within the span (m) from the \
+         run at each speed with the defaults, on the quasi-static wire (E3.2.2's K(x)), on the dynamic wire \
+         (wire_model 1), and on the quasi-static wire given the dynamic wire's stiffness under the head at the \
+         supports and at mid-span (1/(C + 1/k_c) of §3.6.4 as k_max and k_min). Loss over the statistics window (%); s is the position within the span (m) from the \
          support behind the head, the mean (on the circle: a support is 0 and L) over the window's separations \
          and re-contacts.",
     );
     let span_params = crate::instance_params::span(&ctx.run(runs::S1_V20)?.loaded)?;
     let span = span_params.span_length;
     for v in speeds() {
-        for (wire, label, _) in WIRES {
+        for (wire, label, _) in wires() {
             let k = key(wire, v);
             let d = ctx.run(&k)?;
             let rec = &d.outcome.recorded;
@@ -162,7 +192,7 @@ pub fn section(ctx: &Ctx) -> Res<Table> {
         }
     }
     let mut onsets = Vec::new();
-    for (wire, label, _) in WIRES {
+    for (wire, label, _) in wires() {
         let o = onset(ctx, wire)?;
         onsets.push(o);
         t.text(
@@ -175,7 +205,7 @@ pub fn section(ctx: &Ctx) -> Res<Table> {
     }
     let at = [0.0, 0.25, 0.5];
     let mut k_means = Vec::new();
-    for (wire, label, _) in WIRES {
+    for (wire, label, _) in wires() {
         let (ks, harmonic) = stiffness(ctx.run(&key(wire, 20.0))?, span, &at)?;
         for (f, k) in at.iter().zip(ks) {
             t.text(
@@ -213,23 +243,28 @@ pub fn section(ctx: &Ctx) -> Res<Table> {
     );
     let show = |v: Option<f64>| v.map_or("–".to_string(), fmt_num);
     t.note(format!(
-        "Why the wires differ: the boom mode (the boom on k4 in series with the wire) is excited by the \
-         span-passing frequency v/L, and the two wires put different stiffnesses under the head. E3.2.2's \
-         cosine keeps most of the span stiff (harmonic mean {} N/m); the string's compliance C(ξ) in series \
-         with the contact spring (§3.6.2, §3.6.4) is a parabola, soft over most of the span (harmonic mean {} \
-         N/m), and has a slope at the supports where the cosine is flat, so the head's path rises more steeply \
-         into the support. On top of that the string moves on its own: at 20 m/s the wire under the head is up \
-         to {} mm away from its quasi-static place under the force, and {} mm above it where the head leaves. \
-         So the loss begins at {} m/s on the dynamic wire against {} m/s on the quasi-static wire, and on the \
-         dynamic wire the head leaves on the rise to the support and meets the wire again just past it (the \
-         rows' s). The thesis's wire is massless with E3.2.2's cosine: neither of the two differences is in \
-         it, so the quasi-static wire is the thesis's model and the dynamic wire the physical one.",
-        show(k_means[0]),
-        show(k_means[1]),
-        show(mm(largest)),
-        show(mm(at_sep)),
-        show(onsets[1]),
-        show(onsets[0]),
+        "Why the wires differ (the runs above): the loss begins at {dw} m/s on the dynamic wire against {qs} \
+         m/s on the quasi-static wire. Two things differ. (1) The stiffness under the head: E3.2.2's cosine \
+         (harmonic mean over the span {kq} N/m) against the string's closed-form compliance in series with the \
+         contact spring ({kd} N/m); the massless wire given the string's stiffness at the supports and at \
+         mid-span (harmonic mean {kk} N/m) first loses contact at {qk} m/s, so the stiffness accounts for \
+         {a} m/s of the {all} m/s. (2) The wire's own motion, which a massless wire has not: at 20 m/s the \
+         string under the head is up to {mx} mm away from its quasi-static place under the force, and {sep} mm \
+         above it where the head leaves; it accounts for the rest. On the dynamic wire the head leaves on \
+         the rise to the support and meets the wire again just past it; on the quasi-static wire about 9 m \
+         before the support (the rows' s). The thesis's wire is massless with E3.2.2's cosine, so the \
+         quasi-static wire is the thesis's model and stays as it is; the dynamic wire adds the wire's mass \
+         (docs/model.md E25).",
+        dw = show(onsets[1]),
+        qs = show(onsets[0]),
+        kq = show(k_means[0]),
+        kd = show(k_means[1]),
+        kk = show(k_means[2]),
+        qk = show(onsets[2]),
+        a = show(onsets[0].zip(onsets[2]).map(|(a, b)| a - b)),
+        all = show(onsets[0].zip(onsets[1]).map(|(a, b)| a - b)),
+        mx = show(mm(largest)),
+        sep = show(mm(at_sep)),
     ));
     Ok(t)
 }
