@@ -163,8 +163,9 @@ fn passive(wire_model: i32, sets: &[&str], dir: &Path) -> RunOutcome {
 fn at_1_m_s_the_dynamic_wire_agrees_with_the_quasi_static_one() {
     // Issue 12's low-speed limit: a passive run at 1 m/s (60 s), F_contact mean within 2 %,
     // RMS within 3 %, range within 20 %; with the damping of issue 12's check (b3 150,
-    // c_w 120). NOT MET with E24's defaults (b3 432000, c_w 0): mean 88.84 / 88.99 N and RMS
-    // agree, but the range is 7.47 against 9.996 N (−25 %), docs/model.md E24.
+    // c_w 120), the thesis-literal comparison. NOT MET with E24's defaults (b3 432000, c_w 0):
+    // mean 88.84 / 88.99 N and RMS agree, but the range is 7.47 against 9.996 N (−25 %),
+    // docs/model.md E24; checked below as measured.
     let tmp = tempfile::tempdir().unwrap();
     let sets = ["stop_time=60", "pantograph.b3=150", "catenary.c_w=120"];
     let quasi = passive(0, &sets, &tmp.path().join("0")).summary;
@@ -185,6 +186,16 @@ fn at_1_m_s_the_dynamic_wire_agrees_with_the_quasi_static_one() {
     assert!(rel(dynamic.F_contact_mean, quasi.F_contact_mean) < 0.02);
     assert!(rel(dynamic.F_contact_rms, quasi.F_contact_rms) < 0.03);
     assert!((range(&dynamic) / range(&quasi) - 1.0).abs() < 0.20);
+    // On the defaults the mean and RMS still agree, and the range is NOT MET as measured
+    // (docs/model.md E24): the dynamic wire's 25 % narrower.
+    let sets = ["stop_time=60"];
+    let quasi = passive(0, &sets, &tmp.path().join("0d")).summary;
+    let dynamic = passive(1, &sets, &tmp.path().join("1d")).summary;
+    let ratio = range(&dynamic) / range(&quasi) - 1.0;
+    eprintln!("defaults: range {} / {} ({:+.1} %)", range(&dynamic), range(&quasi), 100.0 * ratio);
+    assert!(rel(dynamic.F_contact_mean, quasi.F_contact_mean) < 0.02);
+    assert!(rel(dynamic.F_contact_rms, quasi.F_contact_rms) < 0.03);
+    assert!((-0.28..-0.22).contains(&ratio), "the range on the defaults: {ratio}");
 }
 
 /// An example with the dynamic wire and `sets`, run by the co-simulation into `dir`.

@@ -128,31 +128,32 @@ fn parameters_come_from_the_fmu_instances() {
 
 #[test]
 fn the_restitution_model_agrees_with_the_monolithic_reference() {
-    // contact_model 2 (docs/model.md §3.7) where the head bounces: 22 m/s, 15 m of hardware, the
-    // first two bouncing spans (window 6-9 s). The monolithic model steps the same automaton
-    // between its fine steps.
-    let set: Vec<String> = [
-        "catenary.contact_model=2",
-        "trolleybus.v=22",
-        "catenary.hardware_length=15",
-        "stop_time=9",
-        // The damping before E24 (Table 3.2.2's b3, E7's c_w): with the defaults' boom damper
-        // the head no longer bounces here (docs/model.md E24, S5's 22 m/s cell).
-        "pantograph.b3=150",
-        "catenary.c_w=120",
-    ]
-    .iter()
-    .map(|s| s.to_string())
-    .collect();
-    let loaded = scenario::load(&example("passive_v20.toml"), &set).unwrap();
-    let (cosim, mono) = both(&loaded, "restitution");
-    let report = format!("co-sim {cosim:?}\nmonolithic {mono:?}");
-    assert!(cosim.n_separations >= 2, "the head bounces: {report}");
-    assert!(cosim.n_separations.abs_diff(mono.n_separations) <= 1, "the same bounces: {report}");
-    let rms = relative(cosim.F_contact_rms, mono.F_contact_rms, "rms");
-    assert!(rms <= 0.01, "F_contact RMS beyond 1 %: {report}");
-    let loss = (cosim.contact_loss_pct.unwrap() - mono.contact_loss_pct.unwrap()).abs();
-    assert!(loss <= 1.0, "contact loss beyond 1 point: {report}");
+    // contact_model 2 (docs/model.md §3.7) where the head bounces, the first two bouncing spans
+    // (window 6-9 s). The monolithic model steps the same automaton between its fine steps.
+    // With E24's defaults the head bounces at 22 m/s on plain spans (14.2 % loss, one bounce per
+    // span; on 15 m of hardware it keeps contact there); with the damping before E24 (Table
+    // 3.2.2's b3, E7's c_w) at 22 m/s on 15 m of hardware (E20, Fig. 4.3.3).
+    let cases: [&[&str]; 2] =
+        [&[], &["catenary.hardware_length=15", "pantograph.b3=150", "catenary.c_w=120"]];
+    for extra in cases {
+        let set: Vec<String> = ["catenary.contact_model=2", "trolleybus.v=22", "stop_time=9"]
+            .iter()
+            .chain(extra)
+            .map(|s| s.to_string())
+            .collect();
+        let loaded = scenario::load(&example("passive_v20.toml"), &set).unwrap();
+        let (cosim, mono) = both(&loaded, "restitution");
+        let report = format!("{extra:?}: co-sim {cosim:?}\nmonolithic {mono:?}");
+        assert!(cosim.n_separations >= 2, "the head bounces: {report}");
+        assert!(
+            cosim.n_separations.abs_diff(mono.n_separations) <= 1,
+            "the same bounces: {report}"
+        );
+        let rms = relative(cosim.F_contact_rms, mono.F_contact_rms, "rms");
+        assert!(rms <= 0.01, "F_contact RMS beyond 1 %: {report}");
+        let loss = (cosim.contact_loss_pct.unwrap() - mono.contact_loss_pct.unwrap()).abs();
+        assert!(loss <= 1.0, "contact loss beyond 1 point: {report}");
+    }
 }
 
 #[test]
@@ -190,4 +191,46 @@ fn the_moving_pivot_agrees_with_the_monolithic_reference_and_reaches_the_contact
     let without = simulate(&flat, 1e-4).unwrap().F_contact_max.unwrap();
     assert!((max[0] - without).abs() < 1.0, "E3.4.1: {} vs {without}", max[0]);
     assert!(max[1] - without > 5.0, "the moving pivot: {} vs {without}", max[1]);
+}
+
+#[test]
+fn on_the_defaults_the_step_reaches_the_contact_force_through_the_moving_pivot() {
+    // E19 restated on E24's defaults (b3 432000 at the pivot, c_w 0): S3's 0.05 m step at
+    // 14 m/s (window from 5 s, the front tyre reaches the step at 6.5 s) against the
+    // catenary–pantograph run without the vehicle, sample by sample. With the pivot on the roof
+    // (base_model 1) the contact force departs from the flat run by ≈ 46 N at one instant, three
+    // times what the thesis's E3.4.1 (0) gives (≈ 15.5 N: the pivot damper passes some of the
+    // roof's motion to the boom there too), validate's E19 table "largest |F_with − F_without|".
+    use actccs::observer::standard::catenary::F_CONTACT;
+    let dir = tempfile::tempdir().unwrap();
+    let force = |file: &str, sets: &[String], name: &str| -> (Vec<f64>, Vec<f64>) {
+        let loaded = scenario::load(&example(file), sets).unwrap();
+        let options = RunOptions {
+            out_dir: dir.path().join(name),
+            quiet: true,
+            plots: false,
+            fmus: None,
+            record_all: false,
+        };
+        let rec = run(&loaded, &options).unwrap().recorded;
+        (rec.time.clone(), rec.signal(F_CONTACT).expect("F_contact recorded").to_vec())
+    };
+    let stop = "stop_time=12".to_string();
+    let (t, flat) = force("passive_v14.toml", std::slice::from_ref(&stop), "flat");
+    let mut largest = Vec::new();
+    for model in [0, 1] {
+        let sets = [format!("pantograph.base_model={model}"), stop.clone()];
+        let (tv, f) = force("vehicle_step_v14.toml", &sets, &format!("step{model}"));
+        assert_eq!(tv, t, "the same time grid");
+        let d = t
+            .iter()
+            .zip(f.iter().zip(&flat))
+            .filter(|(t, _)| **t >= 5.0)
+            .map(|(_, (a, b))| (a - b).abs())
+            .fold(0.0, f64::max);
+        largest.push(d);
+    }
+    eprintln!("largest |F_with - F_without|: base_model 0 {} N, 1 {} N", largest[0], largest[1]);
+    assert!(largest[1] > 30.0, "the moving pivot: {} N", largest[1]);
+    assert!(largest[1] > 2.0 * largest[0], "against E3.4.1: {largest:?}");
 }

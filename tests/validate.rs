@@ -237,6 +237,23 @@ fn quick_validation_report() {
     let run: Value = serde_json::from_str(&run).unwrap();
     assert_eq!(run["contact_loss_pct"].as_f64().unwrap(), damped);
 
+    // E25: the two wires over 16-24 m/s. The dynamic wire loses contact from a lower speed
+    // than the quasi-static wire; the quasi-static wire given the string's stiffness under the
+    // head loses it in between (the stiffness's share); the string is softer under the head on
+    // average; a row's loss is its own run's summary.
+    let onset = |w: &str| values[&format!("e25.{w}.onset")];
+    assert!(
+        onset("dw") < onset("qk") && onset("qk") < onset("qs"),
+        "{onset:?}",
+        onset = [onset("dw"), onset("qk"), onset("qs")]
+    );
+    assert!(values["e25.dw.k_harmonic"] < values["e25.qs.k_harmonic"]);
+    assert!(values["e25.dw.own_motion_max"] > 0.0);
+    let sweep = std::fs::read_to_string(out.join("runs/speeds_dw_v20.0/summary.json")).unwrap();
+    let sweep: Value = serde_json::from_str(&sweep).unwrap();
+    assert_eq!(sweep["contact_loss_pct"].as_f64().unwrap(), values["e25.speeds_dw_v20.0.loss"]);
+    assert!(md.contains("### E25"));
+
     // Both wires side by side (issue 12): the dynamic wire's numbers are its own runs', and it
     // is not the quasi-static wire (at 1 m/s the two agree on the mean within 2 %).
     assert!(md.contains("## S1, S4, S5, S6 with both wires"));

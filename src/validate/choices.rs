@@ -165,9 +165,11 @@ fn pivot(ctx: &Ctx) -> Res<Table> {
             "",
             Some(a_max),
             &format!(
-                "why the moving pivot reaches the contact force: a boom held at its tip by the head needs m3·a·(1/2 − 1/(3cos²θ)) = {} N at this acceleration (m3 = {} kg, θ at H_cw); E3.4.1 passes the same roof motion only through k3eq",
+                "why the moving pivot reaches the contact force: a boom held at its tip by the head needs m3·a·(1/2 − 1/(3cos²θ)) = {} N at this acceleration (m3 = {} kg, θ at H_cw); E3.4.1 passes the same roof motion only through the boom's spring and damper at the pivot, k3eq = {} N/m and b3eq = {} N·s/m at the tip (E24's pivot damper: its share is the base_model 0 rows')",
                 fmt_num(held),
-                fmt_num(p.m3)
+                fmt_num(p.m3),
+                fmt_num(p.derived().k3eq),
+                fmt_num(p.derived().b3eq)
             ),
         );
     }
