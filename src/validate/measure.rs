@@ -437,6 +437,24 @@ pub fn duty(rec: &Recorded, idx: &[usize], d_ap: f64, l_pb: f64) -> Result<Duty,
     Ok(d)
 }
 
+/// Where within its span (s = x mod span, m, from the support behind the head) the contact
+/// changes in a run's statistics window: the separations (contact → no contact, `onto` false)
+/// or the re-contacts (`onto` true), at the first sample of the new state.
+pub fn contact_changes(
+    rec: &Recorded,
+    stats_from: f64,
+    span: f64,
+    onto: bool,
+) -> Result<Vec<f64>, String> {
+    let (x, contact) = (col(rec, trolleybus::X)?, col(rec, catenary::CONTACT)?);
+    let idx = window(rec, stats_from);
+    Ok(idx
+        .windows(2)
+        .filter(|w| (contact[w[0]] != 0.0) != onto && (contact[w[1]] != 0.0) == onto)
+        .map(|w| x[w[1]].rem_euclid(span))
+        .collect())
+}
+
 #[cfg(test)]
 mod tests {
     use super::*;
@@ -520,22 +538,4 @@ mod tests {
         assert!((d.power_max - 20.0).abs() < 1e-12);
         assert!((d.head_travel - 0.3).abs() < 1e-12);
     }
-}
-
-/// Where within its span (s = x mod span, m, from the support behind the head) the contact
-/// changes in a run's statistics window: the separations (contact → no contact, `onto` false)
-/// or the re-contacts (`onto` true), at the first sample of the new state.
-pub fn contact_changes(
-    rec: &Recorded,
-    stats_from: f64,
-    span: f64,
-    onto: bool,
-) -> Result<Vec<f64>, String> {
-    let (x, contact) = (col(rec, trolleybus::X)?, col(rec, catenary::CONTACT)?);
-    let idx = window(rec, stats_from);
-    Ok(idx
-        .windows(2)
-        .filter(|w| (contact[w[0]] != 0.0) != onto && (contact[w[1]] != 0.0) == onto)
-        .map(|w| x[w[1]].rem_euclid(span))
-        .collect())
 }
