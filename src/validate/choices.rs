@@ -165,9 +165,11 @@ fn pivot(ctx: &Ctx) -> Res<Table> {
             "",
             Some(a_max),
             &format!(
-                "why the moving pivot reaches the contact force: a boom held at its tip by the head needs m3·a·(1/2 − 1/(3cos²θ)) = {} N at this acceleration (m3 = {} kg, θ at H_cw); E3.4.1 passes the same roof motion only through k3eq",
+                "why the moving pivot reaches the contact force: a boom held at its tip by the head needs m3·a·(1/2 − 1/(3cos²θ)) = {} N at this acceleration (m3 = {} kg, θ at H_cw); E3.4.1 passes the same roof motion only through the boom's spring and damper at the pivot, k3eq = {} N/m and b3eq = {} N·s/m at the tip (E24's pivot damper: its share is the base_model 0 rows')",
                 fmt_num(held),
-                fmt_num(p.m3)
+                fmt_num(p.m3),
+                fmt_num(p.derived().k3eq),
+                fmt_num(p.derived().b3eq)
             ),
         );
     }
@@ -276,17 +278,9 @@ fn oscillator(ctx: &Ctx) -> Res<Table> {
 /// The positions of the separations (contact → no contact) in a run's statistics window, as
 /// the distance from the nearest support (m).
 fn separation_distances(d: &Done, span: f64) -> Res<Vec<f64>> {
-    let rec = &d.outcome.recorded;
-    let (x, contact) = (col(rec, trolleybus::X)?, col(rec, catenary::CONTACT)?);
-    let idx = measure::window(rec, d.loaded.scenario.stats_from);
-    Ok(idx
-        .windows(2)
-        .filter(|w| contact[w[0]] != 0.0 && contact[w[1]] == 0.0)
-        .map(|w| {
-            let s = x[w[1]].rem_euclid(span);
-            s.min(span - s)
-        })
-        .collect())
+    let s =
+        measure::contact_changes(&d.outcome.recorded, d.loaded.scenario.stats_from, span, false)?;
+    Ok(s.into_iter().map(|s| s.min(span - s)).collect())
 }
 
 fn phase(ctx: &Ctx, e1: &RiskMap, printed: &RiskMap) -> Res<Table> {
