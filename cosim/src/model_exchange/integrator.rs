@@ -12,7 +12,7 @@
 //! - terminateSimulation from either ends the run at that time.
 //!
 //! It asks the FMU only through [`ModelExchangeInstance`]: the FMI 2.0 [`Slave`] implements
-//! it (`crate::model_exchange::functions`), the FMI 3.0 [`crate::import::Slave3`] too
+//! it (`crate::model_exchange::functions`), the FMI 3.0 [`crate::import::fmi3::Slave3`] too
 //! (`crate::import::fmi3::slave::model_exchange`): their calls differ in name and in how the
 //! event iteration's flags come back, not in what the integrator needs of them.
 
