@@ -114,7 +114,9 @@ fn a_broken_fmu_gets_exactly_its_failures() {
             "md.unique-names".into(),
             "md.start".into(),
             "md.units".into(),
-            "lifecycle.instantiate".into()
+            "lifecycle.instantiate".into(),
+            // The Catenary declares Model Exchange too: its side is refused alike.
+            "me.lifecycle.instantiate".into()
         ]),
         "{}",
         report.markdown()
@@ -304,9 +306,13 @@ fn a_large_model_description_checks_in_linear_time() {
 fn states_the_fmu_cannot_be_brought_into_are_skipped_with_the_reason() {
     let report = check(&fmu_path("Catenary"), &options(&["line=not a layout"]));
     let md = report.markdown();
-    assert_eq!(failed_ids(&report), BTreeSet::from(["lifecycle.run".to_string()]), "{md}");
-    let run = report.get("lifecycle.run").unwrap();
-    assert!(run.detail.contains("line"), "{}", run.detail);
+    // The Co-Simulation side and the Model Exchange one (the Catenary declares both).
+    let runs = ["lifecycle.run", "me.lifecycle.run"];
+    assert_eq!(failed_ids(&report), BTreeSet::from(runs.map(String::from)), "{md}");
+    for id in runs {
+        let run = report.get(id).unwrap();
+        assert!(run.detail.contains("line"), "{id}: {}", run.detail);
+    }
     for id in [
         "illegal.StepComplete",
         "illegal.Terminated",
