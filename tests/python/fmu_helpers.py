@@ -59,15 +59,6 @@ class LogRecorder:
         return "\n".join(m for s, _, m in self.messages if s >= min_status)
 
 
-#: Every logger handed to FMPy's proxy, alive until the process ends. The proxy (FMPy 0.3.32's
-#: native logging library) keeps the logger of its LAST addLoggerProxy call in one C global and
-#: forwards every FMU's message there, those of FMPy's default callbacks (simulate_fmu without
-#: a logger) included. A logger freed with its test would be called later from freed memory: a
-#: later test's FMU logging a warning through simulate_fmu crashed the interpreter (SIGSEGV in
-#: the proxy's logMessage, seen with the Catenary's Model Exchange de-wirement warning).
-_PROXIED_LOGGERS = []
-
-
 def make_callbacks(logger):
     """fmi2CallbackFunctions with `logger` behind FMPy's native proxy, which formats the
     variadic message before it reaches Python (the same construction as
@@ -78,7 +69,6 @@ def make_callbacks(logger):
     callbacks.logger = fmi2CallbackLoggerTYPE(logger)
     callbacks.allocateMemory = fmi2CallbackAllocateMemoryTYPE(calloc)
     callbacks.freeMemory = fmi2CallbackFreeMemoryTYPE(free)
-    _PROXIED_LOGGERS.append(callbacks.logger)
     addLoggerProxy(byref(callbacks))
     return callbacks
 

@@ -48,44 +48,51 @@ fn type_definitions(w: &mut Xml, heads: &[Variable]) -> std::io::Result<()> {
     close(w, "TypeDefinitions")
 }
 
+/// The capability flags FMI 3.0's CoSimulation and ModelExchange elements share (FMI 3.0
+/// §2.4.1's common attributes), with the interface's own flags after them.
+fn interface3(
+    info: &actccs_fmi2::ModelInfo,
+    own: &[(&'static str, &'static str)],
+) -> Vec<(&'static str, String)> {
+    let common = [
+        ("needsExecutionTool", "false"),
+        ("canBeInstantiatedOnlyOncePerProcess", "false"),
+        ("canGetAndSetFMUState", "true"),
+        ("canSerializeFMUState", "true"),
+        ("providesDirectionalDerivatives", "false"),
+        ("providesAdjointDerivatives", "false"),
+        ("providesPerElementDependencies", "false"),
+    ];
+    std::iter::once(("modelIdentifier", info.identifier.to_string()))
+        .chain(common.iter().chain(own).map(|&(name, value)| (name, value.to_string())))
+        .collect()
+}
+
 /// The attributes of FMI 3.0's CoSimulation element: the FMU's capability flags. The
 /// documentation lists the same pairs.
 pub(crate) fn co_simulation3(info: &actccs_fmi2::ModelInfo) -> Vec<(&'static str, String)> {
-    vec![
-        ("modelIdentifier", info.identifier.into()),
-        ("needsExecutionTool", "false".into()),
-        ("canBeInstantiatedOnlyOncePerProcess", "false".into()),
-        ("canGetAndSetFMUState", "true".into()),
-        ("canSerializeFMUState", "true".into()),
-        ("providesDirectionalDerivatives", "false".into()),
-        ("providesAdjointDerivatives", "false".into()),
-        ("providesPerElementDependencies", "false".into()),
-        ("canHandleVariableCommunicationStepSize", "true".into()),
-        ("maxOutputDerivativeOrder", "0".into()),
-        ("providesIntermediateUpdate", "false".into()),
-        ("mightReturnEarlyFromDoStep", "false".into()),
-        ("canReturnEarlyAfterIntermediateUpdate", "false".into()),
-        ("hasEventMode", "false".into()),
-        ("providesEvaluateDiscreteStates", "false".into()),
-    ]
+    interface3(
+        info,
+        &[
+            ("canHandleVariableCommunicationStepSize", "true"),
+            ("maxOutputDerivativeOrder", "0"),
+            ("providesIntermediateUpdate", "false"),
+            ("mightReturnEarlyFromDoStep", "false"),
+            ("canReturnEarlyAfterIntermediateUpdate", "false"),
+            ("hasEventMode", "false"),
+            ("providesEvaluateDiscreteStates", "false"),
+        ],
+    )
 }
 
 /// The attributes of FMI 3.0's ModelExchange element (FMI 3.0 §3.3): fmi3CompletedIntegratorStep
 /// never asks for a step event (`actccs_fmi2`'s `me::completed_step` says why), so the importer
 /// need not call it.
 pub(crate) fn model_exchange3(info: &actccs_fmi2::ModelInfo) -> Vec<(&'static str, String)> {
-    vec![
-        ("modelIdentifier", info.identifier.into()),
-        ("needsExecutionTool", "false".into()),
-        ("canBeInstantiatedOnlyOncePerProcess", "false".into()),
-        ("canGetAndSetFMUState", "true".into()),
-        ("canSerializeFMUState", "true".into()),
-        ("providesDirectionalDerivatives", "false".into()),
-        ("providesAdjointDerivatives", "false".into()),
-        ("providesPerElementDependencies", "false".into()),
-        ("needsCompletedIntegratorStep", "false".into()),
-        ("providesEvaluateDiscreteStates", "false".into()),
-    ]
+    interface3(
+        info,
+        &[("needsCompletedIntegratorStep", "false"), ("providesEvaluateDiscreteStates", "false")],
+    )
 }
 
 /// The value references of the Model Exchange states and their derivatives, in the order of
